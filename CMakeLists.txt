@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(beliefbench VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(BB_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(BB_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(BB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(BB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(fmt 9 REQUIRED)
+find_package(yaml-cpp 0.7 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
+
+include(cmake/BbHelpers.cmake)
+
+add_subdirectory(core)
+add_subdirectory(estimators)
+add_subdirectory(envs)
+add_subdirectory(verify)
+add_subdirectory(reports)
+add_subdirectory(suites)
+add_subdirectory(cli)
+
+if(BB_BUILD_BENCH)
+  find_package(benchmark 1.7 REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+if(BB_BUILD_TESTS)
+  find_package(GTest 1.12 REQUIRED)
+  enable_testing()
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

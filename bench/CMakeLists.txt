@@ -1,0 +1,1 @@
+# bb_bench is being written

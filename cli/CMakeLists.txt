@@ -1,0 +1,1 @@
+# the beliefbench executable is being written

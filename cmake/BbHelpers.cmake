@@ -1,0 +1,28 @@
+# Shared warning flags for every beliefbench target.
+set(BB_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+    -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual)
+
+# bb_add_library(NAME folder SOURCES ... DEPS ...)
+# One static library per top-level folder; headers live in <folder>/include/bb/<folder>/ so a
+# sibling cannot include them unless it links the target (the dependency rule of
+# docs/architecture.md is enforced by the include paths).
+function(bb_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(bb_${name} STATIC ${ARG_SOURCES})
+  add_library(bb::${name} ALIAS bb_${name})
+  target_include_directories(bb_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(bb_${name} PUBLIC ${ARG_DEPS})
+  target_compile_options(bb_${name} PRIVATE ${BB_WARNINGS})
+endfunction()
+
+# bb_add_test(NAME SOURCES ... DEPS ...): a GoogleTest executable, warnings as errors, each case
+# registered with ctest through gtest_discover_tests.
+function(bb_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_options(${name} PRIVATE ${BB_WARNINGS} -Werror)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()

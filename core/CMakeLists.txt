@@ -1,0 +1,12 @@
+bb_add_library(core
+  SOURCES
+    src/belief.cc
+    src/box.cc
+    src/ellipsoid.cc
+    src/linalg.cc
+    src/linear_model.cc
+    src/noise_bound.cc
+    src/params.cc
+    src/random.cc
+    src/step_status.cc
+  DEPS Eigen3::Eigen fmt::fmt Boost::headers)

@@ -1,0 +1,68 @@
+#include "bb/core/random.h"
+
+#include <cmath>
+#include <string_view>
+
+namespace bb {
+namespace {
+
+std::uint64_t SplitMix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+Rng MakeRng(std::uint64_t seed, std::initializer_list<std::uint64_t> stream_ids) {
+  std::uint64_t state = SplitMix64(seed);
+  for (std::uint64_t id : stream_ids) state = SplitMix64(state ^ SplitMix64(id + 1));
+  // Seed all 312 words of the Mersenne twister from the mixed state, so streams that differ in one
+  // id share no state words.
+  std::seed_seq seq{static_cast<std::uint32_t>(state), static_cast<std::uint32_t>(state >> 32),
+                    static_cast<std::uint32_t>(SplitMix64(state)),
+                    static_cast<std::uint32_t>(SplitMix64(state) >> 32)};
+  return Rng(seq);
+}
+
+std::uint64_t StableHash(std::string_view text) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (unsigned char c : text) {
+    hash ^= c;
+    hash *= 0x100000001b3ULL;
+  }
+  return hash;
+}
+
+// The distributions are written out rather than taken from <random>: the standard leaves their
+// algorithms to the library, and results must be the same with every standard library.
+double Uniform(Rng& rng, double lo, double hi) {
+  // 53 random bits -> [0, 1).
+  const double unit = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  return lo + (hi - lo) * unit;
+}
+
+double StandardNormal(Rng& rng) {
+  // Box-Muller; 1 - U is in (0, 1] so the log is finite.
+  const double u1 = 1.0 - Uniform(rng, 0.0, 1.0);
+  const double u2 = Uniform(rng, 0.0, 1.0);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+Vec UniformOnSphere(Rng& rng, int n) {
+  Vec v(n);
+  double norm = 0;
+  do {
+    for (int i = 0; i < n; ++i) v(i) = StandardNormal(rng);
+    norm = v.norm();
+  } while (norm < 1e-300);
+  return v / norm;
+}
+
+Vec UniformInBall(Rng& rng, int n) {
+  const double radius = std::pow(Uniform(rng, 0.0, 1.0), 1.0 / n);
+  return radius * UniformOnSphere(rng, n);
+}
+
+}  // namespace bb

@@ -1,0 +1,1 @@
+# bb_add_library(envs ...) is being written

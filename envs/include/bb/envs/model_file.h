@@ -1,0 +1,22 @@
+// Reading a user's model file (YAML) and logged data (CSV). See docs/file-formats.md.
+#pragma once
+
+#include <string>
+
+#include "bb/core/linear_model.h"
+#include "bb/core/trajectory.h"
+
+namespace bb {
+
+// Keys: A (n x n), optional B (n x m), C (p x n), process_noise and observation_noise each
+// {box: [half-widths]} or {ellipsoid: [[shape]]}, initial_set {center, shape} or {center, box}.
+// Anything else, a missing key, a size mismatch, a negative half-width, a non-PSD shape, NaN or
+// infinity: InputError naming the file and key.
+LinearModel ReadModelFile(const std::string& path);
+
+// Header t,u0..u{m-1},y0..y{p-1}[,x0..x{n-1}] in this order. Row t: y_t (all y cells empty = no
+// observation), u_t. Wrong header, wrong cell count, a non-number, NaN or infinity: InputError
+// naming the file and row (1-based line number).
+Trajectory ReadDataFile(const std::string& path, const LinearModel& model);
+
+}  // namespace bb

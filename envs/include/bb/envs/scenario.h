@@ -1,0 +1,33 @@
+// Built-in scenarios: a linear UBB model with a known input schedule.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bb/core/linear_model.h"
+#include "bb/core/params.h"
+
+namespace bb {
+
+class Scenario {
+ public:
+  virtual ~Scenario() = default;
+  virtual const LinearModel& model() const = 0;
+  // The known input u_t (input_dim entries; a deterministic excitation or zero).
+  virtual Vec Input(int t) const = 0;
+};
+
+struct ScenarioInfo {
+  std::string name;
+  std::string description;
+  std::vector<ParamSpec> params;
+};
+
+// constant-velocity, random-stable, scalar.
+const std::vector<ScenarioInfo>& Scenarios();
+// Throws InputError(where, ...) for an unknown name (listing the valid ones) or a bad parameter.
+std::unique_ptr<Scenario> MakeScenario(const std::string& name, const RawParams& raw,
+                                       const std::string& where = "scenario");
+
+}  // namespace bb

@@ -1,0 +1,54 @@
+// Estimators by name: a factory, its declared parameters and the guarantee it carries.
+//
+// Filled by an explicit RegisterBuiltinEstimators() call (no static initialisers: a static library
+// drops objects nobody references). Plugins add themselves the same way; see docs/plugins.md.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bb/core/belief.h"
+#include "bb/core/linear_model.h"
+#include "bb/core/params.h"
+#include "bb/estimators/estimator.h"
+
+namespace bb {
+
+using EstimatorFactory =
+    std::function<std::unique_ptr<Estimator>(const LinearModel& model, const ParamValues& params)>;
+
+struct EstimatorInfo {
+  std::string name;         // "sm-ellipsoid"
+  std::string description;  // one line
+  Guarantee guarantee = Guarantee::kGuaranteed;
+  std::vector<ParamSpec> params;
+  EstimatorFactory factory;
+};
+
+class Registry {
+ public:
+  // Throws std::invalid_argument if the name is taken or empty.
+  void Add(EstimatorInfo info);
+  bool Contains(std::string_view name) const;
+  // Sorted.
+  std::vector<std::string> names() const;
+  // Throws InputError naming the unknown estimator and listing the valid ones.
+  const EstimatorInfo& Info(std::string_view name) const;
+  // Validates `raw` against the declared parameters (InputError on an unknown name, a bad value,
+  // listing the valid ones), validates the model, then calls the factory.
+  std::unique_ptr<Estimator> Create(std::string_view name, const LinearModel& model,
+                                    const RawParams& raw = {}) const;
+
+ private:
+  std::vector<EstimatorInfo> entries_;
+};
+
+// Registers sm-ellipsoid and kf (and every later built-in family) explicitly.
+void RegisterBuiltinEstimators(Registry& registry);
+
+// A registry with the built-ins registered, for the executables.
+const Registry& BuiltinRegistry();
+
+}  // namespace bb

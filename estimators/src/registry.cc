@@ -1,0 +1,67 @@
+#include "bb/estimators/registry.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "bb/core/error.h"
+#include "bb/estimators/gaussian/kf.h"
+#include "bb/estimators/set_membership/sm_ellipsoid.h"
+
+namespace bb {
+
+void Registry::Add(EstimatorInfo info) {
+  if (info.name.empty()) throw std::invalid_argument("Registry::Add: empty estimator name");
+  if (Contains(info.name)) {
+    throw std::invalid_argument(fmt::format("Registry::Add: '{}' is already registered", info.name));
+  }
+  if (!info.factory) {
+    throw std::invalid_argument(fmt::format("Registry::Add: '{}' has no factory", info.name));
+  }
+  entries_.push_back(std::move(info));
+}
+
+bool Registry::Contains(std::string_view name) const {
+  return std::any_of(entries_.begin(), entries_.end(),
+                     [&](const EstimatorInfo& e) { return e.name == name; });
+}
+
+std::vector<std::string> Registry::names() const {
+  std::vector<std::string> out;
+  for (const auto& entry : entries_) out.push_back(entry.name);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+const EstimatorInfo& Registry::Info(std::string_view name) const {
+  for (const auto& entry : entries_) {
+    if (entry.name == name) return entry;
+  }
+  throw InputError("estimator", fmt::format("unknown estimator '{}' (valid: {})", name,
+                                            fmt::join(names(), ", ")));
+}
+
+std::unique_ptr<Estimator> Registry::Create(std::string_view name, const LinearModel& model,
+                                            const RawParams& raw) const {
+  const EstimatorInfo& info = Info(name);
+  const ParamValues params = ParamValues::Parse(info.params, raw, fmt::format("estimator {}", name));
+  model.Validate();
+  return info.factory(model, params);
+}
+
+void RegisterBuiltinEstimators(Registry& registry) {
+  RegisterSmEllipsoid(registry);
+  RegisterKalmanFilter(registry);
+}
+
+const Registry& BuiltinRegistry() {
+  static const Registry registry = [] {
+    Registry r;
+    RegisterBuiltinEstimators(r);
+    return r;
+  }();
+  return registry;
+}
+
+}  // namespace bb

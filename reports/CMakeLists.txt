@@ -1,0 +1,1 @@
+# bb_add_library(reports ...) is being written

@@ -1,0 +1,41 @@
+# Shared set-up for scripts/run and scripts/test (sourced, not executed): install the Debian
+# packages that are missing, then configure and build into $BB_BUILD_DIR. Idempotent and fast on a
+# second call: apt-get runs only when a package is missing, CMake only rebuilds what changed.
+set -euo pipefail
+
+BB_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+BB_BUILD_DIR=${BB_BUILD_DIR:-$BB_ROOT/build}
+BB_BUILD_TYPE=${BB_BUILD_TYPE:-Release}
+BB_CMAKE_ARGS=${BB_CMAKE_ARGS:-}
+
+BB_PACKAGES=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev libboost-dev libfmt-dev libyaml-cpp-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+bb_install_packages() {
+  local missing=()
+  local pkg
+  for pkg in "${BB_PACKAGES[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed'; then
+      missing+=("$pkg")
+    fi
+  done
+  if ((${#missing[@]} == 0)); then return 0; fi
+  echo "beliefbench: installing missing Debian packages: ${missing[*]}"
+  local sudo=()
+  if [[ $(id -u) -ne 0 ]]; then sudo=(sudo); fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo[@]}" apt-get update -qq
+  "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+bb_build() {
+  local jobs
+  jobs=$(nproc 2>/dev/null || echo 2)
+  # shellcheck disable=SC2086
+  cmake -S "$BB_ROOT" -B "$BB_BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BB_BUILD_TYPE" $BB_CMAKE_ARGS \
+    > "$BB_BUILD_DIR.configure.log" 2>&1 || { cat "$BB_BUILD_DIR.configure.log"; return 1; }
+  cmake --build "$BB_BUILD_DIR" -j "$jobs"
+}

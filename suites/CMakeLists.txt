@@ -1,0 +1,1 @@
+# bb_add_library(suites ...) is being written

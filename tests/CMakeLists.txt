@@ -1,0 +1,8 @@
+add_subdirectory(support)
+add_subdirectory(core)
+add_subdirectory(estimators)
+add_subdirectory(envs)
+add_subdirectory(verify)
+add_subdirectory(reports)
+add_subdirectory(suites)
+add_subdirectory(cli)

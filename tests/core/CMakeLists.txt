@@ -1,0 +1,1 @@
+bb_add_test(core_params_test SOURCES params_test.cc DEPS bb::core)

@@ -1,0 +1,1 @@
+# allocation counter library: see alloc_counter.h

@@ -1,0 +1,1 @@
+# bb_add_library(verify ...) is being written
