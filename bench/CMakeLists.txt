@@ -1,1 +1,8 @@
-# bb_bench is being written
+# bb_bench: Google Benchmark microbenchmarks, one source per area. main.cc prints the target ratios
+# (measured in the same run, so machine noise mostly cancels) after the usual benchmark output.
+add_executable(bb_bench
+  main.cc
+  estimators_bench.cc
+  sets_bench.cc)
+target_link_libraries(bb_bench PRIVATE bb::estimators bb::envs bb::core benchmark::benchmark fmt::fmt)
+target_compile_options(bb_bench PRIVATE ${BB_WARNINGS})

@@ -1,0 +1,82 @@
+// bb_bench's main: runs the benchmarks as usual, then prints the speed targets as ratios of
+// benchmarks measured in this same run (the machines are shared and noisy; a ratio of two
+// interleaved measurements is far more stable than an absolute time). Exit status 1 when a target
+// is missed and --bb_enforce is given, so CI can gate on it.
+#include <benchmark/benchmark.h>
+#include <fmt/format.h>
+
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace {
+
+// Forwards to the console reporter and keeps the CPU time (ns) per iteration of every run.
+class CollectingReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& run : runs) {
+      if (run.run_type != Run::RT_Iteration || run.error_occurred) continue;
+      cpu_ns_[run.benchmark_name()] = run.GetAdjustedCPUTime();  // default unit is ns
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  const std::map<std::string, double>& cpu_ns() const { return cpu_ns_; }
+
+ private:
+  std::map<std::string, double> cpu_ns_;
+};
+
+struct RatioTarget {
+  std::string numerator;    // benchmark family prefix, e.g. "step/sm-ellipsoid"
+  std::string denominator;  // e.g. "step/kf"
+  double max_ratio;
+};
+
+// The targets of the issues, see docs/benchmarks.md.
+const std::vector<RatioTarget> kTargets = {
+    {"step/sm-ellipsoid", "step/kf", 3.0},
+};
+
+// Prints every numerator/denominator pair that share the same argument suffix ("/n:8").
+int ReportRatios(const std::map<std::string, double>& ns) {
+  int missed = 0;
+  std::printf("\nSpeed targets (ratios of CPU time measured in this run):\n");
+  for (const RatioTarget& target : kTargets) {
+    for (const auto& [name, num_ns] : ns) {
+      if (name.rfind(target.numerator + "/", 0) != 0) continue;
+      const std::string suffix = name.substr(target.numerator.size());
+      auto den = ns.find(target.denominator + suffix);
+      if (den == ns.end() || den->second <= 0) continue;
+      const double ratio = num_ns / den->second;
+      const bool ok = ratio <= target.max_ratio;
+      missed += ok ? 0 : 1;
+      std::printf("  %-40s %8.2fx  (target <= %.1fx vs %s)  %s\n", name.c_str(), ratio,
+                  target.max_ratio, (target.denominator + suffix).c_str(), ok ? "ok" : "MISSED");
+    }
+  }
+  return missed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool enforce = false;
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--bb_enforce") == 0) {
+      enforce = true;
+    } else {
+      args.push_back(argv[i]);
+    }
+  }
+  int count = static_cast<int>(args.size());
+  benchmark::Initialize(&count, args.data());
+  if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;
+  CollectingReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  const int missed = ReportRatios(reporter.cpu_ns());
+  return enforce && missed > 0 ? 1 : 0;
+}

@@ -1,0 +1,1 @@
+// written by the set-geometry engineer
