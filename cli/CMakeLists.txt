@@ -1,1 +1,11 @@
-# the beliefbench executable is being written
+# The beliefbench executable: one file per command, each a thin layer over the libraries. Lands in
+# build/bin via CMAKE_RUNTIME_OUTPUT_DIRECTORY.
+add_executable(beliefbench
+  args.cc
+  estimate_command.cc
+  list_command.cc
+  main.cc
+  run_command.cc)
+target_link_libraries(beliefbench PRIVATE bb::suites bb::reports bb::envs bb::estimators bb::core
+                                          fmt::fmt yaml-cpp)
+target_compile_options(beliefbench PRIVATE ${BB_WARNINGS})

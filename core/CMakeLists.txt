@@ -3,8 +3,10 @@ bb_add_library(core
     src/belief.cc
     src/box.cc
     src/ellipsoid.cc
+    src/intersection.cc
     src/linalg.cc
     src/linear_model.cc
+    src/minkowski.cc
     src/noise_bound.cc
     src/params.cc
     src/random.cc

@@ -1,1 +1,17 @@
-# bb_add_library(envs ...) is being written
+bb_add_library(envs
+  SOURCES
+    src/data_file.cc
+    src/model_file.cc
+    src/noise.cc
+    src/noise_deterministic.cc
+    src/noise_random.cc
+    src/noise_truncated_gaussian.cc
+    src/sampling.cc
+    src/scenario.cc
+    src/scenario_constant_velocity.cc
+    src/scenario_random_stable.cc
+    src/scenario_scalar.cc
+    src/simulate.cc
+    src/text_file.cc
+    src/yaml_values.cc
+  DEPS bb::core yaml-cpp fmt::fmt Boost::headers)

@@ -1,1 +1,12 @@
-# bb_add_library(reports ...) is being written
+# Reports from records: the console table, results.json and summary.csv, and the atomic file
+# writer they share. Depends on bb::core only: suites/ hands it a plain Report (report.h).
+bb_add_library(reports
+  SOURCES
+    src/atomic_file.cc
+    src/console_table.cc
+    src/csv.cc
+    src/csv_report.cc
+    src/host_info.cc
+    src/json_report.cc
+    src/number_format.cc
+  DEPS bb::core fmt::fmt nlohmann_json::nlohmann_json)

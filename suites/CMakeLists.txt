@@ -1,1 +1,17 @@
-# bb_add_library(suites ...) is being written
+# Suites: the suite-file schema, its expansion into cells, the trial loop that drives an Estimator
+# over a Trajectory, the threaded runner and the conversion of a run into a Report. The one library
+# that sees every other one.
+bb_add_library(suites
+  SOURCES
+    src/parallel_for.cc
+    src/read_suite_file.cc
+    src/runner.cc
+    src/suite_file.cc
+    src/suite_report.cc
+    src/text_file.cc
+    src/trial.cc
+    src/validate.cc
+    src/version.cc
+    src/yaml_fields.cc
+  DEPS bb::core bb::estimators bb::envs bb::verify bb::reports yaml-cpp Threads::Threads)
+target_compile_definitions(bb_suites PRIVATE BB_VERSION="${PROJECT_VERSION}")

@@ -1,1 +1,12 @@
-# tests for cli/
+# Runs the built beliefbench executable on good and bad input in temporary folders.
+bb_add_test(cli_test SOURCES cli_test.cc DEPS nlohmann_json::nlohmann_json)
+add_dependencies(cli_test beliefbench)
+target_compile_definitions(cli_test PRIVATE
+  BB_CLI_PATH="$<TARGET_FILE:beliefbench>"
+  BB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BB_VERSION="${PROJECT_VERSION}")
+# GCC 12 reports a false -Wrestrict inside std::string for `"literal" + std::string` at -O3 (GCC
+# bug 105329); the test builds command lines that way throughout.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(cli_test PRIVATE -Wno-restrict)
+endif()

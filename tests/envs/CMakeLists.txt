@@ -1,1 +1,5 @@
-# tests for envs/
+bb_add_test(envs_scenario_test SOURCES scenario_test.cc DEPS bb::envs)
+bb_add_test(envs_noise_test SOURCES noise_test.cc DEPS bb::envs)
+bb_add_test(envs_simulate_test SOURCES simulate_test.cc DEPS bb::envs)
+bb_add_test(envs_model_file_test SOURCES model_file_test.cc DEPS bb::envs)
+bb_add_test(envs_data_file_test SOURCES data_file_test.cc DEPS bb::envs)

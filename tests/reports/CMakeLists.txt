@@ -1,1 +1,10 @@
-# tests for reports/
+bb_add_test(reports_test
+  SOURCES
+    atomic_file_test.cc
+    console_table_test.cc
+    csv_report_test.cc
+    csv_test.cc
+    json_report_test.cc
+    number_format_test.cc
+    sample_report.cc
+  DEPS bb::reports)

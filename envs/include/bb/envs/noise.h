@@ -13,6 +13,8 @@
 
 namespace bb {
 
+// Generators are stateless after construction (all randomness comes from the rng passed in), so
+// one instance may be shared by several threads.
 class NoiseGenerator {
  public:
   virtual ~NoiseGenerator() = default;
@@ -34,5 +36,12 @@ const std::vector<NoiseGeneratorInfo>& NoiseGenerators();
 // Throws InputError(where, ...) for an unknown name (listing the valid ones) or a bad parameter.
 std::unique_ptr<NoiseGenerator> MakeNoiseGenerator(const std::string& name, const RawParams& raw,
                                                    const std::string& where = "noise");
+
+// The covariance of the `truncated-gaussian` generator with parameter sigma on `bound`: for a box
+// diag(q_i^2) s2(1), for an ellipsoid of rank r with shape Q, Q s2(r), where
+// s2(r) = sigma^2 F_{r+2}(1 / sigma^2) / F_r(1 / sigma^2) and F_k is the chi2_k distribution
+// function. It is below the covariance of the uniform distribution on the bound for every sigma and
+// tends to it as sigma grows. Throws std::invalid_argument unless sigma > 0 is finite.
+Mat TruncatedGaussianCovariance(const NoiseBound& bound, double sigma);
 
 }  // namespace bb

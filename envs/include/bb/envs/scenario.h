@@ -14,7 +14,9 @@ class Scenario {
  public:
   virtual ~Scenario() = default;
   virtual const LinearModel& model() const = 0;
-  // The known input u_t (input_dim entries; a deterministic excitation or zero).
+  // The known input u_t (input_dim entries; a deterministic excitation or zero). The built-ins
+  // return u_j(t) = input_amplitude sin(2 pi t / input_period + phase_j) (phases per scenario, see
+  // its description; all zero when input_amplitude = 0). Deterministic, defined for every t >= 0.
   virtual Vec Input(int t) const = 0;
 };
 

@@ -16,7 +16,16 @@ struct SimulationOptions {
 // x_0 drawn in the initial set (on its boundary for worst-case generators); then for each t:
 // y_t = C x_t + v_t (or missing), u_t = scenario.Input(t), x_{t+1} = A x_t + B u_t + w_t, with
 // w_t, v_t from `noise`. Deterministic given the rng state.
+//
+// Details: the missing-observation mask comes from its own stream (seeded by the first draw from
+// rng), so the truth and the noise do not depend on missing_probability. Where !observed[t] the
+// observation column is NaN. states holds x_0..x_{T-1}; times are 0..T-1. Throws
+// std::invalid_argument for steps < 0 or a probability outside [0, 1].
 Trajectory Simulate(const Scenario& scenario, const NoiseGenerator& noise,
                     const SimulationOptions& options, Rng& rng);
+
+// x_0 for a trial: uniform in the initial set E(c, P) (in the flat ellipsoid when P is singular),
+// or uniform on its boundary (the unit sphere mapped through P's semi-axes) when on_boundary.
+Vec SampleInitialState(const Ellipsoid& initial_set, bool on_boundary, Rng& rng);
 
 }  // namespace bb

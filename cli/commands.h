@@ -1,0 +1,14 @@
+// The beliefbench commands. Each takes the arguments after its name, prints to stdout, returns
+// an exit status (exit_codes.h) and lets InputError propagate to main(), which prints it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace bb::cli {
+
+int RunCommand(const std::vector<std::string>& args);
+int EstimateCommand(const std::vector<std::string>& args);
+int ListCommand(const std::vector<std::string>& args);
+
+}  // namespace bb::cli

@@ -1,0 +1,176 @@
+// beliefbench estimate --model M.yaml --data D.csv --estimator NAME [--param k=v ...] --out F.csv
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "args.h"
+#include "bb/core/error.h"
+#include "bb/envs/model_file.h"
+#include "bb/estimators/registry.h"
+#include "bb/reports/atomic_file.h"
+#include "bb/reports/csv.h"
+#include "bb/reports/number_format.h"
+#include "bb/suites/trial.h"
+#include "commands.h"
+#include "exit_codes.h"
+
+namespace bb::cli {
+namespace {
+
+constexpr const char* kHelp =
+    R"(usage: beliefbench estimate --model M.yaml --data D.csv --estimator NAME
+                            [--param name=value ...] --out F.csv
+
+Runs one estimator over logged data and writes the set for x_t given y_0..y_t at every row.
+
+options:
+  --model M.yaml       the system: A, optional B, C, process_noise, observation_noise,
+                       initial_set (docs/file-formats.md)
+  --data D.csv         header t,u0..u{m-1},y0..y{p-1}[,x0..x{n-1}]; row t holds y_t (all y cells
+                       empty: no observation) and the input u_t applied after it; x = ground truth
+  --estimator NAME     an estimator from `beliefbench list`
+  --param name=value   an estimator parameter (repeatable)
+  --out F.csv          output: t,status,c0..c{n-1},P0_0,P0_1,...,P{n-1}_{n-1},trace, plus
+                       contained,distance when the data carry ground truth
+  -h, --help           show this help
+
+Observations that contradict the bounds are not an error: those rows get status `inconsistent`,
+a warning names them, and the exit status is 0. Bad input: one error line, exit status 2, no
+output file.
+)";
+
+// Warnings list at most this many steps, then "and K more".
+constexpr std::size_t kMaxListed = 10;
+
+RawParams ParseParams(const ParsedArgs& parsed) {
+  RawParams raw;
+  if (!parsed.has("param")) return raw;
+  for (const std::string& text : parsed.values.at("param")) {
+    const std::size_t eq = text.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw InputError("--param", fmt::format("'{}' is not of the form name=value", text));
+    }
+    const std::string name = text.substr(0, eq);
+    if (!raw.emplace(name, text.substr(eq + 1)).second) {
+      throw InputError("--param " + name, "given more than once");
+    }
+  }
+  return raw;
+}
+
+std::vector<std::string> Header(int n, bool truth) {
+  std::vector<std::string> h = {"t", "status"};
+  for (int i = 0; i < n; ++i) h.push_back(fmt::format("c{}", i));
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) h.push_back(fmt::format("P{}_{}", i, j));
+  }
+  h.push_back("trace");
+  if (truth) {
+    h.push_back("contained");
+    h.push_back("distance");
+  }
+  return h;
+}
+
+}  // namespace
+
+int EstimateCommand(const std::vector<std::string>& args) {
+  const ParsedArgs parsed =
+      ParseArgs(args, {{"model"}, {"data"}, {"estimator"}, {"param", /*repeatable=*/true}, {"out"}},
+                "estimate");
+  if (parsed.help) {
+    std::cout << kHelp;
+    return kExitOk;
+  }
+  if (!parsed.positional.empty()) {
+    throw InputError("estimate", fmt::format("unexpected argument '{}'", parsed.positional[0]));
+  }
+  const std::string& model_path = parsed.Required("model");
+  const std::string& data_path = parsed.Required("data");
+  const std::string& name = parsed.Required("estimator");
+  const std::string& out_path = parsed.Required("out");
+  const RawParams params = ParseParams(parsed);
+  for (const std::string* input : {&model_path, &data_path}) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(out_path, *input, ec)) {
+      throw InputError("--out " + out_path, "is also an input file; choose another name");
+    }
+  }
+
+  const LinearModel model = ReadModelFile(model_path);
+  const Trajectory data = ReadDataFile(data_path, model);
+  const std::unique_ptr<Estimator> estimator = BuiltinRegistry().Create(name, model, params);
+
+  const int n = model.state_dim();
+  const bool truth = data.has_truth();
+  std::string csv = CsvLine(Header(n, truth));
+  std::vector<int> inconsistent;
+  std::int64_t misses = 0;
+  std::int64_t degenerate = 0;
+  std::int64_t solver_failed = 0;
+  double trace_sum = 0;
+  std::vector<std::string> row;
+  const auto write_row = [&](const StepRecord& record, const Estimator& est) {
+    const Ellipsoid& set = est.belief().set;
+    row.clear();
+    row.push_back(FormatNumber(data.times[static_cast<std::size_t>(record.t)]));
+    row.emplace_back(ToString(record.status));
+    for (int i = 0; i < n; ++i) row.push_back(FormatNumber(set.center()(i)));
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) row.push_back(FormatNumber(set.shape()(i, j)));
+    }
+    row.push_back(FormatNumber(record.trace));
+    if (truth) {
+      row.emplace_back(record.contained ? "true" : "false");
+      row.push_back(FormatNumber(record.distance));
+    }
+    csv += CsvLine(row);
+    switch (record.status) {
+      case StepStatus::kOk:
+        break;
+      case StepStatus::kInconsistent:
+        inconsistent.push_back(record.t);
+        break;
+      case StepStatus::kDegenerate:
+        ++degenerate;
+        break;
+      case StepStatus::kSolverFailed:
+        ++solver_failed;
+        break;
+    }
+    if (!record.contained) ++misses;
+    trace_sum += record.trace;
+  };
+  RunTrial(*estimator, data, model.initial_set, write_row);
+  WriteFileAtomically(out_path, csv);
+
+  const int steps = data.steps();
+  std::string summary = fmt::format("{} steps, {} inconsistent", steps, inconsistent.size());
+  if (degenerate > 0) summary += fmt::format(", {} degenerate", degenerate);
+  if (solver_failed > 0) summary += fmt::format(", {} solver-failed", solver_failed);
+  if (truth) summary += fmt::format(", {} misses", misses);
+  summary += fmt::format(", mean trace {:.6g}; wrote {}", trace_sum / steps, out_path);
+  std::cout << summary << '\n';
+
+  if (!inconsistent.empty()) {
+    std::vector<std::string> listed;
+    for (std::size_t i = 0; i < inconsistent.size() && i < kMaxListed; ++i) {
+      const int t = inconsistent[i];
+      listed.push_back(fmt::format("t = {} (data row {})",
+                                   FormatNumber(data.times[static_cast<std::size_t>(t)]), t + 1));
+    }
+    std::string more;
+    if (inconsistent.size() > kMaxListed) {
+      more = fmt::format(" and {} more", inconsistent.size() - kMaxListed);
+    }
+    std::cerr << fmt::format(
+        "beliefbench: warning: {}: {} inconsistent step{} (observations contradict the declared "
+        "bounds; see the estimator's docs for how it recovers): {}{}\n",
+        data_path, inconsistent.size(), inconsistent.size() == 1 ? "" : "s",
+        fmt::join(listed, ", "), more);
+  }
+  return kExitOk;
+}
+
+}  // namespace bb::cli

@@ -1,0 +1,93 @@
+// beliefbench: verify belief-state estimators under unknown-but-bounded noise.
+#include <fmt/format.h>
+#include <yaml-cpp/exceptions.h>
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "bb/core/error.h"
+#include "bb/suites/version.h"
+#include "commands.h"
+#include "exit_codes.h"
+
+namespace bb::cli {
+namespace {
+
+constexpr const char* kUsage = R"(usage: beliefbench <command> [options]
+       beliefbench --help | --version
+
+Verifies belief-state estimators under unknown-but-bounded noise: does the set contain the truth,
+how large is it, how fast is a step.
+
+commands:
+  run       run a suite (scenarios x noise x estimators) and report containment, set sizes and
+            per-step times: beliefbench run suites/default.yaml
+  estimate  run one estimator over logged data: beliefbench estimate --model M.yaml --data D.csv
+            --estimator sm-ellipsoid --out F.csv
+  list      list the estimators, scenarios and noise generators with their parameters
+
+`beliefbench <command> --help` describes a command's options.
+
+exit status:
+  0  success (inconsistent data in `estimate` is reported as a warning, not an error)
+  1  internal error (a bug: please report it)
+  2  bad input or usage: one line on stderr names the file, key, row or option; nothing written
+  3  `run` finished and wrote its results, but at least one cell failed
+)";
+
+// Messages quote user input; keep the promise of one line per error.
+std::string OneLine(std::string text) {
+  for (char& c : text) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return text;
+}
+
+int Dispatch(const std::vector<std::string>& args) {
+  if (args.empty()) {
+    throw InputError("", "missing command (run, estimate or list; see beliefbench --help)");
+  }
+  const std::string& command = args[0];
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (command == "--help" || command == "-h" || command == "help") {
+    std::cout << kUsage;
+    return kExitOk;
+  }
+  if (command == "--version") {
+    std::cout << "beliefbench " << Version() << '\n';
+    return kExitOk;
+  }
+  if (command == "run") return RunCommand(rest);
+  if (command == "estimate") return EstimateCommand(rest);
+  if (command == "list") return ListCommand(rest);
+  if (!command.empty() && command[0] == '-') {
+    throw InputError("", fmt::format("unknown option '{}' (valid: --help, --version, or a command: "
+                                     "run, estimate, list)",
+                                     command));
+  }
+  throw InputError("", fmt::format("unknown command '{}' (valid: run, estimate, list)", command));
+}
+
+}  // namespace
+}  // namespace bb::cli
+
+int main(int argc, char** argv) {
+  namespace cli = bb::cli;
+  try {
+    return cli::Dispatch(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const bb::InputError& e) {
+    std::cerr << "beliefbench: error: " << cli::OneLine(e.what()) << '\n';
+    return cli::kExitBadInput;
+  } catch (const YAML::Exception& e) {
+    // Readers convert YAML errors into InputError; this is the safety net.
+    std::cerr << "beliefbench: error: " << cli::OneLine(e.what()) << '\n';
+    return cli::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "beliefbench: internal error: " << cli::OneLine(e.what()) << '\n';
+    return cli::kExitInternalError;
+  } catch (...) {
+    std::cerr << "beliefbench: internal error: unknown exception\n";
+    return cli::kExitInternalError;
+  }
+}

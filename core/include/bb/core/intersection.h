@@ -1,0 +1,166 @@
+// Outer ellipsoidal bounds of the intersection of an ellipsoid E(c, P) with a measurement set:
+// a strip {x : |a^T x - y| <= r} (one row of box observation noise) or an ellipsoidal set
+// {x : (y - C x)^T R^-1 (y - C x) <= 1} (SEED-NOTES item 2, the corrected form; NOT eq. 10 of the
+// SBRL paper).
+//
+// The family: for every lambda in [0, 1), every x in both sets satisfies
+//   (1 - lambda) (x - c)^T P^-1 (x - c) + lambda (y - C x)^T R^-1 (y - C x) <= 1,
+// and that set is E(c+, P+) with d = y - C c, S = C P C^T, W = S / (1 - lambda) + R / lambda,
+// K = P C^T W^-1 / (1 - lambda), c+ = c + K d, sigma2 = 1 - d^T W^-1 d,
+// P+ = sigma2 (I - K C) P / (1 - lambda). lambda = 0 is "no update" (E itself) and always allowed,
+// so a result is never larger than the prior in the chosen criterion. The intersection is empty
+// iff sigma2(lambda) < 0 for some lambda (for a strip: |d| > sqrt(S) + r); an empty intersection is
+// reported as such, never as a shape.
+//
+// Round-off. Every function here works with a slightly enlarged measurement set (a sound
+// enlargement): the strip half-width r becomes r + slack and the ellipsoidal radius 1 becomes
+// 1 + slack, where the slack covers the round-off of the innovation d (relative 1e-12 of
+// |y| + |C| |c|, ~4500 ulps, room for n <= 64 accumulated operations) and of S for directions in
+// which P is (nearly) flat. Data that are exactly tangent to E, or that sit exactly on an edge of
+// the bound, thus give a thin set instead of a spurious "empty", and exact measurements (r = 0)
+// are handled as very thin strips. The rounding of the shape update itself is covered by adding
+// its Gershgorin bound (relative 1e-13) to P+.
+#pragma once
+
+#include <string_view>
+
+#include "bb/core/ellipsoid.h"
+#include "bb/core/linalg.h"
+#include "bb/core/minkowski.h"
+
+namespace bb {
+
+enum class IntersectionStatus {
+  kUpdated,    // (c, P) was replaced by a strictly better (in the criterion) outer bound
+  kUnchanged,  // E itself is the best member (lambda = 0), e.g. the measurement set contains E
+  kEmpty,      // the sets do not intersect: the data contradict the bounds; (c, P) untouched
+  kNonFinite,  // NaN or infinity in the inputs or the intermediate quantities; (c, P) untouched
+};
+
+std::string_view ToString(IntersectionStatus status);
+
+struct IntersectionStep {
+  IntersectionStatus status = IntersectionStatus::kUnchanged;
+  double lambda = 0;   // the lambda of the bound (0 when unchanged, empty or non-finite)
+  bool exact = false;  // the result is the exact intersection (rank-one P, see below); lambda = 0
+};
+
+// Result of the allocating convenience forms.
+struct IntersectionResult {
+  bool empty = false;
+  Ellipsoid set;       // the outer bound; the input set when empty (do not use it then)
+  double lambda = 0;   // as in IntersectionStep
+  bool exact = false;  // as in IntersectionStep
+};
+
+// Allocation-free strip intersection for estimator hot paths: O(n^2) per call (one product P a
+// and one rank-one update), no factorisation, no allocation.
+//
+// For a strip every quantity is rational in q = lambda / (1 - lambda); with t = q S / r^2 the
+// trace ratio tr P+ / tr P is F(t) = A(t) B(t) / (1 + t)^2 with A = rho t^2 + (1 - Delta) t + 1,
+// B = (1 - kappa) t + 1, rho = r^2 / S, Delta = (d^2 - r^2) / S, kappa = |P a|^2 / (S tr P). The
+// numerator of F' is a cubic that is convex on t >= 0; its relevant root (where F' turns from
+// negative to positive) is found by monotone Newton iteration from the right and compared with
+// t = 0 (no update). For the determinant the stationarity condition is the quadratic
+// (n - 1) rho t^2 + (2 n rho - 1 + Delta) t - (1 + n Delta) = 0 (cf. Fogel and Huang 1982).
+// When P is rank one (always in 1-D), E is a segment and its intersection with the strip is a
+// sub-segment, computed exactly (exact = true): tighter than every member of the family (in 1-D
+// the family is not exact when the strip overlaps the interval partially), so 1-D results are
+// exact interval intersections. P counts as rank one when tr P - |P a|^2 / S <= 1e-13 tr P (the
+// round-off of that test for an exactly rank-one P is ~3 n eps). If E is negligibly thin along a (sqrt(S) < 1e-8 (r + slack)) the strip can only
+// shave a sliver off E and E is kept (kUnchanged).
+class StripIntersector {
+ public:
+  explicit StripIntersector(int n);
+
+  // Replaces (center, shape) by the outer bound of E(center, shape) ∩ {x : |a^T x - y| <= r}
+  // when that is better than E in `criterion`; leaves them untouched when the result is
+  // kUnchanged, kEmpty or kNonFinite. shape must be symmetric PSD (the caller's invariant).
+  // Throws std::invalid_argument on a size mismatch or r < 0.
+  IntersectionStep Intersect(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const VecRef& a,
+                             double y, double half_width,
+                             SetCriterion criterion = SetCriterion::kMinTrace);
+
+ private:
+  Vec g_;  // P a
+  Vec h_;  // sqrt of the prior diagonal (round-off cover)
+};
+
+IntersectionResult IntersectStrip(const Ellipsoid& set, const VecRef& a, double y,
+                                  double half_width,
+                                  SetCriterion criterion = SetCriterion::kMinTrace);
+
+// Allocation-free intersection with an ellipsoidal measurement set, for p x n matrices C and a
+// positive definite p x p R. Cost O(p n^2 + n p^2 + p^3) per call: one generalised
+// eigendecomposition S v_i = mu_i R v_i (v_i^T R v_j = delta_ij, computed with a preallocated
+// Householder tridiagonalisation and implicit QL), after which, with q = lambda / (1 - lambda),
+// e_i = v_i^T d, g_i = |P C^T v_i|^2 and phi_i = q / (1 + q mu_i),
+//   sigma2 / (1 - lambda) = N(q) = 1 + q - sum_i e_i^2 phi_i,
+//   tr P+ = N(q) (tr P - sum_i g_i phi_i),
+//   log det P+ - log det P = n log N(q) - sum_i log(1 + q mu_i)
+// cost O(p) per lambda (SEED-NOTES item 2). Emptiness: sigma2 is convex in lambda, its minimum is
+// found by Brent's method (boost/math/tools/minima.hpp) in log q and the sets are disjoint iff it
+// is negative. The criterion is minimised over log q by a coarse grid followed by Brent, and
+// compared with lambda = 0. A rank-one P (always in 1-D) gives the exact sub-segment, as for
+// strips. With C = I and y = c_2, R = P_2 this intersects two ellipsoids.
+class EllipsoidalIntersector {
+ public:
+  EllipsoidalIntersector(int n, int p);
+
+  // Replaces (center, shape) by the outer bound of E(center, shape) ∩ {x : (y - C x)^T R^-1
+  // (y - C x) <= 1} when that is better than E in `criterion`; leaves them untouched otherwise.
+  // Throws std::invalid_argument on size mismatches or an R that is not positive definite.
+  IntersectionStep Intersect(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRef& c_mat,
+                             const VecRef& y, const MatRef& r_mat,
+                             SetCriterion criterion = SetCriterion::kMinTrace);
+
+  // The two phases of Intersect, exposed so the O(p) formulas can be checked against the direct
+  // ones. Prepare does the O(p n^2 + n p^2 + p^3) set-up (with the slack-enlarged R, see the file
+  // comment) and returns false on non-finite quantities; it throws like Intersect.
+  bool Prepare(const VecRef& center, const MatRef& shape, const MatRef& c_mat, const VecRef& y,
+               const MatRef& r_mat);
+  // After Prepare, O(p) each, for lambda in [0, 1).
+  double Sigma2At(double lambda) const;
+  double TraceAt(double lambda) const;
+  double LogDetRatioAt(double lambda) const;
+  // The minimum of sigma2 over lambda in [0, 1) (negative iff the sets are disjoint).
+  double MinSigma2() const;
+
+ private:
+  double ScaleAt(double q) const;       // N(q)
+  double CorrectionAt(double q) const;  // sum_i g_i phi_i
+  double LogDetTermAt(double q) const;  // sum_i log(1 + q mu_i)
+  double ObjectiveAt(double log_q, SetCriterion criterion) const;
+  void Apply(double q, Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape);
+  // The exact intersection when P is rank one; false if P is not (then nothing is changed).
+  bool IntersectSegment(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, IntersectionStep& step);
+
+  int n_;
+  int p_;
+  double trace_ = 0;
+  double log_q_center_ = 0;  // -log(max mu), the natural scale of q
+  Vec d_;                    // innovation y - C c
+  Mat cp_;                   // C P (p x n)
+  Mat s_;                    // C P C^T, then the transformed L^-1 S L^-T
+  Eigen::LLT<Mat> r_llt_;
+  Mat v_;                    // p x p generalised eigenvectors (columns)
+  Vec mu_;                   // generalised eigenvalues
+  Vec e_;                    // V^T d
+  Vec g_;                    // |P C^T v_i|^2
+  Vec phi_;                  // workspace
+  Vec work_p_;
+  Vec work_p2_;
+  Vec work_n_;
+  Mat ct_v_;                 // C^T V (n x p)
+  Mat h_;                    // P C^T V (n x p)
+};
+
+IntersectionResult IntersectEllipsoidalMeasurement(
+    const Ellipsoid& set, const MatRef& c_mat, const VecRef& y, const MatRef& r_mat,
+    SetCriterion criterion = SetCriterion::kMinTrace);
+
+// E(c1, P1) ∩ E(c2, P2) with P2 positive definite (C = I, y = c2, R = P2).
+IntersectionResult IntersectEllipsoids(const Ellipsoid& first, const Ellipsoid& second,
+                                       SetCriterion criterion = SetCriterion::kMinTrace);
+
+}  // namespace bb

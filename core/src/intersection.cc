@@ -1,0 +1,727 @@
+#include "bb/core/intersection.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <boost/math/tools/minima.hpp>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+
+namespace bb {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Relative slack on the measurement set (strip half-width, ellipsoidal radius): covers the
+// round-off of the innovation d = y - C c, which is at most ~n eps (|y| + |C| |c|) (1.4e-14 for
+// n = 64); 1e-12 leaves a factor ~70. It is what keeps exactly tangent data and exact
+// measurements (r = 0) sound: the bound gets a thickness of at least ~1e-12 of the data's scale,
+// far above the round-off of the points it must contain, and far below anything a user sees.
+constexpr double kRelSlack = 1e-12;
+
+// Round-off of S = a^T P a (and of v^T S v): |fl(S) - S| <= n eps |a|^T |P| |a| <= n eps |a|^2 tr P
+// (Cauchy-Schwarz on a PSD P). 1e-13 ~ 450 eps covers n <= 64 with margin. It matters only when P
+// is (nearly) flat along a, where sqrt(S) is then uncertain by up to sqrt(1e-13 |a|^2 tr P).
+constexpr double kFlatRoundoff = 1e-13;
+
+// Relative size of the Gershgorin bound on the round-off of the shape update that is added to
+// P+: each entry of P - beta g g^T (or P - H Phi H^T) is computed with an error below
+// ~(p + 2) eps (|P_ij| + |correction_ij|); 1e-13 covers p <= 64 with margin and adds at most
+// ~2e-13 n of tr P+ (invisible, but it keeps near-degenerate updates, where the scale factor of
+// the bound is large, from rounding below the exact bound).
+constexpr double kShapeRoundoff = 1e-13;
+
+// P is treated as rank one along g = P a when tr P - |g|^2 / S <= kRankOneTol tr P. For an exactly
+// rank-one P the computed value is below ~3 n eps (4e-14 for n = 64). The bound is then
+// (k w / S) g g^T, exact in 1-D.
+constexpr double kRankOneTol = 1e-13;
+
+// E is negligibly thin along a when sqrt(S) < kThinRatio * (r + slack): the strip can then only
+// shave a sliver (relative 1e-8) off E, and keeping E avoids polynomial coefficients near overflow.
+constexpr double kThinRatio = 1e-8;
+
+// Newton iterations for the convex cubic; it converges monotonically, quadratically near the
+// root, and from the Fujiwara bound in well under 100 steps.
+constexpr int kMaxNewton = 100;
+
+// Range of log q explored for the ellipsoidal update around the natural scale q ~ 1 / max mu:
+// q mu_max from e^-40 (4e-18) to e^40 (2e17); beyond that the bound equals its limit to double
+// precision.
+constexpr double kLogQRange = 40.0;
+constexpr int kGridPoints = 25;
+// Brent's precision in log q (bits of the argument); the objective is flat at the optimum, so
+// ~1e-7 in log q changes it by ~1e-14 relative.
+constexpr int kBrentBits = 26;
+constexpr std::uintmax_t kBrentMaxIter = 200;
+
+// Positive t where a cubic c3 t^3 + c2 t^2 + c1 t + c0 with c3, c2 >= 0 (convex on t >= 0) turns
+// from negative to positive: the last stationary point of a function whose derivative has this
+// sign, i.e. its local minimum in t > 0. Returns 0 when the cubic is >= 0 on t > 0 (no minimum in
+// t > 0) and +infinity when it stays negative (the function decreases to its limit).
+double LastSignChange(double c3, double c2, double c1, double c0) {
+  auto value = [&](double t) { return ((c3 * t + c2) * t + c1) * t + c0; };
+  auto slope = [&](double t) { return (3 * c3 * t + 2 * c2) * t + c1; };
+  if (!(c3 > 0) && !(c2 > 0)) {
+    if (c1 > 0) return c0 < 0 ? -c0 / c1 : 0.0;
+    return (c1 < 0 || c0 < 0) ? kInf : 0.0;
+  }
+  if (c0 >= 0) {
+    if (c1 >= 0) return 0;  // every coefficient >= 0: positive on t > 0
+    // The minimum of the cubic on t > 0 (positive root of its derivative, stable form).
+    const double t_min = -c1 / (c2 + std::sqrt(c2 * c2 - 3 * c3 * c1));
+    if (value(t_min) >= 0) return 0;
+  }
+  // Fujiwara's bound on the magnitude of every root.
+  double t = 1;
+  if (c3 > 0) {
+    t = 2 * std::max({c2 / c3, std::sqrt(std::abs(c1) / c3), std::cbrt(std::abs(c0) / (2 * c3))});
+  } else {
+    t = 2 * std::max(std::abs(c1) / c2, std::sqrt(std::abs(c0) / c2));
+  }
+  t = std::max(t, std::numeric_limits<double>::min());
+  for (int i = 0; i < 2000 && !(value(t) > 0); ++i) t *= 2;  // only if the bound was rounded low
+  // Newton from the right of the last root of a convex increasing function is monotone.
+  for (int i = 0; i < kMaxNewton; ++i) {
+    const double v = value(t);
+    if (!(v > 0)) break;
+    const double step = v / slope(t);
+    if (!(step > 0)) break;
+    const double next = t - step;
+    if (!(next > 0)) break;
+    t = next;
+    if (step <= 4 * std::numeric_limits<double>::epsilon() * t) break;
+  }
+  return t;
+}
+
+// As LastSignChange for a convex quadratic a2 t^2 + a1 t + a0 (a2 >= 0).
+double LastSignChangeQuadratic(double a2, double a1, double a0) {
+  if (!(a2 > 0)) return LastSignChange(0, 0, a1, a0);
+  const double disc = a1 * a1 - 4 * a2 * a0;
+  if (!(disc > 0)) return 0;
+  const double root = std::sqrt(disc);
+  // The larger root, without cancellation.
+  const double t = a1 < 0 ? (-a1 + root) / (2 * a2) : (2 * a0) / (-a1 - root);
+  return t > 0 ? t : 0.0;
+}
+
+// Scalar description of one strip update (see the class comment in intersection.h).
+struct StripProblem {
+  double rho = 0;    // r^2 / S
+  double delta = 0;  // (d^2 - r^2) / S
+  double m = 0;      // 1 - kappa = (tr P - |g|^2 / S) / tr P, in [0, 1]; 0 = rank one
+  int n = 1;
+};
+
+// s = t / (1 + t) (the share of g g^T / S that is removed) and w = 1 - s = 1 / (1 + t), both
+// accurate for every t in [0, inf].
+void Shares(double t, double& s, double& w) {
+  if (t == kInf) {
+    s = 1;
+    w = 0;
+    return;
+  }
+  s = t / (1 + t);
+  w = 1 / (1 + t);
+}
+
+// k(t) = A(t) / (1 + t), the factor sigma2 / (1 - lambda) of P+.
+double StripScale(const StripProblem& sp, double t) {
+  double s = 0, w = 0;
+  Shares(t, s, w);
+  return sp.rho * t * s + (1 - sp.delta) * s + w;
+}
+
+// Trace ratio tr P+ / tr P, or the log-determinant ratio, at t.
+double StripObjective(const StripProblem& sp, double t, SetCriterion criterion) {
+  if (t == 0) return criterion == SetCriterion::kMinTrace ? 1.0 : 0.0;
+  double s = 0, w = 0;
+  Shares(t, s, w);
+  const double k = StripScale(sp, t);
+  if (!(k > 0)) return kInf;
+  if (criterion == SetCriterion::kMinTrace) return k * (sp.m * s + w);
+  return w > 0 ? sp.n * std::log(k) + std::log(w) : kInf;
+}
+
+// The optimal t (0 = no update), for P not rank one (m > 0).
+double StripOptimum(const StripProblem& sp, SetCriterion criterion) {
+  double t = 0;
+  if (criterion == SetCriterion::kMinTrace) {
+    // Numerator of d/dt [A B / (1 + t)^2]: (A'B + AB')(1 + t) - 2AB.
+    const double m = sp.m;
+    const double c3 = sp.rho * m;
+    const double c2 = 3 * sp.rho * m;
+    const double c1 = 2 * sp.rho + (1 - sp.delta) * (2 * m - 1) - m;
+    const double c0 = -(1 - m + sp.delta);
+    t = LastSignChange(c3, c2, c1, c0);
+  } else {
+    // n A'(1 + t) - (n + 1) A = 0.
+    const double n = sp.n;
+    t = LastSignChangeQuadratic((n - 1) * sp.rho, 2 * n * sp.rho - 1 + sp.delta,
+                                -(1 + n * sp.delta));
+  }
+  if (!(t > 0) || t == kInf) return 0;
+  // Strict improvement beyond the round-off of the objective (a ratio, or a log-ratio).
+  return StripObjective(sp, t, criterion) < StripObjective(sp, 0, criterion) - 1e-15 ? t : 0.0;
+}
+
+// Symmetric eigendecomposition in place, without allocation: on entry v holds a symmetric
+// matrix, on exit its eigenvectors (columns) and d its eigenvalues. e is a workspace of the same
+// size as d. Householder tridiagonalisation and the implicit QL algorithm (tred2 / tql2 of
+// EISPACK, as in the public-domain JAMA library). Returns false if QL did not converge.
+bool SymmetricEigen(Eigen::Ref<Mat> v, Eigen::Ref<Vec> d, Eigen::Ref<Vec> e) {
+  const int n = static_cast<int>(v.rows());
+  if (n == 0) return true;
+  // tred2.
+  for (int j = 0; j < n; ++j) d(j) = v(n - 1, j);
+  for (int i = n - 1; i > 0; --i) {
+    double scale = 0;
+    double h = 0;
+    for (int k = 0; k < i; ++k) scale += std::abs(d(k));
+    if (scale == 0) {
+      e(i) = d(i - 1);
+      for (int j = 0; j < i; ++j) {
+        d(j) = v(i - 1, j);
+        v(i, j) = 0;
+        v(j, i) = 0;
+      }
+    } else {
+      for (int k = 0; k < i; ++k) {
+        d(k) /= scale;
+        h += d(k) * d(k);
+      }
+      double f = d(i - 1);
+      double g = std::sqrt(h);
+      if (f > 0) g = -g;
+      e(i) = scale * g;
+      h -= f * g;
+      d(i - 1) = f - g;
+      for (int j = 0; j < i; ++j) e(j) = 0;
+      for (int j = 0; j < i; ++j) {
+        f = d(j);
+        v(j, i) = f;
+        g = e(j) + v(j, j) * f;
+        for (int k = j + 1; k <= i - 1; ++k) {
+          g += v(k, j) * d(k);
+          e(k) += v(k, j) * f;
+        }
+        e(j) = g;
+      }
+      f = 0;
+      for (int j = 0; j < i; ++j) {
+        e(j) /= h;
+        f += e(j) * d(j);
+      }
+      const double hh = f / (h + h);
+      for (int j = 0; j < i; ++j) e(j) -= hh * d(j);
+      for (int j = 0; j < i; ++j) {
+        f = d(j);
+        g = e(j);
+        for (int k = j; k <= i - 1; ++k) v(k, j) -= (f * e(k) + g * d(k));
+        d(j) = v(i - 1, j);
+        v(i, j) = 0;
+      }
+    }
+    d(i) = h;
+  }
+  for (int i = 0; i < n - 1; ++i) {
+    v(n - 1, i) = v(i, i);
+    v(i, i) = 1;
+    const double h = d(i + 1);
+    if (h != 0) {
+      for (int k = 0; k <= i; ++k) d(k) = v(k, i + 1) / h;
+      for (int j = 0; j <= i; ++j) {
+        double g = 0;
+        for (int k = 0; k <= i; ++k) g += v(k, i + 1) * v(k, j);
+        for (int k = 0; k <= i; ++k) v(k, j) -= g * d(k);
+      }
+    }
+    for (int k = 0; k <= i; ++k) v(k, i + 1) = 0;
+  }
+  for (int j = 0; j < n; ++j) {
+    d(j) = v(n - 1, j);
+    v(n - 1, j) = 0;
+  }
+  v(n - 1, n - 1) = 1;
+  e(0) = 0;
+
+  // tql2.
+  for (int i = 1; i < n; ++i) e(i - 1) = e(i);
+  e(n - 1) = 0;
+  double f = 0;
+  double tst1 = 0;
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (int l = 0; l < n; ++l) {
+    tst1 = std::max(tst1, std::abs(d(l)) + std::abs(e(l)));
+    int m = l;
+    while (m < n) {
+      if (std::abs(e(m)) <= eps * tst1) break;
+      ++m;
+    }
+    if (m == n) m = n - 1;  // e(n - 1) = 0, so this only guards the index
+    if (m > l) {
+      int iter = 0;
+      do {
+        if (++iter > 60) return false;
+        double g = d(l);
+        double p = (d(l + 1) - g) / (2 * e(l));
+        double r = std::hypot(p, 1.0);
+        if (p < 0) r = -r;
+        d(l) = e(l) / (p + r);
+        d(l + 1) = e(l) * (p + r);
+        const double dl1 = d(l + 1);
+        double h = g - d(l);
+        for (int i = l + 2; i < n; ++i) d(i) -= h;
+        f += h;
+        p = d(m);
+        double c = 1;
+        double c2 = c;
+        double c3 = c;
+        const double el1 = e(l + 1);
+        double s = 0;
+        double s2 = 0;
+        for (int i = m - 1; i >= l; --i) {
+          c3 = c2;
+          c2 = c;
+          s2 = s;
+          g = c * e(i);
+          h = c * p;
+          r = std::hypot(p, e(i));
+          e(i + 1) = s * r;
+          s = e(i) / r;
+          c = p / r;
+          p = c * d(i) - s * g;
+          d(i + 1) = h + s * (c * g + s * d(i));
+          auto col_i = v.col(i);
+          auto col_next = v.col(i + 1);
+          for (int k = 0; k < n; ++k) {
+            h = col_next(k);
+            col_next(k) = s * col_i(k) + c * h;
+            col_i(k) = c * col_i(k) - s * h;
+          }
+        }
+        p = -s * s2 * c3 * el1 * e(l) / dl1;
+        e(l) = s * p;
+        d(l) = c * p;
+      } while (std::abs(e(l)) > eps * tst1);
+    }
+    d(l) += f;
+    e(l) = 0;
+  }
+  return d.allFinite() && v.allFinite();
+}
+
+}  // namespace
+
+std::string_view ToString(IntersectionStatus status) {
+  switch (status) {
+    case IntersectionStatus::kUpdated: return "updated";
+    case IntersectionStatus::kUnchanged: return "unchanged";
+    case IntersectionStatus::kEmpty: return "empty";
+    case IntersectionStatus::kNonFinite: return "non-finite";
+  }
+  return "unknown";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Strips.
+
+StripIntersector::StripIntersector(int n) : g_(n), h_(n) {
+  if (n < 0) throw std::invalid_argument("StripIntersector: negative dimension");
+}
+
+IntersectionStep StripIntersector::Intersect(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape,
+                                             const VecRef& a, double y, double half_width,
+                                             SetCriterion criterion) {
+  const Eigen::Index n = g_.size();
+  if (center.size() != n || shape.rows() != n || shape.cols() != n || a.size() != n) {
+    throw std::invalid_argument(fmt::format(
+        "StripIntersector::Intersect: sizes center {}, shape {} x {}, a {} for n = {}",
+        center.size(), shape.rows(), shape.cols(), a.size(), n));
+  }
+  if (!(half_width >= 0)) {
+    throw std::invalid_argument(
+        fmt::format("StripIntersector::Intersect: half-width {} is not >= 0", half_width));
+  }
+  IntersectionStep step;
+  g_.noalias() = shape * a;
+  const double s_raw = a.dot(g_);
+  const double trace = shape.trace();
+  const double g_sq = g_.squaredNorm();
+  double abs_ac = 0;
+  for (Eigen::Index i = 0; i < n; ++i) abs_ac += std::abs(a(i) * center(i));
+  const double d = y - a.dot(center);
+  if (!std::isfinite(s_raw) || !std::isfinite(trace) || !std::isfinite(g_sq) ||
+      !std::isfinite(d) || !std::isfinite(abs_ac) || !std::isfinite(half_width)) {
+    step.status = IntersectionStatus::kNonFinite;
+    return step;
+  }
+  const double s = std::max(0.0, s_raw);
+  const double sqrt_s = std::sqrt(s);
+  const double ds = kFlatRoundoff * a.squaredNorm() * std::max(0.0, trace);
+  const double flat_slack = ds > 0 ? ds / (std::sqrt(s + ds) + sqrt_s) : 0.0;
+  const double r = half_width + kRelSlack * (half_width + std::abs(y) + abs_ac + sqrt_s) +
+                   flat_slack;
+  const double abs_d = std::abs(d);
+  if (abs_d > sqrt_s + r) {
+    step.status = IntersectionStatus::kEmpty;
+    return step;
+  }
+  // The strip contains E, or E is (negligibly) thin along a: E is the best bound.
+  if (abs_d + sqrt_s <= r || sqrt_s < kThinRatio * r || !(trace > 0)) return step;
+
+  StripProblem sp;
+  sp.n = static_cast<int>(n);
+  sp.rho = (r / sqrt_s) * (r / sqrt_s);
+  sp.delta = ((abs_d - r) / sqrt_s) * ((abs_d + r) / sqrt_s);
+  sp.m = std::clamp((trace - g_sq / s) / trace, 0.0, 1.0);
+  if (sp.m <= kRankOneTol || n == 1) {
+    // E is the segment c + tau u, |tau| <= 1, u = g / sqrt(S) (P = u u^T, a^T u = sqrt(S)); the
+    // strip keeps |tau sqrt(S) - d| <= r: an exact sub-segment. Non-empty by the test above.
+    const double tau_lo = std::max(-1.0, (d - r) / sqrt_s);
+    const double tau_hi = std::min(1.0, (d + r) / sqrt_s);
+    const double half = std::max(0.0, 0.5 * (tau_hi - tau_lo));
+    if (!(half < 1)) return step;
+    const double mid = 0.5 * (tau_lo + tau_hi);
+    center.noalias() += (mid / sqrt_s) * g_;
+    const double factor = half * half / s;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      for (Eigen::Index i = 0; i < n; ++i) shape(i, j) = factor * (g_(i) * g_(j));
+    }
+    if (!center.allFinite() || !shape.allFinite()) {
+      step.status = IntersectionStatus::kNonFinite;
+      return step;
+    }
+    step.status = IntersectionStatus::kUpdated;
+    step.exact = true;
+    return step;
+  }
+  const double t = StripOptimum(sp, criterion);
+  if (!(t > 0) || t == kInf) return step;
+
+  double share = 0, w = 0;
+  Shares(t, share, w);
+  const double beta = share / s;
+  const double gain = beta * d;
+  center.noalias() += gain * g_;
+  {
+    const double k = StripScale(sp, t);
+    // Gershgorin bound of the entry round-off, from the prior diagonal.
+    const double sqrt_beta = std::sqrt(beta);
+    double sum_h = 0, sum_f = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      h_(i) = std::sqrt(std::max(0.0, shape(i, i)));
+      sum_h += h_(i);
+      sum_f += std::abs(g_(i)) * sqrt_beta;
+    }
+    for (Eigen::Index j = 0; j < n; ++j) {
+      for (Eigen::Index i = 0; i < n; ++i) {
+        shape(i, j) = k * (shape(i, j) - beta * (g_(i) * g_(j)));
+      }
+    }
+    for (Eigen::Index i = 0; i < n; ++i) {
+      shape(i, i) += k * kShapeRoundoff * (h_(i) * sum_h + std::abs(g_(i)) * sqrt_beta * sum_f);
+    }
+  }
+  if (!center.allFinite() || !shape.allFinite()) {
+    step.status = IntersectionStatus::kNonFinite;
+    return step;
+  }
+  step.status = IntersectionStatus::kUpdated;
+  const double q = t * sp.rho;
+  step.lambda = q / (1 + q);
+  return step;
+}
+
+IntersectionResult IntersectStrip(const Ellipsoid& set, const VecRef& a, double y,
+                                  double half_width, SetCriterion criterion) {
+  IntersectionResult result;
+  Vec center = set.center();
+  Mat shape = set.shape();
+  StripIntersector strip(set.dim());
+  const IntersectionStep step = strip.Intersect(center, shape, a, y, half_width, criterion);
+  result.empty = step.status == IntersectionStatus::kEmpty;
+  result.lambda = step.lambda;
+  if (step.status == IntersectionStatus::kNonFinite) {
+    throw std::invalid_argument("IntersectStrip: non-finite input");
+  }
+  result.set = step.status == IntersectionStatus::kUpdated
+                   ? Ellipsoid::Unchecked(std::move(center), std::move(shape))
+                   : set;
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Ellipsoidal measurement sets.
+
+EllipsoidalIntersector::EllipsoidalIntersector(int n, int p)
+    : n_(n),
+      p_(p),
+      d_(p),
+      cp_(p, n),
+      s_(p, p),
+      r_llt_(p),
+      v_(p, p),
+      mu_(p),
+      e_(p),
+      g_(p),
+      phi_(p),
+      work_p_(p),
+      work_p2_(p),
+      work_n_(n),
+      ct_v_(n, p),
+      h_(n, p) {
+  if (n < 0 || p < 1) {
+    throw std::invalid_argument(
+        fmt::format("EllipsoidalIntersector: bad sizes n = {}, p = {}", n, p));
+  }
+}
+
+bool EllipsoidalIntersector::Prepare(const VecRef& center, const MatRef& shape,
+                                     const MatRef& c_mat, const VecRef& y, const MatRef& r_mat) {
+  if (center.size() != n_ || shape.rows() != n_ || shape.cols() != n_ || c_mat.rows() != p_ ||
+      c_mat.cols() != n_ || y.size() != p_ || r_mat.rows() != p_ || r_mat.cols() != p_) {
+    throw std::invalid_argument(fmt::format(
+        "EllipsoidalIntersector: sizes center {}, shape {} x {}, C {} x {}, y {}, R {} x {} for "
+        "n = {}, p = {}",
+        center.size(), shape.rows(), shape.cols(), c_mat.rows(), c_mat.cols(), y.size(),
+        r_mat.rows(), r_mat.cols(), n_, p_));
+  }
+  r_llt_.compute(r_mat);
+  if (r_llt_.info() != Eigen::Success || !(r_llt_.matrixLLT().diagonal().minCoeff() > 0)) {
+    if (!r_mat.allFinite()) return false;
+    throw std::invalid_argument("EllipsoidalIntersector: R is not positive definite");
+  }
+  d_ = y;
+  d_.noalias() -= c_mat * center;
+  cp_.noalias() = c_mat * shape;
+  s_.noalias() = cp_ * c_mat.transpose();
+  trace_ = shape.trace();
+  if (!d_.allFinite() || !s_.allFinite() || !std::isfinite(trace_)) return false;
+  Symmetrize(s_);
+  // L^-1 S L^-T, whose eigenvectors u give v = L^-T u with v^T R v = I and v^T S v = mu.
+  r_llt_.matrixL().solveInPlace(s_);
+  r_llt_.matrixU().solveInPlace<Eigen::OnTheRight>(s_);
+  Symmetrize(s_);
+  v_ = s_;
+  if (!SymmetricEigen(v_, mu_, work_p_)) return false;
+  r_llt_.matrixU().solveInPlace(v_);
+  mu_ = mu_.cwiseMax(0.0);
+  e_.noalias() = v_.transpose() * d_;
+  ct_v_.noalias() = c_mat.transpose() * v_;
+  h_.noalias() = cp_.transpose() * v_;
+  for (int i = 0; i < p_; ++i) g_(i) = h_.col(i).squaredNorm();
+
+  // Slack (see the file comment of intersection.h): round-off of e = V^T d, and of mu along
+  // directions in which P is flat.
+  for (int i = 0; i < p_; ++i) {
+    double bound = std::abs(y(i));
+    for (int j = 0; j < n_; ++j) bound += std::abs(c_mat(i, j) * center(j));
+    work_p_(i) = bound;
+  }
+  double e_round = 0;
+  double flat_slack = 0;
+  const double trace_pos = std::max(0.0, trace_);
+  for (int i = 0; i < p_; ++i) {
+    double bound = 0;
+    for (int j = 0; j < p_; ++j) bound += std::abs(v_(j, i)) * work_p_(j);
+    e_round += bound * bound;
+    const double dmu = kFlatRoundoff * ct_v_.col(i).squaredNorm() * trace_pos;
+    if (dmu > 0) {
+      flat_slack = std::max(flat_slack, dmu / (std::sqrt(mu_(i) + dmu) + std::sqrt(mu_(i))));
+    }
+  }
+  const double slack = kRelSlack * (1 + std::sqrt(e_round)) + flat_slack;
+  // Radius 1 -> 1 + slack, i.e. R -> (1 + slack)^2 R: v -> v / (1 + slack).
+  const double f = 1 / (1 + slack);
+  mu_ *= f * f;
+  e_ *= f;
+  g_ *= f * f;
+  h_ *= f;
+  const double mu_max = mu_.maxCoeff();
+  log_q_center_ = mu_max > 0 ? -std::log(mu_max) : 0.0;
+  return mu_.allFinite() && e_.allFinite() && g_.allFinite() && std::isfinite(log_q_center_);
+}
+
+double EllipsoidalIntersector::ScaleAt(double q) const {
+  double sum = 0;
+  for (int i = 0; i < p_; ++i) sum += e_(i) * e_(i) / (1 + q * mu_(i));
+  return 1 + q * (1 - sum);
+}
+
+double EllipsoidalIntersector::CorrectionAt(double q) const {
+  double sum = 0;
+  for (int i = 0; i < p_; ++i) sum += g_(i) * q / (1 + q * mu_(i));
+  return sum;
+}
+
+double EllipsoidalIntersector::LogDetTermAt(double q) const {
+  double sum = 0;
+  for (int i = 0; i < p_; ++i) sum += std::log1p(q * mu_(i));
+  return sum;
+}
+
+namespace {
+double LambdaToQ(double lambda) {
+  if (!(lambda >= 0 && lambda < 1)) {
+    throw std::invalid_argument(fmt::format("lambda = {} is not in [0, 1)", lambda));
+  }
+  return lambda / (1 - lambda);
+}
+}  // namespace
+
+double EllipsoidalIntersector::Sigma2At(double lambda) const {
+  const double q = LambdaToQ(lambda);
+  return ScaleAt(q) / (1 + q);
+}
+
+double EllipsoidalIntersector::TraceAt(double lambda) const {
+  const double q = LambdaToQ(lambda);
+  return ScaleAt(q) * (trace_ - CorrectionAt(q));
+}
+
+double EllipsoidalIntersector::LogDetRatioAt(double lambda) const {
+  const double q = LambdaToQ(lambda);
+  return n_ * std::log(ScaleAt(q)) - LogDetTermAt(q);
+}
+
+double EllipsoidalIntersector::MinSigma2() const {
+  // sigma2 is convex in lambda, hence unimodal in log q.
+  auto sigma2 = [&](double log_q) {
+    const double q = std::exp(log_q);
+    return ScaleAt(q) / (1 + q);
+  };
+  std::uintmax_t iterations = kBrentMaxIter;
+  const auto [arg, value] =
+      boost::math::tools::brent_find_minima(sigma2, log_q_center_ - kLogQRange,
+                                            log_q_center_ + kLogQRange, kBrentBits, iterations);
+  (void)arg;
+  return std::min({value, sigma2(log_q_center_ - kLogQRange), sigma2(log_q_center_ + kLogQRange)});
+}
+
+double EllipsoidalIntersector::ObjectiveAt(double log_q, SetCriterion criterion) const {
+  const double q = std::exp(log_q);
+  const double scale = ScaleAt(q);
+  if (!(scale > 0)) return kInf;
+  if (criterion == SetCriterion::kMinTrace) return scale * (trace_ - CorrectionAt(q));
+  return n_ * std::log(scale) - LogDetTermAt(q);
+}
+
+void EllipsoidalIntersector::Apply(double q, Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape) {
+  const double scale = ScaleAt(q);
+  for (int i = 0; i < p_; ++i) {
+    phi_(i) = q / (1 + q * mu_(i));
+    work_p_(i) = phi_(i) * e_(i);
+  }
+  center.noalias() += h_ * work_p_;
+  // Gershgorin bound of the entry round-off (see kShapeRoundoff), from the prior diagonal.
+  double sum_h = 0;
+  for (int j = 0; j < n_; ++j) {
+    work_n_(j) = std::sqrt(std::max(0.0, shape(j, j)));
+    sum_h += work_n_(j);
+  }
+  for (int k = 0; k < p_; ++k) {
+    work_p2_(k) = h_.col(k).cwiseAbs().sum();
+    ct_v_.col(k) = std::sqrt(phi_(k)) * h_.col(k);  // reuse: H Phi^(1/2)
+  }
+  shape.noalias() -= ct_v_ * ct_v_.transpose();
+  shape *= scale;
+  Symmetrize(shape);
+  for (int i = 0; i < n_; ++i) {
+    double cover = work_n_(i) * sum_h;
+    for (int k = 0; k < p_; ++k) cover += phi_(k) * std::abs(h_(i, k)) * work_p2_(k);
+    shape(i, i) += scale * kShapeRoundoff * cover;
+  }
+}
+
+IntersectionStep EllipsoidalIntersector::Intersect(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape,
+                                                   const MatRef& c_mat, const VecRef& y,
+                                                   const MatRef& r_mat, SetCriterion criterion) {
+  IntersectionStep step;
+  if (!Prepare(center, shape, c_mat, y, r_mat)) {
+    step.status = IntersectionStatus::kNonFinite;
+    return step;
+  }
+  if (MinSigma2() < 0) {
+    step.status = IntersectionStatus::kEmpty;
+    return step;
+  }
+  // Coarse grid in log q (the objective need not be unimodal), then Brent around the best node.
+  const double lo = log_q_center_ - kLogQRange;
+  const double hi = log_q_center_ + kLogQRange;
+  const double h = (hi - lo) / (kGridPoints - 1);
+  int best_node = -1;
+  double best = kInf;
+  for (int i = 0; i < kGridPoints; ++i) {
+    const double value = ObjectiveAt(lo + i * h, criterion);
+    if (value < best) {
+      best = value;
+      best_node = i;
+    }
+  }
+  const double at_zero = criterion == SetCriterion::kMinTrace ? trace_ : 0.0;
+  if (best_node < 0) return step;
+  auto objective = [&](double log_q) { return ObjectiveAt(log_q, criterion); };
+  std::uintmax_t iterations = kBrentMaxIter;
+  const double a = lo + std::max(0, best_node - 1) * h;
+  const double b = lo + std::min(kGridPoints - 1, best_node + 1) * h;
+  auto [log_q, value] =
+      boost::math::tools::brent_find_minima(objective, a, b, kBrentBits, iterations);
+  if (!(value <= best)) {
+    log_q = lo + best_node * h;
+    value = best;
+  }
+  // Strict improvement beyond the round-off of the objective.
+  const double margin = criterion == SetCriterion::kMinTrace ? 1e-15 * std::abs(trace_) : 1e-15;
+  if (!(value < at_zero - margin)) return step;
+  const double q = std::exp(log_q);
+  Apply(q, center, shape);
+  if (!center.allFinite() || !shape.allFinite()) {
+    step.status = IntersectionStatus::kNonFinite;
+    return step;
+  }
+  step.status = IntersectionStatus::kUpdated;
+  step.lambda = q / (1 + q);
+  return step;
+}
+
+IntersectionResult IntersectEllipsoidalMeasurement(const Ellipsoid& set, const MatRef& c_mat,
+                                                   const VecRef& y, const MatRef& r_mat,
+                                                   SetCriterion criterion) {
+  IntersectionResult result;
+  Vec center = set.center();
+  Mat shape = set.shape();
+  EllipsoidalIntersector intersector(set.dim(), static_cast<int>(c_mat.rows()));
+  const IntersectionStep step = intersector.Intersect(center, shape, c_mat, y, r_mat, criterion);
+  if (step.status == IntersectionStatus::kNonFinite) {
+    throw std::invalid_argument("IntersectEllipsoidalMeasurement: non-finite input");
+  }
+  result.empty = step.status == IntersectionStatus::kEmpty;
+  result.lambda = step.lambda;
+  result.set = step.status == IntersectionStatus::kUpdated
+                   ? Ellipsoid::Unchecked(std::move(center), std::move(shape))
+                   : set;
+  return result;
+}
+
+IntersectionResult IntersectEllipsoids(const Ellipsoid& first, const Ellipsoid& second,
+                                       SetCriterion criterion) {
+  if (first.dim() != second.dim()) {
+    throw std::invalid_argument("IntersectEllipsoids: dimensions differ");
+  }
+  // The family is symmetric in the two sets; the measurement role needs a definite shape.
+  Eigen::LLT<Mat> llt(second.shape());
+  const bool second_definite = llt.info() == Eigen::Success;
+  const Ellipsoid& prior = second_definite ? first : second;
+  const Ellipsoid& measured = second_definite ? second : first;
+  const Mat identity = Mat::Identity(first.dim(), first.dim());
+  IntersectionResult result =
+      IntersectEllipsoidalMeasurement(prior, identity, measured.center(), measured.shape(),
+                                      criterion);
+  if (!second_definite) result.lambda = 1 - result.lambda;
+  return result;
+}
+
+}  // namespace bb

@@ -1,0 +1,71 @@
+#include "bb/envs/scenario.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "bb/core/error.h"
+#include "scenario_impl.h"
+
+namespace bb {
+namespace envs_internal {
+
+SinusoidInputScenario::SinusoidInputScenario(LinearModel model, double amplitude, double period,
+                                             std::vector<double> phases)
+    : model_(std::move(model)), amplitude_(amplitude), period_(period), phases_(std::move(phases)) {
+  if (static_cast<int>(phases_.size()) != model_.input_dim()) {
+    throw std::invalid_argument("SinusoidInputScenario: one phase per input component");
+  }
+  if (!(period_ > 0)) throw std::invalid_argument("SinusoidInputScenario: period must be > 0");
+  model_.Validate("scenario");
+}
+
+Vec SinusoidInputScenario::Input(int t) const {
+  Vec u = Vec::Zero(model_.input_dim());
+  if (amplitude_ == 0) return u;
+  for (int j = 0; j < u.size(); ++j) {
+    u(j) = amplitude_ * std::sin(2 * std::numbers::pi * t / period_ + phases_[j]);
+  }
+  return u;
+}
+
+}  // namespace envs_internal
+
+namespace {
+
+const std::vector<envs_internal::ScenarioDef>& Definitions() {
+  static const std::vector<envs_internal::ScenarioDef> defs = {
+      envs_internal::ConstantVelocityScenario(),
+      envs_internal::RandomStableScenario(),
+      envs_internal::ScalarScenario(),
+  };
+  return defs;
+}
+
+}  // namespace
+
+const std::vector<ScenarioInfo>& Scenarios() {
+  static const std::vector<ScenarioInfo> infos = [] {
+    std::vector<ScenarioInfo> out;
+    for (const auto& def : Definitions()) out.push_back(def.info);
+    return out;
+  }();
+  return infos;
+}
+
+std::unique_ptr<Scenario> MakeScenario(const std::string& name, const RawParams& raw,
+                                       const std::string& where) {
+  std::vector<std::string> names;
+  for (const auto& def : Definitions()) {
+    if (def.info.name == name) {
+      return def.make(ParamValues::Parse(def.info.params, raw, fmt::format("{} {}", where, name)));
+    }
+    names.push_back(def.info.name);
+  }
+  throw InputError(where,
+                   fmt::format("unknown scenario '{}' (valid: {})", name, fmt::join(names, ", ")));
+}
+
+}  // namespace bb

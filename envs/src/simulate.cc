@@ -1,0 +1,64 @@
+#include "bb/envs/simulate.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "sampling.h"
+
+namespace bb {
+
+Vec SampleInitialState(const Ellipsoid& initial_set, bool on_boundary, Rng& rng) {
+  return on_boundary ? envs_internal::SampleOnEllipsoidBoundary(initial_set, rng)
+                     : envs_internal::SampleInEllipsoid(initial_set, rng);
+}
+
+Trajectory Simulate(const Scenario& scenario, const NoiseGenerator& noise,
+                    const SimulationOptions& options, Rng& rng) {
+  if (options.steps < 0) throw std::invalid_argument("Simulate: steps must be >= 0");
+  if (!(options.missing_probability >= 0 && options.missing_probability <= 1)) {
+    throw std::invalid_argument("Simulate: missing_probability must be in [0, 1]");
+  }
+  const LinearModel& model = scenario.model();
+  const int n = model.state_dim();
+  const int m = model.input_dim();
+  const int p = model.obs_dim();
+  const int steps = options.steps;
+
+  // A separate stream for the mask keeps common random numbers across missing probabilities.
+  Rng mask_rng = MakeRng(rng(), {StableHash("missing-observations")});
+
+  Trajectory out;
+  out.inputs.resize(m, steps);
+  out.observations.resize(p, steps);
+  out.states.resize(n, steps);
+  out.observed.assign(static_cast<std::size_t>(steps), 1);
+  out.times.resize(static_cast<std::size_t>(steps));
+
+  Vec x = SampleInitialState(model.initial_set, noise.initial_on_boundary(), rng);
+  for (int t = 0; t < steps; ++t) {
+    out.times[static_cast<std::size_t>(t)] = t;
+    out.states.col(t) = x;
+    const Vec v = noise.Sample(model.observation_noise, t, rng);
+    const bool missing = options.missing_probability > 0 &&
+                         Uniform(mask_rng, 0.0, 1.0) < options.missing_probability;
+    if (missing) {
+      out.observed[static_cast<std::size_t>(t)] = 0;
+      out.observations.col(t).setConstant(std::numeric_limits<double>::quiet_NaN());
+    } else {
+      out.observations.col(t).noalias() = model.C * x;
+      out.observations.col(t) += v;
+    }
+    const Vec u = scenario.Input(t);
+    out.inputs.col(t) = u;
+    if (t + 1 < steps) {
+      const Vec w = noise.Sample(model.process_noise, t, rng);
+      Vec next = model.A * x + w;
+      if (m > 0) next.noalias() += model.B * u;
+      x = next;
+    }
+  }
+  return out;
+}
+
+}  // namespace bb

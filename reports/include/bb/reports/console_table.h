@@ -1,0 +1,21 @@
+// The console table of a run: one row per scenario x noise x estimator.
+#pragma once
+
+#include <string>
+
+#include "bb/reports/report.h"
+
+namespace bb {
+
+// Columns: scenario, noise, estimator, guarantee ("guaranteed" or "conf <level>"), held (yes/NO,
+// CellSummary::guarantee_held), contained [95% CI], misses/steps, max dist, mean trace, RMSE,
+// incons (inconsistent steps), ns med and ns p99 (wall time of predict + update per step).
+// Columns are padded to their widest entry; text left-aligned, numbers right-aligned; rounded for
+// reading (results.json and summary.csv carry the exact values). A failed cell shows
+// "error: <message>" after its labels. Every line ends with "\n".
+std::string FormatConsoleTable(const Report& report);
+
+// Two or three lines that explain the columns, for printing under the table.
+std::string FormatTableLegend();
+
+}  // namespace bb

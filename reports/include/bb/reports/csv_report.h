@@ -1,0 +1,25 @@
+// summary.csv: one row per cell (scenario entry x estimator entry).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "bb/reports/report.h"
+
+namespace bb {
+
+// The header of summary.csv, in order (see docs/file-formats.md):
+//   scenario, scenario_type, scenario_params, noise, noise_params, missing_probability,
+//   estimator, estimator_type, estimator_params, guarantee, level, trials, steps, misses,
+//   containment_rate, ci_low, ci_high, max_distance, mean_trace, max_trace, rmse,
+//   inconsistent_steps, degenerate_steps, solver_failed_steps, ns_median, ns_p99,
+//   guarantee_held, error
+// *_params are "name=value" pairs joined by ";" (canonical values, defaults included). Numbers are
+// round-trip exact (FormatNumber: "inf"/"nan" for the non-finite), guarantee_held is true/false,
+// error is empty for a cell that ran; for a cell that failed the statistics columns are empty.
+const std::vector<std::string>& SummaryCsvColumns();
+
+// The whole file: the header line, then one line per cell in report order.
+std::string FormatSummaryCsv(const Report& report);
+
+}  // namespace bb

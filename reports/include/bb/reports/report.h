@@ -1,0 +1,61 @@
+// What a run produced, in the plain form the report writers take. suites/ fills it from a suite
+// and its results; reports/ never sees a suite, an estimator or a scenario.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bb/core/params.h"
+#include "bb/core/records.h"
+
+namespace bb {
+
+// One declared parameter with its validated, canonical text value (ParamValues::values()). The
+// type says how JSON writes it: double and int as numbers, bool as true/false, choice as a string.
+struct ReportParam {
+  std::string name;
+  std::string value;
+  ParamType type = ParamType::kDouble;
+};
+
+// One row of the table: a scenario entry x estimator entry, with the settings that produced it.
+struct ReportCell {
+  CellSummary summary;  // labels and statistics (the statistics are meaningless when error is set)
+  std::string scenario_type;  // registry name, e.g. "constant-velocity"
+  std::vector<ReportParam> scenario_params;
+  std::vector<ReportParam> noise_params;  // the generator's name is summary.noise
+  double missing_probability = 0.0;
+  std::string estimator_type;  // registry name, e.g. "sm-ellipsoid"
+  std::vector<ReportParam> estimator_params;
+  // Empty when the cell ran; otherwise the first failure (lowest trial index) that stopped it.
+  std::string error;
+};
+
+struct HostInfo {
+  std::string hostname;
+  std::string os;        // "Linux 6.1.0-18-amd64 x86_64"
+  unsigned cpus = 0;     // std::thread::hardware_concurrency()
+  std::string compiler;  // compiler that built the reports library
+};
+
+struct RunInfo {
+  std::string suite_name;
+  std::string suite_file;  // as given on the command line
+  std::string description;
+  std::uint64_t seed = 0;
+  std::int64_t trials = 0;
+  std::int64_t steps = 0;
+  int threads = 1;      // worker threads actually used
+  std::string version;  // beliefbench version
+  HostInfo host;
+  std::string started_at;  // UTC, ISO 8601 ("2024-05-01T12:00:00Z")
+  double wall_seconds = 0;
+};
+
+struct Report {
+  RunInfo run;
+  std::vector<ReportCell> cells;  // in table order
+};
+
+}  // namespace bb

@@ -1,0 +1,62 @@
+// Running a suite: every cell (scenario entry x estimator entry) over its trials, on a thread pool.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bb/core/records.h"
+#include "bb/estimators/registry.h"
+#include "bb/suites/suite.h"
+
+namespace bb {
+
+// One table row: scenarios[scenario] x estimators[estimator].
+struct CellSpec {
+  int scenario = 0;
+  int estimator = 0;
+};
+
+// Scenario-major: (s0, e0), (s0, e1), ..., (s1, e0), ... — the order of the table and the files.
+std::vector<CellSpec> ExpandCells(const Suite& suite);
+
+struct RunOptions {
+  // Worker threads; overrides suite.threads; neither: std::thread::hardware_concurrency().
+  std::optional<int> threads;
+  // Where estimator types are looked up; nullptr: BuiltinRegistry().
+  const Registry* registry = nullptr;
+};
+
+struct CellResult {
+  CellSpec cell;
+  CellSummary summary;  // statistics meaningless when error is set
+  // Empty when every trial ran; otherwise "trial K: <what()>" for the lowest failing trial K.
+  std::string error;
+};
+
+struct SuiteRun {
+  std::vector<CellResult> cells;  // ExpandCells() order
+  int threads = 1;                // worker threads used
+  std::string started_at;         // UTC ISO 8601
+  double wall_seconds = 0;
+};
+
+// The thread count RunSuite uses for these options: options.threads, else suite.threads, else the
+// hardware threads; at most one per work item (scenario entry x trial); at least 1.
+int ResolveThreads(const Suite& suite, const RunOptions& options);
+
+// Work items are (scenario entry, trial). Each simulates its trajectory once, from
+// MakeRng(seed, {StableHash("<scenario name>/<noise>"), trial}), and runs every estimator (a fresh
+// instance per trial) on that same trajectory: common random numbers, so estimators are compared
+// on identical data, and a row's numbers do not change when other entries are added, removed or
+// reordered. Each (cell, trial) is reduced to a CellAccumulator on its worker (the step records
+// are dropped after the trial; 8 bytes per step, the timing, are kept for the quantiles) and the
+// accumulators are merged in trial order, so every summary field except the timings (ns_median,
+// ns_p99) is bit-identical for any thread count.
+//
+// A failure inside a cell (an exception from the simulation or the estimator) does not stop the
+// run: the cell carries the error and the other cells complete. The suite must have passed
+// ValidateSuite (ReadSuiteFile does that).
+SuiteRun RunSuite(const Suite& suite, const RunOptions& options = {});
+
+}  // namespace bb

@@ -1,0 +1,47 @@
+// A suite: which scenarios (each with a noise generator) to run which estimators on, for how many
+// trials and steps, from which seed. Read from a YAML file by ReadSuiteFile (suite_file.h); the
+// schema is documented there and in docs/file-formats.md.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bb/core/params.h"
+
+namespace bb {
+
+// One scenario entry: a built-in scenario with its parameters, driven by one noise generator.
+// A suite may list the same scenario type several times (other noise, other parameters).
+struct ScenarioEntry {
+  std::string name;  // label in the reports; defaults to `type`
+  std::string type;  // a name from Scenarios(), e.g. "constant-velocity"
+  RawParams params;
+  std::string noise;  // a name from NoiseGenerators(), e.g. "boundary"
+  RawParams noise_params;
+  double missing_probability = 0.0;  // each y_t is dropped with this probability
+  std::string where;                 // "suite.yaml: scenarios[1]", for messages
+};
+
+// One estimator entry: a registered estimator with its parameters.
+struct EstimatorEntry {
+  std::string name;  // label in the reports; defaults to `type`
+  std::string type;  // a name in BuiltinRegistry(), e.g. "kf"
+  RawParams params;
+  std::string where;  // "suite.yaml: estimators[0]"
+};
+
+struct Suite {
+  std::string file;  // the path it was read from, as given (messages and results.json)
+  std::string name;  // [A-Za-z0-9._-]+; the default output folder is results/<name>
+  std::string description;
+  std::uint64_t seed = 0;
+  int trials = 1;
+  int steps = 1;
+  std::optional<int> threads;  // absent: the command line or the hardware decides
+  std::vector<ScenarioEntry> scenarios;
+  std::vector<EstimatorEntry> estimators;
+};
+
+}  // namespace bb

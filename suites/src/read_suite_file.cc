@@ -1,0 +1,15 @@
+// ReadSuiteFile lives apart from the schema parser: it needs the registries (envs, estimators),
+// ParseSuite does not.
+#include "bb/suites/suite_file.h"
+#include "bb/suites/validate.h"
+#include "text_file.h"
+
+namespace bb {
+
+Suite ReadSuiteFile(const std::string& path, const Registry& registry) {
+  Suite suite = ParseSuite(suites_internal::ReadTextFile(path), path);
+  ValidateSuite(suite, registry);
+  return suite;
+}
+
+}  // namespace bb

@@ -1,0 +1,70 @@
+#include "bb/suites/suite_report.h"
+
+#include <algorithm>
+
+#include "bb/envs/noise.h"
+#include "bb/envs/scenario.h"
+#include "bb/estimators/registry.h"
+#include "bb/reports/host_info.h"
+#include "bb/suites/version.h"
+
+namespace bb {
+namespace {
+
+template <typename Info>
+const std::vector<ParamSpec>& SpecsOf(const std::vector<Info>& infos, const std::string& name) {
+  static const std::vector<ParamSpec> kNone;
+  const auto it =
+      std::find_if(infos.begin(), infos.end(), [&](const Info& i) { return i.name == name; });
+  return it == infos.end() ? kNone : it->params;
+}
+
+std::vector<ReportParam> Resolve(const std::vector<ParamSpec>& specs, const RawParams& raw,
+                                 const std::string& where) {
+  return ToReportParams(specs, ParamValues::Parse(specs, raw, where));
+}
+
+}  // namespace
+
+std::vector<ReportParam> ToReportParams(const std::vector<ParamSpec>& specs,
+                                        const ParamValues& values) {
+  std::vector<ReportParam> out;
+  for (const ParamSpec& spec : specs) {
+    out.push_back({spec.name, values.GetString(spec.name), spec.type});
+  }
+  return out;
+}
+
+Report MakeSuiteReport(const Suite& suite, const SuiteRun& run, const Registry& registry) {
+  Report report;
+  RunInfo& info = report.run;
+  info.suite_name = suite.name;
+  info.suite_file = suite.file;
+  info.description = suite.description;
+  info.seed = suite.seed;
+  info.trials = suite.trials;
+  info.steps = suite.steps;
+  info.threads = run.threads;
+  info.version = std::string(Version());
+  info.host = CurrentHost();
+  info.started_at = run.started_at;
+  info.wall_seconds = run.wall_seconds;
+
+  for (const CellResult& result : run.cells) {
+    const ScenarioEntry& s = suite.scenarios[static_cast<std::size_t>(result.cell.scenario)];
+    const EstimatorEntry& e = suite.estimators[static_cast<std::size_t>(result.cell.estimator)];
+    ReportCell cell;
+    cell.summary = result.summary;
+    cell.error = result.error;
+    cell.scenario_type = s.type;
+    cell.scenario_params = Resolve(SpecsOf(Scenarios(), s.type), s.params, s.where);
+    cell.noise_params = Resolve(SpecsOf(NoiseGenerators(), s.noise), s.noise_params, s.where);
+    cell.missing_probability = s.missing_probability;
+    cell.estimator_type = e.type;
+    cell.estimator_params = Resolve(registry.Info(e.type).params, e.params, e.where);
+    report.cells.push_back(std::move(cell));
+  }
+  return report;
+}
+
+}  // namespace bb

@@ -1,0 +1,62 @@
+#include "bb/suites/trial.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <stdexcept>
+
+#include "bb/verify/step_record.h"
+
+namespace bb {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::int64_t Nanoseconds(Clock::time_point start, Clock::time_point end) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(end - start).count();
+}
+
+void CheckShape(const char* what, const Mat& m, int rows, int cols) {
+  if (m.rows() != rows || m.cols() != cols) {
+    throw std::invalid_argument(fmt::format("RunTrial: {} is {} x {}, expected {} x {}", what,
+                                            m.rows(), m.cols(), rows, cols));
+  }
+}
+
+}  // namespace
+
+std::vector<StepRecord> RunTrial(Estimator& estimator, const Trajectory& trajectory,
+                                 const Ellipsoid& initial_set, const StepObserver& observer) {
+  const int steps = trajectory.steps();
+  CheckShape("inputs", trajectory.inputs, estimator.input_dim(), steps);
+  CheckShape("observations", trajectory.observations, estimator.obs_dim(), steps);
+  if (trajectory.has_truth()) {
+    CheckShape("states", trajectory.states, estimator.state_dim(), steps);
+  }
+
+  std::vector<StepRecord> records;
+  records.reserve(static_cast<std::size_t>(steps));
+  estimator.Reset(initial_set);
+  StepStatus predict_status = StepStatus::kOk;
+  std::int64_t predict_ns = 0;
+  for (int t = 0; t < steps; ++t) {
+    const Clock::time_point start = Clock::now();
+    const StepStatus update_status = trajectory.observed[static_cast<std::size_t>(t)]
+                                         ? estimator.Update(trajectory.observations.col(t))
+                                         : estimator.UpdateMissing();
+    const std::int64_t ns = predict_ns + Nanoseconds(start, Clock::now());
+    const StepStatus status = Worst(predict_status, update_status);
+    records.push_back(trajectory.has_truth()
+                          ? MakeRecord(estimator.belief(), trajectory.states.col(t), status, ns, t)
+                          : MakeRecord(estimator.belief(), status, ns, t));
+    if (observer) observer(records.back(), estimator);
+    if (t + 1 < steps) {
+      const Clock::time_point predict_start = Clock::now();
+      predict_status = estimator.Predict(trajectory.inputs.col(t));
+      predict_ns = Nanoseconds(predict_start, Clock::now());
+    }
+  }
+  return records;
+}
+
+}  // namespace bb

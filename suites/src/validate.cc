@@ -1,0 +1,78 @@
+#include "bb/suites/validate.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <memory>
+
+#include "bb/core/error.h"
+#include "bb/envs/noise.h"
+#include "bb/envs/scenario.h"
+#include "bb/estimators/registry.h"
+
+namespace bb {
+namespace {
+
+template <typename Info>
+const Info* Find(const std::vector<Info>& infos, const std::string& name) {
+  const auto it =
+      std::find_if(infos.begin(), infos.end(), [&](const Info& i) { return i.name == name; });
+  return it == infos.end() ? nullptr : &*it;
+}
+
+template <typename Info>
+std::string Names(const std::vector<Info>& infos) {
+  std::vector<std::string> names;
+  for (const Info& info : infos) names.push_back(info.name);
+  return fmt::format("{}", fmt::join(names, ", "));
+}
+
+// Factories may reject a combination with std::invalid_argument or std::runtime_error; in a suite
+// that is the user's input at `where`.
+template <typename F>
+auto Checked(const std::string& where, F&& make) {
+  try {
+    return make();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(where, e.what());
+  }
+}
+
+}  // namespace
+
+void ValidateSuite(const Suite& suite, const Registry& registry) {
+  for (const EstimatorEntry& e : suite.estimators) {
+    if (!registry.Contains(e.type)) {
+      throw InputError(e.where + ".type", fmt::format("unknown estimator '{}' (valid: {})", e.type,
+                                                      fmt::join(registry.names(), ", ")));
+    }
+    ParamValues::Parse(registry.Info(e.type).params, e.params, e.where + ".params");
+  }
+  for (const ScenarioEntry& s : suite.scenarios) {
+    const ScenarioInfo* scenario = Find(Scenarios(), s.type);
+    if (scenario == nullptr) {
+      throw InputError(s.where + ".type", fmt::format("unknown scenario '{}' (valid: {})", s.type,
+                                                      Names(Scenarios())));
+    }
+    ParamValues::Parse(scenario->params, s.params, s.where + ".params");
+    const NoiseGeneratorInfo* noise = Find(NoiseGenerators(), s.noise);
+    if (noise == nullptr) {
+      throw InputError(s.where + ".noise", fmt::format("unknown noise generator '{}' (valid: {})",
+                                                       s.noise, Names(NoiseGenerators())));
+    }
+    ParamValues::Parse(noise->params, s.noise_params, s.where + ".noise.params");
+
+    const std::unique_ptr<Scenario> built =
+        Checked(s.where, [&] { return MakeScenario(s.type, s.params, s.where); });
+    Checked(s.where + ".noise",
+            [&] { return MakeNoiseGenerator(s.noise, s.noise_params, s.where); });
+    for (const EstimatorEntry& e : suite.estimators) {
+      Checked(fmt::format("{} on {}", e.where, s.where.substr(s.where.rfind(' ') + 1)),
+              [&] { return registry.Create(e.type, built->model(), e.params); });
+    }
+  }
+}
+
+}  // namespace bb

@@ -1,0 +1,374 @@
+// End-to-end tests of the beliefbench executable: exit statuses, one-line errors that name the
+// file, key, row or option, no output file after bad input, and the formats of good output.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;  // exit status; -1 when the process did not exit normally (a signal)
+  std::string out;
+  std::string err;
+};
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void Write(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::string Quote(const std::string& arg) {
+  std::string out = "'";
+  for (char c : arg) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string name = (fs::temp_directory_path() / "bb-cli-XXXXXX").string();
+    ASSERT_NE(::mkdtemp(name.data()), nullptr);
+    dir_ = name;
+    io_ = fs::path(name + "-io");
+    fs::create_directories(io_);
+    fs::copy_file(Example("model.yaml"), dir_ / "model.yaml");
+    fs::copy_file(Example("data.csv"), dir_ / "data.csv");
+  }
+  void TearDown() override {
+    fs::remove_all(dir_);
+    fs::remove_all(io_);
+  }
+
+  static fs::path Example(const std::string& file) {
+    return fs::path(BB_SOURCE_DIR) / "examples" / "constant_velocity" / file;
+  }
+
+  // Runs beliefbench in the temporary folder.
+  Result Run(const std::vector<std::string>& args) const {
+    std::string command = "cd " + Quote(dir_.string()) + " && " + Quote(BB_CLI_PATH);
+    for (const auto& a : args) command += " " + Quote(a);
+    command += " >" + Quote((io_ / "out").string()) + " 2>" + Quote((io_ / "err").string());
+    const int raw = std::system(command.c_str());
+    Result r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = Slurp(io_ / "out");
+    r.err = Slurp(io_ / "err");
+    return r;
+  }
+
+  std::vector<std::string> Entries() const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::recursive_directory_iterator(dir_)) {
+      out.push_back(fs::relative(e.path(), dir_).string());
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+  // Bad input: exit status 2, exactly one stderr line "beliefbench: error: ..." containing
+  // `names`, and the folder exactly as before (no output, no temporary file).
+  void ExpectBadInput(const std::vector<std::string>& args, const std::string& names) {
+    const std::vector<std::string> before = Entries();
+    const Result r = Run(args);
+    std::string joined;
+    for (const auto& a : args) joined += a + " ";
+    EXPECT_EQ(r.status, 2) << joined << "\nstderr: " << r.err;
+    const auto lines = Lines(r.err);
+    ASSERT_EQ(lines.size(), 1u) << joined << "\nstderr: " << r.err;
+    EXPECT_EQ(lines[0].rfind("beliefbench: error: ", 0), 0u) << lines[0];
+    EXPECT_NE(lines[0].find(names), std::string::npos)
+        << "expected '" << names << "' in: " << lines[0];
+    EXPECT_EQ(Entries(), before) << joined;
+  }
+
+  std::vector<std::string> Estimate(const std::string& model, const std::string& data,
+                                    std::vector<std::string> extra = {}) const {
+    std::vector<std::string> args = {"estimate",    "--model",      model,   "--data", data,
+                                     "--estimator", "sm-ellipsoid", "--out", "out.csv"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  }
+
+  // model.yaml with `from` replaced by `to`, written as `name`.
+  void EditModel(const std::string& name, const std::string& from, const std::string& to) {
+    std::string text = Slurp(dir_ / "model.yaml");
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    Write(dir_ / name, text);
+  }
+
+  // data.csv with line `line` (1-based, header = 1) replaced.
+  void EditData(const std::string& name, int line, const std::string& text) {
+    auto lines = Lines(Slurp(dir_ / "data.csv"));
+    lines.at(static_cast<std::size_t>(line - 1)) = text;
+    std::string joined;
+    for (const auto& l : lines) joined += l + "\n";
+    Write(dir_ / name, joined);
+  }
+
+  fs::path dir_;
+  fs::path io_;  // stdout and stderr captures, outside dir_ so they do not count as output
+};
+
+constexpr const char* kSmallSuite = R"(name: small
+seed: 3
+trials: 3
+steps: 20
+scenarios:
+  - type: scalar
+    noise: boundary
+  - type: constant-velocity
+    noise: uniform
+    missing_probability: 0.2
+estimators:
+  - type: sm-ellipsoid
+  - type: kf
+)";
+
+TEST_F(CliTest, VersionAndHelp) {
+  Result r = Run({"--version"});
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.out, std::string("beliefbench ") + BB_VERSION + "\n");
+  r = Run({"--help"});
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("usage: beliefbench <command>"), std::string::npos);
+  EXPECT_NE(r.out.find("exit status"), std::string::npos);
+  for (const char* command : {"run", "estimate", "list"}) {
+    r = Run({command, "--help"});
+    EXPECT_EQ(r.status, 0) << command;
+    EXPECT_NE(r.out.find(std::string("usage: beliefbench ") + command), std::string::npos)
+        << command;
+    EXPECT_TRUE(r.err.empty());
+  }
+}
+
+TEST_F(CliTest, ListShowsEveryFamilyWithParameters) {
+  const Result r = Run({"list"});
+  EXPECT_EQ(r.status, 0);
+  for (const char* name : {"sm-ellipsoid", "kf", "confidence", "constant-velocity", "random-stable",
+                           "scalar", "uniform", "boundary", "vertex", "truncated-gaussian",
+                           "bimodal", "sinusoid", "bias", "state_dim"}) {
+    EXPECT_NE(r.out.find(name), std::string::npos) << name;
+  }
+}
+
+TEST_F(CliTest, UsageErrors) {
+  ExpectBadInput({}, "missing command");
+  ExpectBadInput({"frobnicate"}, "unknown command 'frobnicate'");
+  ExpectBadInput({"--verbose"}, "unknown option '--verbose'");
+  ExpectBadInput({"list", "extra"}, "unexpected argument 'extra'");
+  ExpectBadInput({"run"}, "missing the suite file");
+  Write(dir_ / "small.yaml", kSmallSuite);
+  ExpectBadInput({"run", "small.yaml", "--outt", "x"}, "unknown option '--outt'");
+  ExpectBadInput({"run", "small.yaml", "--out"}, "--out: needs a value");
+  ExpectBadInput({"run", "small.yaml", "--threads", "0"}, "--threads: '0' is not a whole number");
+  ExpectBadInput({"run", "small.yaml", "--threads", "abc"}, "--threads: 'abc'");
+  ExpectBadInput({"run", "small.yaml", "--threads=-2"}, "--threads: '-2'");
+  ExpectBadInput({"run", "small.yaml", "--threads", "2", "--threads", "3"},
+                 "--threads: given more");
+  ExpectBadInput({"estimate", "--data", "data.csv"}, "--model: missing");
+}
+
+TEST_F(CliTest, RunBadSuites) {
+  ExpectBadInput({"run", "nope.yaml"}, "nope.yaml: cannot open the file");
+  Write(dir_ / "syntax.yaml", "name: x\nseed: [1, 2\n");
+  ExpectBadInput({"run", "syntax.yaml"}, "syntax.yaml:");
+  std::string text = kSmallSuite;
+  Write(dir_ / "typo.yaml",
+        text.replace(text.find("    noise: uniform"), 18, "    nosie: uniform"));
+  ExpectBadInput({"run", "typo.yaml"},
+                 "typo.yaml: scenarios[1].nosie: unknown key (valid: name, "
+                 "type, params, noise, missing_probability)");
+  text = kSmallSuite;
+  Write(dir_ / "est.yaml", text.replace(text.find("type: kf"), 8, "type: kff"));
+  ExpectBadInput({"run", "est.yaml"}, "est.yaml: estimators[1].type: unknown estimator 'kff'");
+  text = kSmallSuite;
+  Write(dir_ / "param.yaml",
+        text.replace(text.find("type: kf"), 8, "type: kf\n    params: {confidence: 7}"));
+  ExpectBadInput({"run", "param.yaml"}, "param.yaml: estimators[1].params: confidence");
+  Write(dir_ / "a-file", "x");
+  ExpectBadInput({"run", "param.yaml", "--out", "a-file"}, "param.yaml: estimators[1]");
+  Write(dir_ / "small.yaml", kSmallSuite);
+  ExpectBadInput({"run", "small.yaml", "--out", "a-file"},
+                 "--out a-file: exists and is not a folder");
+}
+
+TEST_F(CliTest, RunWritesTableJsonAndCsv) {
+  Write(dir_ / "small.yaml", kSmallSuite);
+  const Result r = Run({"run", "small.yaml", "--out", "res", "--threads", "2"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  EXPECT_NE(r.out.find("contained [95% CI]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("sm-ellipsoid"), std::string::npos);
+
+  const auto csv = Lines(Slurp(dir_ / "res" / "summary.csv"));
+  ASSERT_EQ(csv.size(), 5u);  // header + 2 scenarios x 2 estimators
+  EXPECT_EQ(csv[0].rfind("scenario,scenario_type,scenario_params,noise,", 0), 0u);
+  const nlohmann::json doc = nlohmann::json::parse(Slurp(dir_ / "res" / "results.json"));
+  EXPECT_EQ(doc["suite"]["name"], "small");
+  EXPECT_EQ(doc["suite"]["seed"], 3);
+  EXPECT_EQ(doc["run"]["threads"], 2);
+  ASSERT_EQ(doc["cells"].size(), 4u);
+  EXPECT_EQ(doc["cells"][0]["estimator"], "sm-ellipsoid");
+  EXPECT_EQ(doc["cells"][0]["steps"], 60);
+  EXPECT_EQ(doc["cells"][0]["misses"], 0);
+  EXPECT_EQ(Entries(),
+            (std::vector<std::string>{"data.csv", "model.yaml", "res", "res/results.json",
+                                      "res/summary.csv", "small.yaml"}));
+}
+
+TEST_F(CliTest, RunDefaultsToResultsSuiteName) {
+  Write(dir_ / "small.yaml", kSmallSuite);
+  const Result r = Run({"run", "small.yaml", "--threads", "1"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "results" / "small" / "results.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "results" / "small" / "summary.csv"));
+}
+
+TEST_F(CliTest, EstimateWorkedExample) {
+  const Result r = Run(Estimate("model.yaml", "data.csv"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const auto out_lines = Lines(r.out);
+  ASSERT_EQ(out_lines.size(), 1u) << r.out;
+  EXPECT_NE(r.out.find("40 steps, 0 inconsistent, 0 misses, mean trace"), std::string::npos)
+      << r.out;
+
+  const auto csv = Lines(Slurp(dir_ / "out.csv"));
+  ASSERT_EQ(csv.size(), 41u);
+  EXPECT_EQ(csv[0], "t,status,c0,c1,P0_0,P0_1,P1_0,P1_1,trace,contained,distance");
+  for (std::size_t i = 1; i < csv.size(); ++i) {
+    EXPECT_EQ(csv[i].rfind(std::to_string(i - 1) + ",ok,", 0), 0u) << csv[i];
+    EXPECT_NE(csv[i].find(",true,"), std::string::npos) << "a guaranteed set missed: " << csv[i];
+  }
+}
+
+TEST_F(CliTest, EstimateWithoutTruthAndWithParams) {
+  // Keep only t,u0,y0.
+  std::string data;
+  for (const auto& line : Lines(Slurp(dir_ / "data.csv"))) {
+    std::size_t cut = 0;
+    for (int commas = 0; commas < 3 && cut != std::string::npos; ++commas)
+      cut = line.find(',', cut + 1);
+    data += line.substr(0, cut) + "\n";
+  }
+  Write(dir_ / "no-truth.csv", data);
+  const Result r = Run({"estimate", "--model", "model.yaml", "--data", "no-truth.csv",
+                        "--estimator", "kf", "--param", "confidence=0.95", "--out", "kf.csv"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.find("misses"), std::string::npos) << r.out;
+  const auto csv = Lines(Slurp(dir_ / "kf.csv"));
+  ASSERT_EQ(csv.size(), 41u);
+  EXPECT_EQ(csv[0], "t,status,c0,c1,P0_0,P0_1,P1_0,P1_1,trace");
+}
+
+TEST_F(CliTest, InconsistentObservationIsAWarningNotAnError) {
+  // Line 14 is t = 12; its position is observed 5 m (100 bounds) away from the truth.
+  const auto lines = Lines(Slurp(dir_ / "data.csv"));
+  std::string row = lines[13];
+  ASSERT_EQ(row.rfind("12,", 0), 0u);
+  std::vector<std::string> cells;
+  std::stringstream ss(row);
+  for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+  cells[2] = std::to_string(std::stod(cells[2]) + 5.0);
+  EditData("outlier.csv", 14,
+           cells[0] + "," + cells[1] + "," + cells[2] + "," + cells[3] + "," + cells[4]);
+
+  const Result r = Run(Estimate("model.yaml", "outlier.csv"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto err = Lines(r.err);
+  ASSERT_EQ(err.size(), 1u) << r.err;
+  EXPECT_EQ(err[0].rfind("beliefbench: warning: outlier.csv: 1 inconsistent step", 0), 0u)
+      << err[0];
+  EXPECT_NE(err[0].find("t = 12 (data row 13)"), std::string::npos) << err[0];
+  EXPECT_NE(r.out.find("1 inconsistent"), std::string::npos) << r.out;
+  const auto csv = Lines(Slurp(dir_ / "out.csv"));
+  ASSERT_EQ(csv.size(), 41u);
+  EXPECT_EQ(csv[13].rfind("12,inconsistent,", 0), 0u) << csv[13];
+  // The documented recovery keeps the predicted set, which still holds the truth.
+  EXPECT_NE(csv[13].find(",true,"), std::string::npos) << csv[13];
+}
+
+TEST_F(CliTest, EstimateBadModels) {
+  ExpectBadInput(Estimate("missing.yaml", "data.csv"), "missing.yaml");
+  Write(dir_ / "syntax.yaml", "A: [[1, 0.1], [0, 1]\nC: [[1, 0]]\n");
+  ExpectBadInput(Estimate("syntax.yaml", "data.csv"), "syntax.yaml");
+  EditModel("key.yaml", "process_noise:", "proces_noise:");
+  ExpectBadInput(Estimate("key.yaml", "data.csv"), "proces_noise");
+  EditModel("nokey.yaml", "C: [[1, 0]]\n", "");
+  ExpectBadInput(Estimate("nokey.yaml", "data.csv"), "nokey.yaml: C");
+  EditModel("size.yaml", "C: [[1, 0]]", "C: [[1, 0, 0]]");
+  ExpectBadInput(Estimate("size.yaml", "data.csv"), "size.yaml: C");
+  EditModel("neg.yaml", "{box: [0.05]}", "{box: [-0.05]}");
+  ExpectBadInput(Estimate("neg.yaml", "data.csv"), "neg.yaml: observation_noise");
+  EditModel("psd.yaml", "{box: [0.0005, 0.01]}", "{ellipsoid: [[1, 2], [2, 1]]}");
+  ExpectBadInput(Estimate("psd.yaml", "data.csv"), "psd.yaml: process_noise");
+  EditModel("sym.yaml", "{box: [0.0005, 0.01]}", "{ellipsoid: [[1, 0.5], [0, 1]]}");
+  ExpectBadInput(Estimate("sym.yaml", "data.csv"), "sym.yaml: process_noise");
+  EditModel("nan.yaml", "[0, 1]]", "[0, .nan]]");
+  ExpectBadInput(Estimate("nan.yaml", "data.csv"), "nan.yaml: A");
+  EditModel("inf.yaml", "[0.1]]", "[.inf]]");
+  ExpectBadInput(Estimate("inf.yaml", "data.csv"), "inf.yaml: B");
+}
+
+TEST_F(CliTest, EstimateBadData) {
+  ExpectBadInput(Estimate("model.yaml", "missing.csv"), "missing.csv");
+  EditData("header.csv", 1, "t,u0,y0,x0,x2");
+  ExpectBadInput(Estimate("model.yaml", "header.csv"), "header.csv:1");
+  EditData("cells.csv", 5, "3,0.4,0.3,0.3");
+  ExpectBadInput(Estimate("model.yaml", "cells.csv"), "cells.csv:5");
+  EditData("number.csv", 6, "4,0.47,abc,0.33,0.006");
+  ExpectBadInput(Estimate("model.yaml", "number.csv"), "number.csv:6");
+  EditData("nan.csv", 7, "5,0.5,nan,0.34,0.049");
+  ExpectBadInput(Estimate("model.yaml", "nan.csv"), "nan.csv:7");
+  EditData("inf.csv", 8, "6,inf,0.31,0.35,0.10");
+  ExpectBadInput(Estimate("model.yaml", "inf.csv"), "inf.csv:8");
+}
+
+TEST_F(CliTest, EstimateBadEstimatorAndOptions) {
+  std::vector<std::string> args = Estimate("model.yaml", "data.csv");
+  args[6] = "sm-elipsoid";
+  ExpectBadInput(args, "unknown estimator 'sm-elipsoid'");
+  ExpectBadInput(Estimate("model.yaml", "data.csv", {"--param", "critrion=trace"}), "critrion");
+  ExpectBadInput(Estimate("model.yaml", "data.csv", {"--param", "novalue"}),
+                 "--param: 'novalue' is not of the form name=value");
+  args = {"estimate", "--model", "model.yaml",   "--data", "data.csv", "--estimator",
+          "kf",       "--param", "confidence=2", "--out",  "out.csv"};
+  ExpectBadInput(args, "confidence");
+  args = Estimate("model.yaml", "data.csv");
+  args[8] = "no-such-dir/out.csv";
+  ExpectBadInput(args, "no-such-dir/out.csv");
+  args[8] = "data.csv";
+  ExpectBadInput(args, "--out data.csv: is also an input file");
+  args.pop_back();
+  args.pop_back();
+  ExpectBadInput(args, "--out: missing");
+}
+
+}  // namespace

@@ -1,0 +1,601 @@
+#include "bb/core/intersection.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "core/set_sampling.h"
+
+namespace bb {
+namespace {
+
+using testing::FactoredSet;
+using testing::InSet;
+using testing::RandomSet;
+using testing::ShapeKind;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The direct matrix formulas of SEED-NOTES item 2, independent of the implementation:
+// W = S / (1 - l) + R / l, K = P C^T W^-1 / (1 - l), c+ = c + K d, sigma2 = 1 - d^T W^-1 d,
+// P+ = sigma2 (I - K C) P / (1 - l). `buggy` scales by (1 - l) instead of 1 / (1 - l), the slip
+// of the toolbox strip intersection that SEED-NOTES warns about.
+struct Member {
+  Vec center;
+  Mat shape;
+  double sigma2 = 0;
+};
+
+Member DirectMember(const Vec& c, const Mat& p, const Mat& cm, const Vec& y, const Mat& r,
+                    double lambda, bool buggy = false) {
+  const int n = static_cast<int>(c.size());
+  const Vec d = y - cm * c;
+  const Mat s = cm * p * cm.transpose();
+  const Mat w = s / (1 - lambda) + r / lambda;
+  const Mat w_inv = w.ldlt().solve(Mat::Identity(w.rows(), w.cols()));
+  const Mat k = p * cm.transpose() * w_inv / (1 - lambda);
+  Member m;
+  m.center = c + k * d;
+  m.sigma2 = 1 - d.dot(w_inv * d);
+  const double factor = buggy ? (1 - lambda) : 1 / (1 - lambda);
+  m.shape = m.sigma2 * factor * (Mat::Identity(n, n) - k * cm) * p;
+  m.shape = (m.shape + m.shape.transpose()) / 2;
+  return m;
+}
+
+double LogDet(const Mat& p) {
+  Eigen::LDLT<Mat> ldlt(p);
+  return ldlt.vectorD().array().log().sum();
+}
+
+// lambda on a fine logistic grid (dense near 0 and near 1).
+std::vector<double> LambdaGrid(int points) {
+  std::vector<double> out;
+  for (int i = 0; i < points; ++i) {
+    const double u = -30 + 60.0 * i / (points - 1);
+    out.push_back(1 / (1 + std::exp(-u)));
+  }
+  return out;
+}
+
+// ----------------------------------------------------------------------------------------------
+// Strips.
+
+// A random strip problem whose intersection contains a known point c + F z_true.
+struct StripCase {
+  FactoredSet prior;
+  Vec a;
+  double y = 0;
+  double r = 0;
+  Vec z_true;
+};
+
+StripCase RandomStripCase(Rng& rng, int n, ShapeKind kind, double scale, bool allow_exact) {
+  StripCase sc;
+  sc.prior = RandomSet(rng, n, kind, scale);
+  sc.a = testing::RandomGaussian(rng, n, 1) * std::pow(10.0, Uniform(rng, -2, 2));
+  const int k = static_cast<int>(sc.prior.factor.cols());
+  // Sometimes measure a direction in which E is flat (S = 0).
+  if (k < n && Uniform(rng, 0, 1) < 0.2) {
+    Eigen::JacobiSVD<Mat> svd(sc.prior.factor.cols() > 0 ? sc.prior.factor : Mat::Zero(n, 1),
+                              Eigen::ComputeFullU);
+    sc.a = svd.matrixU().col(n - 1);
+  }
+  sc.z_true = k == 0 ? Vec() : (Uniform(rng, 0, 1) < 0.5 ? UniformOnSphere(rng, k)
+                                                         : UniformInBall(rng, k));
+  const Vec x_true = sc.prior.center + (k == 0 ? Vec::Zero(n) : Vec(sc.prior.factor * sc.z_true));
+  const double extent = std::sqrt(std::max(0.0, sc.a.dot(sc.prior.shape() * sc.a)));
+  const double a_scale = sc.a.norm() * scale;
+  sc.r = (extent + a_scale) * std::pow(10.0, Uniform(rng, -4, 0.3));
+  if (allow_exact && Uniform(rng, 0, 1) < 0.1) sc.r = 0;
+  const double u = Uniform(rng, 0, 1);
+  const double v = u < 0.3 ? sc.r : u < 0.6 ? -sc.r : Uniform(rng, -sc.r, sc.r);
+  sc.y = sc.a.dot(x_true) + v;
+  return sc;
+}
+
+// Points of the true intersection E ∩ strip, in the coordinates z of x = c + F z: the known point,
+// the rim (|z| = 1 on an edge of the strip), points on the edges inside E, boundary points of E
+// inside the strip, and boundary points of the intersection found by ray casting.
+std::vector<Vec> StripIntersectionPoints(Rng& rng, const StripCase& sc, int count) {
+  const FactoredSet& e = sc.prior;
+  const int k = static_cast<int>(e.factor.cols());
+  std::vector<Vec> points = {e.center + (k == 0 ? Vec::Zero(e.center.size())
+                                                : Vec(e.factor * sc.z_true))};
+  if (k == 0) return points;
+  const Vec b = e.factor.transpose() * sc.a;
+  const double d = sc.y - sc.a.dot(e.center);
+  auto inside = [&](const Vec& z) {
+    return z.squaredNorm() <= 1 && std::abs(b.dot(z) - d) <= sc.r;
+  };
+  auto to_x = [&](const Vec& z) -> Vec { return e.center + e.factor * z; };
+  const double b2 = b.squaredNorm();
+  for (double edge : {d - sc.r, d + sc.r}) {
+    if (!(b2 > 0)) break;
+    const Vec z0 = b * (edge / b2);
+    const double radius2 = 1 - edge * edge / b2;
+    if (radius2 < 0) continue;
+    for (int i = 0; i < count; ++i) {
+      Vec u = UniformOnSphere(rng, k);
+      u -= b * (b.dot(u) / b2);
+      if (u.norm() < 1e-6) continue;
+      u.normalize();
+      points.push_back(to_x(z0 + std::sqrt(radius2) * u));                           // rim
+      points.push_back(to_x(z0 + std::sqrt(radius2) * Uniform(rng, 0, 1) * u));      // edge
+    }
+    if (k == 1) points.push_back(to_x(z0));
+  }
+  for (int i = 0; i < 20 * count; ++i) {
+    const Vec z = UniformOnSphere(rng, k);
+    if (inside(z)) points.push_back(to_x(z));
+  }
+  if (inside(sc.z_true)) {
+    for (int i = 0; i < count; ++i) {
+      points.push_back(to_x(testing::RayCast(inside, sc.z_true, UniformOnSphere(rng, k), 2.0)));
+    }
+  }
+  return points;
+}
+
+TEST(StripIntersection, OneDimensionalIntervalsAreExact) {
+  Rng rng = MakeRng(41, {});
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double scale = testing::RandomScale(rng);
+    const double c = scale * Uniform(rng, -2, 2);
+    const double p = scale * Uniform(rng, 0.01, 1);
+    const double a = (Uniform(rng, 0, 1) < 0.5 ? -1 : 1) * std::pow(10.0, Uniform(rng, -3, 3));
+    const double r = Uniform(rng, 0, 1) < 0.05 ? 0.0 : std::abs(a) * scale * Uniform(rng, 0, 1.5);
+    const double y = a * (c + p * Uniform(rng, -1.6, 1.6)) + r * Uniform(rng, -1, 1);
+    // Exact answer: [c - p, c + p] ∩ [(y - r) / a, (y + r) / a].
+    const double lo = std::max(c - p, std::min((y - r) / a, (y + r) / a));
+    const double hi = std::min(c + p, std::max((y - r) / a, (y + r) / a));
+    const Ellipsoid e(Vec::Constant(1, c), Mat::Constant(1, 1, p * p));
+    for (SetCriterion criterion : {SetCriterion::kMinTrace, SetCriterion::kMinDeterminant}) {
+      const IntersectionResult result =
+          IntersectStrip(e, Vec::Constant(1, a), y, r, criterion);
+      const double tol = 1e-10 * (std::abs(c) + p + std::abs(y / a));
+      if (hi < lo - tol) {
+        EXPECT_TRUE(result.empty) << "trial " << trial;
+        continue;
+      }
+      if (hi < lo) continue;  // within round-off of touching: either answer is right
+      ASSERT_FALSE(result.empty) << "trial " << trial;
+      EXPECT_NEAR(result.set.center()(0), (lo + hi) / 2, tol) << "trial " << trial;
+      EXPECT_NEAR(std::sqrt(result.set.shape()(0, 0)), (hi - lo) / 2, tol) << "trial " << trial;
+      EXPECT_TRUE(InSet(result.set, Vec::Constant(1, lo)));
+      EXPECT_TRUE(InSet(result.set, Vec::Constant(1, hi)));
+    }
+  }
+}
+
+TEST(StripIntersection, StripThroughTheCentreOfADisc) {
+  // Unit disc, strip |x_1| <= r. With t = q S / r^2 the trace ratio is
+  // (r^2 t + 1)(t / 2 + 1) / (1 + t), minimal at t = sqrt(1 / r^2 - 1) - 1 when r < 1 / sqrt(2)
+  // (otherwise the disc itself is the best member); then P+ = (r^2 t + 1) diag(1 / (1 + t), 1).
+  const Ellipsoid disc = Ellipsoid::Ball(Vec::Zero(2), 1);
+  for (double r : {0.05, 0.2, 0.5, 0.7, 0.72, 0.9}) {
+    const IntersectionResult result = IntersectStrip(disc, Vec::Unit(2, 0), 0.0, r);
+    ASSERT_FALSE(result.empty);
+    if (r >= 1 / std::sqrt(2.0)) {
+      EXPECT_TRUE(result.set.shape().isApprox(disc.shape())) << "r=" << r;
+      EXPECT_EQ(result.lambda, 0.0);
+      continue;
+    }
+    const double t = std::sqrt(1 / (r * r) - 1) - 1;
+    const double k = r * r * t + 1;
+    EXPECT_NEAR(result.set.shape()(0, 0), k / (1 + t), 1e-10) << "r=" << r;
+    EXPECT_NEAR(result.set.shape()(1, 1), k, 1e-10) << "r=" << r;
+    EXPECT_NEAR(result.set.shape()(0, 1), 0, 1e-15);
+    EXPECT_NEAR(result.set.center().norm(), 0, 1e-15);
+    // lambda = q / (1 + q) with q = t r^2 / S, S = 1.
+    EXPECT_NEAR(result.lambda, t * r * r / (1 + t * r * r), 1e-10);
+    // The corners (+-r, +-sqrt(1 - r^2)) are on its boundary.
+    EXPECT_NEAR(result.set.NormalizedDistance((Vec(2) << r, std::sqrt(1 - r * r)).finished()), 1.0,
+                1e-9);
+  }
+}
+
+TEST(StripIntersection, OptimumBeatsABruteForceScanOverLambda) {
+  Rng rng = MakeRng(42, {});
+  const std::vector<double> grid = LambdaGrid(4001);
+  int updated = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    const int n = 1 + trial % 8;
+    const ShapeKind kind = trial % 3 == 0 ? ShapeKind::kIllConditioned : ShapeKind::kFull;
+    StripCase sc = RandomStripCase(rng, n, kind, 1.0, false);
+    if (!(sc.r > 0)) continue;
+    const Ellipsoid e = sc.prior.set();
+    const Mat cm = sc.a.transpose();
+    const Vec y = Vec::Constant(1, sc.y);
+    const Mat r2 = Mat::Constant(1, 1, sc.r * sc.r);
+    for (SetCriterion criterion : {SetCriterion::kMinTrace, SetCriterion::kMinDeterminant}) {
+      auto objective = [&](const Mat& shape) {
+        return criterion == SetCriterion::kMinTrace ? shape.trace() : LogDet(shape);
+      };
+      double scan = objective(e.shape());  // lambda = 0
+      for (double lambda : grid) {
+        const Member m = DirectMember(e.center(), e.shape(), cm, y, r2, lambda);
+        if (m.sigma2 > 0) scan = std::min(scan, objective(m.shape));
+      }
+      const IntersectionResult result = IntersectStrip(e, sc.a, sc.y, sc.r, criterion);
+      ASSERT_FALSE(result.empty);
+      const double mine = objective(result.set.shape());
+      const double tol = criterion == SetCriterion::kMinTrace ? 1e-9 * std::abs(scan) : 1e-9;
+      EXPECT_LE(mine, scan + tol) << ToString(criterion) << " n=" << n << " trial " << trial;
+      // And it is the member at its own lambda (not something smaller that is not a bound).
+      if (result.lambda > 0 && result.lambda < 1 - 1e-9) {
+        ++updated;
+        const Member m = DirectMember(e.center(), e.shape(), cm, y, r2, result.lambda);
+        EXPECT_NEAR(objective(m.shape), mine,
+                    criterion == SetCriterion::kMinTrace ? 1e-8 * mine : 1e-8);
+        EXPECT_LE((m.center - result.set.center()).norm(), 1e-8 * std::sqrt(e.Trace()));
+      }
+    }
+  }
+  EXPECT_GT(updated, 100);
+}
+
+TEST(StripIntersection, ContainsEveryPointOfTheTrueIntersection) {
+  Rng rng = MakeRng(43, {});
+  long checked = 0;
+  for (int trial = 0; trial < 1500; ++trial) {
+    const int n = 1 + trial % 12;
+    const ShapeKind kind = testing::RandomKind(rng);
+    const double scale = testing::RandomScale(rng);
+    const StripCase sc = RandomStripCase(rng, n, kind, scale, true);
+    const Ellipsoid e = sc.prior.set();
+    const std::vector<Vec> points = StripIntersectionPoints(rng, sc, 10);
+    for (SetCriterion criterion : {SetCriterion::kMinTrace, SetCriterion::kMinDeterminant}) {
+      const IntersectionResult result = IntersectStrip(e, sc.a, sc.y, sc.r, criterion);
+      ASSERT_FALSE(result.empty) << "trial " << trial << " " << testing::ShapeKindName(kind);
+      EXPECT_LE(result.set.Trace(), e.Trace() * (1 + 1e-9) + 1e-300);
+      for (const Vec& x : points) {
+        EXPECT_TRUE(InSet(result.set, x))
+            << "trial " << trial << " " << testing::ShapeKindName(kind) << " n=" << n
+            << " scale=" << scale << " r=" << sc.r << " " << ToString(criterion);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 100000);
+}
+
+TEST(StripIntersection, EmptyTangentAndContainingStrips) {
+  Rng rng = MakeRng(44, {});
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 1 + trial % 10;
+    const double scale = testing::RandomScale(rng);
+    const FactoredSet s = RandomSet(rng, n, trial % 2 ? ShapeKind::kFull : ShapeKind::kRankDeficient,
+                                    scale);
+    const Ellipsoid e = s.set();
+    const Vec a = testing::RandomGaussian(rng, n, 1);
+    const double spread = std::sqrt(a.dot(e.shape() * a));
+    if (!(spread > 1e-6 * scale * a.norm())) continue;
+    const double r = spread * Uniform(rng, 0.01, 2);
+    const double sign = Uniform(rng, 0, 1) < 0.5 ? -1 : 1;
+    const double ac = a.dot(e.center());
+    // Disjoint by a relative 1e-6 of the extent: empty.
+    const double far = ac + sign * (spread + r) * (1 + 1e-6);
+    EXPECT_TRUE(IntersectStrip(e, a, far, r).empty) << "trial " << trial;
+    EXPECT_TRUE(IntersectStrip(e, a, far, r, SetCriterion::kMinDeterminant).empty);
+    // Tangent: the intersection is the single point c + sign P a / sqrt(a^T P a).
+    const Vec touch = e.center() + sign * e.shape() * a / spread;
+    const double tangent = a.dot(touch) + sign * r;
+    for (SetCriterion criterion : {SetCriterion::kMinTrace, SetCriterion::kMinDeterminant}) {
+      const IntersectionResult result = IntersectStrip(e, a, tangent, r, criterion);
+      ASSERT_FALSE(result.empty) << "trial " << trial;
+      EXPECT_TRUE(InSet(result.set, touch)) << "trial " << trial;
+      // Exact measurement of a tangent hyperplane.
+      const IntersectionResult exact = IntersectStrip(e, a, a.dot(touch), 0.0, criterion);
+      ASSERT_FALSE(exact.empty);
+      EXPECT_TRUE(InSet(exact.set, touch));
+    }
+    // A strip containing E leaves it unchanged.
+    const IntersectionResult wide = IntersectStrip(e, a, ac + 0.1 * spread, 1.2 * spread);
+    EXPECT_FALSE(wide.empty);
+    EXPECT_EQ(wide.lambda, 0.0);
+    EXPECT_EQ(wide.set.shape(), e.shape());
+    EXPECT_EQ(wide.set.center(), e.center());
+  }
+}
+
+TEST(StripIntersection, FlatDirectionIsConsistentOrEmpty) {
+  // E flat along e_2 (P = diag(1, 0)): a strip on x_2 either contains E or misses it.
+  const Ellipsoid flat(Vec::Zero(2), (Mat(2, 2) << 1, 0, 0, 0).finished());
+  const Vec a = Vec::Unit(2, 1);
+  EXPECT_FALSE(IntersectStrip(flat, a, 0.3, 0.5).empty);
+  EXPECT_EQ(IntersectStrip(flat, a, 0.3, 0.5).set.shape(), flat.shape());
+  EXPECT_FALSE(IntersectStrip(flat, a, 0.0, 0.0).empty);  // exact and consistent
+  EXPECT_TRUE(IntersectStrip(flat, a, 0.6, 0.5).empty);
+  EXPECT_TRUE(IntersectStrip(flat, a, 1e-6, 0.0).empty);
+  // The point {0}.
+  const Ellipsoid point(2);
+  EXPECT_FALSE(IntersectStrip(point, Vec::Ones(2), 0.1, 0.1).empty);
+  EXPECT_TRUE(IntersectStrip(point, Vec::Ones(2), 0.3, 0.1).empty);
+  StripIntersector strip(2);
+  Vec c = Vec::Zero(2);
+  Mat p = Mat::Identity(2, 2);
+  EXPECT_EQ(strip.Intersect(c, p, Vec::Ones(2), std::nan(""), 0.1).status,
+            IntersectionStatus::kNonFinite);
+  EXPECT_THROW(strip.Intersect(c, p, Vec::Ones(2), 0.0, -1.0), std::invalid_argument);
+  EXPECT_THROW(strip.Intersect(c, p, Vec::Ones(3), 0.0, 1.0), std::invalid_argument);
+  EXPECT_EQ(ToString(IntersectionStatus::kEmpty), "empty");
+}
+
+TEST(StripIntersection, NegativeControlTheSlippedScalingMissesTruePoints) {
+  // The variant that scales by (1 - lambda) instead of 1 / (1 - lambda) is strictly smaller than
+  // the correct member for every lambda in (0, 1), while every member passes through the rim of
+  // the intersection, so the rim falls outside it. The same check that the correct bound passes
+  // must catch it, or the soundness tests above could not fail.
+  Rng rng = MakeRng(45, {});
+  int cases = 0, buggy_missed = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 2 + trial % 6;
+    const StripCase sc = RandomStripCase(rng, n, ShapeKind::kFull, 1.0, false);
+    const Ellipsoid e = sc.prior.set();
+    const IntersectionResult result = IntersectStrip(e, sc.a, sc.y, sc.r);
+    if (result.empty || !(result.lambda > 0 && result.lambda < 1)) continue;
+    ++cases;
+    const Member buggy = DirectMember(e.center(), e.shape(), sc.a.transpose(),
+                                      Vec::Constant(1, sc.y), Mat::Constant(1, 1, sc.r * sc.r),
+                                      result.lambda, /*buggy=*/true);
+    const Ellipsoid buggy_set = Ellipsoid::Unchecked(buggy.center, buggy.shape);
+    bool missed = false;
+    for (const Vec& x : StripIntersectionPoints(rng, sc, 10)) {
+      EXPECT_TRUE(InSet(result.set, x));
+      missed = missed || !InSet(buggy_set, x);
+    }
+    buggy_missed += missed ? 1 : 0;
+  }
+  ASSERT_GT(cases, 100);
+  EXPECT_GT(buggy_missed, cases / 2) << buggy_missed << " of " << cases;
+}
+
+// ----------------------------------------------------------------------------------------------
+// Ellipsoidal measurement sets.
+
+struct EllipsoidalCase {
+  FactoredSet prior;
+  Mat c_mat;
+  Vec y;
+  Mat r_mat;
+  Vec z_true;
+};
+
+EllipsoidalCase RandomEllipsoidalCase(Rng& rng, int n, int p, ShapeKind kind, double scale) {
+  EllipsoidalCase ec;
+  ec.prior = RandomSet(rng, n, kind, scale);
+  ec.c_mat = testing::RandomGaussian(rng, p, n) * std::pow(10.0, Uniform(rng, -1, 1));
+  const Mat fr = testing::RandomFactor(
+      rng, p, Uniform(rng, 0, 1) < 0.3 ? ShapeKind::kIllConditioned : ShapeKind::kFull,
+      scale * std::pow(10.0, Uniform(rng, -3, 0.5)) * ec.c_mat.norm());
+  ec.r_mat = fr * fr.transpose();
+  const int k = static_cast<int>(ec.prior.factor.cols());
+  ec.z_true = k == 0 ? Vec() : (Uniform(rng, 0, 1) < 0.5 ? UniformOnSphere(rng, k)
+                                                         : UniformInBall(rng, k));
+  const Vec x_true = ec.prior.center + (k == 0 ? Vec::Zero(n) : Vec(ec.prior.factor * ec.z_true));
+  const Vec v = fr * (Uniform(rng, 0, 1) < 0.5 ? UniformOnSphere(rng, p) : UniformInBall(rng, p));
+  ec.y = ec.c_mat * x_true + v;
+  return ec;
+}
+
+std::vector<Vec> EllipsoidalIntersectionPoints(Rng& rng, const EllipsoidalCase& ec, int count) {
+  const FactoredSet& e = ec.prior;
+  const int k = static_cast<int>(e.factor.cols());
+  const int n = static_cast<int>(e.center.size());
+  std::vector<Vec> points = {e.center + (k == 0 ? Vec::Zero(n) : Vec(e.factor * ec.z_true))};
+  if (k == 0) return points;
+  const Mat g = ec.c_mat * e.factor;
+  const Vec d = ec.y - ec.c_mat * e.center;
+  const Eigen::LLT<Mat> llt(ec.r_mat);
+  auto inside = [&](const Vec& z) {
+    return z.squaredNorm() <= 1 && llt.matrixL().solve(d - g * z).squaredNorm() <= 1;
+  };
+  auto to_x = [&](const Vec& z) -> Vec { return e.center + e.factor * z; };
+  for (int i = 0; i < 20 * count; ++i) {
+    const Vec z = UniformOnSphere(rng, k);
+    if (inside(z)) points.push_back(to_x(z));
+  }
+  if (inside(ec.z_true)) {
+    for (int i = 0; i < count; ++i) {
+      points.push_back(to_x(testing::RayCast(inside, ec.z_true, UniformOnSphere(rng, k), 2.0)));
+    }
+  }
+  return points;
+}
+
+TEST(EllipsoidalIntersection, FastFormulasMatchTheDirectOnes) {
+  Rng rng = MakeRng(51, {});
+  for (int trial = 0; trial < 100; ++trial) {
+    const int n = 1 + trial % 8;
+    const int p = 1 + trial % 4;
+    const EllipsoidalCase ec = RandomEllipsoidalCase(rng, n, p, ShapeKind::kFull, 1.0);
+    const Ellipsoid e = ec.prior.set();
+    EllipsoidalIntersector intersector(n, p);
+    ASSERT_TRUE(intersector.Prepare(e.center(), e.shape(), ec.c_mat, ec.y, ec.r_mat));
+    for (double lambda : {1e-6, 0.01, 0.1, 0.3, 0.5, 0.7, 0.9, 0.99, 1 - 1e-6}) {
+      const Member m = DirectMember(e.center(), e.shape(), ec.c_mat, ec.y, ec.r_mat, lambda);
+      EXPECT_NEAR(intersector.Sigma2At(lambda), m.sigma2, 1e-9 * (1 + std::abs(m.sigma2)))
+          << "lambda " << lambda;
+      EXPECT_NEAR(intersector.TraceAt(lambda), m.shape.trace(), 1e-8 * std::abs(m.shape.trace()))
+          << "lambda " << lambda;
+      if (m.sigma2 > 0) {
+        EXPECT_NEAR(intersector.LogDetRatioAt(lambda), LogDet(m.shape) - LogDet(e.shape()),
+                    1e-7 * (1 + std::abs(LogDet(m.shape))))
+            << "lambda " << lambda;
+      }
+    }
+    // The emptiness test is the minimum of sigma2 over lambda.
+    double scan = 1;
+    for (double lambda : LambdaGrid(3001)) scan = std::min(scan, intersector.Sigma2At(lambda));
+    EXPECT_LE(intersector.MinSigma2(), scan + 1e-12);
+    EXPECT_GE(intersector.MinSigma2(), scan - 1e-6 * (1 + std::abs(scan)));
+  }
+}
+
+TEST(EllipsoidalIntersection, OneRowMatchesTheStrip) {
+  Rng rng = MakeRng(52, {});
+  int compared = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 1 + trial % 8;
+    const StripCase sc = RandomStripCase(rng, n, ShapeKind::kFull, 1.0, false);
+    const Ellipsoid e = sc.prior.set();
+    const Mat r2 = Mat::Constant(1, 1, sc.r * sc.r);
+    for (SetCriterion criterion : {SetCriterion::kMinTrace, SetCriterion::kMinDeterminant}) {
+      const IntersectionResult strip = IntersectStrip(e, sc.a, sc.y, sc.r, criterion);
+      const IntersectionResult ell = IntersectEllipsoidalMeasurement(
+          e, sc.a.transpose(), Vec::Constant(1, sc.y), r2, criterion);
+      ASSERT_EQ(strip.empty, ell.empty);
+      if (criterion == SetCriterion::kMinTrace) {
+        EXPECT_NEAR(ell.set.Trace(), strip.set.Trace(), 1e-7 * strip.set.Trace()) << "n=" << n;
+      } else {
+        EXPECT_NEAR(LogDet(ell.set.shape()), LogDet(strip.set.shape()), 1e-7) << "n=" << n;
+      }
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 400);
+}
+
+TEST(EllipsoidalIntersection, ContainsEveryPointOfTheTrueIntersection) {
+  Rng rng = MakeRng(53, {});
+  long checked = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const int n = 1 + trial % 12;
+    const int p = 1 + static_cast<int>(Uniform(rng, 0, 4));
+    const ShapeKind kind = testing::RandomKind(rng);
+    const double scale = testing::RandomScale(rng);
+    const EllipsoidalCase ec = RandomEllipsoidalCase(rng, n, p, kind, scale);
+    const Ellipsoid e = ec.prior.set();
+    const std::vector<Vec> points = EllipsoidalIntersectionPoints(rng, ec, 10);
+    for (SetCriterion criterion : {SetCriterion::kMinTrace, SetCriterion::kMinDeterminant}) {
+      const IntersectionResult result =
+          IntersectEllipsoidalMeasurement(e, ec.c_mat, ec.y, ec.r_mat, criterion);
+      ASSERT_FALSE(result.empty) << "trial " << trial;
+      for (const Vec& x : points) {
+        EXPECT_TRUE(InSet(result.set, x))
+            << "trial " << trial << " " << testing::ShapeKindName(kind) << " n=" << n
+            << " p=" << p << " scale=" << scale << " " << ToString(criterion);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 20000);
+}
+
+TEST(EllipsoidalIntersection, TwoEllipsoids) {
+  Rng rng = MakeRng(54, {});
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 1 + trial % 8;
+    const double scale = testing::RandomScale(rng);
+    const FactoredSet first = RandomSet(rng, n, testing::RandomKind(rng), scale);
+    const FactoredSet second0 = RandomSet(rng, n, ShapeKind::kFull, scale);
+    // Shift the second so that both contain a common point x0.
+    const Vec x0 = testing::InteriorPoint(rng, first);
+    const int k = static_cast<int>(second0.factor.cols());
+    const Vec z2 = Uniform(rng, 0, 1) < 0.5 ? UniformOnSphere(rng, k) : UniformInBall(rng, k);
+    FactoredSet second = second0;
+    second.center = x0 - second0.factor * z2;
+    const IntersectionResult result = IntersectEllipsoids(first.set(), second.set());
+    ASSERT_FALSE(result.empty);
+    EXPECT_TRUE(InSet(result.set, x0));
+    const Eigen::LLT<Mat> llt2(second.shape());
+    const Eigen::FullPivLU<Mat> lu1(first.factor);
+    const bool first_invertible = first.factor.cols() == n && lu1.rank() == n;
+    for (int i = 0; i < 200; ++i) {
+      const Vec x = testing::BoundaryPoint(rng, first);
+      if (llt2.matrixL().solve(x - second.center).squaredNorm() <= 1) {
+        EXPECT_TRUE(InSet(result.set, x)) << "trial " << trial;
+      }
+      const Vec x2 = testing::BoundaryPoint(rng, second);
+      if (first_invertible && lu1.solve(x2 - first.center).squaredNorm() <= 1) {
+        EXPECT_TRUE(InSet(result.set, x2)) << "trial " << trial;
+      }
+    }
+  }
+  // Disjoint balls, tangent balls.
+  const Ellipsoid unit = Ellipsoid::Ball(Vec::Zero(2), 1);
+  EXPECT_TRUE(IntersectEllipsoids(unit, Ellipsoid::Ball((Vec(2) << 2.001, 0).finished(), 1)).empty);
+  const IntersectionResult tangent =
+      IntersectEllipsoids(unit, Ellipsoid::Ball((Vec(2) << 2, 0).finished(), 1));
+  ASSERT_FALSE(tangent.empty);
+  EXPECT_TRUE(InSet(tangent.set, Vec::Unit(2, 0)));
+  // A degenerate first set with a definite second, and the reverse.
+  const Ellipsoid segment(Vec::Zero(2), (Mat(2, 2) << 1, 0, 0, 0).finished());
+  const Ellipsoid ball = Ellipsoid::Ball((Vec(2) << 1, 0).finished(), 0.5);
+  for (const IntersectionResult& r : {IntersectEllipsoids(segment, ball),
+                                      IntersectEllipsoids(ball, segment)}) {
+    ASSERT_FALSE(r.empty);
+    EXPECT_TRUE(InSet(r.set, (Vec(2) << 0.5, 0).finished()));
+    EXPECT_TRUE(InSet(r.set, (Vec(2) << 1, 0).finished()));
+    EXPECT_LT(r.set.Trace(), 1.0);
+  }
+  EXPECT_THROW(IntersectEllipsoids(segment, segment), std::invalid_argument);
+}
+
+TEST(EllipsoidalIntersection, OneDimensionalIntervalsAreExact) {
+  Rng rng = MakeRng(55, {});
+  for (int trial = 0; trial < 500; ++trial) {
+    const double scale = testing::RandomScale(rng);
+    const double c = scale * Uniform(rng, -2, 2), p = scale * Uniform(rng, 0.01, 1);
+    const double c2 = c + scale * Uniform(rng, -1.5, 1.5), p2 = scale * Uniform(rng, 0.01, 1);
+    const double lo = std::max(c - p, c2 - p2), hi = std::min(c + p, c2 + p2);
+    const Ellipsoid e(Vec::Constant(1, c), Mat::Constant(1, 1, p * p));
+    const IntersectionResult result = IntersectEllipsoidalMeasurement(
+        e, Mat::Identity(1, 1), Vec::Constant(1, c2), Mat::Constant(1, 1, p2 * p2));
+    const double tol = 1e-7 * (std::abs(c) + p + std::abs(c2) + p2);
+    if (hi < lo - tol) {
+      EXPECT_TRUE(result.empty);
+      continue;
+    }
+    if (hi < lo) continue;
+    ASSERT_FALSE(result.empty) << "trial " << trial;
+    EXPECT_NEAR(result.set.center()(0), (lo + hi) / 2, tol) << "trial " << trial;
+    EXPECT_NEAR(std::sqrt(result.set.shape()(0, 0)), (hi - lo) / 2, tol) << "trial " << trial;
+  }
+}
+
+TEST(EllipsoidalIntersection, OptimumBeatsABruteForceScanOverLambda) {
+  Rng rng = MakeRng(56, {});
+  const std::vector<double> grid = LambdaGrid(3001);
+  for (int trial = 0; trial < 80; ++trial) {
+    const int n = 1 + trial % 7;
+    const int p = 1 + trial % 3;
+    const EllipsoidalCase ec = RandomEllipsoidalCase(rng, n, p, ShapeKind::kFull, 1.0);
+    const Ellipsoid e = ec.prior.set();
+    for (SetCriterion criterion : {SetCriterion::kMinTrace, SetCriterion::kMinDeterminant}) {
+      auto objective = [&](const Mat& shape) {
+        return criterion == SetCriterion::kMinTrace ? shape.trace() : LogDet(shape);
+      };
+      double scan = objective(e.shape());
+      for (double lambda : grid) {
+        const Member m = DirectMember(e.center(), e.shape(), ec.c_mat, ec.y, ec.r_mat, lambda);
+        if (m.sigma2 > 0) scan = std::min(scan, objective(m.shape));
+      }
+      const IntersectionResult result =
+          IntersectEllipsoidalMeasurement(e, ec.c_mat, ec.y, ec.r_mat, criterion);
+      ASSERT_FALSE(result.empty);
+      const double tol = criterion == SetCriterion::kMinTrace ? 1e-8 * std::abs(scan) : 1e-8;
+      EXPECT_LE(objective(result.set.shape()), scan + tol) << ToString(criterion) << " n=" << n;
+    }
+  }
+}
+
+TEST(EllipsoidalIntersection, RejectsAnIndefiniteNoiseShape) {
+  EllipsoidalIntersector intersector(2, 2);
+  Vec c = Vec::Zero(2);
+  Mat p = Mat::Identity(2, 2);
+  EXPECT_THROW(intersector.Intersect(c, p, Mat::Identity(2, 2), Vec::Zero(2), Mat::Zero(2, 2)),
+               std::invalid_argument);
+  EXPECT_THROW(intersector.Intersect(c, p, Mat::Identity(3, 2), Vec::Zero(2), Mat::Identity(2, 2)),
+               std::invalid_argument);
+  Vec nan_y = Vec::Zero(2);
+  nan_y(0) = std::nan("");
+  EXPECT_EQ(
+      intersector.Intersect(c, p, Mat::Identity(2, 2), nan_y, Mat::Identity(2, 2)).status,
+      IntersectionStatus::kNonFinite);
+}
+
+}  // namespace
+}  // namespace bb

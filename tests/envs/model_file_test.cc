@@ -1,0 +1,213 @@
+#include "bb/envs/model_file.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <string>
+#include <vector>
+
+#include "bb/core/box.h"
+#include "bb/core/error.h"
+#include "scratch_dir.h"
+
+namespace bb {
+namespace {
+
+using envs_testing::ScratchDir;
+
+constexpr const char* kGoodModel = R"(# a 2-state model
+A: [[1, 0.1], [0, 1]]
+B: [[0], [0.1]]
+C: [[1, 0]]
+process_noise: {box: [0.01, 0.02]}
+observation_noise:
+  ellipsoid: [[0.04]]
+initial_set: {center: [0, 1], shape: [[1, 0], [0, 2]]}
+)";
+
+// The good model with one line replaced: `key` is the line's leading text up to ':'.
+std::string WithLine(const std::string& key, const std::string& replacement) {
+  std::string text = kGoodModel;
+  const std::size_t start = text.find("\n" + key + ":");
+  EXPECT_NE(start, std::string::npos) << key;
+  std::size_t end = text.find('\n', start + 1);
+  // A block mapping continues on indented lines.
+  while (end + 1 < text.size() && text[end + 1] == ' ') end = text.find('\n', end + 1);
+  return text.substr(0, start + 1) + replacement + text.substr(end);
+}
+
+class ModelFileTest : public ::testing::Test {
+ protected:
+  // The one-line message ReadModelFile throws for `contents`, with the file path removed.
+  std::string ErrorFor(const std::string& contents) {
+    const std::string path = dir_.Write("model.yaml", contents);
+    try {
+      ReadModelFile(path);
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      EXPECT_EQ(message.find('\n'), std::string::npos) << "not one line: " << message;
+      EXPECT_EQ(message.rfind(path, 0), 0u) << "does not name the file: " << message;
+      return message.substr(std::min(message.size(), path.size()));
+    }
+    ADD_FAILURE() << "no InputError for:\n" << contents;
+    return "";
+  }
+  ScratchDir dir_;
+};
+
+TEST_F(ModelFileTest, ReadsAGoodModel) {
+  const LinearModel model = ReadModelFile(dir_.Write("model.yaml", kGoodModel));
+  EXPECT_TRUE(model.A == (Mat(2, 2) << 1, 0.1, 0, 1).finished());
+  EXPECT_TRUE(model.B == (Mat(2, 1) << 0, 0.1).finished());
+  EXPECT_TRUE(model.C == (Mat(1, 2) << 1, 0).finished());
+  ASSERT_TRUE(model.process_noise.is_box());
+  EXPECT_TRUE(model.process_noise.half_widths() == (Vec(2) << 0.01, 0.02).finished());
+  ASSERT_FALSE(model.observation_noise.is_box());
+  EXPECT_EQ(model.observation_noise.ellipsoid_shape()(0, 0), 0.04);
+  EXPECT_TRUE(model.initial_set.center() == (Vec(2) << 0, 1).finished());
+  EXPECT_TRUE(model.initial_set.shape() == (Mat(2, 2) << 1, 0, 0, 2).finished());
+}
+
+TEST_F(ModelFileTest, BIsOptional) {
+  const LinearModel model = ReadModelFile(dir_.Write("model.yaml", WithLine("B", "# no input")));
+  EXPECT_EQ(model.input_dim(), 0);
+  EXPECT_EQ(model.B.rows(), 2);
+}
+
+TEST_F(ModelFileTest, BoxInitialSetBecomesItsMinimumTraceEnclosingEllipsoid) {
+  const LinearModel model = ReadModelFile(dir_.Write(
+      "model.yaml", WithLine("initial_set", "initial_set: {center: [1, 2], box: [0.5, 2]}")));
+  const Ellipsoid expected =
+      Box::Centered((Vec(2) << 1, 2).finished(), (Vec(2) << 0.5, 2).finished())
+          .MinTraceEnclosingEllipsoid();
+  EXPECT_TRUE(model.initial_set.center() == expected.center());
+  EXPECT_TRUE(model.initial_set.shape().isApprox(expected.shape(), 1e-15));
+  // SEED-NOTES item 1: P = (sum_i q_i) diag(q_i) = 2.5 diag(0.5, 2).
+  EXPECT_NEAR(model.initial_set.shape()(0, 0), 1.25, 1e-15);
+  EXPECT_NEAR(model.initial_set.shape()(1, 1), 5.0, 1e-15);
+}
+
+TEST_F(ModelFileTest, MissingFileAndDirectory) {
+  const std::string missing = dir_.Path("nope.yaml");
+  try {
+    ReadModelFile(missing);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), missing + ": no such file");
+  }
+  try {
+    ReadModelFile(dir_.Path(""));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(ModelFileTest, UnreadableFile) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root reads files whatever their mode";
+  const std::string locked = dir_.Write("locked.yaml", kGoodModel);
+  ::chmod(locked.c_str(), 0);
+  try {
+    ReadModelFile(locked);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), locked + ": cannot open file: Permission denied");
+  }
+}
+
+TEST_F(ModelFileTest, YamlThatDoesNotParseNamesTheLine) {
+  const std::string message = ErrorFor("A: [[1]]\nC: [[1]]\nB: ]\n");
+  EXPECT_EQ(message.rfind(":3:", 0), 0u) << message;
+  EXPECT_NE(message.find("YAML does not parse"), std::string::npos) << message;
+}
+
+struct BadModel {
+  std::string contents;
+  std::string message;  // what follows "<path>: "
+};
+
+TEST_F(ModelFileTest, EveryBadInputNamesTheKey) {
+  const std::vector<BadModel> cases = {
+      {"",
+       "empty model (expected keys A, C, process_noise, observation_noise, initial_set and "
+       "optionally B)"},
+      {"- 1\n- 2\n",
+       "expected a mapping with keys A, B, C, process_noise, observation_noise, "
+       "initial_set, got a list"},
+      {std::string(kGoodModel) + "D: [[1]]\n",
+       "D: unknown key (valid: A, B, C, process_noise, observation_noise, initial_set)"},
+      {WithLine("C", ""), "C: missing key"},
+      {WithLine("process_noise", ""), "process_noise: missing key"},
+      {WithLine("initial_set", ""), "initial_set: missing key"},
+      {std::string(kGoodModel) + "A: [[1]]\n", "A: duplicate key"},
+      // Matrices.
+      {WithLine("A", "A: 1"), "A: expected a matrix (a list of rows), got '1'"},
+      {WithLine("A", "A: [1, 2]"), "A[0]: expected a row (a list of numbers), got '1'"},
+      {WithLine("A", "A: []"), "A: expected a matrix (a list of rows), got an empty list"},
+      {WithLine("A", "A: [[1, 0], []]"), "A[1]: empty row"},
+      {WithLine("A", "A: [[1, 0, 0], [0, 1, 0]]"), "A: expected a square matrix, got 2 x 3"},
+      {WithLine("A", "A: [[1, 0], [0]]"), "A[1]: ragged rows: expected 2 entries like A[0], got 1"},
+      {WithLine("B", "B: [[1]]"), "B: expected 2 rows (the state dimension, from A), got 1"},
+      {WithLine("C", "C: [[1, 0, 0]]"),
+       "C: expected 2 columns (the state dimension, from A), got 3"},
+      // Numbers.
+      {WithLine("A", "A: [[1, .nan], [0, 1]]"), "A[0][1]: '.nan' is not finite (NaN or infinity)"},
+      {WithLine("A", "A: [[1, 0], [.inf, 1]]"), "A[1][0]: '.inf' is not finite (NaN or infinity)"},
+      {WithLine("C", "C: [[abc, 0]]"), "C[0][0]: expected a number, got 'abc'"},
+      {WithLine("C", "C: [[1e400, 0]]"), "C[0][0]: '1e400' is outside the range of a double"},
+      {WithLine("C", "C: [[true, 0]]"), "C[0][0]: expected a number, got 'true'"},
+      {WithLine("C", "C: [[~, 0]]"), "C[0][0]: expected a number, got nothing"},
+      // Noise bounds.
+      {WithLine("process_noise", "process_noise: {box: [0.01, -0.1]}"),
+       "process_noise.box[1]: negative half-width -0.1"},
+      {WithLine("process_noise", "process_noise: {box: [0.01, -.Inf]}"),
+       "process_noise.box[1]: '-.Inf' is not finite (NaN or infinity)"},
+      {WithLine("process_noise", "process_noise: {box: [0.01, 0.02, 0.03]}"),
+       "process_noise.box: expected 2 entries (the state dimension), got 3"},
+      {WithLine("process_noise", "process_noise: {ball: [1, 1]}"),
+       "process_noise.ball: unknown key (valid: box, ellipsoid)"},
+      {WithLine("process_noise", "process_noise: {}"),
+       "process_noise: expected one of box, ellipsoid"},
+      {WithLine("process_noise", "process_noise: [0.01, 0.02]"),
+       "process_noise: expected a mapping with keys box, ellipsoid, got a list"},
+      {WithLine("process_noise", "process_noise: {box: [1, 1], ellipsoid: [[1, 0], [0, 1]]}"),
+       "process_noise: expected exactly one of box, ellipsoid, got both"},
+      {WithLine("process_noise", "process_noise: {ellipsoid: [[1, 2], [2, 1]]}"),
+       "process_noise.ellipsoid: not positive semidefinite (smallest eigenvalue -1)"},
+      {WithLine("process_noise", "process_noise: {ellipsoid: [[1, 0.5], [0, 1]]}"),
+       "process_noise.ellipsoid: not symmetric (largest |P - P^T| entry 0.5)"},
+      {WithLine("observation_noise", "observation_noise: {ellipsoid: [[1, 0], [0, 1]]}"),
+       "observation_noise.ellipsoid: expected 1 x 1 (the observation dimension), got 2 x 2"},
+      {WithLine("observation_noise", "observation_noise: {box: [0.1, 0.1]}"),
+       "observation_noise.box: expected 1 entries (the observation dimension), got 2"},
+      // Initial set.
+      {WithLine("initial_set", "initial_set: {shape: [[1, 0], [0, 1]]}"),
+       "initial_set.center: missing key"},
+      {WithLine("initial_set", "initial_set: {center: [0, 0]}"),
+       "initial_set: expected one of shape, box"},
+      {WithLine("initial_set",
+                "initial_set: {center: [0, 0], shape: [[1, 0], [0, 1]], box: [1, 1]}"),
+       "initial_set: expected exactly one of shape, box, got both"},
+      {WithLine("initial_set", "initial_set: {center: [0, 0], radius: 1}"),
+       "initial_set.radius: unknown key (valid: center, shape, box)"},
+      {WithLine("initial_set", "initial_set: {center: [0], box: [1, 1]}"),
+       "initial_set.center: expected 2 entries (the state dimension), got 1"},
+      {WithLine("initial_set", "initial_set: {center: [.inf, 0], box: [1, 1]}"),
+       "initial_set.center[0]: '.inf' is not finite (NaN or infinity)"},
+      {WithLine("initial_set", "initial_set: {center: [0, 0], box: [1, -2]}"),
+       "initial_set.box[1]: negative half-width -2"},
+      {WithLine("initial_set", "initial_set: {center: [0, 0], shape: [[1, 0], [1, 1]]}"),
+       "initial_set.shape: not symmetric (largest |P - P^T| entry 1)"},
+      {WithLine("initial_set", "initial_set: {center: [0, 0], shape: [[-1, 0], [0, 1]]}"),
+       "initial_set.shape: not positive semidefinite (smallest eigenvalue -1)"},
+      {WithLine("initial_set", "initial_set: {center: [0, 0], shape: [[1, 0, 0], [0, 1, 0]]}"),
+       "initial_set.shape: expected 2 x 2 (the state dimension), got 2 x 3"},
+  };
+  for (const BadModel& c : cases) {
+    EXPECT_EQ(ErrorFor(c.contents), ": " + c.message) << c.contents;
+  }
+}
+
+}  // namespace
+}  // namespace bb

@@ -1,0 +1,229 @@
+// The runner: determinism across thread counts, common random numbers, stream independence of
+// other entries, and a failing cell that does not stop the run.
+#include "bb/suites/runner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "bb/suites/suite_file.h"
+#include "bb/suites/suite_report.h"
+#include "bb/suites/validate.h"
+
+namespace bb {
+namespace {
+
+constexpr const char* kSuite = R"(
+name: runner-test
+seed: 7
+trials: 6
+steps: 30
+scenarios:
+  - name: cv
+    type: constant-velocity
+    noise: uniform
+    missing_probability: 0.2
+  - name: cv
+    type: constant-velocity
+    noise: boundary
+  - name: rs
+    type: random-stable
+    params: {state_dim: 3, obs_dim: 2, seed: 3}
+    noise: {type: truncated-gaussian, params: {sigma: 0.5}}
+estimators:
+  - type: sm-ellipsoid
+  - name: kf-a
+    type: kf
+  - name: kf-b
+    type: kf
+)";
+
+// Same value, NaN included (summaries of the same data must agree bit for bit).
+void ExpectSame(double a, double b, const char* field, const std::string& cell) {
+  if (std::isnan(a) && std::isnan(b)) return;
+  EXPECT_EQ(a, b) << field << " of " << cell;
+}
+
+// Every field except the timings.
+void ExpectSameSummary(const CellSummary& a, const CellSummary& b) {
+  const std::string cell = a.scenario + "/" + a.noise + "/" + a.estimator;
+  EXPECT_EQ(a.scenario, b.scenario);
+  EXPECT_EQ(a.noise, b.noise);
+  EXPECT_EQ(a.guarantee, b.guarantee) << cell;
+  ExpectSame(a.level, b.level, "level", cell);
+  EXPECT_EQ(a.trials, b.trials) << cell;
+  EXPECT_EQ(a.steps, b.steps) << cell;
+  EXPECT_EQ(a.misses, b.misses) << cell;
+  ExpectSame(a.containment_rate, b.containment_rate, "containment_rate", cell);
+  ExpectSame(a.ci_low, b.ci_low, "ci_low", cell);
+  ExpectSame(a.ci_high, b.ci_high, "ci_high", cell);
+  ExpectSame(a.max_distance, b.max_distance, "max_distance", cell);
+  ExpectSame(a.mean_trace, b.mean_trace, "mean_trace", cell);
+  ExpectSame(a.max_trace, b.max_trace, "max_trace", cell);
+  ExpectSame(a.rmse, b.rmse, "rmse", cell);
+  EXPECT_EQ(a.inconsistent_steps, b.inconsistent_steps) << cell;
+  EXPECT_EQ(a.degenerate_steps, b.degenerate_steps) << cell;
+  EXPECT_EQ(a.solver_failed_steps, b.solver_failed_steps) << cell;
+  EXPECT_EQ(a.guarantee_held, b.guarantee_held) << cell;
+}
+
+Suite LoadSuite(const std::string& text, const Registry& registry = BuiltinRegistry()) {
+  Suite suite = ParseSuite(text, "runner-test.yaml");
+  ValidateSuite(suite, registry);
+  return suite;
+}
+
+TEST(RunSuite, IdenticalForAnyThreadCount) {
+  const Suite suite = LoadSuite(kSuite);
+  const SuiteRun one = RunSuite(suite, {.threads = 1});
+  const SuiteRun three = RunSuite(suite, {.threads = 3});
+  EXPECT_EQ(one.threads, 1);
+  EXPECT_EQ(three.threads, 3);
+  ASSERT_EQ(one.cells.size(), 9u);
+  ASSERT_EQ(three.cells.size(), one.cells.size());
+  for (std::size_t i = 0; i < one.cells.size(); ++i) {
+    EXPECT_TRUE(one.cells[i].error.empty()) << one.cells[i].error;
+    EXPECT_EQ(one.cells[i].cell.scenario, three.cells[i].cell.scenario);
+    EXPECT_EQ(one.cells[i].cell.estimator, three.cells[i].cell.estimator);
+    ExpectSameSummary(one.cells[i].summary, three.cells[i].summary);
+    EXPECT_EQ(one.cells[i].summary.steps, 6 * 30);
+  }
+}
+
+TEST(ResolveThreads, OptionOverSuiteOverHardwareAtMostOnePerItem) {
+  Suite suite = LoadSuite(kSuite);  // 3 scenario entries x 6 trials = 18 work items
+  EXPECT_EQ(ResolveThreads(suite, {.threads = 4}), 4);
+  EXPECT_EQ(ResolveThreads(suite, {.threads = 100}), 18);
+  suite.threads = 5;
+  EXPECT_EQ(ResolveThreads(suite, {}), 5);
+  EXPECT_EQ(ResolveThreads(suite, {.threads = 2}), 2);
+  suite.threads.reset();
+  EXPECT_GE(ResolveThreads(suite, {}), 1);
+  EXPECT_EQ(RunSuite(suite, {.threads = 100}).threads, 18);
+}
+
+TEST(RunSuite, CellsInTableOrderWithLabels) {
+  const Suite suite = LoadSuite(kSuite);
+  const SuiteRun run = RunSuite(suite, {.threads = 2});
+  const char* estimators[] = {"sm-ellipsoid", "kf-a", "kf-b"};
+  for (std::size_t i = 0; i < run.cells.size(); ++i) {
+    EXPECT_EQ(run.cells[i].cell.scenario, static_cast<int>(i / 3));
+    EXPECT_EQ(run.cells[i].summary.estimator, estimators[i % 3]);
+  }
+  EXPECT_EQ(run.cells[3].summary.scenario, "cv");
+  EXPECT_EQ(run.cells[3].summary.noise, "boundary");
+  EXPECT_EQ(run.cells[0].summary.guarantee, Guarantee::kGuaranteed);
+  EXPECT_EQ(run.cells[1].summary.guarantee, Guarantee::kConfidence);
+  EXPECT_DOUBLE_EQ(run.cells[1].summary.level, 0.99);  // kf's default confidence
+}
+
+TEST(RunSuite, EveryEstimatorSeesTheSameData) {
+  // kf-a and kf-b are the same estimator: on common random numbers their summaries coincide.
+  const SuiteRun run = RunSuite(LoadSuite(kSuite), {.threads = 2});
+  for (std::size_t s = 0; s < 3; ++s) {
+    ExpectSameSummary(run.cells[s * 3 + 1].summary, run.cells[s * 3 + 2].summary);
+  }
+}
+
+TEST(RunSuite, ARowDoesNotDependOnTheOtherEntries) {
+  // Only the rs entry, listed alone: same numbers as in the full suite.
+  std::string alone = kSuite;
+  const std::size_t from = alone.find("  - name: cv");
+  alone.erase(from, alone.find("  - name: rs") - from);
+  const SuiteRun full = RunSuite(LoadSuite(kSuite), {.threads = 1});
+  const SuiteRun part = RunSuite(LoadSuite(alone), {.threads = 1});
+  ASSERT_EQ(part.cells.size(), 3u);
+  for (std::size_t e = 0; e < 3; ++e)
+    ExpectSameSummary(full.cells[6 + e].summary, part.cells[e].summary);
+}
+
+TEST(RunSuite, SeedChangesTheData) {
+  std::string other = kSuite;
+  other.replace(other.find("seed: 7"), 7, "seed: 8");
+  const SuiteRun a = RunSuite(LoadSuite(kSuite), {.threads = 1});
+  const SuiteRun b = RunSuite(LoadSuite(other), {.threads = 1});
+  EXPECT_NE(a.cells[0].summary.rmse, b.cells[0].summary.rmse);
+}
+
+TEST(RunSuite, GuaranteedEstimatorNeverMisses) {
+  const SuiteRun run = RunSuite(LoadSuite(kSuite), {.threads = 2});
+  for (std::size_t s = 0; s < 3; ++s) {
+    const CellSummary& sm = run.cells[s * 3].summary;
+    EXPECT_EQ(sm.misses, 0) << sm.scenario << "/" << sm.noise;
+    EXPECT_TRUE(sm.guarantee_held);
+    EXPECT_LE(sm.max_distance, 1.0 + 1e-9);
+  }
+}
+
+// An estimator whose Predict throws: a bug in a plugin, as the runner sees it.
+class ThrowingEstimator final : public Estimator {
+ public:
+  explicit ThrowingEstimator(const LinearModel& m)
+      : Estimator(m.state_dim(), m.input_dim(), m.obs_dim()) {}
+
+ private:
+  void DoReset(const Ellipsoid& initial_set) override { belief_.set = initial_set; }
+  StepStatus DoPredict(const VecRef&) override { throw std::runtime_error("deliberate failure"); }
+  StepStatus DoUpdate(const VecRef&) override { return StepStatus::kOk; }
+};
+
+TEST(RunSuite, AFailingCellDoesNotStopTheOthers) {
+  Registry registry = BuiltinRegistry();
+  EstimatorInfo info;
+  info.name = "throws";
+  info.description = "throws in Predict";
+  info.factory = [](const LinearModel& m, const ParamValues&) -> std::unique_ptr<Estimator> {
+    return std::make_unique<ThrowingEstimator>(m);
+  };
+  registry.Add(std::move(info));
+  std::string text = kSuite;
+  text += "  - type: throws\n";
+  const Suite suite = LoadSuite(text, registry);
+  const SuiteRun run = RunSuite(suite, {.threads = 2, .registry = &registry});
+  const SuiteRun reference = RunSuite(LoadSuite(kSuite), {.threads = 1});
+  ASSERT_EQ(run.cells.size(), 12u);
+  for (std::size_t s = 0; s < 3; ++s) {
+    EXPECT_EQ(run.cells[s * 4 + 3].error, "trial 0: deliberate failure");
+    for (std::size_t e = 0; e < 3; ++e) {
+      EXPECT_TRUE(run.cells[s * 4 + e].error.empty());
+      ExpectSameSummary(run.cells[s * 4 + e].summary, reference.cells[s * 3 + e].summary);
+    }
+  }
+  // The report carries the error and the estimator's (empty) parameter list.
+  const Report report = MakeSuiteReport(suite, run, registry);
+  EXPECT_EQ(report.cells[3].error, "trial 0: deliberate failure");
+  EXPECT_EQ(report.cells[3].estimator_type, "throws");
+}
+
+TEST(MakeSuiteReport, EveryParameterWithItsDefault) {
+  const Suite suite = LoadSuite(kSuite);
+  const SuiteRun run = RunSuite(suite, {.threads = 1});
+  const Report report = MakeSuiteReport(suite, run);
+  EXPECT_EQ(report.run.suite_name, "runner-test");
+  EXPECT_EQ(report.run.seed, 7u);
+  EXPECT_EQ(report.run.trials, 6);
+  EXPECT_FALSE(report.run.version.empty());
+  ASSERT_EQ(report.cells.size(), 9u);
+  const ReportCell& rs_kf = report.cells[7];
+  EXPECT_EQ(rs_kf.scenario_type, "random-stable");
+  bool found_dim = false;
+  for (const ReportParam& p : rs_kf.scenario_params) {
+    if (p.name == "state_dim") {
+      found_dim = true;
+      EXPECT_EQ(p.value, "3");
+      EXPECT_EQ(p.type, ParamType::kInt);
+    }
+  }
+  EXPECT_TRUE(found_dim);
+  ASSERT_FALSE(rs_kf.noise_params.empty());
+  EXPECT_EQ(rs_kf.noise_params[0].name, "sigma");
+  bool found_confidence = false;
+  for (const ReportParam& p : rs_kf.estimator_params) {
+    found_confidence = found_confidence || (p.name == "confidence" && p.value == "0.99");
+  }
+  EXPECT_TRUE(found_confidence);
+}
+
+}  // namespace
+}  // namespace bb
