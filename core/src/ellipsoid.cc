@@ -11,20 +11,6 @@
 namespace bb {
 namespace {
 
-// Off-range slack of NormalizedDistance, relative to the largest semi-axis sqrt(l_max).
-// Eigenvalues below kRankTol * l_max are treated as zero, i.e. semi-axes below
-// sqrt(kRankTol) * sqrt(l_max) = 1e-6 sqrt(l_max) cannot be told from zero. An offset from the flat
-// below that same length is therefore within the resolution of the shape itself (it would be
-// inside the full-rank ellipsoid whose smallest semi-axis sits exactly at the rank threshold), and
-// it also absorbs the eigenvector error (~ n eps l_max / gap) of the decomposition for gaps down to
-// ~1e-10 l_max. A point genuinely off a flat ellipsoid (1e-4 of its size and more) is rejected.
-constexpr double kFlatTol = 1e-6;  // = sqrt(kRankTol)
-
-// Absolute round-off of x - c: |fl(x) - x| <= eps |x| per entry when x was computed as c + (small),
-// so an off-flat offset of ~1e-13 |x| (450 eps, room for n <= 64 accumulated operations) is noise.
-// This is what keeps a point on a tiny flat set far from the origin contained.
-constexpr double kOffsetRoundoff = 1e-13;
-
 // Above this reciprocal condition number (LLT estimate, accurate within a small factor) the shape
 // is comfortably full rank (l_min / l_max >> kRankTol), so the Cholesky path gives the same answer
 // as the eigendecomposition, for O(n^3 / 3) instead of ~9 n^3.
@@ -96,30 +82,39 @@ double Ellipsoid::NormalizedDistance(const VecRef& x) const {
   if (n == 0) return 0;
   const Vec offset = x - center_;
   if (!offset.allFinite()) return std::numeric_limits<double>::infinity();
+  const double resolution = kPositionResolution * std::max(center_.norm(), x.norm());
+  const double resolution_sq = resolution * resolution;
 
+  // Well-conditioned P (all eigenvalues far above the rank threshold): Cholesky of P + D^2 I.
   Eigen::LLT<Mat> llt(shape_);
   if (llt.info() == Eigen::Success && llt.rcond() > kCholeskyRcond) {
+    Mat regularized = shape_;
+    regularized.diagonal().array() += resolution_sq;
+    llt.compute(regularized);
     return llt.matrixL().solve(offset).squaredNorm();
   }
 
+  // Degenerate (or nearly so): the eigendecomposition separates range(P) from the flat
+  // directions. Eigenvalues below kRankTol l_max are zero: those directions have the resolution
+  // sqrt(kRankTol l_max) (a semi-axis that cannot be told from zero) plus the position resolution.
   Eigen::SelfAdjointEigenSolver<Mat> eig(shape_);
   if (eig.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
   const Vec& l = eig.eigenvalues();
-  const double l_max = std::max(0.0, l.maxCoeff());
-  const double range_cut = kRankTol * l_max;
+  const double range_cut = kRankTol * std::max(0.0, l.maxCoeff());
   Vec z = eig.eigenvectors().transpose() * offset;
   double distance = 0;
   for (int i = 0; i < n; ++i) {
     if (l(i) > range_cut && l(i) > 0) {
-      distance += z(i) * z(i) / l(i);
+      distance += z(i) * z(i) / (l(i) + resolution_sq);
       z(i) = 0;  // what is left in z is the off-range component
     }
   }
   const double off_range = z.stableNorm();  // no underflow for tiny offsets
-  const double scale = std::max(center_.norm(), Vec(x).norm());
-  const double allowed = kFlatTol * std::sqrt(l_max) + kOffsetRoundoff * scale;
-  if (off_range > allowed) return std::numeric_limits<double>::infinity();
-  return distance;
+  const double off_resolution = std::sqrt(range_cut + resolution_sq);
+  if (off_range == 0) return distance;
+  if (!(off_range <= off_resolution)) return std::numeric_limits<double>::infinity();
+  const double ratio = off_range / off_resolution;
+  return distance + ratio * ratio;
 }
 
 bool Ellipsoid::Contains(const VecRef& x, double tol) const {

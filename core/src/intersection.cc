@@ -15,23 +15,24 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Relative slack on the measurement set (strip half-width, ellipsoidal radius): covers the
-// round-off of the innovation d = y - C c, which is at most ~n eps (|y| + |C| |c|) (1.4e-14 for
-// n = 64); 1e-12 leaves a factor ~70. It is what keeps exactly tangent data and exact
-// measurements (r = 0) sound: the bound gets a thickness of at least ~1e-12 of the data's scale,
-// far above the round-off of the points it must contain, and far below anything a user sees.
-constexpr double kRelSlack = 1e-12;
+// round-off of the innovation d = y - C c, which is at most ~(n + 1) eps / 2 (|y| + |C| |c|)
+// (7e-15 for n = 64); 1e-13 leaves a factor ~14. Without it, data exactly tangent to E (boundary
+// noise on a boundary state) could be declared inconsistent by round-off.
+constexpr double kRelSlack = 1e-13;
 
 // Round-off of S = a^T P a (and of v^T S v): |fl(S) - S| <= n eps |a|^T |P| |a| <= n eps |a|^2 tr P
 // (Cauchy-Schwarz on a PSD P). 1e-13 ~ 450 eps covers n <= 64 with margin. It matters only when P
-// is (nearly) flat along a, where sqrt(S) is then uncertain by up to sqrt(1e-13 |a|^2 tr P).
+// is (nearly) flat along a, where sqrt(S) is then uncertain by up to sqrt(1e-13 |a|^2 tr P). It
+// widens the emptiness test only; data inside that band (nearly tangent) get a strip (or radius)
+// enlarged just enough to be consistent, which is a superset and so still sound.
 constexpr double kFlatRoundoff = 1e-13;
 
 // Relative size of the Gershgorin bound on the round-off of the shape update that is added to
-// P+: each entry of P - beta g g^T (or P - H Phi H^T) is computed with an error below
-// ~(p + 2) eps (|P_ij| + |correction_ij|); 1e-13 covers p <= 64 with margin and adds at most
-// ~2e-13 n of tr P+ (invisible, but it keeps near-degenerate updates, where the scale factor of
-// the bound is large, from rounding below the exact bound).
-constexpr double kShapeRoundoff = 1e-13;
+// P+: each entry of P - beta g g^T (or P - H Phi H^T) is computed with an error below ~4 eps
+// (|P_ij| + |correction_ij|) (two products, a difference, the scaling), plus the error that g or
+// H brings in; 1e-14 ~ 45 eps. It adds at most ~2e-14 n of tr P+, and it keeps directions in
+// which P+ is thin relative to |P| (cond(P+) above ~1e6) from rounding below the exact bound.
+constexpr double kShapeRoundoff = 1e-14;
 
 // P is treated as rank one along g = P a when tr P - |g|^2 / S <= kRankOneTol tr P. For an exactly
 // rank-one P the computed value is below ~3 n eps (4e-14 for n = 64). The bound is then
@@ -46,10 +47,15 @@ constexpr double kThinRatio = 1e-8;
 // root, and from the Fujiwara bound in well under 100 steps.
 constexpr int kMaxNewton = 100;
 
-// Range of log q explored for the ellipsoidal update around the natural scale q ~ 1 / max mu:
-// q mu_max from e^-40 (4e-18) to e^40 (2e17); beyond that the bound equals its limit to double
-// precision.
+// Range of log q explored for the ellipsoidal update around the natural scale q ~ 1 / max mu.
+// Emptiness: q mu_max from e^-40 (4e-18) to e^40 (2e17); beyond that sigma2 equals its limit to
+// double precision. The bound: q mu_max <= 1e10 at most. Generalised eigenvalues are accurate to
+// ~p eps mu_max only, so a direction with mu_i = 0 (C sees a direction in which P is flat) comes
+// out with mu_i and g_i = |P C^T v_i|^2 of round-off size; with q mu_max <= 1e10 its spurious
+// term q g_i stays ~1e-21 tr P, while an unbounded q would let it dominate. The cap costs
+// nothing but a slightly thicker set for (nearly) exact measurements (R < 1e-10 C P C^T).
 constexpr double kLogQRange = 40.0;
+constexpr double kLogMaxQMu = 23.0258509299404568;  // log(1e10)
 constexpr int kGridPoints = 25;
 // Brent's precision in log q (bits of the argument); the objective is flat at the optimum, so
 // ~1e-7 in log q changes it by ~1e-14 relative.
@@ -362,15 +368,16 @@ IntersectionStep StripIntersector::Intersect(Eigen::Ref<Vec> center, Eigen::Ref<
   const double sqrt_s = std::sqrt(s);
   const double ds = kFlatRoundoff * a.squaredNorm() * std::max(0.0, trace);
   const double flat_slack = ds > 0 ? ds / (std::sqrt(s + ds) + sqrt_s) : 0.0;
-  const double r = half_width + kRelSlack * (half_width + std::abs(y) + abs_ac + sqrt_s) +
-                   flat_slack;
+  const double r_base = half_width + kRelSlack * (half_width + std::abs(y) + abs_ac + sqrt_s);
   const double abs_d = std::abs(d);
-  if (abs_d > sqrt_s + r) {
+  if (abs_d > sqrt_s + r_base + flat_slack) {
     step.status = IntersectionStatus::kEmpty;
     return step;
   }
   // The strip contains E, or E is (negligibly) thin along a: E is the best bound.
-  if (abs_d + sqrt_s <= r || sqrt_s < kThinRatio * r || !(trace > 0)) return step;
+  if (abs_d + sqrt_s <= r_base || sqrt_s < kThinRatio * r_base || !(trace > 0)) return step;
+  // Tangent within the round-off of sqrt(S): the strip is enlarged just enough (a superset).
+  const double r = std::max(r_base, abs_d - sqrt_s + kRelSlack * (sqrt_s + r_base));
 
   StripProblem sp;
   sp.n = static_cast<int>(n);
@@ -444,6 +451,7 @@ IntersectionResult IntersectStrip(const Ellipsoid& set, const VecRef& a, double 
   const IntersectionStep step = strip.Intersect(center, shape, a, y, half_width, criterion);
   result.empty = step.status == IntersectionStatus::kEmpty;
   result.lambda = step.lambda;
+  result.exact = step.exact;
   if (step.status == IntersectionStatus::kNonFinite) {
     throw std::invalid_argument("IntersectStrip: non-finite input");
   }
@@ -533,16 +541,22 @@ bool EllipsoidalIntersector::Prepare(const VecRef& center, const MatRef& shape,
       flat_slack = std::max(flat_slack, dmu / (std::sqrt(mu_(i) + dmu) + std::sqrt(mu_(i))));
     }
   }
-  const double slack = kRelSlack * (1 + std::sqrt(e_round)) + flat_slack;
+  const double slack = kRelSlack * (1 + std::sqrt(e_round));
+  radius_slack_ = slack;
   // Radius 1 -> 1 + slack, i.e. R -> (1 + slack)^2 R: v -> v / (1 + slack).
-  const double f = 1 / (1 + slack);
+  Rescale(1 / (1 + slack));
+  band_factor_ = (1 + slack) / (1 + slack + flat_slack);
+  return mu_.allFinite() && e_.allFinite() && g_.allFinite() && std::isfinite(log_q_center_);
+}
+
+void EllipsoidalIntersector::Rescale(double f) {
   mu_ *= f * f;
   e_ *= f;
   g_ *= f * f;
   h_ *= f;
+  ct_v_ *= f;
   const double mu_max = mu_.maxCoeff();
   log_q_center_ = mu_max > 0 ? -std::log(mu_max) : 0.0;
-  return mu_.allFinite() && e_.allFinite() && g_.allFinite() && std::isfinite(log_q_center_);
 }
 
 double EllipsoidalIntersector::ScaleAt(double q) const {
@@ -604,8 +618,10 @@ double EllipsoidalIntersector::MinSigma2() const {
 double EllipsoidalIntersector::ObjectiveAt(double log_q, SetCriterion criterion) const {
   const double q = std::exp(log_q);
   const double scale = ScaleAt(q);
-  if (!(scale > 0)) return kInf;
-  if (criterion == SetCriterion::kMinTrace) return scale * (trace_ - CorrectionAt(q));
+  const double remaining = trace_ - CorrectionAt(q);
+  // A member must have N > 0 and a positive trace; anything else is round-off, not a bound.
+  if (!(scale > 0) || !(remaining > 0)) return kInf;
+  if (criterion == SetCriterion::kMinTrace) return scale * remaining;
   return n_ * std::log(scale) - LogDetTermAt(q);
 }
 
@@ -636,6 +652,51 @@ void EllipsoidalIntersector::Apply(double q, Eigen::Ref<Vec> center, Eigen::Ref<
   }
 }
 
+bool EllipsoidalIntersector::IntersectSegment(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape,
+                                              IntersectionStep& step) {
+  // P - P e_j e_j^T P / P_jj is PSD with trace tr P - |P e_j|^2 / P_jj, zero iff P is rank one.
+  Eigen::Index j = 0;
+  const double pjj = shape.diagonal().maxCoeff(&j);
+  if (!(pjj > 0) || !(trace_ > 0)) return false;
+  if (n_ > 1 && trace_ - shape.col(j).squaredNorm() / pjj > kRankOneTol * trace_) return false;
+  // E = {c + tau u : |tau| <= 1}, u = P e_j / sqrt(P_jj). In the coordinates of V (R^-1 = V V^T)
+  // the measurement set is |e - tau w|^2 <= 1 with w = V^T C u (slack included in V and e).
+  work_n_ = shape.col(j) / std::sqrt(pjj);
+  work_p_.noalias() = ct_v_.transpose() * work_n_;
+  const double ww = work_p_.squaredNorm();
+  if (!(ww > 0)) {
+    if (e_.squaredNorm() > 1) step.status = IntersectionStatus::kEmpty;
+    return true;
+  }
+  // |e - tau w|^2 = |e - tau0 w|^2 + ww (tau - tau0)^2 with tau0 = w.e / ww; the residual is
+  // computed as a vector norm (no cancellation, unlike expanding the quadratic).
+  const double tau0 = work_p_.dot(e_) / ww;
+  work_p2_ = e_ - tau0 * work_p_;
+  const double residual = work_p2_.squaredNorm();
+  if (residual > 1) {
+    step.status = IntersectionStatus::kEmpty;
+    return true;
+  }
+  const double reach = std::sqrt((1 - residual) / ww);
+  const double lo = std::max(-1.0, tau0 - reach);
+  const double hi = std::min(1.0, tau0 + reach);
+  if (lo > hi) {
+    step.status = IntersectionStatus::kEmpty;
+    return true;
+  }
+  const double half = 0.5 * (hi - lo);
+  if (!(half < 1)) return true;  // the measurement set contains the segment
+  center.noalias() += (0.5 * (lo + hi)) * work_n_;
+  const double factor = half * half;
+  for (int col = 0; col < n_; ++col) {
+    for (int row = 0; row < n_; ++row) shape(row, col) = factor * (work_n_(row) * work_n_(col));
+  }
+  step.status = center.allFinite() && shape.allFinite() ? IntersectionStatus::kUpdated
+                                                        : IntersectionStatus::kNonFinite;
+  step.exact = step.status == IntersectionStatus::kUpdated;
+  return true;
+}
+
 IntersectionStep EllipsoidalIntersector::Intersect(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape,
                                                    const MatRef& c_mat, const VecRef& y,
                                                    const MatRef& r_mat, SetCriterion criterion) {
@@ -645,12 +706,22 @@ IntersectionStep EllipsoidalIntersector::Intersect(Eigen::Ref<Vec> center, Eigen
     return step;
   }
   if (MinSigma2() < 0) {
-    step.status = IntersectionStatus::kEmpty;
+    // Tangent within the round-off of S along flat directions: enlarge the radius (a superset).
+    Rescale(band_factor_);
+    radius_slack_ = (1 + radius_slack_) / band_factor_ - 1;
+    if (MinSigma2() < 0) {
+      step.status = IntersectionStatus::kEmpty;
+      return step;
+    }
+  }
+  if (IntersectSegment(center, shape, step)) {
+    // Round-off can make the exact segment test disagree with MinSigma2 at tangency; E is sound.
+    if (step.status == IntersectionStatus::kEmpty) step.status = IntersectionStatus::kUnchanged;
     return step;
   }
   // Coarse grid in log q (the objective need not be unimodal), then Brent around the best node.
   const double lo = log_q_center_ - kLogQRange;
-  const double hi = log_q_center_ + kLogQRange;
+  const double hi = log_q_center_ + kLogMaxQMu;
   const double h = (hi - lo) / (kGridPoints - 1);
   int best_node = -1;
   double best = kInf;
@@ -700,6 +771,7 @@ IntersectionResult IntersectEllipsoidalMeasurement(const Ellipsoid& set, const M
   }
   result.empty = step.status == IntersectionStatus::kEmpty;
   result.lambda = step.lambda;
+  result.exact = step.exact;
   result.set = step.status == IntersectionStatus::kUpdated
                    ? Ellipsoid::Unchecked(std::move(center), std::move(shape))
                    : set;
@@ -720,7 +792,7 @@ IntersectionResult IntersectEllipsoids(const Ellipsoid& first, const Ellipsoid& 
   IntersectionResult result =
       IntersectEllipsoidalMeasurement(prior, identity, measured.center(), measured.shape(),
                                       criterion);
-  if (!second_definite) result.lambda = 1 - result.lambda;
+  if (!second_definite && !result.exact) result.lambda = 1 - result.lambda;
   return result;
 }
 

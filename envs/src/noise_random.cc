@@ -72,12 +72,12 @@ class VertexGenerator final : public NoiseGenerator {
       for (int i = 0; i < bound.dim(); ++i) w(i) = RandomSign(rng) * bound.half_widths()(i);
       return w;
     }
-    const Mat axes = PrincipalAxes(bound.ellipsoid_shape());
-    const int r = static_cast<int>(axes.cols());
+    const auto axes = PrincipalAxes(bound.ellipsoid_shape());
+    const int r = static_cast<int>(axes->cols());
     if (r == 0) return Vec::Zero(bound.dim());
     int pick = static_cast<int>(Uniform(rng, 0.0, r));
     if (pick >= r) pick = r - 1;
-    return RandomSign(rng) * axes.col(pick);
+    return RandomSign(rng) * axes->col(pick);
   }
   bool initial_on_boundary() const override { return true; }
 };

@@ -99,8 +99,8 @@ Mat TruncatedGaussianCovariance(const NoiseBound& bound, double sigma) {
   }
   const int r = envs_internal::WhitenedDim(bound);
   if (r == 0) return Mat::Zero(bound.dim(), bound.dim());
-  const Mat axes = envs_internal::PrincipalAxes(bound.ellipsoid_shape());
-  return second_moment_per_axis(r) * axes * axes.transpose();
+  const auto axes = envs_internal::PrincipalAxes(bound.ellipsoid_shape());
+  return second_moment_per_axis(r) * *axes * axes->transpose();
 }
 
 namespace envs_internal {

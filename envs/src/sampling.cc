@@ -8,7 +8,7 @@ namespace {
 
 struct CachedAxes {
   Mat shape;
-  Mat axes;
+  std::shared_ptr<const Mat> axes;
 };
 
 // Process and observation bounds alternate within a trial, and a thread may interleave a few
@@ -35,30 +35,30 @@ Mat ComputeAxes(const MatRef& shape) {
 
 }  // namespace
 
-Mat PrincipalAxes(const MatRef& shape) {
+std::shared_ptr<const Mat> PrincipalAxes(const MatRef& shape) {
   thread_local std::array<CachedAxes, kCacheSize> cache;
   thread_local int next = 0;
   for (const CachedAxes& entry : cache) {
-    if (entry.shape.rows() == shape.rows() && entry.shape.cols() == shape.cols() &&
-        entry.shape == shape && entry.axes.rows() == shape.rows()) {
+    if (entry.axes && entry.shape.rows() == shape.rows() && entry.shape.cols() == shape.cols() &&
+        entry.shape == shape) {
       return entry.axes;
     }
   }
   CachedAxes& slot = cache[static_cast<std::size_t>(next)];
   next = (next + 1) % kCacheSize;
   slot.shape = shape;
-  slot.axes = ComputeAxes(shape);
+  slot.axes = std::make_shared<const Mat>(ComputeAxes(shape));
   return slot.axes;
 }
 
 int WhitenedDim(const NoiseBound& bound) {
   if (bound.is_box()) return bound.dim();
-  return static_cast<int>(PrincipalAxes(bound.ellipsoid_shape()).cols());
+  return static_cast<int>(PrincipalAxes(bound.ellipsoid_shape())->cols());
 }
 
 Vec FromWhitened(const NoiseBound& bound, const VecRef& z) {
   if (bound.is_box()) return bound.half_widths().cwiseProduct(z);
-  return PrincipalAxes(bound.ellipsoid_shape()) * z;
+  return *PrincipalAxes(bound.ellipsoid_shape()) * z;
 }
 
 Vec AnchorPoint(const NoiseBound& bound) {
@@ -68,21 +68,21 @@ Vec AnchorPoint(const NoiseBound& bound) {
   const double norm2 = q_ones.sum();  // 1^T Q 1
   const double scale = q.size() == 0 ? 0.0 : q.cwiseAbs().maxCoeff();
   if (norm2 > kRankTol * scale * static_cast<double>(q.rows())) return q_ones / std::sqrt(norm2);
-  const Mat axes = PrincipalAxes(q);
-  if (axes.cols() == 0) return Vec::Zero(bound.dim());
-  return axes.col(0);
+  const auto axes = PrincipalAxes(q);
+  if (axes->cols() == 0) return Vec::Zero(bound.dim());
+  return axes->col(0);
 }
 
 Vec SampleInEllipsoid(const Ellipsoid& set, Rng& rng) {
-  const Mat axes = PrincipalAxes(set.shape());
-  if (axes.cols() == 0) return set.center();
-  return set.center() + axes * UniformInBall(rng, static_cast<int>(axes.cols()));
+  const auto axes = PrincipalAxes(set.shape());
+  if (axes->cols() == 0) return set.center();
+  return set.center() + *axes * UniformInBall(rng, static_cast<int>(axes->cols()));
 }
 
 Vec SampleOnEllipsoidBoundary(const Ellipsoid& set, Rng& rng) {
-  const Mat axes = PrincipalAxes(set.shape());
-  if (axes.cols() == 0) return set.center();
-  return set.center() + axes * UniformOnSphere(rng, static_cast<int>(axes.cols()));
+  const auto axes = PrincipalAxes(set.shape());
+  if (axes->cols() == 0) return set.center();
+  return set.center() + *axes * UniformOnSphere(rng, static_cast<int>(axes->cols()));
 }
 
 }  // namespace bb::envs_internal

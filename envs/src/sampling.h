@@ -1,6 +1,8 @@
 // Sampling helpers shared by the noise generators and the simulator (private to envs).
 #pragma once
 
+#include <memory>
+
 #include "bb/core/ellipsoid.h"
 #include "bb/core/linalg.h"
 #include "bb/core/noise_bound.h"
@@ -14,8 +16,9 @@ namespace bb::envs_internal {
 //
 // Eigen decompositions are cached per thread (the last few shapes, compared by value), because
 // generators are called once per step with the same two bounds; the cache makes the result
-// independent of which thread asks and keeps the per-sample cost O(d^2).
-Mat PrincipalAxes(const MatRef& shape);
+// independent of which thread asks and keeps the per-sample cost O(d^2). The returned matrix stays
+// valid after it leaves the cache.
+std::shared_ptr<const Mat> PrincipalAxes(const MatRef& shape);
 
 // Whitened coordinates of a noise bound: w = Map(z) maps the unit cube [-1, 1]^d (box, d = dim)
 // or the unit ball in R^r (ellipsoid, r = rank) onto the bound, gauge(Map(z)) = |z|_inf (box) or

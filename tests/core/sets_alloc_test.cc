@@ -16,7 +16,7 @@ TEST(SetsAllocation, HotPathOperationsDoNotAllocate) {
     const Mat f = testing::RandomFactor(rng, n, testing::ShapeKind::kFull, 1.0);
     const Mat prior = f * f.transpose() + Mat::Identity(n, n);
     const Mat c_mat = testing::RandomGaussian(rng, p, n);
-    const Mat r_mat = Mat::Identity(p, p);
+    const Mat r_mat = 0.01 * Mat::Identity(p, p);
     const Vec a = testing::RandomGaussian(rng, n, 1);
     const Vec y = c_mat * testing::RandomGaussian(rng, n, 1) * 0.1;
     const Vec g = testing::RandomGaussian(rng, n, 1);
@@ -36,8 +36,11 @@ TEST(SetsAllocation, HotPathOperationsDoNotAllocate) {
         builder.AddSegment(g);
         for (int i = 0; i < n; ++i) builder.AddAxisSegment(i, 0.1 * (i + 1));
         builder.Finish(criterion, out);
-        shape = out / (1 + out.trace());
-        updated += strip.Intersect(center, shape, a, 0.01, 0.5, criterion).status ==
+        shape = out / out.trace();
+        center.setZero();
+        // A strip through the middle and an offset measurement: both cut the set.
+        const double spread = std::sqrt(a.dot(shape * a));
+        updated += strip.Intersect(center, shape, a, 0.3 * spread, 0.2 * spread, criterion).status ==
                            IntersectionStatus::kUpdated
                        ? 1
                        : 0;

@@ -350,11 +350,11 @@ TEST(TruncatedGaussianTest, SampleCovarianceMatchesTheFormula) {
 }
 
 TEST(TruncatedGaussianTest, WideGaussianInHighDimensionUsesTheRejectionBranch) {
-  // d = 200, sigma = 10: P(chi2_200 <= 0.01) underflows, so the radius comes from the rejection
-  // branch. Check E|w|^2 = tr Cov.
-  const int d = 200;
+  // d = 100, sigma = 200: P(chi2_100 <= 1 / sigma^2) ~ 1e-310 underflows, so the radius comes
+  // from the rejection branch. Check E|w|^2 = tr Cov.
+  const int d = 100;
   const NoiseBound ball = NoiseBound::MakeEllipsoid(Mat::Identity(d, d));
-  const auto generator = MakeNoiseGenerator("truncated-gaussian", {{"sigma", "10"}});
+  const auto generator = MakeNoiseGenerator("truncated-gaussian", {{"sigma", "200"}});
   Rng rng = MakeRng(31, {});
   const int count = 2000;
   double sum = 0;
@@ -367,7 +367,7 @@ TEST(TruncatedGaussianTest, WideGaussianInHighDimensionUsesTheRejectionBranch) {
   }
   const double mean = sum / count;
   const double se = std::sqrt((sum2 / count - mean * mean) / count);
-  EXPECT_NEAR(mean, TruncatedGaussianCovariance(ball, 10).trace(), kSigmas * se);
+  EXPECT_NEAR(mean, TruncatedGaussianCovariance(ball, 200).trace(), kSigmas * se);
 }
 
 TEST(NoiseGeneratorsTest, UnknownGeneratorListsTheValidOnes) {

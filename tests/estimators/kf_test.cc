@@ -21,33 +21,8 @@
 #include "bb/estimators/registry.h"
 #include "support/alloc_counter.h"
 
-// Eigen allocates matrix storage with std::malloc, not operator new, so the operator-new counter
-// of support/alloc_counter.h does not see an Eigen temporary. This test therefore also counts
-// malloc calls on this thread, by interposing malloc (glibc: forward to __libc_malloc). Weak, so a
-// counter that support/ may add later takes precedence at link time. Not under AddressSanitizer,
-// which owns malloc (there only operator new is counted).
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
-#define BB_KF_TEST_COUNTS_MALLOC 1
-namespace {
-thread_local std::int64_t g_malloc_calls = 0;
-}  // namespace
-extern "C" void* __libc_malloc(std::size_t size) noexcept;
-extern "C" __attribute__((weak)) void* malloc(std::size_t size) noexcept {
-  ++g_malloc_calls;
-  return __libc_malloc(size);
-}
-#endif
-
 namespace bb {
 namespace {
-
-std::int64_t MallocCalls() {
-#ifdef BB_KF_TEST_COUNTS_MALLOC
-  return g_malloc_calls;
-#else
-  return 0;
-#endif
-}
 
 // The filter and the textbook reference do the same O(n^3) arithmetic in a different order
 // (in-place Cholesky solves vs an explicit inverse); over 60 steps of a stable model they agree
@@ -267,10 +242,8 @@ TEST(KalmanFilterTest, NoHeapAllocationPerStep) {
       auto kf = KfRegistry().Create("kf", scenario->model(), {{"update", form}});
       const Ellipsoid initial = scenario->model().initial_set;
       std::int64_t allocations = 0;
-      std::int64_t mallocs = 0;
       {
         testing::AllocationScope scope;
-        const std::int64_t mallocs_before = MallocCalls();
         kf->Reset(initial);
         for (int t = 0; t < traj.steps(); ++t) {
           if (t % 5 == 3) {
@@ -281,10 +254,9 @@ TEST(KalmanFilterTest, NoHeapAllocationPerStep) {
           kf->Predict(traj.inputs.col(t));
         }
         allocations = scope.count();
-        mallocs = MallocCalls() - mallocs_before;
       }
-      EXPECT_EQ(allocations, 0) << "operator new, n=" << n << " " << form;
-      EXPECT_EQ(mallocs, 0) << "malloc, n=" << n << " " << form;
+      // Counts operator new and malloc (Eigen's allocator), see support/alloc_counter.h.
+      EXPECT_EQ(allocations, 0) << "n=" << n << " " << form;
     }
   }
 }

@@ -1,30 +1,91 @@
+// Counting allocations: both operator new and the C allocation functions are interposed, because
+// Eigen takes matrix storage from std::malloc (Eigen::internal::aligned_malloc), not from operator
+// new; counting operator new alone would let every Eigen temporary through unnoticed.
+//
+// glibc exports its allocator as __libc_malloc & co., so the interposed functions count and
+// forward. Under AddressSanitizer the sanitizer owns malloc, so there only operator new is counted
+// (the Release test run is the one that checks the contract fully).
 #include "support/alloc_counter.h"
 
+#include <cstddef>
+#include <cerrno>
 #include <cstdlib>
 #include <new>
 
 namespace {
 thread_local std::int64_t g_allocations = 0;
+}  // namespace
 
-void* CountedAlloc(std::size_t size) {
+namespace bb::testing {
+std::int64_t AllocationCount() { return g_allocations; }
+}  // namespace bb::testing
+
+#if defined(__SANITIZE_ADDRESS__)
+#define BB_COUNT_MALLOC 0
+#else
+#define BB_COUNT_MALLOC 1
+#endif
+
+#if BB_COUNT_MALLOC
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* ptr, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+
+void* malloc(std::size_t size) {
   ++g_allocations;
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  ++g_allocations;
+  return __libc_calloc(count, size);
+}
+void* realloc(void* ptr, std::size_t size) {
+  ++g_allocations;
+  return __libc_realloc(ptr, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  ++g_allocations;
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  ++g_allocations;
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  ++g_allocations;
+  void* p = __libc_memalign(alignment, size);
+  if (p == nullptr) return ENOMEM;
+  *out = p;
+  return 0;
+}
+}  // extern "C"
+#endif
+
+namespace {
+
+// operator new goes through the C allocator; with malloc interposed, that already counts once.
+void* CountedAlloc(std::size_t size) {
+#if !BB_COUNT_MALLOC
+  ++g_allocations;
+#endif
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
 
 void* CountedAlignedAlloc(std::size_t size, std::align_val_t align) {
+#if !BB_COUNT_MALLOC
   ++g_allocations;
+#endif
   const auto alignment = static_cast<std::size_t>(align);
   // aligned_alloc wants a size that is a multiple of the alignment.
   const std::size_t rounded = (size + alignment - 1) / alignment * alignment;
   if (void* p = std::aligned_alloc(alignment, rounded == 0 ? alignment : rounded)) return p;
   throw std::bad_alloc();
 }
-}  // namespace
 
-namespace bb::testing {
-std::int64_t AllocationCount() { return g_allocations; }
-}  // namespace bb::testing
+}  // namespace
 
 void* operator new(std::size_t size) { return CountedAlloc(size); }
 void* operator new[](std::size_t size) { return CountedAlloc(size); }

@@ -1,5 +1,6 @@
 // Counts heap allocations on the current thread, to check the "no allocation per step" contract.
-// Linking bb_test_alloc replaces the global operator new for the whole test executable.
+// Linking bb_test_alloc interposes operator new and malloc & co. (Eigen allocates with malloc) for
+// the whole test executable; under AddressSanitizer only operator new is counted.
 #pragma once
 
 #include <cstdint>

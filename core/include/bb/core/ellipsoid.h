@@ -23,6 +23,16 @@ inline constexpr double kContainmentTol = 1e-9;
 // are treated as zero (the direction is outside range(P)).
 inline constexpr double kRankTol = 1e-12;
 
+// Position resolution of NormalizedDistance, relative to max(|c|, |x|). Points and centres come
+// out of sums and products with a round-off of up to ~1e-13 |x| (450 ulps). For a set whose
+// semi-axis h is not much larger than that (a tangent intersection, an exact measurement, a
+// point), such an error alone would move the distance of a boundary point by ~2e-13 |x| / h,
+// i.e. far beyond kContainmentTol. NormalizedDistance therefore measures with P + D^2 I,
+// D = kPositionResolution max(|c|, |x|): by Cauchy-Schwarz a point within e of the set then has a
+// distance <= 1 + (e / D)^2, below 1 + 1e-9 for e <= 3e-13 |x|; the distance of a boundary point
+// of a set with semi-axes h changes by a relative (D / h)^2 at most (1e-8 for h = 1e-4 |x|).
+inline constexpr double kPositionResolution = 1e-8;
+
 class Ellipsoid {
  public:
   Ellipsoid() = default;
@@ -51,6 +61,10 @@ class Ellipsoid {
   double Support(const VecRef& direction) const;
   // (x - c)^T P^+ (x - c) with the pseudo-inverse on range(P); +infinity when x - c has a
   // component outside range(P) larger than the rank tolerance allows. 1 on the boundary.
+  // Precisely: with D = kPositionResolution max(|c|, |x|) and the eigenvalues l_i of P, the sum of
+  // z_i^2 / (l_i + D^2) over the range (l_i > kRankTol l_max), plus |z_off|^2 / (kRankTol l_max + D^2)
+  // for the off-range part z_off, which gives +infinity when that term exceeds 1 (the point is
+  // off the flat by more than its resolution sqrt(kRankTol) sqrt(l_max) = 1e-6 sqrt(l_max)).
   double NormalizedDistance(const VecRef& x) const;
   // NormalizedDistance(x) <= 1 + tol.
   bool Contains(const VecRef& x, double tol = kContainmentTol) const;

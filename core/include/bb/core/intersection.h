@@ -14,12 +14,13 @@
 //
 // Round-off. Every function here works with a slightly enlarged measurement set (a sound
 // enlargement): the strip half-width r becomes r + slack and the ellipsoidal radius 1 becomes
-// 1 + slack, where the slack covers the round-off of the innovation d (relative 1e-12 of
-// |y| + |C| |c|, ~4500 ulps, room for n <= 64 accumulated operations) and of S for directions in
-// which P is (nearly) flat. Data that are exactly tangent to E, or that sit exactly on an edge of
-// the bound, thus give a thin set instead of a spurious "empty", and exact measurements (r = 0)
-// are handled as very thin strips. The rounding of the shape update itself is covered by adding
-// its Gershgorin bound (relative 1e-13) to P+.
+// 1 + slack, where the slack covers the round-off of the innovation d (1e-13 of |y| + |C| |c|,
+// ~450 ulps, room for n <= 64 accumulated operations). The emptiness test also allows for the
+// round-off of S along directions in which P is (nearly) flat (1e-13 |a|^2 tr P); data within
+// that band get the measurement set enlarged just enough to be consistent. Data exactly tangent
+// to E thus give a thin set instead of a spurious "empty", and exact measurements (r = 0) are
+// very thin strips. The round-off of the shape update itself is covered by adding its Gershgorin
+// bound (relative 1e-14) to P+.
 #pragma once
 
 #include <string_view>
@@ -125,6 +126,8 @@ class EllipsoidalIntersector {
   double LogDetRatioAt(double lambda) const;
   // The minimum of sigma2 over lambda in [0, 1) (negative iff the sets are disjoint).
   double MinSigma2() const;
+  // The relative enlargement of the measurement radius applied by Prepare (R -> (1 + s)^2 R).
+  double radius_slack() const { return radius_slack_; }
 
  private:
   double ScaleAt(double q) const;       // N(q)
@@ -132,6 +135,8 @@ class EllipsoidalIntersector {
   double LogDetTermAt(double q) const;  // sum_i log(1 + q mu_i)
   double ObjectiveAt(double log_q, SetCriterion criterion) const;
   void Apply(double q, Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape);
+  // Scales the measurement radius by 1 / f (R -> R / f^2) in the prepared quantities.
+  void Rescale(double f);
   // The exact intersection when P is rank one; false if P is not (then nothing is changed).
   bool IntersectSegment(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, IntersectionStep& step);
 
@@ -139,6 +144,8 @@ class EllipsoidalIntersector {
   int p_;
   double trace_ = 0;
   double log_q_center_ = 0;  // -log(max mu), the natural scale of q
+  double band_factor_ = 1;   // Rescale factor that adds the flat-direction slack of S
+  double radius_slack_ = 0;
   Vec d_;                    // innovation y - C c
   Mat cp_;                   // C P (p x n)
   Mat s_;                    // C P C^T, then the transformed L^-1 S L^-T
