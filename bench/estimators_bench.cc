@@ -1,6 +1,7 @@
-// Per-step cost (Update with y_t, then Predict with u_t) of each registered estimator on the
-// random-stable scenario, over state dimensions. Names: "step/<estimator>/n:<n>", parsed by main.cc
-// to report the ratio targets of docs/benchmarks.md.
+// Per-step cost (Update with y_t, then Predict with u_t) of each estimator on the random-stable
+// scenario, over state dimensions, with box and with ellipsoidal noise bounds. Names:
+// "step/<estimator>/<bounds>/n:<n>", parsed by main.cc to report the ratio targets of
+// docs/benchmarks.md.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
@@ -26,12 +27,13 @@ struct StepFixture {
   std::unique_ptr<Estimator> estimator;
 };
 
-StepFixture MakeFixture(const std::string& estimator, int n) {
+StepFixture MakeFixture(const std::string& estimator, const std::string& bounds, int n) {
   StepFixture f;
   const int p = n / 2 > 0 ? n / 2 : 1;
   f.scenario = MakeScenario("random-stable", {{"state_dim", std::to_string(n)},
                                               {"input_dim", "1"},
                                               {"obs_dim", std::to_string(p)},
+                                              {"noise_shape", bounds},
                                               {"seed", "7"}});
   auto noise = MakeNoiseGenerator("uniform", {});
   Rng rng = MakeRng(2024, {static_cast<std::uint64_t>(n)});
@@ -42,9 +44,10 @@ StepFixture MakeFixture(const std::string& estimator, int n) {
   return f;
 }
 
-void BM_EstimatorStep(benchmark::State& state, const std::string& estimator) {
+void BM_EstimatorStep(benchmark::State& state, const std::string& estimator,
+                      const std::string& bounds) {
   const int n = static_cast<int>(state.range(0));
-  StepFixture f = MakeFixture(estimator, n);
+  StepFixture f = MakeFixture(estimator, bounds, n);
   const Ellipsoid& initial = f.scenario->model().initial_set;
   f.estimator->Reset(initial);
   int t = 0;
@@ -62,11 +65,14 @@ void BM_EstimatorStep(benchmark::State& state, const std::string& estimator) {
 }
 
 int RegisterStepBenchmarks() {
-  for (const std::string name : {"kf", "sm-ellipsoid"}) {
-    auto* b = benchmark::RegisterBenchmark(fmt::format("step/{}", name).c_str(),
-                                           [name](benchmark::State& s) { BM_EstimatorStep(s, name); });
-    b->ArgName("n");
-    for (int n : {2, 4, 8, 16, 32, 64}) b->Arg(n);
+  for (const std::string bounds : {"box", "ellipsoid"}) {
+    for (const std::string name : {"kf", "sm-ellipsoid"}) {
+      auto* b = benchmark::RegisterBenchmark(
+          fmt::format("step/{}/{}", name, bounds).c_str(),
+          [name, bounds](benchmark::State& s) { BM_EstimatorStep(s, name, bounds); });
+      b->ArgName("n");
+      for (int n : {2, 4, 8, 16, 32, 64}) b->Arg(n);
+    }
   }
   return 0;
 }

@@ -6,7 +6,8 @@
 #include <fmt/format.h>
 
 #include <cstring>
-#include <map>
+#include <algorithm>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -18,14 +19,15 @@ class CollectingReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& run : runs) {
       if (run.run_type != Run::RT_Iteration || run.error_occurred) continue;
-      cpu_ns_[run.benchmark_name()] = run.GetAdjustedCPUTime();  // default unit is ns
+      cpu_ns_.emplace_back(run.benchmark_name(), run.GetAdjustedCPUTime());  // unit: ns
     }
     ConsoleReporter::ReportRuns(runs);
   }
-  const std::map<std::string, double>& cpu_ns() const { return cpu_ns_; }
+  // In the order the benchmarks ran (registration order: by size).
+  const std::vector<std::pair<std::string, double>>& cpu_ns() const { return cpu_ns_; }
 
  private:
-  std::map<std::string, double> cpu_ns_;
+  std::vector<std::pair<std::string, double>> cpu_ns_;
 };
 
 struct RatioTarget {
@@ -40,14 +42,15 @@ const std::vector<RatioTarget> kTargets = {
 };
 
 // Prints every numerator/denominator pair that share the same argument suffix ("/n:8").
-int ReportRatios(const std::map<std::string, double>& ns) {
+int ReportRatios(const std::vector<std::pair<std::string, double>>& ns) {
   int missed = 0;
   std::printf("\nSpeed targets (ratios of CPU time measured in this run):\n");
   for (const RatioTarget& target : kTargets) {
     for (const auto& [name, num_ns] : ns) {
       if (name.rfind(target.numerator + "/", 0) != 0) continue;
       const std::string suffix = name.substr(target.numerator.size());
-      auto den = ns.find(target.denominator + suffix);
+      const std::string den_name = target.denominator + suffix;
+      auto den = std::find_if(ns.begin(), ns.end(), [&](const auto& e) { return e.first == den_name; });
       if (den == ns.end() || den->second <= 0) continue;
       const double ratio = num_ns / den->second;
       const bool ok = ratio <= target.max_ratio;

@@ -48,14 +48,22 @@ constexpr double kThinRatio = 1e-8;
 constexpr int kMaxNewton = 100;
 
 // Range of log q explored for the ellipsoidal update around the natural scale q ~ 1 / max mu.
-// Emptiness: q mu_max from e^-40 (4e-18) to e^40 (2e17); beyond that sigma2 equals its limit to
-// double precision. The bound: q mu_max <= 1e10 at most. Generalised eigenvalues are accurate to
-// ~p eps mu_max only, so a direction with mu_i = 0 (C sees a direction in which P is flat) comes
-// out with mu_i and g_i = |P C^T v_i|^2 of round-off size; with q mu_max <= 1e10 its spurious
-// term q g_i stays ~1e-21 tr P, while an unbounded q would let it dominate. The cap costs
-// nothing but a slightly thicker set for (nearly) exact measurements (R < 1e-10 C P C^T).
+// Emptiness: q mu_max from e^-40 (4e-18) to e^40 (2e17), beyond which sigma2 equals its limit to
+// double precision. The bound: q mu_max <= 1e12 at most, for two reasons. (1) Its shape
+// N (P - H Phi H^T) subtracts from P a correction that, for q mu_i >> 1, leaves ~1 / (q mu_i) of P
+// along the measured directions; with round-off ~eps |P| per entry that residue must stay above
+// ~1e-12 |P| to mean anything. (2) Generalised eigenvalues are accurate to ~p eps mu_max only, so
+// a direction with mu_i = 0 (C sees a direction in which P is flat) comes out with mu_i and
+// g_i = |P C^T v_i|^2 of round-off size (~eps^2 mu_max tr P); its spurious term g_i q / (1 + q mu_i)
+// must stay negligible, which it does (~1e-20 tr P) for q mu_max <= 1e12. Beyond that a
+// measurement is exact to working precision anyway.
 constexpr double kLogQRange = 40.0;
-constexpr double kLogMaxQMu = 23.0258509299404568;  // log(1e10)
+constexpr double kLogMaxQMu = 27.631021115928547;  // log(1e12)
+// The trace objective N (tr P - correction) is trusted only while tr P - correction exceeds this
+// fraction of tr P + correction (~4500 eps): below that it is round-off, not a bound.
+constexpr double kCancelTol = 1e-12;
+
+
 constexpr int kGridPoints = 25;
 // Brent's precision in log q (bits of the argument); the objective is flat at the optimum, so
 // ~1e-7 in log q changes it by ~1e-14 relative.
@@ -479,6 +487,8 @@ EllipsoidalIntersector::EllipsoidalIntersector(int n, int p)
       work_p_(p),
       work_p2_(p),
       work_n_(n),
+      saved_center_(n),
+      saved_shape_(n, n),
       ct_v_(n, p),
       h_(n, p) {
   if (n < 0 || p < 1) {
@@ -546,6 +556,7 @@ bool EllipsoidalIntersector::Prepare(const VecRef& center, const MatRef& shape,
   // Radius 1 -> 1 + slack, i.e. R -> (1 + slack)^2 R: v -> v / (1 + slack).
   Rescale(1 / (1 + slack));
   band_factor_ = (1 + slack) / (1 + slack + flat_slack);
+
   return mu_.allFinite() && e_.allFinite() && g_.allFinite() && std::isfinite(log_q_center_);
 }
 
@@ -561,19 +572,25 @@ void EllipsoidalIntersector::Rescale(double f) {
 
 double EllipsoidalIntersector::ScaleAt(double q) const {
   double sum = 0;
-  for (int i = 0; i < p_; ++i) sum += e_(i) * e_(i) / (1 + q * mu_(i));
+  for (int i = 0; i < p_; ++i) {
+    sum += e_(i) * e_(i) / (1 + q * mu_(i));
+  }
   return 1 + q * (1 - sum);
 }
 
 double EllipsoidalIntersector::CorrectionAt(double q) const {
   double sum = 0;
-  for (int i = 0; i < p_; ++i) sum += g_(i) * q / (1 + q * mu_(i));
+  for (int i = 0; i < p_; ++i) {
+    sum += g_(i) * q / (1 + q * mu_(i));
+  }
   return sum;
 }
 
 double EllipsoidalIntersector::LogDetTermAt(double q) const {
   double sum = 0;
-  for (int i = 0; i < p_; ++i) sum += std::log1p(q * mu_(i));
+  for (int i = 0; i < p_; ++i) {
+    sum += std::log1p(q * mu_(i));
+  }
   return sum;
 }
 
@@ -618,15 +635,17 @@ double EllipsoidalIntersector::MinSigma2() const {
 double EllipsoidalIntersector::ObjectiveAt(double log_q, SetCriterion criterion) const {
   const double q = std::exp(log_q);
   const double scale = ScaleAt(q);
-  const double remaining = trace_ - CorrectionAt(q);
-  // A member must have N > 0 and a positive trace; anything else is round-off, not a bound.
-  if (!(scale > 0) || !(remaining > 0)) return kInf;
+  const double correction = CorrectionAt(q);
+  const double remaining = trace_ - correction;
+  // A member must have N > 0 and a positive trace above round-off (see kCancelTol).
+  if (!(scale > 0) || !(remaining > kCancelTol * (trace_ + correction))) return kInf;
   if (criterion == SetCriterion::kMinTrace) return scale * remaining;
   return n_ * std::log(scale) - LogDetTermAt(q);
 }
 
 void EllipsoidalIntersector::Apply(double q, Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape) {
   const double scale = ScaleAt(q);
+  scale_check_ = scale;
   for (int i = 0; i < p_; ++i) {
     phi_(i) = q / (1 + q * mu_(i));
     work_p_(i) = phi_(i) * e_(i);
@@ -748,10 +767,23 @@ IntersectionStep EllipsoidalIntersector::Intersect(Eigen::Ref<Vec> center, Eigen
   const double margin = criterion == SetCriterion::kMinTrace ? 1e-15 * std::abs(trace_) : 1e-15;
   if (!(value < at_zero - margin)) return step;
   const double q = std::exp(log_q);
+  saved_center_ = center;
+  saved_shape_ = shape;
   Apply(q, center, shape);
   if (!center.allFinite() || !shape.allFinite()) {
+    center = saved_center_;
+    shape = saved_shape_;
     step.status = IntersectionStatus::kNonFinite;
     return step;
+  }
+  // In exact arithmetic P+ is PSD; a negative diagonal entry beyond round-off means the
+  // eigendecomposition was too inaccurate for this data, and E itself is the sound answer.
+  for (int i = 0; i < n_; ++i) {
+    if (shape(i, i) < -kShapeRoundoff * scale_check_ * trace_) {
+      center = saved_center_;
+      shape = saved_shape_;
+      return step;
+    }
   }
   step.status = IntersectionStatus::kUpdated;
   step.lambda = q / (1 + q);

@@ -131,7 +131,7 @@ std::string ParamSpec::Describe() const {
     case ParamType::kBool: range = "true|false"; break;
     case ParamType::kChoice: range = Join(choices, "|"); break;
   }
-  return fmt::format("{:<20} {:<7} {:<10} {:<24} {}", name, TypeName(type), default_value, range,
+  return fmt::format("{:<24} {:<7} {:<10} {:<24} {}", name, TypeName(type), default_value, range,
                      help);
 }
 

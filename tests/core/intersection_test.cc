@@ -37,7 +37,8 @@ using Member = MemberT<double>;
 
 template <typename Scalar = double>
 MemberT<Scalar> DirectMember(const Vec& c_in, const Mat& p_in, const Mat& cm_in, const Vec& y_in,
-                             const Mat& r_in, double lambda_in, bool buggy = false) {
+                             const Mat& r_in, double lambda_in, bool buggy = false,
+                             bool completing_square = false) {
   using V = typename MemberT<Scalar>::V;
   using M = typename MemberT<Scalar>::M;
   const V c = c_in.cast<Scalar>(), y = y_in.cast<Scalar>();
@@ -52,7 +53,22 @@ MemberT<Scalar> DirectMember(const Vec& c_in, const Mat& p_in, const Mat& cm_in,
   MemberT<Scalar> m;
   m.center = c + k * d;
   m.sigma2 = 1 - d.dot(w_inv * d);
-  if (n == 1 && p(0, 0) > 0) {
+  const Eigen::LLT<M> p_llt(p);
+  if (completing_square && p_llt.info() == Eigen::Success) {
+    // The family set before completing the square: q(x) = (1 - l)(x - c)^T P^-1 (x - c) +
+    // l (y - C x)^T R^-1 (y - C x) <= 1, i.e. E(x*, (1 - q(x*)) M^-1) with M = (1 - l) P^-1 +
+    // l C^T R^-1 C and x* its minimiser. q(x*) is a sum of squares and first-order insensitive
+    // to an error in x*, so this stays accurate where W = S / (1 - l) + R / l is nearly singular.
+    const M p_inv = p_llt.solve(M::Identity(n, n));
+    const M r_inv = r.ldlt().solve(M::Identity(r.rows(), r.cols()));
+    const M info = (1 - lambda) * p_inv + lambda * cm.transpose() * r_inv * cm;
+    const Eigen::LDLT<M> info_ldlt(info);
+    const V x_star = info_ldlt.solve((1 - lambda) * p_inv * c + lambda * cm.transpose() * r_inv * y);
+    const V dx = x_star - c, dy = y - cm * x_star;
+    m.center = x_star;
+    m.sigma2 = 1 - ((1 - lambda) * dx.dot(p_inv * dx) + lambda * dy.dot(r_inv * dy));
+    m.shape = m.sigma2 * info_ldlt.solve(M::Identity(n, n));
+  } else if (n == 1 && p(0, 0) > 0) {
     const Scalar info = (1 - lambda) / p(0, 0) + lambda * (cm.transpose() * r.ldlt().solve(cm))(0, 0);
     m.shape = M::Constant(1, 1, m.sigma2 / info);
   } else {
@@ -528,11 +544,6 @@ TEST(EllipsoidalIntersection, ContainsEveryPointOfTheTrueIntersection) {
           IntersectEllipsoidalMeasurement(e, ec.c_mat, ec.y, ec.r_mat, criterion);
       ASSERT_FALSE(result.empty) << "trial " << trial;
       for (const Vec& x : points) {
-        if (getenv("BBDBG") && !InSet(result.set, x)) {
-          std::cerr.precision(17);
-          std::cerr << "exact " << result.exact << " lambda " << result.lambda << "\nP=\n" << e.shape() << "\nc=" << e.center().transpose() << "\nC=\n" << ec.c_mat << "\nR=\n" << ec.r_mat << "\ny=" << ec.y.transpose() << "\nx=" << x.transpose() << "\nres c=" << result.set.center().transpose() << "\nres P=\n" << result.set.shape() << "\n";
-          break;
-        }
         EXPECT_TRUE(InSet(result.set, x))
             << "trial " << trial << " " << testing::ShapeKindName(kind) << " n=" << n
             << " p=" << p << " scale=" << scale << " " << ToString(criterion);
@@ -560,7 +571,8 @@ TEST(EllipsoidalIntersection, TwoEllipsoids) {
     ASSERT_FALSE(result.empty);
     EXPECT_TRUE(InSet(result.set, x0));
     const Eigen::LLT<Mat> llt2(second.shape());
-    const Eigen::FullPivLU<Mat> lu1(first.factor);
+    // Eigen's FullPivLU does not accept an n x 0 matrix (the zero shape).
+    const Eigen::FullPivLU<Mat> lu1(first.factor.cols() == n ? first.factor : Mat::Identity(n, n));
     const bool first_invertible = first.factor.cols() == n && lu1.rank() == n;
     for (int i = 0; i < 200; ++i) {
       const Vec x = testing::BoundaryPoint(rng, first);
@@ -627,17 +639,25 @@ TEST(EllipsoidalIntersection, OptimumBeatsABruteForceScanOverLambda) {
       auto objective = [&](const Mat& shape) {
         return criterion == SetCriterion::kMinTrace ? shape.trace() : LogDet(shape);
       };
+      // In long double and in the completed-square form: with p > n, W = S / (1 - l) + R / l is
+      // nearly singular as l -> 1 and sigma2 from W is off by far more than the tolerance.
+      using LongMat = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
       double scan = objective(e.shape());
       for (double lambda : grid) {
-        const Member m = DirectMember(e.center(), e.shape(), ec.c_mat, ec.y, ec.r_mat, lambda);
-        if (!(m.sigma2 > 0) || !(Eigen::LDLT<Mat>(m.shape).vectorD().minCoeff() > 0)) continue;
-        scan = std::min(scan, objective(m.shape));
+        const auto m = DirectMember<long double>(e.center(), e.shape(), ec.c_mat, ec.y,
+                                                 ec.r_mat, lambda, false, true);
+        const Eigen::LDLT<LongMat> ldlt(m.shape);
+        if (!(m.sigma2 > 0) || !(ldlt.vectorD().minCoeff() > 0)) continue;
+        const double value = criterion == SetCriterion::kMinTrace
+                                 ? static_cast<double>(m.shape.trace())
+                                 : static_cast<double>(ldlt.vectorD().array().log().sum());
+        scan = std::min(scan, value);
       }
       const IntersectionResult result =
           IntersectEllipsoidalMeasurement(e, ec.c_mat, ec.y, ec.r_mat, criterion);
       ASSERT_FALSE(result.empty);
       const double tol = criterion == SetCriterion::kMinTrace ? 1e-8 * std::abs(scan) : 1e-8;
-      EXPECT_LE(objective(result.set.shape()), scan + tol) << ToString(criterion) << " n=" << n;
+      EXPECT_LE(objective(result.set.shape()), scan + tol) << ToString(criterion) << " n=" << n << " p=" << p << " lambda " << result.lambda << " prior " << objective(e.shape());
     }
   }
 }

@@ -119,12 +119,12 @@ TEST_P(EstimatorContract, StepsDoNotAllocate) {
 INSTANTIATE_TEST_SUITE_P(
     Builtins, EstimatorContract,
     ::testing::Combine(::testing::ValuesIn(BuiltinRegistry().names()), ::testing::Bool()),
-    [](const ::testing::TestParamInfo<EstimatorContract::ParamType>& info) {
-      std::string name = std::get<0>(info.param);
+    [](const ::testing::TestParamInfo<EstimatorContract::ParamType>& param_info) {
+      std::string name = std::get<0>(param_info.param);
       for (char& c : name) {
         if (c == '-') c = '_';
       }
-      return name + (std::get<1>(info.param) ? "_box" : "_ellipsoid");
+      return name + (std::get<1>(param_info.param) ? "_box" : "_ellipsoid");
     });
 
 }  // namespace

@@ -158,6 +158,9 @@ class EllipsoidalIntersector {
   Vec work_p_;
   Vec work_p2_;
   Vec work_n_;
+  Vec saved_center_;
+  Mat saved_shape_;
+  double scale_check_ = 1;   // N(q) of the last Apply
   Mat ct_v_;                 // C^T V (n x p)
   Mat h_;                    // P C^T V (n x p)
 };
