@@ -3,6 +3,7 @@
 add_executable(bb_bench
   main.cc
   estimators_bench.cc
+  set_ops_bench.cc
   sets_bench.cc)
 target_link_libraries(bb_bench PRIVATE bb::estimators bb::envs bb::core benchmark::benchmark fmt::fmt)
 target_compile_options(bb_bench PRIVATE ${BB_WARNINGS})

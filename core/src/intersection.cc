@@ -59,9 +59,16 @@ constexpr int kMaxNewton = 100;
 // measurement is exact to working precision anyway.
 constexpr double kLogQRange = 40.0;
 constexpr double kLogMaxQMu = 27.631021115928547;  // log(1e12)
-// The trace objective N (tr P - correction) is trusted only while tr P - correction exceeds this
-// fraction of tr P + correction (~4500 eps): below that it is round-off, not a bound.
-constexpr double kCancelTol = 1e-12;
+// For q mu_i >> 1 the shape keeps only ~1 / (q mu_i) of P along direction i, so the computed
+// P+ carries round-off ~N eps |P| that the Gershgorin cover (kShapeRoundoff) adds back; the
+// optimiser therefore minimises the bound as it will be computed: N (remaining + cover) for the
+// trace, and for the determinant (whose O(p) formula cannot see the cover) the exact value plus
+// n log(1 + n cover / remaining), an upper estimate of what the cover adds to log det.
+// Directions with mu_i above this fraction of mu_max are treated as saturating,
+// g_i q / (1 + q mu_i) = g_i / mu_i - g_i / (mu_i (1 + q mu_i)), so that tr P - correction is
+// the constant tr P - sum_i g_i / mu_i (the trace of the part of P that C does not see, 0 for a
+// full-rank C with p >= n) plus terms without cancellation. Below it mu_i is round-off.
+constexpr double kSaturatingMu = 1e-12;
 
 
 constexpr int kGridPoints = 25;
@@ -487,6 +494,8 @@ EllipsoidalIntersector::EllipsoidalIntersector(int n, int p)
       work_p_(p),
       work_p2_(p),
       work_n_(n),
+      saturating_(p),
+      abs_h_sum_(p),
       saved_center_(n),
       saved_shape_(n, n),
       ct_v_(n, p),
@@ -556,8 +565,24 @@ bool EllipsoidalIntersector::Prepare(const VecRef& center, const MatRef& shape,
   // Radius 1 -> 1 + slack, i.e. R -> (1 + slack)^2 R: v -> v / (1 + slack).
   Rescale(1 / (1 + slack));
   band_factor_ = (1 + slack) / (1 + slack + flat_slack);
+  PrepareObjective(shape);
 
   return mu_.allFinite() && e_.allFinite() && g_.allFinite() && std::isfinite(log_q_center_);
+}
+
+void EllipsoidalIntersector::PrepareObjective(const MatRef& shape) {
+  const double mu_max = mu_.maxCoeff();
+  unseen_trace_ = trace_;
+  sqrt_diag_sum_ = 0;
+  for (int j = 0; j < n_; ++j) sqrt_diag_sum_ += std::sqrt(std::max(0.0, shape(j, j)));
+  for (int i = 0; i < p_; ++i) {
+    saturating_(i) = mu_(i) > kSaturatingMu * mu_max ? 1.0 : 0.0;
+    if (saturating_(i) > 0) unseen_trace_ -= g_(i) / mu_(i);
+    abs_h_sum_(i) = h_.col(i).cwiseAbs().sum();
+  }
+  // Exactly 0 when C sees all of P; below round-off of the subtraction, take it as 0.
+  if (unseen_trace_ < 1e-12 * (p_ + 1) * trace_) unseen_trace_ = std::max(0.0, unseen_trace_);
+  if (unseen_trace_ < 1e-12 * (p_ + 1) * trace_) unseen_trace_ = 0;
 }
 
 void EllipsoidalIntersector::Rescale(double f) {
@@ -566,6 +591,7 @@ void EllipsoidalIntersector::Rescale(double f) {
   g_ *= f * f;
   h_ *= f;
   ct_v_ *= f;
+  abs_h_sum_ *= f;
   const double mu_max = mu_.maxCoeff();
   log_q_center_ = mu_max > 0 ? -std::log(mu_max) : 0.0;
 }
@@ -635,12 +661,18 @@ double EllipsoidalIntersector::MinSigma2() const {
 double EllipsoidalIntersector::ObjectiveAt(double log_q, SetCriterion criterion) const {
   const double q = std::exp(log_q);
   const double scale = ScaleAt(q);
-  const double correction = CorrectionAt(q);
-  const double remaining = trace_ - correction;
-  // A member must have N > 0 and a positive trace above round-off (see kCancelTol).
-  if (!(scale > 0) || !(remaining > kCancelTol * (trace_ + correction))) return kInf;
-  if (criterion == SetCriterion::kMinTrace) return scale * remaining;
-  return n_ * std::log(scale) - LogDetTermAt(q);
+  // tr P - sum_i g_i phi_i without cancellation (see kSaturatingMu), and the round-off cover.
+  double remaining = unseen_trace_;
+  double cover = sqrt_diag_sum_ * sqrt_diag_sum_;
+  for (int i = 0; i < p_; ++i) {
+    const double phi = q / (1 + q * mu_(i));
+    remaining += saturating_(i) > 0 ? g_(i) / (mu_(i) * (1 + q * mu_(i))) : -g_(i) * phi;
+    cover += phi * abs_h_sum_(i) * abs_h_sum_(i);
+  }
+  cover *= kShapeRoundoff;
+  if (!(scale > 0) || !(remaining > 0)) return kInf;
+  if (criterion == SetCriterion::kMinTrace) return scale * (remaining + cover);
+  return n_ * (std::log(scale) + std::log1p(n_ * cover / remaining)) - LogDetTermAt(q);
 }
 
 void EllipsoidalIntersector::Apply(double q, Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape) {
@@ -658,7 +690,6 @@ void EllipsoidalIntersector::Apply(double q, Eigen::Ref<Vec> center, Eigen::Ref<
     sum_h += work_n_(j);
   }
   for (int k = 0; k < p_; ++k) {
-    work_p2_(k) = h_.col(k).cwiseAbs().sum();
     ct_v_.col(k) = std::sqrt(phi_(k)) * h_.col(k);  // reuse: H Phi^(1/2)
   }
   shape.noalias() -= ct_v_ * ct_v_.transpose();
@@ -666,7 +697,7 @@ void EllipsoidalIntersector::Apply(double q, Eigen::Ref<Vec> center, Eigen::Ref<
   Symmetrize(shape);
   for (int i = 0; i < n_; ++i) {
     double cover = work_n_(i) * sum_h;
-    for (int k = 0; k < p_; ++k) cover += phi_(k) * std::abs(h_(i, k)) * work_p2_(k);
+    for (int k = 0; k < p_; ++k) cover += phi_(k) * std::abs(h_(i, k)) * abs_h_sum_(k);
     shape(i, i) += scale * kShapeRoundoff * cover;
   }
 }

@@ -71,9 +71,10 @@ TEST(Ellipsoid, FlatSetsContainTheirComputedPointsButNotPointsOffTheFlat) {
     const Ellipsoid e = s.set();
     const Vec x = BoundaryPoint(rng, s);
     EXPECT_TRUE(InSet(e, x)) << testing::ShapeKindName(kind) << " n=" << n << " scale=" << scale;
-    // F has full column rank for these two kinds, so c + F u (|u| = 1) is on the boundary.
+    // F has full column rank for these two kinds, so c + F u (|u| = 1) is on the boundary, up to
+    // the position resolution (relative (1e-8 |x| / semi-axis)^2, up to ~1e-7 here).
     if (kind != ShapeKind::kAxisFlat) {
-      EXPECT_NEAR(e.NormalizedDistance(x), 1.0, 1e-8);
+      EXPECT_NEAR(e.NormalizedDistance(x), 1.0, 1e-6);
     }
     // A direction orthogonal to the range of F.
     Eigen::JacobiSVD<Mat> svd(s.factor, Eigen::ComputeFullU);

@@ -137,6 +137,8 @@ class EllipsoidalIntersector {
   void Apply(double q, Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape);
   // Scales the measurement radius by 1 / f (R -> R / f^2) in the prepared quantities.
   void Rescale(double f);
+  // The q-independent parts of ObjectiveAt.
+  void PrepareObjective(const MatRef& shape);
   // The exact intersection when P is rank one; false if P is not (then nothing is changed).
   bool IntersectSegment(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, IntersectionStep& step);
 
@@ -158,6 +160,10 @@ class EllipsoidalIntersector {
   Vec work_p_;
   Vec work_p2_;
   Vec work_n_;
+  Vec saturating_;           // 1 where mu_i is above round-off (see kSaturatingMu)
+  Vec abs_h_sum_;            // sum_j |H_ji|, for the round-off cover
+  double unseen_trace_ = 0;  // tr P - sum_i g_i / mu_i over saturating directions
+  double sqrt_diag_sum_ = 0; // sum_j sqrt(P_jj)
   Vec saved_center_;
   Mat saved_shape_;
   double scale_check_ = 1;   // N(q) of the last Apply
