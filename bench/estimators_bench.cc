@@ -17,8 +17,8 @@
 namespace bb {
 namespace {
 
-// Long enough that the reset every kSteps steps (outside the timed region's hot loop) is negligible,
-// short enough to precompute for n = 64.
+// Long enough that the reset every kSteps steps (outside the timed region's hot loop) is
+// negligible, short enough to precompute for n = 64.
 constexpr int kSteps = 512;
 
 struct StepFixture {

@@ -5,10 +5,10 @@
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
-#include <cstring>
 #include <algorithm>
-#include <utility>
+#include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -50,7 +50,8 @@ int ReportRatios(const std::vector<std::pair<std::string, double>>& ns) {
       if (name.rfind(target.numerator + "/", 0) != 0) continue;
       const std::string suffix = name.substr(target.numerator.size());
       const std::string den_name = target.denominator + suffix;
-      auto den = std::find_if(ns.begin(), ns.end(), [&](const auto& e) { return e.first == den_name; });
+      auto den =
+          std::find_if(ns.begin(), ns.end(), [&](const auto& e) { return e.first == den_name; });
       if (den == ns.end() || den->second <= 0) continue;
       const double ratio = num_ns / den->second;
       const bool ok = ratio <= target.max_ratio;

@@ -4,8 +4,10 @@ namespace bb {
 
 std::string_view ToString(Guarantee guarantee) {
   switch (guarantee) {
-    case Guarantee::kGuaranteed: return "guaranteed";
-    case Guarantee::kConfidence: return "confidence";
+    case Guarantee::kGuaranteed:
+      return "guaranteed";
+    case Guarantee::kConfidence:
+      return "confidence";
   }
   return "unknown";
 }

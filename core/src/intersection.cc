@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <boost/math/tools/minima.hpp>
+#include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -71,11 +72,14 @@ constexpr double kLogMaxQMu = 27.631021115928547;  // log(1e12)
 constexpr double kSaturatingMu = 1e-12;
 
 
-constexpr int kGridPoints = 25;
-// Brent's precision in log q (bits of the argument); the objective is flat at the optimum, so
-// ~1e-7 in log q changes it by ~1e-14 relative.
-constexpr int kBrentBits = 26;
-constexpr std::uintmax_t kBrentMaxIter = 200;
+// 13 nodes over the ~68 units of log q: one per factor ~300 in q. The objective varies on the
+// scale of q itself (one decade moves it by O(1)), so a basin is always bracketed by two nodes.
+constexpr int kGridPoints = 13;
+// Brent's precision in log q (bits of the argument): ~1e-6 relative, and the objective is flat at
+// the optimum, so it moves by ~1e-12 relative at most; it converges in ~20 evaluations.
+constexpr int kBrentBits = 20;
+constexpr std::uintmax_t kBrentMaxIter = 100;
+constexpr std::uintmax_t kRootMaxIter = 50;
 
 // Positive t where a cubic c3 t^3 + c2 t^2 + c1 t + c0 with c3, c2 >= 0 (convex on t >= 0) turns
 // from negative to positive: the last stationary point of a function whose derivative has this
@@ -494,12 +498,16 @@ EllipsoidalIntersector::EllipsoidalIntersector(int n, int p)
       work_p_(p),
       work_p2_(p),
       work_n_(n),
-      saturating_(p),
+      saturated_gain_(p),
+      direct_gain_(p),
+      cover_gain_(p),
+      e_sq_(p),
       abs_h_sum_(p),
       saved_center_(n),
       saved_shape_(n, n),
       ct_v_(n, p),
-      h_(n, p) {
+      h_(n, p),
+      strip_(n) {
   if (n < 0 || p < 1) {
     throw std::invalid_argument(
         fmt::format("EllipsoidalIntersector: bad sizes n = {}, p = {}", n, p));
@@ -571,17 +579,24 @@ bool EllipsoidalIntersector::Prepare(const VecRef& center, const MatRef& shape,
 }
 
 void EllipsoidalIntersector::PrepareObjective(const MatRef& shape) {
-  const double mu_max = mu_.maxCoeff();
-  unseen_trace_ = trace_;
   sqrt_diag_sum_ = 0;
   for (int j = 0; j < n_; ++j) sqrt_diag_sum_ += std::sqrt(std::max(0.0, shape(j, j)));
+  RefreshObjective();
+}
+
+void EllipsoidalIntersector::RefreshObjective() {
+  const double mu_max = mu_.maxCoeff();
+  unseen_trace_ = trace_;
   for (int i = 0; i < p_; ++i) {
-    saturating_(i) = mu_(i) > kSaturatingMu * mu_max ? 1.0 : 0.0;
-    if (saturating_(i) > 0) unseen_trace_ -= g_(i) / mu_(i);
+    const bool saturating = mu_(i) > kSaturatingMu * mu_max;
+    saturated_gain_(i) = saturating ? g_(i) / mu_(i) : 0.0;
+    direct_gain_(i) = saturating ? 0.0 : g_(i);
+    unseen_trace_ -= saturated_gain_(i);
     abs_h_sum_(i) = h_.col(i).cwiseAbs().sum();
+    cover_gain_(i) = kShapeRoundoff * abs_h_sum_(i) * abs_h_sum_(i);
+    e_sq_(i) = e_(i) * e_(i);
   }
   // Exactly 0 when C sees all of P; below round-off of the subtraction, take it as 0.
-  if (unseen_trace_ < 1e-12 * (p_ + 1) * trace_) unseen_trace_ = std::max(0.0, unseen_trace_);
   if (unseen_trace_ < 1e-12 * (p_ + 1) * trace_) unseen_trace_ = 0;
 }
 
@@ -591,9 +606,9 @@ void EllipsoidalIntersector::Rescale(double f) {
   g_ *= f * f;
   h_ *= f;
   ct_v_ *= f;
-  abs_h_sum_ *= f;
   const double mu_max = mu_.maxCoeff();
   log_q_center_ = mu_max > 0 ? -std::log(mu_max) : 0.0;
+  RefreshObjective();
 }
 
 double EllipsoidalIntersector::ScaleAt(double q) const {
@@ -659,19 +674,36 @@ double EllipsoidalIntersector::MinSigma2() const {
 }
 
 double EllipsoidalIntersector::ObjectiveAt(double log_q, SetCriterion criterion) const {
-  const double q = std::exp(log_q);
-  const double scale = ScaleAt(q);
-  // tr P - sum_i g_i phi_i without cancellation (see kSaturatingMu), and the round-off cover.
+  return ObjectiveAtQ(std::exp(log_q), criterion, nullptr);
+}
+
+double EllipsoidalIntersector::ObjectiveAtQ(double q, SetCriterion criterion,
+                                            double* slope) const {
+  // One division per direction: N, tr P - sum_i g_i phi_i without cancellation (see
+  // kSaturatingMu) and the round-off cover, with their derivatives for the trace's slope.
+  double scale = 1 + q;
   double remaining = unseen_trace_;
-  double cover = sqrt_diag_sum_ * sqrt_diag_sum_;
+  double cover = kShapeRoundoff * sqrt_diag_sum_ * sqrt_diag_sum_;
+  double d_scale = 1, d_remaining = 0, d_cover = 0;
   for (int i = 0; i < p_; ++i) {
-    const double phi = q / (1 + q * mu_(i));
-    remaining += saturating_(i) > 0 ? g_(i) / (mu_(i) * (1 + q * mu_(i))) : -g_(i) * phi;
-    cover += phi * abs_h_sum_(i) * abs_h_sum_(i);
+    const double inv = 1 / (1 + q * mu_(i));
+    const double phi = q * inv;
+    scale -= e_sq_(i) * phi;
+    remaining += saturated_gain_(i) * inv - direct_gain_(i) * phi;
+    cover += cover_gain_(i) * phi;
+    const double inv_sq = inv * inv;
+    d_scale -= e_sq_(i) * inv_sq;
+    d_remaining -= g_(i) * inv_sq;
+    d_cover += cover_gain_(i) * inv_sq;
   }
-  cover *= kShapeRoundoff;
   if (!(scale > 0) || !(remaining > 0)) return kInf;
-  if (criterion == SetCriterion::kMinTrace) return scale * (remaining + cover);
+  if (criterion == SetCriterion::kMinTrace) {
+    // d/d(log q) of N (remaining + cover).
+    if (slope != nullptr) {
+      *slope = q * (d_scale * (remaining + cover) + scale * (d_remaining + d_cover));
+    }
+    return scale * (remaining + cover);
+  }
   return n_ * (std::log(scale) + std::log1p(n_ * cover / remaining)) - LogDetTermAt(q);
 }
 
@@ -747,53 +779,158 @@ bool EllipsoidalIntersector::IntersectSegment(Eigen::Ref<Vec> center, Eigen::Ref
   return true;
 }
 
+void EllipsoidalIntersector::Optimize(SetCriterion criterion, double& log_q, double& value) const {
+  // Coarse grid in log q (the objective need not be unimodal: for one row it can have a local
+  // maximum before its minimum), then a 1-D search between the neighbours of the best node: for
+  // the trace the root of its analytic slope (TOMS 748, a few O(p) evaluations), for the
+  // determinant Brent's minimiser.
+  const double lo = log_q_center_ - kLogQRange;
+  const double hi = log_q_center_ + kLogMaxQMu;
+  const double h = (hi - lo) / (kGridPoints - 1);
+  const double ratio = std::exp(h);
+  int best_node = -1;
+  double best = kInf;
+  double q = std::exp(lo);
+  for (int i = 0; i < kGridPoints; ++i, q *= ratio) {
+    const double v = ObjectiveAtQ(q, criterion, nullptr);
+    if (v < best) {
+      best = v;
+      best_node = i;
+    }
+  }
+  log_q = 0;
+  value = kInf;
+  if (best_node < 0) return;
+  log_q = lo + best_node * h;
+  value = best;
+  const double a = lo + std::max(0, best_node - 1) * h;
+  const double b = lo + std::min(kGridPoints - 1, best_node + 1) * h;
+  if (criterion == SetCriterion::kMinTrace) {
+    // The slope in q (same sign as in log q; no exp per evaluation).
+    auto slope = [&](double x) {
+      double d = 0;
+      return ObjectiveAtQ(x, criterion, &d) < kInf ? d / x : kInf;
+    };
+    const double qa = std::exp(a), qb = std::exp(b);
+    const double slope_a = slope(qa), slope_b = slope(qb);
+    if (slope_a < 0 && slope_b > 0 && slope_b < kInf) {
+      std::uintmax_t iterations = kRootMaxIter;
+      const auto bracket = boost::math::tools::toms748_solve(
+          slope, qa, qb, slope_a, slope_b, boost::math::tools::eps_tolerance<double>(kBrentBits),
+          iterations);
+      const double x = 0.5 * (bracket.first + bracket.second);
+      const double v = ObjectiveAtQ(x, criterion, nullptr);
+      if (v < value) {
+        log_q = std::log(x);
+        value = v;
+      }
+      return;
+    }
+  }
+  auto objective = [&](double x) { return ObjectiveAt(x, criterion); };
+  std::uintmax_t iterations = kBrentMaxIter;
+  const auto [arg, min] = boost::math::tools::brent_find_minima(objective, a, b, kBrentBits,
+                                                                 iterations);
+  if (min < value) {
+    log_q = arg;
+    value = min;
+  }
+}
+
+void EllipsoidalIntersector::CentreForms(double q, double& prior, double& measurement) const {
+  // In the coordinates of V: c+ - c = H Phi e has P-norm^2 sum_i mu_i phi_i^2 e_i^2
+  // (H^T P^+ H = diag(mu)), and y - C c+ has R-norm^2 sum_i e_i^2 / (1 + q mu_i)^2.
+  prior = 0;
+  measurement = 0;
+  for (int i = 0; i < p_; ++i) {
+    const double inv = 1 / (1 + q * mu_(i));
+    const double phi = q * inv;
+    prior += mu_(i) * phi * phi * e_sq_(i);
+    measurement += e_sq_(i) * inv * inv;
+  }
+}
+
+double EllipsoidalIntersector::SaddleValue() const {
+  // min_x max(a(x), b(x)) for the prior and measurement forms a, b equals max over lambda of
+  // min_x [(1 - lambda) a + lambda b] = 1 - min sigma2 (a minimax of a convex-linear function),
+  // and its minimiser is a family centre c+(q). Along those centres a increases and b decreases
+  // with q, so the saddle is where they are equal: a monotone root, found by a grid over log q
+  // and TOMS 748 in q. O(p) per evaluation.
+  double a = 0, b = 0;
+  const double lo = log_q_center_ - kLogQRange;
+  const double hi = log_q_center_ + kLogQRange;
+  const double h = (hi - lo) / (kGridPoints - 1);
+  const double ratio = std::exp(h);
+  double q = std::exp(lo);
+  CentreForms(q, a, b);
+  if (a >= b) return std::max(a, b);
+  double q_prev = q;
+  for (int i = 1; i < kGridPoints; ++i) {
+    q *= ratio;
+    CentreForms(q, a, b);
+    if (a >= b) {
+      auto gap = [&](double x) {
+        double pa = 0, pb = 0;
+        CentreForms(x, pa, pb);
+        return pa - pb;
+      };
+      std::uintmax_t iterations = kRootMaxIter;
+      const auto bracket = boost::math::tools::toms748_solve(
+          gap, q_prev, q, boost::math::tools::eps_tolerance<double>(kBrentBits), iterations);
+      // Evaluate at both ends of the final bracket: the smaller max is the closer one.
+      double a1 = 0, b1 = 0, a2 = 0, b2 = 0;
+      CentreForms(bracket.first, a1, b1);
+      CentreForms(bracket.second, a2, b2);
+      return std::min(std::max(a1, b1), std::max(a2, b2));
+    }
+    q_prev = q;
+  }
+  return b;  // the measurement form still dominates at the largest q: its limit
+}
+
 IntersectionStep EllipsoidalIntersector::Intersect(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape,
                                                    const MatRef& c_mat, const VecRef& y,
                                                    const MatRef& r_mat, SetCriterion criterion) {
   IntersectionStep step;
+  if (p_ == 1 && c_mat.rows() == 1 && c_mat.cols() == n_ && y.size() == 1 && r_mat.rows() == 1 &&
+      r_mat.cols() == 1) {
+    // One row is the strip |c^T x - y| <= sqrt(R): the same family, optimised in closed form.
+    const double r = r_mat(0, 0);
+    if (!std::isfinite(r) || !std::isfinite(y(0)) || !c_mat.allFinite()) {
+      step.status = IntersectionStatus::kNonFinite;
+      return step;
+    }
+    if (!(r > 0)) throw std::invalid_argument("EllipsoidalIntersector: R is not positive definite");
+    work_n_ = c_mat.row(0).transpose();
+    return strip_.Intersect(center, shape, work_n_, y(0), std::sqrt(r), criterion);
+  }
   if (!Prepare(center, shape, c_mat, y, r_mat)) {
     step.status = IntersectionStatus::kNonFinite;
     return step;
   }
-  if (MinSigma2() < 0) {
+  if (IntersectSegment(center, shape, step)) {
+    if (step.status == IntersectionStatus::kEmpty) {
+      // Tangent within the round-off of S along flat directions: enlarge the radius (a superset).
+      Rescale(band_factor_);
+      radius_slack_ = (1 + radius_slack_) / band_factor_ - 1;
+      step = IntersectionStep();
+      IntersectSegment(center, shape, step);
+    }
+    return step;
+  }
+  // The prior centre in both sets settles it without a search.
+  if (e_sq_.sum() > 1 && SaddleValue() > 1) {
     // Tangent within the round-off of S along flat directions: enlarge the radius (a superset).
     Rescale(band_factor_);
     radius_slack_ = (1 + radius_slack_) / band_factor_ - 1;
-    if (MinSigma2() < 0) {
+    if (SaddleValue() > 1) {
       step.status = IntersectionStatus::kEmpty;
       return step;
     }
   }
-  if (IntersectSegment(center, shape, step)) {
-    // Round-off can make the exact segment test disagree with MinSigma2 at tangency; E is sound.
-    if (step.status == IntersectionStatus::kEmpty) step.status = IntersectionStatus::kUnchanged;
-    return step;
-  }
-  // Coarse grid in log q (the objective need not be unimodal), then Brent around the best node.
-  const double lo = log_q_center_ - kLogQRange;
-  const double hi = log_q_center_ + kLogMaxQMu;
-  const double h = (hi - lo) / (kGridPoints - 1);
-  int best_node = -1;
-  double best = kInf;
-  for (int i = 0; i < kGridPoints; ++i) {
-    const double value = ObjectiveAt(lo + i * h, criterion);
-    if (value < best) {
-      best = value;
-      best_node = i;
-    }
-  }
+  double log_q = 0, value = kInf;
+  Optimize(criterion, log_q, value);
   const double at_zero = criterion == SetCriterion::kMinTrace ? trace_ : 0.0;
-  if (best_node < 0) return step;
-  auto objective = [&](double log_q) { return ObjectiveAt(log_q, criterion); };
-  std::uintmax_t iterations = kBrentMaxIter;
-  const double a = lo + std::max(0, best_node - 1) * h;
-  const double b = lo + std::min(kGridPoints - 1, best_node + 1) * h;
-  auto [log_q, value] =
-      boost::math::tools::brent_find_minima(objective, a, b, kBrentBits, iterations);
-  if (!(value <= best)) {
-    log_q = lo + best_node * h;
-    value = best;
-  }
   // Strict improvement beyond the round-off of the objective.
   const double margin = criterion == SetCriterion::kMinTrace ? 1e-15 * std::abs(trace_) : 1e-15;
   if (!(value < at_zero - margin)) return step;

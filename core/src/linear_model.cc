@@ -26,9 +26,9 @@ void LinearModel::Validate(const std::string& where) const {
   CheckSize(where, "C", C, C.rows(), n);
   if (C.rows() == 0) throw InputError(where + ": C", "observation dimension is 0");
   if (process_noise.dim() != n) {
-    throw InputError(where + ": process_noise",
-                     fmt::format("dimension {} does not match the state dimension {}",
-                                 process_noise.dim(), n));
+    throw InputError(
+        where + ": process_noise",
+        fmt::format("dimension {} does not match the state dimension {}", process_noise.dim(), n));
   }
   if (observation_noise.dim() != C.rows()) {
     throw InputError(where + ": observation_noise",
@@ -36,9 +36,9 @@ void LinearModel::Validate(const std::string& where) const {
                                  observation_noise.dim(), C.rows()));
   }
   if (initial_set.dim() != n) {
-    throw InputError(where + ": initial_set",
-                     fmt::format("dimension {} does not match the state dimension {}",
-                                 initial_set.dim(), n));
+    throw InputError(
+        where + ": initial_set",
+        fmt::format("dimension {} does not match the state dimension {}", initial_set.dim(), n));
   }
 }
 

@@ -33,7 +33,13 @@ std::optional<SetCriterion> SetCriterionFromString(std::string_view text) {
 
 MinkowskiSumBuilder::MinkowskiSumBuilder(int n, int max_shapes, int max_segments,
                                          int max_iterations)
-    : n_(n), max_shapes_(max_shapes), max_segments_(max_segments), max_iterations_(max_iterations) {
+    : n_(n),
+      max_shapes_(max_shapes),
+      max_segments_(max_segments),
+      max_iterations_(max_iterations),
+      // Sized here, not assigned later: copying an LLT that never computed reads its
+      // uninitialised status (UBSan reports it).
+      llt_(n < 0 ? 0 : n) {
   if (n < 0 || max_shapes < 0 || max_segments < 0 || max_iterations < 1) {
     throw std::invalid_argument(
         fmt::format("MinkowskiSumBuilder: bad sizes n = {}, shapes = {}, segments = {}, "
@@ -50,7 +56,6 @@ MinkowskiSumBuilder::MinkowskiSumBuilder(int n, int max_shapes, int max_segments
   sqrt_trace_.resize(max_terms);
   sum_.resize(n, n);
   inverse_.resize(n, n);
-  llt_ = Eigen::LLT<Mat>(n);
 }
 
 void MinkowskiSumBuilder::set_max_iterations(int iterations) {

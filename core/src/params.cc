@@ -13,10 +13,14 @@ namespace {
 
 std::string_view TypeName(ParamType type) {
   switch (type) {
-    case ParamType::kDouble: return "double";
-    case ParamType::kInt: return "int";
-    case ParamType::kBool: return "bool";
-    case ParamType::kChoice: return "choice";
+    case ParamType::kDouble:
+      return "double";
+    case ParamType::kInt:
+      return "int";
+    case ParamType::kBool:
+      return "bool";
+    case ParamType::kChoice:
+      return "choice";
   }
   return "?";
 }
@@ -58,7 +62,8 @@ std::string Canonical(const ParamSpec& spec, const std::string& text, const std:
     }
     case ParamType::kInt: {
       long long value = 0;
-      if (!ParseInt(text, value)) throw InputError(field, fmt::format("'{}' is not an integer", text));
+      if (!ParseInt(text, value))
+        throw InputError(field, fmt::format("'{}' is not an integer", text));
       if (static_cast<double>(value) < spec.min || static_cast<double>(value) > spec.max) {
         throw InputError(field, fmt::format("{} is outside [{}, {}]", text, spec.min, spec.max));
       }
@@ -72,7 +77,8 @@ std::string Canonical(const ParamSpec& spec, const std::string& text, const std:
       for (const auto& choice : spec.choices) {
         if (choice == text) return text;
       }
-      throw InputError(field, fmt::format("'{}' is not one of: {}", text, Join(spec.choices, ", ")));
+      throw InputError(field,
+                       fmt::format("'{}' is not one of: {}", text, Join(spec.choices, ", ")));
   }
   return text;
 }
@@ -127,9 +133,15 @@ std::string ParamSpec::Describe() const {
   std::string range;
   switch (type) {
     case ParamType::kDouble:
-    case ParamType::kInt: range = fmt::format("[{}, {}]", min, max); break;
-    case ParamType::kBool: range = "true|false"; break;
-    case ParamType::kChoice: range = Join(choices, "|"); break;
+    case ParamType::kInt:
+      range = fmt::format("[{}, {}]", min, max);
+      break;
+    case ParamType::kBool:
+      range = "true|false";
+      break;
+    case ParamType::kChoice:
+      range = Join(choices, "|");
+      break;
   }
   return fmt::format("{:<24} {:<7} {:<10} {:<24} {}", name, TypeName(type), default_value, range,
                      help);

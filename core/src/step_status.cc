@@ -34,10 +34,14 @@ StepStatus Worst(StepStatus a, StepStatus b) {
   // Inconsistent data is the finding users look for first, so it outranks numerical trouble.
   auto rank = [](StepStatus s) {
     switch (s) {
-      case StepStatus::kOk: return 0;
-      case StepStatus::kDegenerate: return 1;
-      case StepStatus::kSolverFailed: return 2;
-      case StepStatus::kInconsistent: return 3;
+      case StepStatus::kOk:
+        return 0;
+      case StepStatus::kDegenerate:
+        return 1;
+      case StepStatus::kSolverFailed:
+        return 2;
+      case StepStatus::kInconsistent:
+        return 3;
     }
     return 0;
   };

@@ -9,7 +9,8 @@ namespace {
 
 void CheckSize(const char* what, Eigen::Index got, int expected) {
   if (got != expected) {
-    throw std::invalid_argument(fmt::format("{}: expected {} entries, got {}", what, expected, got));
+    throw std::invalid_argument(
+        fmt::format("{}: expected {} entries, got {}", what, expected, got));
   }
 }
 

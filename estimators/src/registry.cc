@@ -14,7 +14,8 @@ namespace bb {
 void Registry::Add(EstimatorInfo info) {
   if (info.name.empty()) throw std::invalid_argument("Registry::Add: empty estimator name");
   if (Contains(info.name)) {
-    throw std::invalid_argument(fmt::format("Registry::Add: '{}' is already registered", info.name));
+    throw std::invalid_argument(
+        fmt::format("Registry::Add: '{}' is already registered", info.name));
   }
   if (!info.factory) {
     throw std::invalid_argument(fmt::format("Registry::Add: '{}' has no factory", info.name));
@@ -45,7 +46,8 @@ const EstimatorInfo& Registry::Info(std::string_view name) const {
 std::unique_ptr<Estimator> Registry::Create(std::string_view name, const LinearModel& model,
                                             const RawParams& raw) const {
   const EstimatorInfo& info = Info(name);
-  const ParamValues params = ParamValues::Parse(info.params, raw, fmt::format("estimator {}", name));
+  const ParamValues params =
+      ParamValues::Parse(info.params, raw, fmt::format("estimator {}", name));
   model.Validate();
   return info.factory(model, params);
 }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <sstream>
 #include <vector>
 
 #include "core/set_sampling.h"
@@ -500,6 +501,9 @@ TEST(EllipsoidalIntersection, FastFormulasMatchTheDirectOnes) {
     EXPECT_LE(intersector.MinSigma2(), scan + 1e-12);
     // The grid spacing (0.02 in logit(lambda)) can miss the minimum by ~1e-5.
     EXPECT_GE(intersector.MinSigma2(), scan - 1e-4 * (1 + std::abs(scan)));
+    // The saddle-point form used by Intersect: 1 - min sigma2.
+    EXPECT_NEAR(intersector.SaddleValue(), 1 - intersector.MinSigma2(),
+                1e-6 * (1 + std::abs(intersector.MinSigma2())));
   }
 }
 
@@ -674,7 +678,14 @@ TEST(EllipsoidalIntersection, OptimumBeatsABruteForceScanOverLambda) {
       EXPECT_LE(objective(result.set.shape()), scan + tol)
           << std::setprecision(12) << ToString(criterion) << " n=" << n << " p=" << p << " lambda "
           << result.lambda << " scan lambda " << scan_lambda << " mine "
-          << objective(result.set.shape()) << " scan " << scan;
+          << objective(result.set.shape()) << " scan " << scan << [&] {
+               EllipsoidalIntersector ei(n, p);
+               ei.Prepare(e.center(), e.shape(), ec.c_mat, ec.y, ec.r_mat);
+               std::ostringstream out;
+               out << std::setprecision(12) << " fast@mine " << ei.TraceAt(result.lambda) << " fast@scan " << ei.TraceAt(scan_lambda);
+               for (double u = -10; u <= 20; u += 1) out << "\n u " << u << " " << ei.TraceAt(1 / (1 + std::exp(-u)));
+               return out.str();
+             }();
     }
   }
 }

@@ -23,9 +23,12 @@ TEST(ParamValues, FillsDefaults) {
 }
 
 TEST(ParamValues, ParsesGivenValues) {
-  const ParamValues values = ParamValues::Parse(
-      Specs(), {{"confidence", "0.9"}, {"particles", "10"}, {"verbose", "yes"}, {"criterion", "determinant"}},
-      "test");
+  const ParamValues values = ParamValues::Parse(Specs(),
+                                                {{"confidence", "0.9"},
+                                                 {"particles", "10"},
+                                                 {"verbose", "yes"},
+                                                 {"criterion", "determinant"}},
+                                                "test");
   EXPECT_DOUBLE_EQ(values.GetDouble("confidence"), 0.9);
   EXPECT_EQ(values.GetInt("particles"), 10);
   EXPECT_TRUE(values.GetBool("verbose"));

@@ -26,6 +26,7 @@ TEST(SetsAllocation, HotPathOperationsDoNotAllocate) {
     Vec center = Vec::Zero(n);
     Mat shape = prior;
     Mat out(n, n);
+    Vec pa(n);
     int updated = 0;
     testing::AllocationScope scope;
     for (int step = 0; step < 20; ++step) {
@@ -39,7 +40,8 @@ TEST(SetsAllocation, HotPathOperationsDoNotAllocate) {
         shape = out / out.trace();
         center.setZero();
         // A strip through the middle and an offset measurement: both cut the set.
-        const double spread = std::sqrt(a.dot(shape * a));
+        pa.noalias() = shape * a;  // into preallocated storage: the test must not allocate either
+        const double spread = std::sqrt(a.dot(pa));
         updated += strip.Intersect(center, shape, a, 0.3 * spread, 0.2 * spread, criterion).status ==
                            IntersectionStatus::kUpdated
                        ? 1

@@ -57,8 +57,9 @@ TEST(Registry, UnknownEstimatorListsValidNames) {
 }
 
 TEST(Registry, UnknownParameterListsValidNames) {
-  const std::string msg =
-      ErrorOf([] { BuiltinRegistry().Create("kf", TinyModel(), {{"confidance", "0.9"}}); });
+  const std::string msg = ErrorOf([] {
+    BuiltinRegistry().Create("kf", TinyModel(), {{"confidance", "0.9"}});
+  });
   EXPECT_NE(msg.find("confidance"), std::string::npos) << msg;
   EXPECT_NE(msg.find("confidence"), std::string::npos) << msg;
 }

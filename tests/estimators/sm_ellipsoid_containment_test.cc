@@ -142,9 +142,8 @@ TEST(SmEllipsoid, ScalarCaseIsExactIntervalArithmetic) {
 // carries on and is sound again on the following consistent data.
 TEST(SmEllipsoid, InconsistentObservationKeepsThePredictedSet) {
   for (const char* bounds : {"box", "ellipsoid"}) {
-    const auto scenario = MakeScenario("random-stable", {{"state_dim", "3"},
-                                                         {"obs_dim", "2"},
-                                                         {"noise_shape", bounds}});
+    const auto scenario = MakeScenario(
+        "random-stable", {{"state_dim", "3"}, {"obs_dim", "2"}, {"noise_shape", bounds}});
     auto estimator = BuiltinRegistry().Create("sm-ellipsoid", scenario->model());
     estimator->Reset(scenario->model().initial_set);
     estimator->Predict(Vec::Zero(scenario->model().input_dim()));
@@ -187,8 +186,9 @@ TEST(SmEllipsoid, UpdateNeverIncreasesTheCriterion) {
 
 TEST(SmEllipsoid, BadParameterIsAnInputError) {
   const auto scenario = MakeScenario("scalar", {});
-  EXPECT_THROW(BuiltinRegistry().Create("sm-ellipsoid", scenario->model(), {{"criterion", "volume"}}),
-               InputError);
+  EXPECT_THROW(
+      BuiltinRegistry().Create("sm-ellipsoid", scenario->model(), {{"criterion", "volume"}}),
+      InputError);
   EXPECT_THROW(
       BuiltinRegistry().Create("sm-ellipsoid", scenario->model(), {{"det_iterations", "0"}}),
       InputError);

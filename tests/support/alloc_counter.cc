@@ -7,8 +7,8 @@
 // (the Release test run is the one that checks the contract fully).
 #include "support/alloc_counter.h"
 
-#include <cstddef>
 #include <cerrno>
+#include <cstddef>
 #include <cstdlib>
 #include <new>
 
@@ -89,7 +89,9 @@ void* CountedAlignedAlloc(std::size_t size, std::align_val_t align) {
 
 void* operator new(std::size_t size) { return CountedAlloc(size); }
 void* operator new[](std::size_t size) { return CountedAlloc(size); }
-void* operator new(std::size_t size, std::align_val_t align) { return CountedAlignedAlloc(size, align); }
+void* operator new(std::size_t size, std::align_val_t align) {
+  return CountedAlignedAlloc(size, align);
+}
 void* operator new[](std::size_t size, std::align_val_t align) {
   return CountedAlignedAlloc(size, align);
 }

@@ -99,10 +99,13 @@ IntersectionResult IntersectStrip(const Ellipsoid& set, const VecRef& a, double 
 //   sigma2 / (1 - lambda) = N(q) = 1 + q - sum_i e_i^2 phi_i,
 //   tr P+ = N(q) (tr P - sum_i g_i phi_i),
 //   log det P+ - log det P = n log N(q) - sum_i log(1 + q mu_i)
-// cost O(p) per lambda (SEED-NOTES item 2). Emptiness: sigma2 is convex in lambda, its minimum is
-// found by Brent's method (boost/math/tools/minima.hpp) in log q and the sets are disjoint iff it
-// is negative. The criterion is minimised over log q by a coarse grid followed by Brent, and
-// compared with lambda = 0. A rank-one P (always in 1-D) gives the exact sub-segment, as for
+// cost O(p) per lambda (SEED-NOTES item 2). Emptiness: the sets are disjoint iff sigma2 < 0 for
+// some lambda (Gilitschenski and Hanebeck 2012); by a minimax argument min sigma2 = 1 - min_x
+// max(prior form, measurement form), whose minimiser is the family centre where both forms are
+// equal: a monotone O(p) root (SaddleValue); MinSigma2 computes the same by Brent's method.
+// The criterion is minimised over log q by a coarse grid followed by Brent, and compared with
+// lambda = 0. One row (p = 1) is the strip |c^T x - y| <= sqrt(R) and is handed to the closed
+// form of StripIntersector. A rank-one P (always in 1-D) gives the exact sub-segment, as for
 // strips. With C = I and y = c_2, R = P_2 this intersects two ellipsoids.
 class EllipsoidalIntersector {
  public:
@@ -124,8 +127,13 @@ class EllipsoidalIntersector {
   double Sigma2At(double lambda) const;
   double TraceAt(double lambda) const;
   double LogDetRatioAt(double lambda) const;
-  // The minimum of sigma2 over lambda in [0, 1) (negative iff the sets are disjoint).
+  // The minimum of sigma2 over lambda in [0, 1) (negative iff the sets are disjoint), by Brent's
+  // method on the convex sigma2.
   double MinSigma2() const;
+  // min_x max((x - c)^T P^+ (x - c), (y - C x)^T R^-1 (y - C x)) = 1 - MinSigma2(), computed as the
+  // monotone root where the two forms of the family centre c+(q) are equal (what Intersect uses:
+  // the sets intersect iff it is <= 1).
+  double SaddleValue() const;
   // The relative enlargement of the measurement radius applied by Prepare (R -> (1 + s)^2 R).
   double radius_slack() const { return radius_slack_; }
 
@@ -137,10 +145,17 @@ class EllipsoidalIntersector {
   void Apply(double q, Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape);
   // Scales the measurement radius by 1 / f (R -> R / f^2) in the prepared quantities.
   void Rescale(double f);
-  // The q-independent parts of ObjectiveAt.
+  // The q-independent parts of ObjectiveAt (RefreshObjective after a Rescale).
   void PrepareObjective(const MatRef& shape);
+  void RefreshObjective();
+  // The objective at q; for the trace also its slope d/d(log q) when `slope` is not null.
+  double ObjectiveAtQ(double q, SetCriterion criterion, double* slope) const;
   // The exact intersection when P is rank one; false if P is not (then nothing is changed).
   bool IntersectSegment(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, IntersectionStep& step);
+  // Grid and Brent over log q for the minimum of ObjectiveAt (value = inf when none is finite).
+  void Optimize(SetCriterion criterion, double& log_q, double& value) const;
+  // The prior and measurement forms a(c+), b(c+) of the family centre at q.
+  void CentreForms(double q, double& prior, double& measurement) const;
 
   int n_;
   int p_;
@@ -160,7 +175,10 @@ class EllipsoidalIntersector {
   Vec work_p_;
   Vec work_p2_;
   Vec work_n_;
-  Vec saturating_;           // 1 where mu_i is above round-off (see kSaturatingMu)
+  Vec saturated_gain_;       // g_i / mu_i where mu_i is above round-off (see kSaturatingMu)
+  Vec direct_gain_;          // g_i where it is not
+  Vec cover_gain_;           // kShapeRoundoff (sum_j |H_ji|)^2
+  Vec e_sq_;                 // e_i^2
   Vec abs_h_sum_;            // sum_j |H_ji|, for the round-off cover
   double unseen_trace_ = 0;  // tr P - sum_i g_i / mu_i over saturating directions
   double sqrt_diag_sum_ = 0; // sum_j sqrt(P_jj)
@@ -169,6 +187,7 @@ class EllipsoidalIntersector {
   double scale_check_ = 1;   // N(q) of the last Apply
   Mat ct_v_;                 // C^T V (n x p)
   Mat h_;                    // P C^T V (n x p)
+  StripIntersector strip_;   // p = 1 is a strip
 };
 
 IntersectionResult IntersectEllipsoidalMeasurement(

@@ -10,9 +10,9 @@ using Mat = Eigen::MatrixXd;
 using VecRef = Eigen::Ref<const Eigen::VectorXd>;
 using MatRef = Eigen::Ref<const Eigen::MatrixXd>;
 
-// Relative tolerance for "is this matrix symmetric": |P - P^T|_max <= kSymmetryTol * max(1, |P|_max).
-// Shapes read from files are typed by hand with ~1e-12 round-off at most; 1e-9 accepts those and
-// still rejects a typo.
+// Relative tolerance for "is this matrix symmetric": |P - P^T|_max <= kSymmetryTol * max(1,
+// |P|_max). Shapes read from files are typed by hand with ~1e-12 round-off at most; 1e-9 accepts
+// those and still rejects a typo.
 inline constexpr double kSymmetryTol = 1e-9;
 
 // Relative tolerance for "is this matrix positive semidefinite": the smallest eigenvalue must be

@@ -10,9 +10,9 @@
 namespace bb {
 
 struct LinearModel {
-  Mat A;  // n x n
-  Mat B;  // n x m (m may be 0)
-  Mat C;  // p x n
+  Mat A;                         // n x n
+  Mat B;                         // n x m (m may be 0)
+  Mat C;                         // p x n
   NoiseBound process_noise;      // bound on w, dimension n
   NoiseBound observation_noise;  // bound on v, dimension p
   Ellipsoid initial_set;         // contains x_0, dimension n

@@ -16,10 +16,10 @@ struct StepRecord {
   int t = 0;
   StepStatus status = StepStatus::kOk;  // worst of the predict into t and the update at t
   double trace = 0;                     // tr P of the belief set
-  double distance = 0;        // normalised distance of the truth (NaN without truth)
-  bool contained = true;      // distance <= 1 + kContainmentTol (true without truth)
-  double squared_error = 0;   // |center - x|^2 (NaN without truth)
-  std::int64_t nanoseconds = 0;  // wall time of predict + update for this step
+  double distance = 0;                  // normalised distance of the truth (NaN without truth)
+  bool contained = true;                // distance <= 1 + kContainmentTol (true without truth)
+  double squared_error = 0;             // |center - x|^2 (NaN without truth)
+  std::int64_t nanoseconds = 0;         // wall time of predict + update for this step
 };
 
 // A cell: one scenario x noise x estimator, over all its trials.
@@ -34,7 +34,7 @@ struct CellSummary {
   std::int64_t steps = 0;
   std::int64_t misses = 0;  // steps whose set did not contain the truth
   double containment_rate = 1.0;
-  double ci_low = 0.0;   // Clopper-Pearson 95 % interval of the containment rate
+  double ci_low = 0.0;  // Clopper-Pearson 95 % interval of the containment rate
   double ci_high = 1.0;
   double max_distance = 0;
   double mean_trace = 0;
