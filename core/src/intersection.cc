@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <boost/math/tools/minima.hpp>
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
@@ -60,6 +61,9 @@ constexpr int kMaxNewton = 100;
 // measurement is exact to working precision anyway.
 constexpr double kLogQRange = 40.0;
 constexpr double kLogMaxQMu = 27.631021115928547;  // log(1e12)
+// Below q mu_max = 1e-10 the bound differs from the prior by less than ~1e-10 relative: the
+// objective's search starts there (the emptiness search keeps the full range).
+constexpr double kLogMinQMu = 23.025850929940457;  // -log(1e-10)
 // For q mu_i >> 1 the shape keeps only ~1 / (q mu_i) of P along direction i, so the computed
 // P+ carries round-off ~N eps |P| that the Gershgorin cover (kShapeRoundoff) adds back; the
 // optimiser therefore minimises the bound as it will be computed: N (remaining + cover) for the
@@ -80,6 +84,15 @@ constexpr int kGridPoints = 13;
 constexpr int kBrentBits = 20;
 constexpr std::uintmax_t kBrentMaxIter = 100;
 constexpr std::uintmax_t kRootMaxIter = 50;
+// Safeguarded Newton in log q: converges quadratically from the vertex of the parabola through
+// the best grid node and its neighbours, typically in 3 to 5 steps. It stops after a step below
+// 1e-3: by quadratic convergence the point it lands on is then within ~1e-6 of the root, and the
+// objective is flat there (second order), so ~1e-12 relative.
+constexpr int kNewtonMaxIter = 40;
+constexpr double kNewtonTol = 1e-3;
+// The saddle value has a kink at the root (first order in the error of u), so its Newton
+// iteration runs to 1e-10 in log q: the value is then right to ~1e-10 relative.
+constexpr double kSaddleTol = 1e-10;
 
 // Positive t where a cubic c3 t^3 + c2 t^2 + c1 t + c0 with c3, c2 >= 0 (convex on t >= 0) turns
 // from negative to positive: the last stationary point of a function whose derivative has this
@@ -199,6 +212,30 @@ double StripOptimum(const StripProblem& sp, SetCriterion criterion) {
 bool SymmetricEigen(Eigen::Ref<Mat> v, Eigen::Ref<Vec> d, Eigen::Ref<Vec> e) {
   const int n = static_cast<int>(v.rows());
   if (n == 0) return true;
+  if (n == 1) {
+    d(0) = v(0, 0);
+    v(0, 0) = 1;
+    return std::isfinite(d(0));
+  }
+  if (n == 2) {
+    // One Jacobi rotation diagonalises a 2 x 2 matrix exactly: cot(2 theta) = (a22 - a11) / 2 a12,
+    // t = tan(theta) in its stable form, eigenvalues a11 - t a12 and a22 + t a12.
+    const double a11 = v(0, 0), a12 = v(1, 0), a22 = v(1, 1);
+    double c = 1, s = 0, t = 0;
+    if (a12 != 0) {
+      const double tau = (a22 - a11) / (2 * a12);
+      t = (tau >= 0 ? 1.0 : -1.0) / (std::abs(tau) + std::sqrt(1 + tau * tau));
+      c = 1 / std::sqrt(1 + t * t);
+      s = t * c;
+    }
+    d(0) = a11 - t * a12;
+    d(1) = a22 + t * a12;
+    v(0, 0) = c;
+    v(1, 0) = -s;
+    v(0, 1) = s;
+    v(1, 1) = c;
+    return d.allFinite() && v.allFinite();
+  }
   // tred2.
   for (int j = 0; j < n; ++j) d(j) = v(n - 1, j);
   for (int i = n - 1; i > 0; --i) {
@@ -336,6 +373,31 @@ bool SymmetricEigen(Eigen::Ref<Mat> v, Eigen::Ref<Vec> d, Eigen::Ref<Vec> e) {
     e(l) = 0;
   }
   return d.allFinite() && v.allFinite();
+}
+
+// X := L^-1 X for the lower-triangular L held in the lower triangle of `l` (small p x p systems:
+// plain loops beat the blocked general-purpose kernels by far at these sizes).
+void ForwardSubstitute(const Mat& l, Eigen::Ref<Mat> x) {
+  const Eigen::Index p = l.rows();
+  for (Eigen::Index j = 0; j < x.cols(); ++j) {
+    for (Eigen::Index i = 0; i < p; ++i) {
+      double sum = x(i, j);
+      for (Eigen::Index k = 0; k < i; ++k) sum -= l(i, k) * x(k, j);
+      x(i, j) = sum / l(i, i);
+    }
+  }
+}
+
+// X := L^-T X.
+void BackSubstituteTransposed(const Mat& l, Eigen::Ref<Mat> x) {
+  const Eigen::Index p = l.rows();
+  for (Eigen::Index j = 0; j < x.cols(); ++j) {
+    for (Eigen::Index i = p - 1; i >= 0; --i) {
+      double sum = x(i, j);
+      for (Eigen::Index k = i + 1; k < p; ++k) sum -= l(k, i) * x(k, j);
+      x(i, j) = sum / l(i, i);
+    }
+  }
 }
 
 }  // namespace
@@ -490,6 +552,7 @@ EllipsoidalIntersector::EllipsoidalIntersector(int n, int p)
       cp_(p, n),
       s_(p, p),
       r_llt_(p),
+      r_cached_(p, p),
       v_(p, p),
       mu_(p),
       e_(p),
@@ -524,10 +587,16 @@ bool EllipsoidalIntersector::Prepare(const VecRef& center, const MatRef& shape,
         center.size(), shape.rows(), shape.cols(), c_mat.rows(), c_mat.cols(), y.size(),
         r_mat.rows(), r_mat.cols(), n_, p_));
   }
-  r_llt_.compute(r_mat);
-  if (r_llt_.info() != Eigen::Success || !(r_llt_.matrixLLT().diagonal().minCoeff() > 0)) {
-    if (!r_mat.allFinite()) return false;
-    throw std::invalid_argument("EllipsoidalIntersector: R is not positive definite");
+  // R is usually the same from call to call (an estimator's noise bound): factor it once.
+  if (!r_factored_ || r_mat != r_cached_) {
+    r_factored_ = false;
+    r_llt_.compute(r_mat);
+    if (r_llt_.info() != Eigen::Success || !(r_llt_.matrixLLT().diagonal().minCoeff() > 0)) {
+      if (!r_mat.allFinite()) return false;
+      throw std::invalid_argument("EllipsoidalIntersector: R is not positive definite");
+    }
+    r_cached_ = r_mat;
+    r_factored_ = true;
   }
   d_ = y;
   d_.noalias() -= c_mat * center;
@@ -535,17 +604,18 @@ bool EllipsoidalIntersector::Prepare(const VecRef& center, const MatRef& shape,
   s_.noalias() = cp_ * c_mat.transpose();
   trace_ = shape.trace();
   if (!d_.allFinite() || !s_.allFinite() || !std::isfinite(trace_)) return false;
-  Symmetrize(s_);
-  // L^-1 S L^-T, whose eigenvectors u give v = L^-T u with v^T R v = I and v^T S v = mu.
-  r_llt_.matrixL().solveInPlace(s_);
-  r_llt_.matrixU().solveInPlace<Eigen::OnTheRight>(s_);
+  // L^-1 S L^-T = L^-1 (L^-1 S)^T for the symmetric S, whose eigenvectors u give v = L^-T u with
+  // v^T R v = I and v^T S v = mu.
+  const Mat& l = r_llt_.matrixLLT();
+  ForwardSubstitute(l, s_);
+  s_.transposeInPlace();
+  ForwardSubstitute(l, s_);
   Symmetrize(s_);
   v_ = s_;
   if (!SymmetricEigen(v_, mu_, work_p_)) return false;
-  r_llt_.matrixU().solveInPlace(v_);
+  BackSubstituteTransposed(l, v_);
   mu_ = mu_.cwiseMax(0.0);
   e_.noalias() = v_.transpose() * d_;
-  ct_v_.noalias() = c_mat.transpose() * v_;
   h_.noalias() = cp_.transpose() * v_;
   for (int i = 0; i < p_; ++i) g_(i) = h_.col(i).squaredNorm();
 
@@ -559,29 +629,27 @@ bool EllipsoidalIntersector::Prepare(const VecRef& center, const MatRef& shape,
   double e_round = 0;
   double flat_slack = 0;
   const double trace_pos = std::max(0.0, trace_);
+  // |C^T v_i|^2 <= |C|_F^2 |v_i|^2: a cheaper upper bound is enough for a slack.
+  const double c_frobenius_sq = c_mat.squaredNorm();
   for (int i = 0; i < p_; ++i) {
     double bound = 0;
     for (int j = 0; j < p_; ++j) bound += std::abs(v_(j, i)) * work_p_(j);
     e_round += bound * bound;
-    const double dmu = kFlatRoundoff * ct_v_.col(i).squaredNorm() * trace_pos;
+    const double dmu = kFlatRoundoff * c_frobenius_sq * v_.col(i).squaredNorm() * trace_pos;
     if (dmu > 0) {
       flat_slack = std::max(flat_slack, dmu / (std::sqrt(mu_(i) + dmu) + std::sqrt(mu_(i))));
     }
   }
   const double slack = kRelSlack * (1 + std::sqrt(e_round));
   radius_slack_ = slack;
-  // Radius 1 -> 1 + slack, i.e. R -> (1 + slack)^2 R: v -> v / (1 + slack).
-  Rescale(1 / (1 + slack));
-  band_factor_ = (1 + slack) / (1 + slack + flat_slack);
-  PrepareObjective(shape);
-
-  return mu_.allFinite() && e_.allFinite() && g_.allFinite() && std::isfinite(log_q_center_);
-}
-
-void EllipsoidalIntersector::PrepareObjective(const MatRef& shape) {
   sqrt_diag_sum_ = 0;
   for (int j = 0; j < n_; ++j) sqrt_diag_sum_ += std::sqrt(std::max(0.0, shape(j, j)));
-  RefreshObjective();
+  // Radius 1 -> 1 + slack, i.e. R -> (1 + slack)^2 R: v -> v / (1 + slack). Also prepares the
+  // q-independent parts of the objective.
+  Rescale(1 / (1 + slack));
+  band_factor_ = (1 + slack) / (1 + slack + flat_slack);
+
+  return mu_.allFinite() && e_.allFinite() && g_.allFinite() && std::isfinite(log_q_center_);
 }
 
 void EllipsoidalIntersector::RefreshObjective() {
@@ -605,7 +673,6 @@ void EllipsoidalIntersector::Rescale(double f) {
   e_ *= f;
   g_ *= f * f;
   h_ *= f;
-  ct_v_ *= f;
   const double mu_max = mu_.maxCoeff();
   log_q_center_ = mu_max > 0 ? -std::log(mu_max) : 0.0;
   RefreshObjective();
@@ -674,37 +741,52 @@ double EllipsoidalIntersector::MinSigma2() const {
 }
 
 double EllipsoidalIntersector::ObjectiveAt(double log_q, SetCriterion criterion) const {
-  return ObjectiveAtQ(std::exp(log_q), criterion, nullptr);
+  return ObjectiveAtQ(std::exp(log_q), criterion);
 }
 
-double EllipsoidalIntersector::ObjectiveAtQ(double q, SetCriterion criterion,
-                                            double* slope) const {
+double EllipsoidalIntersector::ObjectiveAtQ(double q, SetCriterion criterion) const {
   // One division per direction: N, tr P - sum_i g_i phi_i without cancellation (see
-  // kSaturatingMu) and the round-off cover, with their derivatives for the trace's slope.
+  // kSaturatingMu) and the round-off cover.
   double scale = 1 + q;
   double remaining = unseen_trace_;
   double cover = kShapeRoundoff * sqrt_diag_sum_ * sqrt_diag_sum_;
-  double d_scale = 1, d_remaining = 0, d_cover = 0;
   for (int i = 0; i < p_; ++i) {
     const double inv = 1 / (1 + q * mu_(i));
     const double phi = q * inv;
     scale -= e_sq_(i) * phi;
-    remaining += saturated_gain_(i) * inv - direct_gain_(i) * phi;
-    cover += cover_gain_(i) * phi;
-    const double inv_sq = inv * inv;
-    d_scale -= e_sq_(i) * inv_sq;
-    d_remaining -= g_(i) * inv_sq;
-    d_cover += cover_gain_(i) * inv_sq;
+    remaining += saturated_gain_(i) * inv + (cover_gain_(i) - direct_gain_(i)) * phi;
   }
   if (!(scale > 0) || !(remaining > 0)) return kInf;
-  if (criterion == SetCriterion::kMinTrace) {
-    // d/d(log q) of N (remaining + cover).
-    if (slope != nullptr) {
-      *slope = q * (d_scale * (remaining + cover) + scale * (d_remaining + d_cover));
-    }
-    return scale * (remaining + cover);
+  if (criterion == SetCriterion::kMinTrace) return scale * (remaining + cover);
+  double cover_part = cover;
+  for (int i = 0; i < p_; ++i) cover_part += cover_gain_(i) * q / (1 + q * mu_(i));
+  remaining -= cover_part - cover;  // the determinant weighs the cover separately
+  if (!(remaining > 0)) return kInf;
+  return n_ * (std::log(scale) + std::log1p(n_ * cover_part / remaining)) - LogDetTermAt(q);
+}
+
+bool EllipsoidalIntersector::TraceWithSlopes(double q, double& f, double& f1, double& f2) const {
+  // F = N M with M = remaining + cover, and with inv_i = 1 / (1 + q mu_i):
+  // N' = 1 - sum e^2 inv^2, N'' = 2 sum e^2 mu inv^3, M' = sum (cg - g) inv^2,
+  // M'' = 2 sum mu (g - cg) inv^3 (derivatives in q).
+  double n0 = 1 + q, n1 = 1, n2 = 0;
+  double m0 = unseen_trace_ + kShapeRoundoff * sqrt_diag_sum_ * sqrt_diag_sum_, m1 = 0, m2 = 0;
+  for (int i = 0; i < p_; ++i) {
+    const double inv = 1 / (1 + q * mu_(i));
+    const double inv2 = inv * inv;
+    const double phi = q * inv;
+    n0 -= e_sq_(i) * phi;
+    n1 -= e_sq_(i) * inv2;
+    n2 += 2 * e_sq_(i) * mu_(i) * inv2 * inv;
+    m0 += saturated_gain_(i) * inv - direct_gain_(i) * phi + cover_gain_(i) * phi;
+    m1 += (cover_gain_(i) - g_(i)) * inv2;
+    m2 += 2 * mu_(i) * (g_(i) - cover_gain_(i)) * inv2 * inv;
   }
-  return n_ * (std::log(scale) + std::log1p(n_ * cover / remaining)) - LogDetTermAt(q);
+  if (!(n0 > 0) || !(m0 > 0)) return false;
+  f = n0 * m0;
+  f1 = n1 * m0 + n0 * m1;
+  f2 = n2 * m0 + 2 * n1 * m1 + n0 * m2;
+  return std::isfinite(f1) && std::isfinite(f2);
 }
 
 void EllipsoidalIntersector::Apply(double q, Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape) {
@@ -735,7 +817,7 @@ void EllipsoidalIntersector::Apply(double q, Eigen::Ref<Vec> center, Eigen::Ref<
 }
 
 bool EllipsoidalIntersector::IntersectSegment(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape,
-                                              IntersectionStep& step) {
+                                              const MatRef& c_mat, IntersectionStep& step) {
   // P - P e_j e_j^T P / P_jj is PSD with trace tr P - |P e_j|^2 / P_jj, zero iff P is rank one.
   Eigen::Index j = 0;
   const double pjj = shape.diagonal().maxCoeff(&j);
@@ -744,7 +826,9 @@ bool EllipsoidalIntersector::IntersectSegment(Eigen::Ref<Vec> center, Eigen::Ref
   // E = {c + tau u : |tau| <= 1}, u = P e_j / sqrt(P_jj). In the coordinates of V (R^-1 = V V^T)
   // the measurement set is |e - tau w|^2 <= 1 with w = V^T C u (slack included in V and e).
   work_n_ = shape.col(j) / std::sqrt(pjj);
-  work_p_.noalias() = ct_v_.transpose() * work_n_;
+  work_p2_.noalias() = c_mat * work_n_;
+  work_p_.noalias() = v_.transpose() * work_p2_;
+  work_p_ /= 1 + radius_slack_;  // V carries the slack as 1 / (1 + slack), see Rescale
   const double ww = work_p_.squaredNorm();
   if (!(ww > 0)) {
     if (e_.squaredNorm() > 1) step.status = IntersectionStatus::kEmpty;
@@ -782,19 +866,21 @@ bool EllipsoidalIntersector::IntersectSegment(Eigen::Ref<Vec> center, Eigen::Ref
 void EllipsoidalIntersector::Optimize(SetCriterion criterion, double& log_q, double& value) const {
   // Coarse grid in log q (the objective need not be unimodal: for one row it can have a local
   // maximum before its minimum), then a 1-D search between the neighbours of the best node: for
-  // the trace the root of its analytic slope (TOMS 748, a few O(p) evaluations), for the
-  // determinant Brent's minimiser.
-  const double lo = log_q_center_ - kLogQRange;
+  // the trace safeguarded Newton on the analytic slope, for the determinant Brent's minimiser.
+  const double lo = log_q_center_ - kLogMinQMu;
   const double hi = log_q_center_ + kLogMaxQMu;
   const double h = (hi - lo) / (kGridPoints - 1);
   const double ratio = std::exp(h);
   int best_node = -1;
   double best = kInf;
+  std::array<double, kGridPoints> qs{};
+  std::array<double, kGridPoints> values{};
   double q = std::exp(lo);
   for (int i = 0; i < kGridPoints; ++i, q *= ratio) {
-    const double v = ObjectiveAtQ(q, criterion, nullptr);
-    if (v < best) {
-      best = v;
+    qs[i] = q;
+    values[i] = ObjectiveAtQ(q, criterion);
+    if (values[i] < best) {
+      best = values[i];
       best_node = i;
     }
   }
@@ -803,30 +889,56 @@ void EllipsoidalIntersector::Optimize(SetCriterion criterion, double& log_q, dou
   if (best_node < 0) return;
   log_q = lo + best_node * h;
   value = best;
-  const double a = lo + std::max(0, best_node - 1) * h;
-  const double b = lo + std::min(kGridPoints - 1, best_node + 1) * h;
-  if (criterion == SetCriterion::kMinTrace) {
-    // The slope in q (same sign as in log q; no exp per evaluation).
-    auto slope = [&](double x) {
-      double d = 0;
-      return ObjectiveAtQ(x, criterion, &d) < kInf ? d / x : kInf;
-    };
-    const double qa = std::exp(a), qb = std::exp(b);
-    const double slope_a = slope(qa), slope_b = slope(qb);
-    if (slope_a < 0 && slope_b > 0 && slope_b < kInf) {
-      std::uintmax_t iterations = kRootMaxIter;
-      const auto bracket = boost::math::tools::toms748_solve(
-          slope, qa, qb, slope_a, slope_b, boost::math::tools::eps_tolerance<double>(kBrentBits),
-          iterations);
-      const double x = 0.5 * (bracket.first + bracket.second);
-      const double v = ObjectiveAtQ(x, criterion, nullptr);
-      if (v < value) {
-        log_q = std::log(x);
-        value = v;
+  const bool interior = best_node > 0 && best_node < kGridPoints - 1;
+  if (criterion == SetCriterion::kMinTrace && interior) {
+    // The best node is below both neighbours, so a minimum lies in (q_{k-1}, q_{k+1}): Newton on
+    // dF/du = 0 in u = log q (analytic derivatives), safeguarded in that bracket (a step that
+    // leaves it becomes the geometric midpoint), started at the vertex of the parabola through
+    // the three nodes. q is updated multiplicatively with a short series for exp(du): it only has
+    // to converge, not to follow u exactly (every q gives a sound bound, and the same q is used
+    // for the objective and for the update).
+    double qa = qs[best_node - 1], qb = qs[best_node + 1];
+    const double left = values[best_node - 1], right = values[best_node + 1];
+    const double curvature2 = left - 2 * best + right;
+    double x = qs[best_node];
+    if (curvature2 > 0 && left < kInf && right < kInf) {
+      x *= std::exp(0.5 * h * (left - right) / curvature2);
+    }
+    bool converged = false;
+    double f = 0, f1 = 0, f2 = 0;
+    for (int iter = 0; iter < kNewtonMaxIter; ++iter) {
+      if (!TraceWithSlopes(x, f, f1, f2)) break;
+      (f1 < 0 ? qa : qb) = x;
+      const double slope = x * f1;                  // dF/du
+      const double curvature = slope + x * x * f2;  // d2F/du2
+      double du = curvature > 0 ? -slope / curvature : kInf;
+      double next = kInf;
+      if (std::abs(du) <= 0.5) {
+        next = x * (1 + du * (1 + du * (0.5 + du * (1.0 / 6 + du * (1.0 / 24 + du / 120)))));
+      } else if (std::abs(du) < 50) {
+        next = x * std::exp(du);
       }
+      if (!(next > qa && next < qb)) {
+        next = std::sqrt(qa * qb);
+        du = kInf;
+      }
+      x = next;
+      if (std::abs(du) <= kNewtonTol) {
+        converged = true;
+        break;
+      }
+    }
+    const double v = converged ? ObjectiveAtQ(x, criterion) : kInf;
+    if (v < value) {
+      log_q = std::log(x);
+      value = v;
       return;
     }
+    // Not converged (round-off in the slopes): fall back to Brent below.
   }
+  if (!interior) return;  // the best node is an end of the range: its limit
+  const double a = lo + (best_node - 1) * h;
+  const double b = lo + (best_node + 1) * h;
   auto objective = [&](double x) { return ObjectiveAt(x, criterion); };
   std::uintmax_t iterations = kBrentMaxIter;
   const auto [arg, min] = boost::math::tools::brent_find_minima(objective, a, b, kBrentBits,
@@ -837,56 +949,77 @@ void EllipsoidalIntersector::Optimize(SetCriterion criterion, double& log_q, dou
   }
 }
 
-void EllipsoidalIntersector::CentreForms(double q, double& prior, double& measurement) const {
-  // In the coordinates of V: c+ - c = H Phi e has P-norm^2 sum_i mu_i phi_i^2 e_i^2
-  // (H^T P^+ H = diag(mu)), and y - C c+ has R-norm^2 sum_i e_i^2 / (1 + q mu_i)^2.
+void EllipsoidalIntersector::CentreForms(double q, double& prior, double& measurement,
+                                         double* gap_slope) const {
+  // In the coordinates of V: c+ - c = H Phi e has P-norm^2 A = sum_i mu_i phi_i^2 e_i^2
+  // (H^T P^+ H = diag(mu)), and y - C c+ has R-norm^2 B = sum_i e_i^2 / (1 + q mu_i)^2.
+  // d(A - B)/dq = 2 (1 + q) sum_i mu_i e_i^2 / (1 + q mu_i)^3 > 0.
   prior = 0;
   measurement = 0;
+  double slope = 0;
   for (int i = 0; i < p_; ++i) {
     const double inv = 1 / (1 + q * mu_(i));
     const double phi = q * inv;
     prior += mu_(i) * phi * phi * e_sq_(i);
     measurement += e_sq_(i) * inv * inv;
+    slope += mu_(i) * e_sq_(i) * inv * inv * inv;
   }
+  if (gap_slope != nullptr) *gap_slope = 2 * (1 + q) * slope * q;  // d/d(log q)
 }
 
-double EllipsoidalIntersector::SaddleValue() const {
+double EllipsoidalIntersector::Saddle(bool decide_only) const {
   // min_x max(a(x), b(x)) for the prior and measurement forms a, b equals max over lambda of
   // min_x [(1 - lambda) a + lambda b] = 1 - min sigma2 (a minimax of a convex-linear function),
-  // and its minimiser is a family centre c+(q). Along those centres a increases and b decreases
-  // with q, so the saddle is where they are equal: a monotone root, found by a grid over log q
-  // and TOMS 748 in q. O(p) per evaluation.
-  double a = 0, b = 0;
+  // and its minimiser is a family centre c+(q). Along those centres A = a(c+) increases and
+  // B = b(c+) decreases with q, so the saddle is where they are equal: a monotone root in
+  // u = log q, bracketed on a grid and found by safeguarded Newton. With decide_only the search
+  // stops as soon as the answer to "<= 1?" is known: max(A, B) <= 1 at some q proves a common
+  // point; A > 1 left of the root or B > 1 right of it proves there is none. O(p) per step.
   const double lo = log_q_center_ - kLogQRange;
   const double hi = log_q_center_ + kLogQRange;
   const double h = (hi - lo) / (kGridPoints - 1);
   const double ratio = std::exp(h);
+  double a = 0, b = 0;
   double q = std::exp(lo);
-  CentreForms(q, a, b);
+  CentreForms(q, a, b, nullptr);
   if (a >= b) return std::max(a, b);
-  double q_prev = q;
+  if (decide_only && (b <= 1 || a > 1)) return b <= 1 ? b : a;
+  double u_left = lo, u_right = hi;
+  bool crossed = false;
   for (int i = 1; i < kGridPoints; ++i) {
     q *= ratio;
-    CentreForms(q, a, b);
+    CentreForms(q, a, b, nullptr);
+    if (decide_only && std::max(a, b) <= 1) return std::max(a, b);
     if (a >= b) {
-      auto gap = [&](double x) {
-        double pa = 0, pb = 0;
-        CentreForms(x, pa, pb);
-        return pa - pb;
-      };
-      std::uintmax_t iterations = kRootMaxIter;
-      const auto bracket = boost::math::tools::toms748_solve(
-          gap, q_prev, q, boost::math::tools::eps_tolerance<double>(kBrentBits), iterations);
-      // Evaluate at both ends of the final bracket: the smaller max is the closer one.
-      double a1 = 0, b1 = 0, a2 = 0, b2 = 0;
-      CentreForms(bracket.first, a1, b1);
-      CentreForms(bracket.second, a2, b2);
-      return std::min(std::max(a1, b1), std::max(a2, b2));
+      u_left = lo + (i - 1) * h;
+      u_right = lo + i * h;
+      crossed = true;
+      if (decide_only && b > 1) return b;  // B right of the root exceeds 1
+      break;
     }
-    q_prev = q;
+    if (decide_only && a > 1) return a;  // A left of the root exceeds 1
   }
-  return b;  // the measurement form still dominates at the largest q: its limit
+  if (!crossed) return b;  // B still dominates at the largest q: its limit
+  double u = 0.5 * (u_left + u_right);
+  double value = kInf;
+  for (int iter = 0; iter < kNewtonMaxIter; ++iter) {
+    double slope = 0;
+    CentreForms(std::exp(u), a, b, &slope);
+    value = std::max(a, b);
+    if (decide_only && (value <= 1 || (a < b ? a > 1 : b > 1))) return value;
+    const double gap = a - b;
+    (gap < 0 ? u_left : u_right) = u;
+    double next = slope > 0 ? u - gap / slope : 0.5 * (u_left + u_right);
+    if (!(next > u_left && next < u_right)) next = 0.5 * (u_left + u_right);
+    const double step = std::abs(next - u);
+    u = next;
+    if (step <= kSaddleTol * (1 + std::abs(u))) break;
+  }
+  CentreForms(std::exp(u), a, b, nullptr);
+  return std::min(value, std::max(a, b));
 }
+
+double EllipsoidalIntersector::SaddleValue() const { return Saddle(false); }
 
 IntersectionStep EllipsoidalIntersector::Intersect(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape,
                                                    const MatRef& c_mat, const VecRef& y,
@@ -908,28 +1041,34 @@ IntersectionStep EllipsoidalIntersector::Intersect(Eigen::Ref<Vec> center, Eigen
     step.status = IntersectionStatus::kNonFinite;
     return step;
   }
-  if (IntersectSegment(center, shape, step)) {
+  if (IntersectSegment(center, shape, c_mat, step)) {
     if (step.status == IntersectionStatus::kEmpty) {
       // Tangent within the round-off of S along flat directions: enlarge the radius (a superset).
       Rescale(band_factor_);
       radius_slack_ = (1 + radius_slack_) / band_factor_ - 1;
       step = IntersectionStep();
-      IntersectSegment(center, shape, step);
+      IntersectSegment(center, shape, c_mat, step);
     }
     return step;
   }
-  // The prior centre in both sets settles it without a search.
-  if (e_sq_.sum() > 1 && SaddleValue() > 1) {
+  double log_q = 0, value = kInf;
+  Optimize(criterion, log_q, value);
+  // A common point settles emptiness without a search: the prior centre, or the centre of the
+  // chosen member (usually inside both sets).
+  double at_member_prior = kInf, at_member_measurement = kInf;
+  if (value < kInf) CentreForms(std::exp(log_q), at_member_prior, at_member_measurement, nullptr);
+  const bool common_point =
+      e_sq_.sum() <= 1 || (at_member_prior <= 1 && at_member_measurement <= 1);
+  if (!common_point && Saddle(true) > 1) {
     // Tangent within the round-off of S along flat directions: enlarge the radius (a superset).
     Rescale(band_factor_);
     radius_slack_ = (1 + radius_slack_) / band_factor_ - 1;
-    if (SaddleValue() > 1) {
+    if (Saddle(true) > 1) {
       step.status = IntersectionStatus::kEmpty;
       return step;
     }
+    Optimize(criterion, log_q, value);
   }
-  double log_q = 0, value = kInf;
-  Optimize(criterion, log_q, value);
   const double at_zero = criterion == SetCriterion::kMinTrace ? trace_ : 0.0;
   // Strict improvement beyond the round-off of the objective.
   const double margin = criterion == SetCriterion::kMinTrace ? 1e-15 * std::abs(trace_) : 1e-15;

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "bb/core/error.h"
+#include "bb/core/minkowski.h"
 #include "bb/core/random.h"
 #include "bb/estimators/registry.h"
 #include "support/alloc_counter.h"
@@ -277,6 +278,39 @@ TEST(SmEllipsoid, InconsistentDataAreFlaggedAndThePredictedSetIsKept) {
       EXPECT_EQ(estimator->belief().set.shape(), predicted.shape());
       EXPECT_EQ(estimator->Update(mc.model.C * predicted.center()), StepStatus::kOk);
       EXPECT_LE(estimator->belief().set.Trace(), predicted.Trace() * (1 + 1e-12));
+    }
+  }
+}
+
+// The prediction is the Minkowski-sum bound of core/minkowski.h for A E A^T (+) W (the trace
+// criterion takes a fused closed form; the determinant goes through MinkowskiSumBuilder).
+TEST(SmEllipsoid, PredictionIsTheMinkowskiBoundOfTheImage) {
+  Rng rng = MakeRng(78, {});
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 1 + trial % 6;
+    const bool box = trial % 2 == 0;
+    const ModelCase mc = RandomModel(rng, n, 1, 1, box, true, 1.0);
+    for (SetCriterion criterion : {SetCriterion::kMinTrace, SetCriterion::kMinDeterminant}) {
+      auto estimator = SmRegistry().Create("sm-ellipsoid", mc.model,
+                                           {{"criterion", std::string(ToString(criterion))}});
+      estimator->Reset(mc.model.initial_set);
+      const Vec u = Gaussian(rng, 1, 1);
+      const Ellipsoid before = estimator->belief().set;
+      estimator->Predict(u);
+      MinkowskiSumBuilder builder(n, 2, n);
+      const Mat image = mc.model.A * before.shape() * mc.model.A.transpose();
+      builder.AddShape(image);
+      if (box) {
+        for (int i = 0; i < n; ++i) builder.AddAxisSegment(i, mc.model.process_noise.half_widths()(i));
+      } else {
+        builder.AddShape(mc.model.process_noise.ellipsoid_shape());
+      }
+      Mat expected(n, n);
+      builder.Finish(criterion, expected);
+      const Ellipsoid& after = estimator->belief().set;
+      EXPECT_TRUE(after.center().isApprox(mc.model.A * before.center() + mc.model.B * u, 1e-12));
+      EXPECT_TRUE(after.shape().isApprox(expected, 1e-12))
+          << "n=" << n << " box " << box << " " << ToString(criterion);
     }
   }
 }

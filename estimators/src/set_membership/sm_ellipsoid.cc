@@ -86,6 +86,10 @@ class SmEllipsoid final : public Estimator {
     c = center_tmp_;
     ap_.noalias() = a_ * p;
     apat_.noalias() = ap_ * a_.transpose();
+    if (options_.criterion == SetCriterion::kMinTrace) {
+      MinTraceSum(p);
+      return Health();
+    }
     builder_.Clear();
     builder_.AddShape(apat_);
     if (process_box_) {
@@ -98,13 +102,39 @@ class SmEllipsoid final : public Estimator {
     return Health();
   }
 
+  // The minimum-trace bound of A P A^T (+) W, the closed form that MinkowskiSumBuilder::Finish
+  // computes for these terms (SEED-NOTES item 1), fused into one symmetric pass for the common
+  // case: P = s (A P A^T / s_0 + sum_i W_i / s_i), s_i = sqrt(tr W_i), s = sum_i s_i, with the
+  // box as its n axis segments (s_i = q_i, W_i / s_i = q_i e_i e_i^T) or Q as one term. Terms of
+  // zero trace are skipped.
+  void MinTraceSum(Mat& p) const {
+    const int n = state_dim();
+    const double s0 = std::sqrt(std::max(0.0, apat_.trace()));
+    const double s_noise = process_box_ ? process_widths_.sum()
+                                        : std::sqrt(std::max(0.0, process_shape_.trace()));
+    const double total = s0 + s_noise;
+    const double w0 = s0 > 0 ? total / s0 : 0.0;
+    const double w1 = s_noise > 0 ? (process_box_ ? total : total / s_noise) : 0.0;
+    for (int j = 0; j < n; ++j) {
+      for (int i = j; i < n; ++i) {
+        double value = w0 * 0.5 * (apat_(i, j) + apat_(j, i));
+        if (!process_box_) value += w1 * process_shape_(i, j);
+        p(i, j) = value;
+        p(j, i) = value;
+      }
+      if (process_box_) p(j, j) += w1 * process_widths_(j);
+    }
+  }
+
   StepStatus DoUpdate(const VecRef& y) override {
     Vec& c = belief_.set.mutable_center();
     Mat& p = belief_.set.mutable_shape();
-    saved_center_ = c;
-    saved_shape_ = p;
     IntersectionStatus outcome = IntersectionStatus::kUnchanged;
     if (strips_) {
+      // Rows are applied one after the other: keep the predicted set for the recovery. (The
+      // ellipsoidal update leaves (c, P) untouched itself when it reports empty.)
+      saved_center_ = c;
+      saved_shape_ = p;
       for (int i = 0; i < obs_dim(); ++i) {
         outcome = strip_.Intersect(c, p, c_t_.col(i), y(i), obs_widths_(i), options_.criterion)
                       .status;
@@ -118,8 +148,10 @@ class SmEllipsoid final : public Estimator {
     if (outcome == IntersectionStatus::kEmpty || outcome == IntersectionStatus::kNonFinite) {
       // Documented recovery: keep the predicted set. It is sound whenever the model holds (an
       // update can only shrink it), and the step is flagged.
-      c = saved_center_;
-      p = saved_shape_;
+      if (strips_) {
+        c = saved_center_;
+        p = saved_shape_;
+      }
       return outcome == IntersectionStatus::kEmpty ? StepStatus::kInconsistent
                                                    : StepStatus::kDegenerate;
     }

@@ -143,19 +143,25 @@ class EllipsoidalIntersector {
   double LogDetTermAt(double q) const;  // sum_i log(1 + q mu_i)
   double ObjectiveAt(double log_q, SetCriterion criterion) const;
   void Apply(double q, Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape);
-  // Scales the measurement radius by 1 / f (R -> R / f^2) in the prepared quantities.
+  // Scales the measurement radius by 1 / f (R -> R / f^2) in the prepared quantities and
+  // refreshes the q-independent parts of the objective.
   void Rescale(double f);
-  // The q-independent parts of ObjectiveAt (RefreshObjective after a Rescale).
-  void PrepareObjective(const MatRef& shape);
+  // The q-independent parts of ObjectiveAt (called by Rescale).
   void RefreshObjective();
-  // The objective at q; for the trace also its slope d/d(log q) when `slope` is not null.
-  double ObjectiveAtQ(double q, SetCriterion criterion, double* slope) const;
+  // The objective at q.
+  double ObjectiveAtQ(double q, SetCriterion criterion) const;
+  // The trace objective f and its first and second derivatives in q; false if invalid there.
+  bool TraceWithSlopes(double q, double& f, double& f1, double& f2) const;
   // The exact intersection when P is rank one; false if P is not (then nothing is changed).
-  bool IntersectSegment(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, IntersectionStep& step);
+  bool IntersectSegment(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRef& c_mat,
+                        IntersectionStep& step);
   // Grid and Brent over log q for the minimum of ObjectiveAt (value = inf when none is finite).
   void Optimize(SetCriterion criterion, double& log_q, double& value) const;
-  // The prior and measurement forms a(c+), b(c+) of the family centre at q.
-  void CentreForms(double q, double& prior, double& measurement) const;
+  // The prior and measurement forms a(c+), b(c+) of the family centre at q, and optionally the
+  // slope of their difference in log q.
+  void CentreForms(double q, double& prior, double& measurement, double* gap_slope) const;
+  // SaddleValue; with decide_only it stops once the value is known to be <= 1 or > 1.
+  double Saddle(bool decide_only) const;
 
   int n_;
   int p_;
@@ -167,6 +173,8 @@ class EllipsoidalIntersector {
   Mat cp_;                   // C P (p x n)
   Mat s_;                    // C P C^T, then the transformed L^-1 S L^-T
   Eigen::LLT<Mat> r_llt_;
+  Mat r_cached_;             // the R that r_llt_ factors
+  bool r_factored_ = false;
   Mat v_;                    // p x p generalised eigenvectors (columns)
   Vec mu_;                   // generalised eigenvalues
   Vec e_;                    // V^T d
@@ -185,7 +193,7 @@ class EllipsoidalIntersector {
   Vec saved_center_;
   Mat saved_shape_;
   double scale_check_ = 1;   // N(q) of the last Apply
-  Mat ct_v_;                 // C^T V (n x p)
+  Mat ct_v_;                 // scratch, n x p (H Phi^(1/2) in Apply)
   Mat h_;                    // P C^T V (n x p)
   StripIntersector strip_;   // p = 1 is a strip
 };
