@@ -12,8 +12,8 @@ namespace bb {
 
 Box::Box(Vec lower, Vec upper) : lower_(std::move(lower)), upper_(std::move(upper)) {
   if (lower_.size() != upper_.size()) {
-    throw std::invalid_argument(fmt::format("Box: lower has {} entries, upper has {}",
-                                            lower_.size(), upper_.size()));
+    throw std::invalid_argument(
+        fmt::format("Box: lower has {} entries, upper has {}", lower_.size(), upper_.size()));
   }
   if (!lower_.allFinite() || !upper_.allFinite()) {
     throw std::invalid_argument("Box: bounds are not finite");

@@ -123,9 +123,9 @@ bool Ellipsoid::Contains(const VecRef& x, double tol) const {
 
 Ellipsoid Ellipsoid::AffineMap(const MatRef& a, const VecRef& b) const {
   if (a.cols() != center_.size() || b.size() != a.rows()) {
-    throw std::invalid_argument(fmt::format(
-        "Ellipsoid::AffineMap: A is {} x {} and b has {} entries for a set in R^{}", a.rows(),
-        a.cols(), b.size(), center_.size()));
+    throw std::invalid_argument(
+        fmt::format("Ellipsoid::AffineMap: A is {} x {} and b has {} entries for a set in R^{}",
+                    a.rows(), a.cols(), b.size(), center_.size()));
   }
   Vec center = a * center_ + b;
   Mat shape = a * shape_ * a.transpose();

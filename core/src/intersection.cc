@@ -56,8 +56,8 @@ constexpr int kMaxNewton = 100;
 // along the measured directions; with round-off ~eps |P| per entry that residue must stay above
 // ~1e-12 |P| to mean anything. (2) Generalised eigenvalues are accurate to ~p eps mu_max only, so
 // a direction with mu_i = 0 (C sees a direction in which P is flat) comes out with mu_i and
-// g_i = |P C^T v_i|^2 of round-off size (~eps^2 mu_max tr P); its spurious term g_i q / (1 + q mu_i)
-// must stay negligible, which it does (~1e-20 tr P) for q mu_max <= 1e12. Beyond that a
+// g_i = |P C^T v_i|^2 of round-off size (~eps^2 mu_max tr P); its spurious term g_i q / (1 + q
+// mu_i) must stay negligible, which it does (~1e-20 tr P) for q mu_max <= 1e12. Beyond that a
 // measurement is exact to working precision anyway.
 constexpr double kLogQRange = 40.0;
 constexpr double kLogMaxQMu = 27.631021115928547;  // log(1e12)
@@ -74,7 +74,6 @@ constexpr double kLogMinQMu = 23.025850929940457;  // -log(1e-10)
 // the constant tr P - sum_i g_i / mu_i (the trace of the part of P that C does not see, 0 for a
 // full-rank C with p >= n) plus terms without cancellation. Below it mu_i is round-off.
 constexpr double kSaturatingMu = 1e-12;
-
 
 // 13 nodes over the ~68 units of log q: one per factor ~300 in q. The objective varies on the
 // scale of q itself (one decade moves it by O(1)), so a basin is always bracketed by two nodes.
@@ -404,10 +403,14 @@ void BackSubstituteTransposed(const Mat& l, Eigen::Ref<Mat> x) {
 
 std::string_view ToString(IntersectionStatus status) {
   switch (status) {
-    case IntersectionStatus::kUpdated: return "updated";
-    case IntersectionStatus::kUnchanged: return "unchanged";
-    case IntersectionStatus::kEmpty: return "empty";
-    case IntersectionStatus::kNonFinite: return "non-finite";
+    case IntersectionStatus::kUpdated:
+      return "updated";
+    case IntersectionStatus::kUnchanged:
+      return "unchanged";
+    case IntersectionStatus::kEmpty:
+      return "empty";
+    case IntersectionStatus::kNonFinite:
+      return "non-finite";
   }
   return "unknown";
 }
@@ -424,9 +427,9 @@ IntersectionStep StripIntersector::Intersect(Eigen::Ref<Vec> center, Eigen::Ref<
                                              SetCriterion criterion) {
   const Eigen::Index n = g_.size();
   if (center.size() != n || shape.rows() != n || shape.cols() != n || a.size() != n) {
-    throw std::invalid_argument(fmt::format(
-        "StripIntersector::Intersect: sizes center {}, shape {} x {}, a {} for n = {}",
-        center.size(), shape.rows(), shape.cols(), a.size(), n));
+    throw std::invalid_argument(
+        fmt::format("StripIntersector::Intersect: sizes center {}, shape {} x {}, a {} for n = {}",
+                    center.size(), shape.rows(), shape.cols(), a.size(), n));
   }
   if (!(half_width >= 0)) {
     throw std::invalid_argument(
@@ -440,8 +443,8 @@ IntersectionStep StripIntersector::Intersect(Eigen::Ref<Vec> center, Eigen::Ref<
   double abs_ac = 0;
   for (Eigen::Index i = 0; i < n; ++i) abs_ac += std::abs(a(i) * center(i));
   const double d = y - a.dot(center);
-  if (!std::isfinite(s_raw) || !std::isfinite(trace) || !std::isfinite(g_sq) ||
-      !std::isfinite(d) || !std::isfinite(abs_ac) || !std::isfinite(half_width)) {
+  if (!std::isfinite(s_raw) || !std::isfinite(trace) || !std::isfinite(g_sq) || !std::isfinite(d) ||
+      !std::isfinite(abs_ac) || !std::isfinite(half_width)) {
     step.status = IntersectionStatus::kNonFinite;
     return step;
   }
@@ -577,8 +580,8 @@ EllipsoidalIntersector::EllipsoidalIntersector(int n, int p)
   }
 }
 
-bool EllipsoidalIntersector::Prepare(const VecRef& center, const MatRef& shape,
-                                     const MatRef& c_mat, const VecRef& y, const MatRef& r_mat) {
+bool EllipsoidalIntersector::Prepare(const VecRef& center, const MatRef& shape, const MatRef& c_mat,
+                                     const VecRef& y, const MatRef& r_mat) {
   if (center.size() != n_ || shape.rows() != n_ || shape.cols() != n_ || c_mat.rows() != p_ ||
       c_mat.cols() != n_ || y.size() != p_ || r_mat.rows() != p_ || r_mat.cols() != p_) {
     throw std::invalid_argument(fmt::format(
@@ -733,9 +736,8 @@ double EllipsoidalIntersector::MinSigma2() const {
     return ScaleAt(q) / (1 + q);
   };
   std::uintmax_t iterations = kBrentMaxIter;
-  const auto [arg, value] =
-      boost::math::tools::brent_find_minima(sigma2, log_q_center_ - kLogQRange,
-                                            log_q_center_ + kLogQRange, kBrentBits, iterations);
+  const auto [arg, value] = boost::math::tools::brent_find_minima(
+      sigma2, log_q_center_ - kLogQRange, log_q_center_ + kLogQRange, kBrentBits, iterations);
   (void)arg;
   return std::min({value, sigma2(log_q_center_ - kLogQRange), sigma2(log_q_center_ + kLogQRange)});
 }
@@ -941,8 +943,8 @@ void EllipsoidalIntersector::Optimize(SetCriterion criterion, double& log_q, dou
   const double b = lo + (best_node + 1) * h;
   auto objective = [&](double x) { return ObjectiveAt(x, criterion); };
   std::uintmax_t iterations = kBrentMaxIter;
-  const auto [arg, min] = boost::math::tools::brent_find_minima(objective, a, b, kBrentBits,
-                                                                 iterations);
+  const auto [arg, min] =
+      boost::math::tools::brent_find_minima(objective, a, b, kBrentBits, iterations);
   if (min < value) {
     log_q = arg;
     value = min;
@@ -1128,9 +1130,8 @@ IntersectionResult IntersectEllipsoids(const Ellipsoid& first, const Ellipsoid& 
   const Ellipsoid& prior = second_definite ? first : second;
   const Ellipsoid& measured = second_definite ? second : first;
   const Mat identity = Mat::Identity(first.dim(), first.dim());
-  IntersectionResult result =
-      IntersectEllipsoidalMeasurement(prior, identity, measured.center(), measured.shape(),
-                                      criterion);
+  IntersectionResult result = IntersectEllipsoidalMeasurement(prior, identity, measured.center(),
+                                                              measured.shape(), criterion);
   if (!second_definite && !result.exact) result.lambda = 1 - result.lambda;
   return result;
 }

@@ -19,8 +19,10 @@ constexpr double kWeightTol = 1e-10;
 
 std::string_view ToString(SetCriterion criterion) {
   switch (criterion) {
-    case SetCriterion::kMinTrace: return "trace";
-    case SetCriterion::kMinDeterminant: return "determinant";
+    case SetCriterion::kMinTrace:
+      return "trace";
+    case SetCriterion::kMinDeterminant:
+      return "determinant";
   }
   return "unknown";
 }

@@ -11,9 +11,8 @@ namespace bb {
 NoiseBound NoiseBound::MakeBox(const VecRef& half_widths) {
   for (Eigen::Index i = 0; i < half_widths.size(); ++i) {
     if (!(half_widths(i) >= 0) || !std::isfinite(half_widths(i))) {
-      throw std::invalid_argument(
-          fmt::format("NoiseBound::MakeBox: half-width {} is {}, not a finite number >= 0", i,
-                      half_widths(i)));
+      throw std::invalid_argument(fmt::format(
+          "NoiseBound::MakeBox: half-width {} is {}, not a finite number >= 0", i, half_widths(i)));
     }
   }
   NoiseBound bound;
@@ -25,8 +24,8 @@ NoiseBound NoiseBound::MakeBox(const VecRef& half_widths) {
 
 NoiseBound NoiseBound::MakeEllipsoid(const MatRef& shape) {
   if (shape.rows() != shape.cols()) {
-    throw std::invalid_argument(fmt::format("NoiseBound::MakeEllipsoid: shape is {} x {}",
-                                            shape.rows(), shape.cols()));
+    throw std::invalid_argument(
+        fmt::format("NoiseBound::MakeEllipsoid: shape is {} x {}", shape.rows(), shape.cols()));
   }
   if (!shape.allFinite()) {
     throw std::invalid_argument("NoiseBound::MakeEllipsoid: shape is not finite");
@@ -69,7 +68,7 @@ double NoiseBound::Gauge(const VecRef& w) const {
     for (Eigen::Index i = 0; i < w.size(); ++i) {
       const double a = std::abs(w(i));
       if (!std::isfinite(a)) return std::numeric_limits<double>::infinity();  // NaN is outside
-      if (a == 0) continue;                                                    // 0/0 = 0
+      if (a == 0) continue;                                                   // 0/0 = 0
       if (half_widths_(i) == 0) return std::numeric_limits<double>::infinity();
       gauge = std::max(gauge, a / half_widths_(i));
     }
@@ -81,8 +80,10 @@ double NoiseBound::Gauge(const VecRef& w) const {
 
 std::string_view ToString(NoiseBound::Kind kind) {
   switch (kind) {
-    case NoiseBound::Kind::kBox: return "box";
-    case NoiseBound::Kind::kEllipsoid: return "ellipsoid";
+    case NoiseBound::Kind::kBox:
+      return "box";
+    case NoiseBound::Kind::kEllipsoid:
+      return "ellipsoid";
   }
   return "unknown";
 }

@@ -49,7 +49,8 @@ TEST(Box, EnclosingEllipsoidsContainEveryVertex) {
     const int n = 1 + trial % 10;
     const double scale = testing::RandomScale(rng);
     Vec q(n);
-    for (int i = 0; i < n; ++i) q(i) = Uniform(rng, 0, 1) < 0.2 ? 0.0 : scale * Uniform(rng, 0.01, 1);
+    for (int i = 0; i < n; ++i)
+      q(i) = Uniform(rng, 0, 1) < 0.2 ? 0.0 : scale * Uniform(rng, 0.01, 1);
     const Box box = Box::Centered(scale * testing::RandomGaussian(rng, n, 1), q);
     const Ellipsoid min_trace = box.MinTraceEnclosingEllipsoid();
     const Ellipsoid min_volume = box.MinVolumeEnclosingEllipsoid();

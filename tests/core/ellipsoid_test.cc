@@ -45,8 +45,8 @@ TEST(Ellipsoid, BoundaryPointsAreAtDistanceOne) {
   for (int trial = 0; trial < 200; ++trial) {
     const int n = 1 + trial % 12;
     const double scale = RandomScale(rng);
-    const FactoredSet s = RandomSet(rng, n, trial % 2 ? ShapeKind::kFull : ShapeKind::kIllConditioned,
-                                    scale);
+    const FactoredSet s =
+        RandomSet(rng, n, trial % 2 ? ShapeKind::kFull : ShapeKind::kIllConditioned, scale);
     const Ellipsoid e = s.set();
     const Vec x = BoundaryPoint(rng, s);
     EXPECT_NEAR(e.NormalizedDistance(x), 1.0, 1e-9) << "n=" << n << " scale=" << scale;

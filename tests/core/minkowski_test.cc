@@ -66,7 +66,8 @@ TEST(MinkowskiSum, OneDimensionalSumOfIntervalsIsExact) {
 }
 
 TEST(MinkowskiSum, TwoDimensionalAxisAlignedMinTrace) {
-  // E1 = diag(a1^2, b1^2), E2 = diag(a2^2, b2^2): P = (s1 + s2)(P1 / s1 + P2 / s2), s_i = sqrt(tr P_i).
+  // E1 = diag(a1^2, b1^2), E2 = diag(a2^2, b2^2): P = (s1 + s2)(P1 / s1 + P2 / s2), s_i = sqrt(tr
+  // P_i).
   const double a1 = 3, b1 = 1, a2 = 0.5, b2 = 2;
   const Ellipsoid e1(Vec::Zero(2), Mat((Vec(2) << a1 * a1, b1 * b1).finished().asDiagonal()));
   const Ellipsoid e2(Vec::Ones(2), Mat((Vec(2) << a2 * a2, b2 * b2).finished().asDiagonal()));
@@ -112,12 +113,14 @@ TEST(MinkowskiSum, ContainsEverySumOfBoundaryPoints) {
     const int segments = static_cast<int>(Uniform(rng, 0, 3));
     const bool box = Uniform(rng, 0, 1) < 0.5;
     std::vector<FactoredSet> sets;
-    for (int i = 0; i < shapes; ++i) sets.push_back(RandomSet(rng, n, testing::RandomKind(rng), scale));
+    for (int i = 0; i < shapes; ++i)
+      sets.push_back(RandomSet(rng, n, testing::RandomKind(rng), scale));
     std::vector<Vec> segs;
     for (int i = 0; i < segments; ++i) segs.push_back(scale * testing::RandomGaussian(rng, n, 1));
     Vec q = Vec::Zero(n);
     if (box) {
-      for (int i = 0; i < n; ++i) q(i) = Uniform(rng, 0, 1) < 0.2 ? 0.0 : scale * Uniform(rng, 0, 1);
+      for (int i = 0; i < n; ++i)
+        q(i) = Uniform(rng, 0, 1) < 0.2 ? 0.0 : scale * Uniform(rng, 0, 1);
     }
     MinkowskiSumBuilder builder(n, shapes, segments + n);
     Vec center = Vec::Zero(n);
@@ -157,8 +160,9 @@ TEST(MinkowskiSum, MinTraceAndMinDeterminantBeatEveryOtherWeight) {
     std::vector<Mat> shapes;
     MinkowskiSumBuilder builder(n, k, 0);
     for (int i = 0; i < k; ++i) {
-      const Mat f = testing::RandomFactor(
-          rng, n, i == 0 ? ShapeKind::kFull : testing::RandomKind(rng), std::pow(10.0, Uniform(rng, -1, 1)));
+      const Mat f =
+          testing::RandomFactor(rng, n, i == 0 ? ShapeKind::kFull : testing::RandomKind(rng),
+                                std::pow(10.0, Uniform(rng, -1, 1)));
       shapes.push_back(f * f.transpose());
       builder.AddShape(shapes.back());
     }
@@ -208,9 +212,7 @@ TEST(MinkowskiSum, TwoTermMinDeterminantSolvesThePEquation) {
     const Mat p1 = f1 * f1.transpose(), p2 = f2 * f2.transpose();
     Eigen::GeneralizedSelfAdjointEigenSolver<Mat> ges(p1, p2, Eigen::EigenvaluesOnly);
     const Vec l = ges.eigenvalues();
-    auto residual = [&](double p) {
-      return (1.0 / (l.array() + p)).sum() - n / (p * (p + 1));
-    };
+    auto residual = [&](double p) { return (1.0 / (l.array() + p)).sum() - n / (p * (p + 1)); };
     double lo = 1e-12, hi = 1e12;  // residual < 0 at lo, > 0 at hi
     for (int i = 0; i < 200; ++i) {
       const double mid = std::sqrt(lo * hi);

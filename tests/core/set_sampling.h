@@ -22,12 +22,18 @@ inline constexpr int kNumShapeKinds = 6;
 
 inline const char* ShapeKindName(ShapeKind kind) {
   switch (kind) {
-    case ShapeKind::kFull: return "full";
-    case ShapeKind::kIllConditioned: return "ill-conditioned";
-    case ShapeKind::kRankDeficient: return "rank-deficient";
-    case ShapeKind::kSegment: return "segment";
-    case ShapeKind::kZero: return "zero";
-    case ShapeKind::kAxisFlat: return "axis-flat";
+    case ShapeKind::kFull:
+      return "full";
+    case ShapeKind::kIllConditioned:
+      return "ill-conditioned";
+    case ShapeKind::kRankDeficient:
+      return "rank-deficient";
+    case ShapeKind::kSegment:
+      return "segment";
+    case ShapeKind::kZero:
+      return "zero";
+    case ShapeKind::kAxisFlat:
+      return "axis-flat";
   }
   return "?";
 }
@@ -56,7 +62,8 @@ inline Mat RandomOrthogonal(Rng& rng, int n) {
 // A factor of the given kind; `scale` multiplies the semi-axes.
 inline Mat RandomFactor(Rng& rng, int n, ShapeKind kind, double scale) {
   switch (kind) {
-    case ShapeKind::kFull: return scale * RandomGaussian(rng, n, n) / std::sqrt(double(n));
+    case ShapeKind::kFull:
+      return scale * RandomGaussian(rng, n, n) / std::sqrt(double(n));
     case ShapeKind::kIllConditioned: {
       // Semi-axes over 2.5 decades: cond(P) up to 1e5. A distance computed in double precision
       // is accurate to ~n eps cond(P) relative, so this is about as ill-conditioned as a check at
@@ -69,11 +76,14 @@ inline Mat RandomFactor(Rng& rng, int n, ShapeKind kind, double scale) {
       const int rank = n == 1 ? 1 : 1 + static_cast<int>(Uniform(rng, 0, n - 1));
       return scale * RandomGaussian(rng, n, rank) / std::sqrt(double(rank));
     }
-    case ShapeKind::kSegment: return scale * RandomGaussian(rng, n, 1);
-    case ShapeKind::kZero: return Mat::Zero(n, 0);
+    case ShapeKind::kSegment:
+      return scale * RandomGaussian(rng, n, 1);
+    case ShapeKind::kZero:
+      return Mat::Zero(n, 0);
     case ShapeKind::kAxisFlat: {
       Mat f = Mat::Zero(n, n);
-      for (int i = 0; i < n; ++i) f(i, i) = Uniform(rng, 0, 1) < 0.4 ? 0.0 : scale * Uniform(rng, 0.1, 1);
+      for (int i = 0; i < n; ++i)
+        f(i, i) = Uniform(rng, 0, 1) < 0.4 ? 0.0 : scale * Uniform(rng, 0.1, 1);
       return f;
     }
   }

@@ -42,10 +42,11 @@ TEST(SetsAllocation, HotPathOperationsDoNotAllocate) {
         // A strip through the middle and an offset measurement: both cut the set.
         pa.noalias() = shape * a;  // into preallocated storage: the test must not allocate either
         const double spread = std::sqrt(a.dot(pa));
-        updated += strip.Intersect(center, shape, a, 0.3 * spread, 0.2 * spread, criterion).status ==
-                           IntersectionStatus::kUpdated
-                       ? 1
-                       : 0;
+        updated +=
+            strip.Intersect(center, shape, a, 0.3 * spread, 0.2 * spread, criterion).status ==
+                    IntersectionStatus::kUpdated
+                ? 1
+                : 0;
         updated += ellipsoidal.Intersect(center, shape, c_mat, y, r_mat, criterion).status ==
                            IntersectionStatus::kUpdated
                        ? 1

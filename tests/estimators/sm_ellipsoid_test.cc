@@ -89,7 +89,8 @@ ModelCase RandomModel(Rng& rng, int n, int m, int p, bool box_process, bool box_
   model.C = Gaussian(rng, p, n);
   if (box_process) {
     Vec q(n);
-    for (int i = 0; i < n; ++i) q(i) = Uniform(rng, 0, 1) < 0.15 ? 0.0 : scale * Uniform(rng, 0.01, 1);
+    for (int i = 0; i < n; ++i)
+      q(i) = Uniform(rng, 0, 1) < 0.15 ? 0.0 : scale * Uniform(rng, 0.01, 1);
     model.process_noise = NoiseBound::MakeBox(q);
   } else {
     model.process_noise = NoiseBound::MakeEllipsoid(RandomShape(rng, n, scale));
@@ -119,8 +120,8 @@ struct RunStats {
 };
 
 // Simulates one trajectory inline and checks the belief against the truth after every update.
-void RunTrajectory(Rng& rng, const ModelCase& mc, Estimator& estimator, int steps,
-                   double missing, RunStats& stats) {
+void RunTrajectory(Rng& rng, const ModelCase& mc, Estimator& estimator, int steps, double missing,
+                   RunStats& stats) {
   const LinearModel& model = mc.model;
   const int n = model.state_dim();
   Vec x = model.initial_set.center() + mc.initial_factor * UniformOnSphere(rng, n);
@@ -129,7 +130,8 @@ void RunTrajectory(Rng& rng, const ModelCase& mc, Estimator& estimator, int step
     const bool observed = Uniform(rng, 0, 1) >= missing;
     StepStatus status = StepStatus::kOk;
     if (observed) {
-      const Vec y = model.C * x + WorstCaseNoise(rng, model.observation_noise, mc.observation_factor);
+      const Vec y =
+          model.C * x + WorstCaseNoise(rng, model.observation_noise, mc.observation_factor);
       status = estimator.Update(y);
     } else {
       status = estimator.UpdateMissing();
@@ -169,8 +171,7 @@ TEST(SmEllipsoid, BadParametersAreInputErrors) {
                InputError);
   EXPECT_THROW(SmRegistry().Create("sm-ellipsoid", mc.model, {{"det_iterations", "0"}}),
                InputError);
-  EXPECT_THROW(SmRegistry().Create("sm-ellipsoid", mc.model, {{"det_iteration", "5"}}),
-               InputError);
+  EXPECT_THROW(SmRegistry().Create("sm-ellipsoid", mc.model, {{"det_iteration", "5"}}), InputError);
   try {
     SmRegistry().Create("sm-ellipsoid", mc.model, {{"criterion", "volume"}});
   } catch (const InputError& e) {
@@ -197,10 +198,10 @@ TEST(SmEllipsoid, ContainsTheTruthUnderWorstCaseNoise) {
       auto estimator = SmRegistry().Create("sm-ellipsoid", mc.model, {{"criterion", criterion}});
       RunStats stats;
       RunTrajectory(rng, mc, *estimator, 80, 0.2, stats);
-      EXPECT_EQ(stats.misses, 0) << "trial " << trial << " n=" << n << " p=" << p
-                                 << " box process " << box_process << " box observation "
-                                 << box_observation << " scale " << scale << " " << criterion
-                                 << " max distance " << stats.max_distance;
+      EXPECT_EQ(stats.misses, 0) << "trial " << trial << " n=" << n << " p=" << p << " box process "
+                                 << box_process << " box observation " << box_observation
+                                 << " scale " << scale << " " << criterion << " max distance "
+                                 << stats.max_distance;
       EXPECT_EQ(stats.not_ok, 0) << "trial " << trial;
       total.steps += stats.steps;
       total.max_distance = std::max(total.max_distance, stats.max_distance);
@@ -233,8 +234,9 @@ TEST(SmEllipsoid, ScalarCaseIsExactIntervalArithmetic) {
       for (int t = 0; t < 60; ++t) {
         // Any observation consistent with the interval: c x in [c lo, c hi] plus noise.
         const double x = Uniform(rng, lo, hi);
-        const double y = c * x + r * (Uniform(rng, 0, 1) < 0.5 ? Uniform(rng, -1, 1)
-                                                               : (Uniform(rng, 0, 1) < 0.5 ? -1 : 1));
+        const double y =
+            c * x + r * (Uniform(rng, 0, 1) < 0.5 ? Uniform(rng, -1, 1)
+                                                  : (Uniform(rng, 0, 1) < 0.5 ? -1 : 1));
         ASSERT_EQ(estimator->Update(Vec::Constant(1, y)), StepStatus::kOk) << "t=" << t;
         const double m_lo = std::min((y - r) / c, (y + r) / c);
         const double m_hi = std::max((y - r) / c, (y + r) / c);
@@ -243,7 +245,8 @@ TEST(SmEllipsoid, ScalarCaseIsExactIntervalArithmetic) {
         // Round-off of the interval end points: far below 1e-9 of the data's scale.
         const double tol = 1e-9 * (1 + std::abs(lo) + std::abs(hi));
         const Ellipsoid& set = estimator->belief().set;
-        EXPECT_NEAR(set.center()(0), (lo + hi) / 2, tol) << "box " << box << " c " << c << " t=" << t;
+        EXPECT_NEAR(set.center()(0), (lo + hi) / 2, tol)
+            << "box " << box << " c " << c << " t=" << t;
         EXPECT_NEAR(std::sqrt(set.shape()(0, 0)), (hi - lo) / 2, tol) << "t=" << t;
         const double u = std::sin(0.3 * t);
         ASSERT_EQ(estimator->Predict(Vec::Constant(1, u)), StepStatus::kOk);
@@ -301,7 +304,8 @@ TEST(SmEllipsoid, PredictionIsTheMinkowskiBoundOfTheImage) {
       const Mat image = mc.model.A * before.shape() * mc.model.A.transpose();
       builder.AddShape(image);
       if (box) {
-        for (int i = 0; i < n; ++i) builder.AddAxisSegment(i, mc.model.process_noise.half_widths()(i));
+        for (int i = 0; i < n; ++i)
+          builder.AddAxisSegment(i, mc.model.process_noise.half_widths()(i));
       } else {
         builder.AddShape(mc.model.process_noise.ellipsoid_shape());
       }
@@ -362,8 +366,8 @@ TEST(SmEllipsoid, ExactMeasurementsStaySound) {
     model.B = Mat::Zero(2, 0);
     model.C = Mat::Identity(2, 2);
     model.process_noise = NoiseBound::MakeBox(Vec::Zero(2));
-    model.observation_noise = box ? NoiseBound::MakeBox(Vec::Zero(2))
-                                  : NoiseBound::MakeEllipsoid(Mat::Zero(2, 2));
+    model.observation_noise =
+        box ? NoiseBound::MakeBox(Vec::Zero(2)) : NoiseBound::MakeEllipsoid(Mat::Zero(2, 2));
     model.initial_set = Ellipsoid(Vec::Zero(2), Mat::Identity(2, 2));
     auto estimator = SmRegistry().Create("sm-ellipsoid", model);
     estimator->Reset(model.initial_set);
@@ -416,8 +420,8 @@ TEST(SmEllipsoid, StepsDoNotAllocate) {
       Mat ys(3, steps), us(2, steps);
       Vec x = mc.model.initial_set.center();
       for (int t = 0; t < steps; ++t) {
-        ys.col(t) = mc.model.C * x + WorstCaseNoise(rng, mc.model.observation_noise,
-                                                    mc.observation_factor);
+        ys.col(t) =
+            mc.model.C * x + WorstCaseNoise(rng, mc.model.observation_noise, mc.observation_factor);
         if (t % 50 == 17) ys(0, t) += 1e6;  // an inconsistent observation now and then
         us.col(t) = Gaussian(rng, 2, 1);
         x = mc.model.A * x + mc.model.B * us.col(t) +

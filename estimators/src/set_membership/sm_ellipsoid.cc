@@ -110,8 +110,8 @@ class SmEllipsoid final : public Estimator {
   void MinTraceSum(Mat& p) const {
     const int n = state_dim();
     const double s0 = std::sqrt(std::max(0.0, apat_.trace()));
-    const double s_noise = process_box_ ? process_widths_.sum()
-                                        : std::sqrt(std::max(0.0, process_shape_.trace()));
+    const double s_noise =
+        process_box_ ? process_widths_.sum() : std::sqrt(std::max(0.0, process_shape_.trace()));
     const double total = s0 + s_noise;
     const double w0 = s0 > 0 ? total / s0 : 0.0;
     const double w1 = s_noise > 0 ? (process_box_ ? total : total / s_noise) : 0.0;
@@ -136,8 +136,8 @@ class SmEllipsoid final : public Estimator {
       saved_center_ = c;
       saved_shape_ = p;
       for (int i = 0; i < obs_dim(); ++i) {
-        outcome = strip_.Intersect(c, p, c_t_.col(i), y(i), obs_widths_(i), options_.criterion)
-                      .status;
+        outcome =
+            strip_.Intersect(c, p, c_t_.col(i), y(i), obs_widths_(i), options_.criterion).status;
         if (outcome == IntersectionStatus::kEmpty || outcome == IntersectionStatus::kNonFinite) {
           break;
         }

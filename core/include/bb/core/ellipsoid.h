@@ -62,8 +62,8 @@ class Ellipsoid {
   // (x - c)^T P^+ (x - c) with the pseudo-inverse on range(P); +infinity when x - c has a
   // component outside range(P) larger than the rank tolerance allows. 1 on the boundary.
   // Precisely: with D = kPositionResolution max(|c|, |x|) and the eigenvalues l_i of P, the sum of
-  // z_i^2 / (l_i + D^2) over the range (l_i > kRankTol l_max), plus |z_off|^2 / (kRankTol l_max + D^2)
-  // for the off-range part z_off, which gives +infinity when that term exceeds 1 (the point is
+  // z_i^2 / (l_i + D^2) over the range (l_i > kRankTol l_max), plus |z_off|^2 / (kRankTol l_max +
+  // D^2) for the off-range part z_off, which gives +infinity when that term exceeds 1 (the point is
   // off the flat by more than its resolution sqrt(kRankTol) sqrt(l_max) = 1e-6 sqrt(l_max)).
   double NormalizedDistance(const VecRef& x) const;
   // NormalizedDistance(x) <= 1 + tol.

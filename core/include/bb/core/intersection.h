@@ -68,8 +68,8 @@ struct IntersectionResult {
 // sub-segment, computed exactly (exact = true): tighter than every member of the family (in 1-D
 // the family is not exact when the strip overlaps the interval partially), so 1-D results are
 // exact interval intersections. P counts as rank one when tr P - |P a|^2 / S <= 1e-13 tr P (the
-// round-off of that test for an exactly rank-one P is ~3 n eps). If E is negligibly thin along a (sqrt(S) < 1e-8 (r + slack)) the strip can only
-// shave a sliver off E and E is kept (kUnchanged).
+// round-off of that test for an exactly rank-one P is ~3 n eps). If E is negligibly thin along a
+// (sqrt(S) < 1e-8 (r + slack)) the strip can only shave a sliver off E and E is kept (kUnchanged).
 class StripIntersector {
  public:
   explicit StripIntersector(int n);
@@ -169,33 +169,33 @@ class EllipsoidalIntersector {
   double log_q_center_ = 0;  // -log(max mu), the natural scale of q
   double band_factor_ = 1;   // Rescale factor that adds the flat-direction slack of S
   double radius_slack_ = 0;
-  Vec d_;                    // innovation y - C c
-  Mat cp_;                   // C P (p x n)
-  Mat s_;                    // C P C^T, then the transformed L^-1 S L^-T
+  Vec d_;   // innovation y - C c
+  Mat cp_;  // C P (p x n)
+  Mat s_;   // C P C^T, then the transformed L^-1 S L^-T
   Eigen::LLT<Mat> r_llt_;
-  Mat r_cached_;             // the R that r_llt_ factors
+  Mat r_cached_;  // the R that r_llt_ factors
   bool r_factored_ = false;
-  Mat v_;                    // p x p generalised eigenvectors (columns)
-  Vec mu_;                   // generalised eigenvalues
-  Vec e_;                    // V^T d
-  Vec g_;                    // |P C^T v_i|^2
-  Vec phi_;                  // workspace
+  Mat v_;    // p x p generalised eigenvectors (columns)
+  Vec mu_;   // generalised eigenvalues
+  Vec e_;    // V^T d
+  Vec g_;    // |P C^T v_i|^2
+  Vec phi_;  // workspace
   Vec work_p_;
   Vec work_p2_;
   Vec work_n_;
-  Vec saturated_gain_;       // g_i / mu_i where mu_i is above round-off (see kSaturatingMu)
-  Vec direct_gain_;          // g_i where it is not
-  Vec cover_gain_;           // kShapeRoundoff (sum_j |H_ji|)^2
-  Vec e_sq_;                 // e_i^2
-  Vec abs_h_sum_;            // sum_j |H_ji|, for the round-off cover
-  double unseen_trace_ = 0;  // tr P - sum_i g_i / mu_i over saturating directions
-  double sqrt_diag_sum_ = 0; // sum_j sqrt(P_jj)
+  Vec saturated_gain_;        // g_i / mu_i where mu_i is above round-off (see kSaturatingMu)
+  Vec direct_gain_;           // g_i where it is not
+  Vec cover_gain_;            // kShapeRoundoff (sum_j |H_ji|)^2
+  Vec e_sq_;                  // e_i^2
+  Vec abs_h_sum_;             // sum_j |H_ji|, for the round-off cover
+  double unseen_trace_ = 0;   // tr P - sum_i g_i / mu_i over saturating directions
+  double sqrt_diag_sum_ = 0;  // sum_j sqrt(P_jj)
   Vec saved_center_;
   Mat saved_shape_;
-  double scale_check_ = 1;   // N(q) of the last Apply
-  Mat ct_v_;                 // scratch, n x p (H Phi^(1/2) in Apply)
-  Mat h_;                    // P C^T V (n x p)
-  StripIntersector strip_;   // p = 1 is a strip
+  double scale_check_ = 1;  // N(q) of the last Apply
+  Mat ct_v_;                // scratch, n x p (H Phi^(1/2) in Apply)
+  Mat h_;                   // P C^T V (n x p)
+  StripIntersector strip_;  // p = 1 is a strip
 };
 
 IntersectionResult IntersectEllipsoidalMeasurement(

@@ -1,12 +1,14 @@
-// Outer ellipsoidal bounds of Minkowski sums E(c_1, P_1) (+) ... (+) E(c_k, P_k) (SEED-NOTES item 1;
-// SBRL Lemma A.2; Kurzhanski and Valyi 1997), degenerate terms included: a segment {s g : |s| <= 1}
-// is E(0, g g^T), and a box |w_i| <= q_i is the sum of its n axis segments E(0, q_i^2 e_i e_i^T).
+// Outer ellipsoidal bounds of Minkowski sums E(c_1, P_1) (+) ... (+) E(c_k, P_k) (SEED-NOTES item
+// 1; SBRL Lemma A.2; Kurzhanski and Valyi 1997), degenerate terms included: a segment {s g : |s| <=
+// 1} is E(0, g g^T), and a box |w_i| <= q_i is the sum of its n axis segments E(0, q_i^2 e_i
+// e_i^T).
 //
-// Guarantee: for every alpha in the open simplex (alpha_i > 0, sum alpha_i = 1) the sum is contained
-// in E(sum_i c_i, sum_i P_i / alpha_i): for x = sum_i x_i and any direction d, Cauchy-Schwarz gives
-// (d^T (x - c))^2 <= (sum_i sqrt(d^T P_i d))^2 <= sum_i d^T P_i d / alpha_i. Every result below is
-// a member of this family (computed in double precision), so it is sound whatever the criterion and
-// however early an iteration stops; the criterion only decides how tight it is.
+// Guarantee: for every alpha in the open simplex (alpha_i > 0, sum alpha_i = 1) the sum is
+// contained in E(sum_i c_i, sum_i P_i / alpha_i): for x = sum_i x_i and any direction d,
+// Cauchy-Schwarz gives (d^T (x - c))^2 <= (sum_i sqrt(d^T P_i d))^2 <= sum_i d^T P_i d / alpha_i.
+// Every result below is a member of this family (computed in double precision), so it is sound
+// whatever the criterion and however early an iteration stops; the criterion only decides how tight
+// it is.
 #pragma once
 
 #include <optional>
@@ -98,15 +100,15 @@ class MinkowskiSumBuilder {
   int num_shapes_ = 0;
   int num_segments_ = 0;
   int num_axes_ = 0;
-  Mat shapes_;              // n x (n * max_shapes), term i in columns [i n, (i + 1) n)
-  Mat segments_;            // n x max_segments
-  std::vector<int> axes_;   // capacity max_segments
-  Vec axis_widths_;         // max_segments
+  Mat shapes_;             // n x (n * max_shapes), term i in columns [i n, (i + 1) n)
+  Mat segments_;           // n x max_segments
+  std::vector<int> axes_;  // capacity max_segments
+  Vec axis_widths_;        // max_segments
   // Term order: shapes, then segments, then axis segments (weights() uses the same order).
-  Vec alpha_;               // max_shapes + max_segments
+  Vec alpha_;  // max_shapes + max_segments
   Vec trial_alpha_;
   Vec sqrt_trace_;
-  Mat sum_;                 // n x n workspaces for the min-det iteration
+  Mat sum_;  // n x n workspaces for the min-det iteration
   Mat inverse_;
   Eigen::LLT<Mat> llt_;
 };
