@@ -18,7 +18,8 @@ Mat RandomSpd(int n, Rng& rng) {
   return g * g.transpose() / n + 0.1 * Mat::Identity(n, n);
 }
 
-void BM_MinTraceSum(benchmark::State& state) {
+// A full shape plus n axis segments, the terms of one box-noise prediction.
+void BM_BoxPredictionSum(benchmark::State& state, SetCriterion criterion) {
   const int n = static_cast<int>(state.range(0));
   Rng rng = MakeRng(1, {static_cast<std::uint64_t>(n)});
   const Mat p = RandomSpd(n, rng);
@@ -28,22 +29,7 @@ void BM_MinTraceSum(benchmark::State& state) {
     builder.Clear();
     builder.AddShape(p);
     for (int i = 0; i < n; ++i) builder.AddAxisSegment(i, 0.1 + 0.01 * i);
-    builder.Finish(SetCriterion::kMinTrace, out);
-    benchmark::DoNotOptimize(out.data());
-  }
-}
-
-void BM_MinDetSum(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  Rng rng = MakeRng(2, {static_cast<std::uint64_t>(n)});
-  const Mat p = RandomSpd(n, rng);
-  MinkowskiSumBuilder builder(n, 1, n);
-  Mat out(n, n);
-  for (auto _ : state) {
-    builder.Clear();
-    builder.AddShape(p);
-    for (int i = 0; i < n; ++i) builder.AddAxisSegment(i, 0.1 + 0.01 * i);
-    builder.Finish(SetCriterion::kMinDeterminant, out);
+    builder.Finish(criterion, out);
     benchmark::DoNotOptimize(out.data());
   }
 }
@@ -90,8 +76,12 @@ void Sizes(benchmark::internal::Benchmark* b) {
   for (int n : {2, 4, 8, 16, 32, 64}) b->Arg(n);
 }
 
-BENCHMARK(BM_MinTraceSum)->Name("sets/min-trace-sum")->Apply(Sizes);
-BENCHMARK(BM_MinDetSum)->Name("sets/min-det-sum")->Apply(Sizes);
+BENCHMARK_CAPTURE(BM_BoxPredictionSum, trace, SetCriterion::kMinTrace)
+    ->Name("sets/min-trace-sum")
+    ->Apply(Sizes);
+BENCHMARK_CAPTURE(BM_BoxPredictionSum, det, SetCriterion::kMinDeterminant)
+    ->Name("sets/min-det-sum")
+    ->Apply(Sizes);
 BENCHMARK(BM_StripIntersection)->Name("sets/strip-intersection")->Apply(Sizes);
 BENCHMARK(BM_EllipsoidalIntersection)->Name("sets/ellipsoidal-intersection")->Apply(Sizes);
 

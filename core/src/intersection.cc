@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <boost/math/tools/minima.hpp>
-#include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -37,8 +36,8 @@ constexpr double kFlatRoundoff = 1e-13;
 constexpr double kShapeRoundoff = 1e-14;
 
 // P is treated as rank one along g = P a when tr P - |g|^2 / S <= kRankOneTol tr P. For an exactly
-// rank-one P the computed value is below ~3 n eps (4e-14 for n = 64). The bound is then
-// (k w / S) g g^T, exact in 1-D.
+// rank-one P the computed value is below ~3 n eps (4e-14 for n = 64). E is then the segment
+// c + tau g / sqrt(S), |tau| <= 1, and the result is its exact sub-segment (exact in 1-D).
 constexpr double kRankOneTol = 1e-13;
 
 // E is negligibly thin along a when sqrt(S) < kThinRatio * (r + slack): the strip can then only
@@ -75,14 +74,14 @@ constexpr double kLogMinQMu = 23.025850929940457;  // -log(1e-10)
 // full-rank C with p >= n) plus terms without cancellation. Below it mu_i is round-off.
 constexpr double kSaturatingMu = 1e-12;
 
-// 13 nodes over the ~68 units of log q: one per factor ~300 in q. The objective varies on the
-// scale of q itself (one decade moves it by O(1)), so a basin is always bracketed by two nodes.
+// 13 nodes over the ~51 units of log q searched for the bound: one per factor ~70 in q. The
+// objective varies on the scale of q itself (one decade moves it by O(1)), so a basin is
+// bracketed by two nodes.
 constexpr int kGridPoints = 13;
 // Brent's precision in log q (bits of the argument): ~1e-6 relative, and the objective is flat at
 // the optimum, so it moves by ~1e-12 relative at most; it converges in ~20 evaluations.
 constexpr int kBrentBits = 20;
 constexpr std::uintmax_t kBrentMaxIter = 100;
-constexpr std::uintmax_t kRootMaxIter = 50;
 // Safeguarded Newton in log q: converges quadratically from the vertex of the parabola through
 // the best grid node and its neighbours, typically in 3 to 5 steps. It stops after a step below
 // 1e-3: by quadratic convergence the point it lands on is then within ~1e-6 of the root, and the

@@ -26,7 +26,16 @@ struct SmEllipsoidOptions {
   int det_iterations = MinkowskiSumBuilder::kDefaultMaxIterations;
 };
 
-// Preallocated in the constructor; Predict/Update/UpdateMissing never allocate.
+// Belief: guaranteed (level 1): it contains x_t whenever x_0 is in the initial set and the noise
+// respects its bounds (up to kContainmentTol and kPositionResolution, see ellipsoid.h).
+// Statuses: kInconsistent when the observation contradicts the bounds (an empty intersection):
+// the predicted set is kept for that step. kDegenerate when the set has lost every direction
+// (tr P = 0: a point, still exact) or the numbers are not finite: an update that breaks down
+// keeps the predicted set; a prediction that overflows leaves a non-finite set, which contains
+// nothing and so can never pass for a bound. The min-determinant prediction falls back to
+// min-trace when the sum is singular (not a status: the set is as sound).
+// Workspaces are sized in the constructor; Predict/Update/UpdateMissing never allocate (for n up
+// to ~100: Eigen's blocked products take their buffers from the stack below 128 KB).
 class SmEllipsoid final : public Estimator {
  public:
   SmEllipsoid(const LinearModel& model, const SmEllipsoidOptions& options)

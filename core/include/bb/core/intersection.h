@@ -102,11 +102,15 @@ IntersectionResult IntersectStrip(const Ellipsoid& set, const VecRef& a, double 
 // cost O(p) per lambda (SEED-NOTES item 2). Emptiness: the sets are disjoint iff sigma2 < 0 for
 // some lambda (Gilitschenski and Hanebeck 2012); by a minimax argument min sigma2 = 1 - min_x
 // max(prior form, measurement form), whose minimiser is the family centre where both forms are
-// equal: a monotone O(p) root (SaddleValue); MinSigma2 computes the same by Brent's method.
-// The criterion is minimised over log q by a coarse grid followed by Brent, and compared with
-// lambda = 0. One row (p = 1) is the strip |c^T x - y| <= sqrt(R) and is handed to the closed
-// form of StripIntersector. A rank-one P (always in 1-D) gives the exact sub-segment, as for
-// strips. With C = I and y = c_2, R = P_2 this intersects two ellipsoids.
+// equal: a monotone O(p) root (SaddleValue; skipped when the prior centre or the chosen member's
+// centre is a common point); MinSigma2 computes the same by Brent's method. The criterion is
+// minimised over log q (q mu_max in [1e-10, 1e12]) on a 13-node grid, then by safeguarded Newton
+// on the analytic slope (trace) or Brent's method (determinant), and compared with lambda = 0;
+// the minimised trace includes the round-off cover, i.e. it is the trace of the bound as
+// computed. One row (p = 1) is the strip |c^T x - y| <= sqrt(R) and is handed to the closed form
+// of StripIntersector. A rank-one P (always in 1-D) gives the exact sub-segment, as for strips.
+// The Cholesky factor of R is kept while R does not change. With C = I and y = c_2, R = P_2 this
+// intersects two ellipsoids.
 class EllipsoidalIntersector {
  public:
   EllipsoidalIntersector(int n, int p);
@@ -155,7 +159,8 @@ class EllipsoidalIntersector {
   // The exact intersection when P is rank one; false if P is not (then nothing is changed).
   bool IntersectSegment(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRef& c_mat,
                         IntersectionStep& step);
-  // Grid and Brent over log q for the minimum of ObjectiveAt (value = inf when none is finite).
+  // Grid over log q, then Newton (trace) or Brent (determinant), for the minimum of the
+  // objective (value = inf when none is finite).
   void Optimize(SetCriterion criterion, double& log_q, double& value) const;
   // The prior and measurement forms a(c+), b(c+) of the family centre at q, and optionally the
   // slope of their difference in log q.
@@ -202,7 +207,9 @@ IntersectionResult IntersectEllipsoidalMeasurement(
     const Ellipsoid& set, const MatRef& c_mat, const VecRef& y, const MatRef& r_mat,
     SetCriterion criterion = SetCriterion::kMinTrace);
 
-// E(c1, P1) ∩ E(c2, P2) with P2 positive definite (C = I, y = c2, R = P2).
+// E(c1, P1) ∩ E(c2, P2) (C = I, y = c2, R = P2). The family is symmetric in the two sets, so
+// either may be the definite one: when P2 is not positive definite the roles are swapped (and
+// lambda reported as 1 - lambda). Throws std::invalid_argument if neither is definite.
 IntersectionResult IntersectEllipsoids(const Ellipsoid& first, const Ellipsoid& second,
                                        SetCriterion criterion = SetCriterion::kMinTrace);
 
