@@ -103,21 +103,30 @@ double LastSignChange(double c3, double c2, double c1, double c0) {
     if (c1 > 0) return c0 < 0 ? -c0 / c1 : 0.0;
     return (c1 < 0 || c0 < 0) ? kInf : 0.0;
   }
+  double t_min = 0;  // right of t_min the cubic increases
   if (c0 >= 0) {
     if (c1 >= 0) return 0;  // every coefficient >= 0: positive on t > 0
     // The minimum of the cubic on t > 0 (positive root of its derivative, stable form).
-    const double t_min = -c1 / (c2 + std::sqrt(c2 * c2 - 3 * c3 * c1));
+    t_min = -c1 / (c2 + std::sqrt(c2 * c2 - 3 * c3 * c1));
     if (value(t_min) >= 0) return 0;
   }
-  // Fujiwara's bound on the magnitude of every root.
+  // A start right of the last root: Fujiwara's bound on every root, improved by the roots of the
+  // linear and quadratic parts (the cubic is >= them for t >= 0, so it is positive there too).
   double t = 1;
   if (c3 > 0) {
     t = 2 * std::max({c2 / c3, std::sqrt(std::abs(c1) / c3), std::cbrt(std::abs(c0) / (2 * c3))});
   } else {
     t = 2 * std::max(std::abs(c1) / c2, std::sqrt(std::abs(c0) / c2));
   }
-  t = std::max(t, std::numeric_limits<double>::min());
-  for (int i = 0; i < 2000 && !(value(t) > 0); ++i) t *= 2;  // only if the bound was rounded low
+  if (c0 < 0 && c1 > 0) t = std::min(t, -c0 / c1);
+  const double disc = c1 * c1 - 4 * c2 * c0;
+  if (c2 > 0 && disc >= 0) {
+    const double root = std::sqrt(disc);
+    const double largest = c1 < 0 ? (-c1 + root) / (2 * c2) : (2 * -c0) / (c1 + root);
+    if (largest > 0) t = std::min(t, largest);
+  }
+  t = std::max({t, t_min, std::numeric_limits<double>::min()});
+  for (int i = 0; i < 2000 && !(value(t) > 0); ++i) t *= 2;  // only if rounded low
   // Newton from the right of the last root of a convex increasing function is monotone.
   for (int i = 0; i < kMaxNewton; ++i) {
     const double v = value(t);
@@ -127,7 +136,8 @@ double LastSignChange(double c3, double c2, double c1, double c0) {
     const double next = t - step;
     if (!(next > 0)) break;
     t = next;
-    if (step <= 4 * std::numeric_limits<double>::epsilon() * t) break;
+    // The objective is flat at its stationary point: 1e-13 relative in t is plenty.
+    if (step <= 1e-13 * t) break;
   }
   return t;
 }

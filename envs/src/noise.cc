@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "bb/core/error.h"
+#include "catalog.h"
 #include "noise_generators.h"
 
 namespace bb {
@@ -21,25 +22,14 @@ const std::vector<envs_internal::NoiseGeneratorDef>& Definitions() {
 }  // namespace
 
 const std::vector<NoiseGeneratorInfo>& NoiseGenerators() {
-  static const std::vector<NoiseGeneratorInfo> infos = [] {
-    std::vector<NoiseGeneratorInfo> out;
-    for (const auto& def : Definitions()) out.push_back(def.info);
-    return out;
-  }();
+  static const std::vector<NoiseGeneratorInfo> infos =
+      envs_internal::InfosOf<NoiseGeneratorInfo>(Definitions());
   return infos;
 }
 
 std::unique_ptr<NoiseGenerator> MakeNoiseGenerator(const std::string& name, const RawParams& raw,
                                                    const std::string& where) {
-  std::vector<std::string> names;
-  for (const auto& def : Definitions()) {
-    if (def.info.name == name) {
-      return def.make(ParamValues::Parse(def.info.params, raw, fmt::format("{} {}", where, name)));
-    }
-    names.push_back(def.info.name);
-  }
-  throw InputError(
-      where, fmt::format("unknown noise generator '{}' (valid: {})", name, fmt::join(names, ", ")));
+  return envs_internal::MakeFromCatalog(Definitions(), "noise generator", name, raw, where);
 }
 
 }  // namespace bb

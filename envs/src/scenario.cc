@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "bb/core/error.h"
+#include "catalog.h"
 #include "scenario_impl.h"
 
 namespace bb {
@@ -47,25 +48,14 @@ const std::vector<envs_internal::ScenarioDef>& Definitions() {
 }  // namespace
 
 const std::vector<ScenarioInfo>& Scenarios() {
-  static const std::vector<ScenarioInfo> infos = [] {
-    std::vector<ScenarioInfo> out;
-    for (const auto& def : Definitions()) out.push_back(def.info);
-    return out;
-  }();
+  static const std::vector<ScenarioInfo> infos =
+      envs_internal::InfosOf<ScenarioInfo>(Definitions());
   return infos;
 }
 
 std::unique_ptr<Scenario> MakeScenario(const std::string& name, const RawParams& raw,
                                        const std::string& where) {
-  std::vector<std::string> names;
-  for (const auto& def : Definitions()) {
-    if (def.info.name == name) {
-      return def.make(ParamValues::Parse(def.info.params, raw, fmt::format("{} {}", where, name)));
-    }
-    names.push_back(def.info.name);
-  }
-  throw InputError(where,
-                   fmt::format("unknown scenario '{}' (valid: {})", name, fmt::join(names, ", ")));
+  return envs_internal::MakeFromCatalog(Definitions(), "scenario", name, raw, where);
 }
 
 }  // namespace bb
