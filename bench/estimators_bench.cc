@@ -48,7 +48,7 @@ void BM_EstimatorStep(benchmark::State& state, const std::string& estimator,
                       const std::string& bounds) {
   const int n = static_cast<int>(state.range(0));
   StepFixture f = MakeFixture(estimator, bounds, n);
-  const Ellipsoid& initial = f.scenario->model().initial_set;
+  const Ellipsoid& initial = f.scenario->model().initial_set();
   f.estimator->Reset(initial);
   int t = 0;
   for (auto _ : state) {

@@ -10,5 +10,7 @@ bb_add_library(core
     src/noise_bound.cc
     src/params.cc
     src/random.cc
+    src/smooth_map.cc
     src/step_status.cc
+    src/system_model.cc
   DEPS Eigen3::Eigen fmt::fmt Boost::headers)

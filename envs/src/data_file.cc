@@ -87,7 +87,7 @@ class DataReader {
 
 }  // namespace
 
-Trajectory ReadDataFile(const std::string& path, const LinearModel& model) {
+Trajectory ReadDataFile(const std::string& path, const SystemModel& model) {
   const std::string text = envs_internal::ReadTextFile(path);
   const DataReader reader(path);
   const int n = model.state_dim();

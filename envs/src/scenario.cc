@@ -13,7 +13,7 @@
 namespace bb {
 namespace envs_internal {
 
-SinusoidInputScenario::SinusoidInputScenario(LinearModel model, double amplitude, double period,
+SinusoidInputScenario::SinusoidInputScenario(SystemModel model, double amplitude, double period,
                                              std::vector<double> phases)
     : model_(std::move(model)), amplitude_(amplitude), period_(period), phases_(std::move(phases)) {
   if (static_cast<int>(phases_.size()) != model_.input_dim()) {

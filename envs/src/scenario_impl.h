@@ -9,19 +9,19 @@
 
 namespace bb::envs_internal {
 
-// A linear model with the known input u_j(t) = amplitude sin(2 pi t / period + phase_j),
+// A model with the known input u_j(t) = amplitude sin(2 pi t / period + phase_j),
 // j = 0..m-1 (zero when amplitude is 0). Every built-in scenario is one of these.
 class SinusoidInputScenario final : public Scenario {
  public:
   // phases has input_dim entries. Throws std::invalid_argument on a size mismatch or an
   // invalid model.
-  SinusoidInputScenario(LinearModel model, double amplitude, double period,
+  SinusoidInputScenario(SystemModel model, double amplitude, double period,
                         std::vector<double> phases);
-  const LinearModel& model() const override { return model_; }
+  const SystemModel& model() const override { return model_; }
   Vec Input(int t) const override;
 
  private:
-  LinearModel model_;
+  SystemModel model_;
   double amplitude_;
   double period_;
   std::vector<double> phases_;

@@ -19,7 +19,7 @@ Trajectory Simulate(const Scenario& scenario, const NoiseGenerator& noise,
   if (!(options.missing_probability >= 0 && options.missing_probability <= 1)) {
     throw std::invalid_argument("Simulate: missing_probability must be in [0, 1]");
   }
-  const LinearModel& model = scenario.model();
+  const SystemModel& model = scenario.model();
   const int n = model.state_dim();
   const int m = model.input_dim();
   const int p = model.obs_dim();
@@ -35,27 +35,27 @@ Trajectory Simulate(const Scenario& scenario, const NoiseGenerator& noise,
   out.observed.assign(static_cast<std::size_t>(steps), 1);
   out.times.resize(static_cast<std::size_t>(steps));
 
-  Vec x = SampleInitialState(model.initial_set, noise.initial_on_boundary(), rng);
+  Vec x = SampleInitialState(model.initial_set(), noise.initial_on_boundary(), rng);
+  Vec next(n);
   for (int t = 0; t < steps; ++t) {
     out.times[static_cast<std::size_t>(t)] = t;
     out.states.col(t) = x;
-    const Vec v = noise.Sample(model.observation_noise, t, rng);
+    const Vec v = noise.Sample(model.observation_noise(), t, rng);
     const bool missing = options.missing_probability > 0 &&
                          Uniform(mask_rng, 0.0, 1.0) < options.missing_probability;
     if (missing) {
       out.observed[static_cast<std::size_t>(t)] = 0;
       out.observations.col(t).setConstant(std::numeric_limits<double>::quiet_NaN());
     } else {
-      out.observations.col(t).noalias() = model.C * x;
+      model.Observe(x, out.observations.col(t));
       out.observations.col(t) += v;
     }
     const Vec u = scenario.Input(t);
     out.inputs.col(t) = u;
     if (t + 1 < steps) {
-      const Vec w = noise.Sample(model.process_noise, t, rng);
-      Vec next = model.A * x + w;
-      if (m > 0) next.noalias() += model.B * u;
-      x = next;
+      const Vec w = noise.Sample(model.process_noise(), t, rng);
+      model.Propagate(x, u, next);
+      x = next + w;
     }
   }
   return out;

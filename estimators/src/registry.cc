@@ -35,6 +35,15 @@ std::vector<std::string> Registry::names() const {
   return out;
 }
 
+std::vector<std::string> Registry::NonlinearNames() const {
+  std::vector<std::string> out;
+  for (const auto& entry : entries_) {
+    if (entry.accepts_nonlinear) out.push_back(entry.name);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 const EstimatorInfo& Registry::Info(std::string_view name) const {
   for (const auto& entry : entries_) {
     if (entry.name == name) return entry;
@@ -43,12 +52,18 @@ const EstimatorInfo& Registry::Info(std::string_view name) const {
                                             fmt::join(names(), ", ")));
 }
 
-std::unique_ptr<Estimator> Registry::Create(std::string_view name, const LinearModel& model,
+std::unique_ptr<Estimator> Registry::Create(std::string_view name, const SystemModel& model,
                                             const RawParams& raw) const {
   const EstimatorInfo& info = Info(name);
   const ParamValues params =
       ParamValues::Parse(info.params, raw, fmt::format("estimator {}", name));
   model.Validate();
+  if (!model.is_linear() && !info.accepts_nonlinear) {
+    throw InputError(fmt::format("estimator {}", name),
+                     fmt::format("needs a linear model; this model is nonlinear (estimators that "
+                                 "accept one: {})",
+                                 fmt::join(NonlinearNames(), ", ")));
+  }
   return info.factory(model, params);
 }
 

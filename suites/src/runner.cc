@@ -121,7 +121,7 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
       try {
         const std::unique_ptr<Estimator> estimator =
             registry.Create(est_entry.type, scenario->model(), est_entry.params);
-        out.stats.AddTrial(RunTrial(*estimator, trajectory, scenario->model().initial_set));
+        out.stats.AddTrial(RunTrial(*estimator, trajectory, scenario->model().initial_set()));
         out.guarantee = estimator->belief().guarantee;
         out.level = estimator->belief().level;
       } catch (...) {

@@ -41,7 +41,7 @@ TEST(ScenariosTest, ListsTheThreeBuiltinsWithDeclaredParameters) {
 TEST(ScenariosTest, EveryScenarioBuildsAValidModelFromItsDefaults) {
   for (const auto& info : Scenarios()) {
     const auto scenario = MakeScenario(info.name, {});
-    const LinearModel& model = scenario->model();
+    const LinearModel& model = scenario->model().linear;
     EXPECT_NO_THROW(model.Validate(info.name));
     for (int t = 0; t < 10; ++t) {
       const Vec u = scenario->Input(t);
@@ -85,7 +85,7 @@ TEST(ConstantVelocityTest, ModelMatchesTheKinematics) {
                                                            {"initial_velocity_radius", "0.5"},
                                                            {"input_amplitude", "1.5"},
                                                            {"input_period", "40"}});
-  const LinearModel& model = scenario->model();
+  const LinearModel& model = scenario->model().linear;
   Mat a(4, 4);
   a << 1, 0, dt, 0, 0, 1, 0, dt, 0, 0, 1, 0, 0, 0, 0, 1;
   Mat b(4, 2);
@@ -135,7 +135,7 @@ TEST(RandomStableTest, SpectralRadiusDimensionsAndRankAreAsRequested) {
                                                              {"input_dim", "3"},
                                                              {"spectral_radius", rho},
                                                              {"seed", std::to_string(n * 7 + p)}});
-        const LinearModel& model = scenario->model();
+        const LinearModel& model = scenario->model().linear;
         ASSERT_EQ(model.state_dim(), n);
         ASSERT_EQ(model.input_dim(), 3);
         ASSERT_EQ(model.obs_dim(), p);
@@ -159,20 +159,20 @@ TEST(RandomStableTest, DeterministicInTheSeed) {
   const auto a = MakeScenario("random-stable", seed7);
   const auto b = MakeScenario("random-stable", seed7);
   const auto c = MakeScenario("random-stable", seed8);
-  EXPECT_TRUE(a->model().A == b->model().A);
-  EXPECT_TRUE(a->model().B == b->model().B);
-  EXPECT_TRUE(a->model().C == b->model().C);
-  EXPECT_TRUE(a->model().process_noise.ellipsoid_shape() ==
-              b->model().process_noise.ellipsoid_shape());
-  EXPECT_FALSE(a->model().A == c->model().A);
-  EXPECT_FALSE(a->model().C == c->model().C);
+  EXPECT_TRUE(a->model().linear.A == b->model().linear.A);
+  EXPECT_TRUE(a->model().linear.B == b->model().linear.B);
+  EXPECT_TRUE(a->model().linear.C == b->model().linear.C);
+  EXPECT_TRUE(a->model().linear.process_noise.ellipsoid_shape() ==
+              b->model().linear.process_noise.ellipsoid_shape());
+  EXPECT_FALSE(a->model().linear.A == c->model().linear.A);
+  EXPECT_FALSE(a->model().linear.C == c->model().linear.C);
 }
 
 TEST(RandomStableTest, EllipsoidBoundsAreWellConditionedAndScaled) {
   const auto scenario = MakeScenario(
       "random-stable",
       {{"state_dim", "8"}, {"obs_dim", "4"}, {"noise_shape", "ellipsoid"}, {"obs_scale", "2"}});
-  const LinearModel& model = scenario->model();
+  const LinearModel& model = scenario->model().linear;
   ASSERT_FALSE(model.process_noise.is_box());
   ASSERT_FALSE(model.observation_noise.is_box());
   // Eigenvalues of Q in [scale^2 / 4, scale^2], up to eigensolver round-off.
@@ -204,7 +204,7 @@ TEST(ScalarTest, ModelIsTheOneDimensionalSystem) {
                                                 {"r", "0.3"},
                                                 {"initial_center", "4"},
                                                 {"initial_half_width", "2"}});
-  const LinearModel& model = scenario->model();
+  const LinearModel& model = scenario->model().linear;
   EXPECT_EQ(model.A(0, 0), -0.5);
   EXPECT_EQ(model.B(0, 0), 1.0);
   EXPECT_EQ(model.C(0, 0), 1.0);
@@ -217,7 +217,7 @@ TEST(ScalarTest, ModelIsTheOneDimensionalSystem) {
 
 TEST(ScalarTest, EllipsoidShapeDeclaresTheSameSets) {
   const auto scenario = MakeScenario("scalar", {{"q", "0.2"}, {"noise_shape", "ellipsoid"}});
-  const LinearModel& model = scenario->model();
+  const LinearModel& model = scenario->model().linear;
   ASSERT_FALSE(model.process_noise.is_box());
   EXPECT_NEAR(model.process_noise.ellipsoid_shape()(0, 0), 0.04, kExactTol);
   EXPECT_NEAR(model.process_noise.half_widths()(0), 0.2, kExactTol);

@@ -68,7 +68,7 @@ TEST(SimulateTest, TrajectoryHasTheDocumentedLayout) {
 // about 1e-15 * |x| / q ~ 1e-13 in gauge here, far below kContainmentTol.
 TEST(SimulateTest, NoiseRespectsTheBoundsForEveryGeneratorAndBoundKind) {
   for (const NamedScenario& ns : TestScenarios()) {
-    const LinearModel& model = ns.scenario->model();
+    const LinearModel& model = ns.scenario->model().linear;
     for (const std::string& name : GeneratorNames()) {
       const auto noise = MakeNoiseGenerator(name, {});
       Rng rng = MakeRng(17, {StableHash(name), StableHash(ns.label)});

@@ -130,7 +130,7 @@ TEST(KalmanFilterTest, ScalarCaseFollowsTheHandRecursion) {
 TEST(KalmanFilterTest, BeliefIsTheChiSquareEllipsoid) {
   for (int n : {1, 2, 4}) {
     const auto scenario = MakeScenario("random-stable", {{"state_dim", std::to_string(n)}});
-    const Mat sigma0 = scenario->model().initial_set.shape() / (n + 2.0);
+    const Mat sigma0 = scenario->model().initial_set().shape() / (n + 2.0);
     for (double p : {0.5, 0.9, 0.99, 0.999}) {
       auto kf = KfRegistry().Create("kf", scenario->model(), {{"confidence", std::to_string(p)}});
       EXPECT_EQ(kf->belief().guarantee, Guarantee::kConfidence);
@@ -162,7 +162,7 @@ TEST(KalmanFilterTest, AgreesWithTheTextbookFilterOnRandomModels) {
                                              {"input_dim", std::to_string(m)},
                                              {"noise_shape", shape},
                                              {"seed", std::to_string(n + 10 * p)}});
-          const LinearModel& model = scenario->model();
+          const LinearModel& model = scenario->model().linear;
           Rng rng = MakeRng(99, {static_cast<std::uint64_t>(n), static_cast<std::uint64_t>(p)});
           const Trajectory traj =
               Simulate(*scenario, *noise, {.steps = 60, .missing_probability = 0.2}, rng);
@@ -240,7 +240,7 @@ TEST(KalmanFilterTest, NoHeapAllocationPerStep) {
       Rng rng = MakeRng(1, {});
       const Trajectory traj = Simulate(*scenario, *noise, {.steps = 100}, rng);
       auto kf = KfRegistry().Create("kf", scenario->model(), {{"update", form}});
-      const Ellipsoid initial = scenario->model().initial_set;
+      const Ellipsoid initial = scenario->model().initial_set();
       std::int64_t allocations = 0;
       {
         testing::AllocationScope scope;
@@ -349,7 +349,7 @@ TEST(KalmanFilterTest, NeesMatchesTheReferenceUnderTruncatedGaussianNoise) {
   constexpr int kSteps = 40;
   constexpr double kZ = 4.0;
   const auto scenario = MakeScenario("constant-velocity", {});
-  const LinearModel& model = scenario->model();
+  const LinearModel& model = scenario->model().linear;
   const int n = model.state_dim();
   const double sigma = 0.5;
   const auto noise = MakeNoiseGenerator("truncated-gaussian", {{"sigma", "0.5"}});

@@ -32,7 +32,7 @@ Counts RunTrials(const Scenario& scenario, const std::string& noise_name,
     Rng rng = MakeRng(99, {StableHash(noise_name), static_cast<std::uint64_t>(trial)});
     const Trajectory traj =
         Simulate(scenario, *noise, {.steps = steps, .missing_probability = missing}, rng);
-    estimator->Reset(scenario.model().initial_set);
+    estimator->Reset(scenario.model().initial_set());
     for (int t = 0; t < traj.steps(); ++t) {
       const StepStatus status = traj.observed[t] ? estimator->Update(traj.observations.col(t))
                                                  : estimator->UpdateMissing();
@@ -112,7 +112,7 @@ TEST(SmEllipsoid, ScalarCaseIsExactIntervalArithmetic) {
                                                 {"r", std::to_string(r)},
                                                 {"initial_half_width", "1"}});
   auto estimator = BuiltinRegistry().Create("sm-ellipsoid", scenario->model());
-  estimator->Reset(scenario->model().initial_set);
+  estimator->Reset(scenario->model().initial_set());
   double lo = -1, hi = 1;
   Rng rng = MakeRng(3, {});
   for (int t = 0; t < 50; ++t) {
@@ -145,7 +145,7 @@ TEST(SmEllipsoid, InconsistentObservationKeepsThePredictedSet) {
     const auto scenario = MakeScenario(
         "random-stable", {{"state_dim", "3"}, {"obs_dim", "2"}, {"noise_shape", bounds}});
     auto estimator = BuiltinRegistry().Create("sm-ellipsoid", scenario->model());
-    estimator->Reset(scenario->model().initial_set);
+    estimator->Reset(scenario->model().initial_set());
     estimator->Predict(Vec::Zero(scenario->model().input_dim()));
     const Ellipsoid predicted = estimator->belief().set;
     const Vec far = Vec::Constant(2, 1e3);
@@ -154,7 +154,7 @@ TEST(SmEllipsoid, InconsistentObservationKeepsThePredictedSet) {
     EXPECT_EQ(estimator->belief().set.center(), predicted.center()) << bounds;
     EXPECT_EQ(estimator->belief().set.shape(), predicted.shape()) << bounds;
     // A consistent observation afterwards is an ordinary step again.
-    const Vec y = scenario->model().C * predicted.center();
+    const Vec y = scenario->model().linear.C * predicted.center();
     EXPECT_EQ(estimator->Update(y), StepStatus::kOk) << bounds;
     EXPECT_LE(estimator->belief().set.Trace(), predicted.Trace() * (1 + 1e-12)) << bounds;
   }
@@ -169,7 +169,7 @@ TEST(SmEllipsoid, UpdateNeverIncreasesTheCriterion) {
         BuiltinRegistry().Create("sm-ellipsoid", scenario->model(), {{"criterion", criterion}});
     Rng rng = MakeRng(4, {});
     const Trajectory traj = Simulate(*scenario, *noise, {.steps = 100}, rng);
-    estimator->Reset(scenario->model().initial_set);
+    estimator->Reset(scenario->model().initial_set());
     for (int t = 0; t < traj.steps(); ++t) {
       const Ellipsoid before = estimator->belief().set;
       estimator->Update(traj.observations.col(t));

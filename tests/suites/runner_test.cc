@@ -159,7 +159,7 @@ TEST(RunSuite, GuaranteedEstimatorNeverMisses) {
 // An estimator whose Predict throws: a bug in a plugin, as the runner sees it.
 class ThrowingEstimator final : public Estimator {
  public:
-  explicit ThrowingEstimator(const LinearModel& m)
+  explicit ThrowingEstimator(const SystemModel& m)
       : Estimator(m.state_dim(), m.input_dim(), m.obs_dim()) {}
 
  private:
@@ -173,7 +173,7 @@ TEST(RunSuite, AFailingCellDoesNotStopTheOthers) {
   EstimatorInfo info;
   info.name = "throws";
   info.description = "throws in Predict";
-  info.factory = [](const LinearModel& m, const ParamValues&) -> std::unique_ptr<Estimator> {
+  info.factory = [](const SystemModel& m, const ParamValues&) -> std::unique_ptr<Estimator> {
     return std::make_unique<ThrowingEstimator>(m);
   };
   registry.Add(std::move(info));

@@ -144,11 +144,11 @@ void RegisterKalmanFilter(Registry& registry) {
       ParamSpec::Choice("update", "joseph", {"joseph", "standard"},
                         "covariance update: Joseph form (stays PSD) or (I - K C) Sigma"),
   };
-  info.factory = [](const LinearModel& model,
+  info.factory = [](const SystemModel& model,
                     const ParamValues& params) -> std::unique_ptr<Estimator> {
     const UpdateForm form =
         params.GetString("update") == "joseph" ? UpdateForm::kJoseph : UpdateForm::kStandard;
-    return std::make_unique<KalmanFilter>(model, params.GetDouble("confidence"), form);
+    return std::make_unique<KalmanFilter>(model.linear, params.GetDouble("confidence"), form);
   };
   registry.Add(std::move(info));
 }

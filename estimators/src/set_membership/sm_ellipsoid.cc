@@ -212,7 +212,7 @@ void RegisterSmEllipsoid(Registry& registry) {
       ParamSpec::Int("det_iterations", MinkowskiSumBuilder::kDefaultMaxIterations, 1, 1000,
                      "max fixed-point iterations of the min-determinant prediction"),
   };
-  info.factory = [](const LinearModel& model,
+  info.factory = [](const SystemModel& model,
                     const ParamValues& params) -> std::unique_ptr<Estimator> {
     SmEllipsoidOptions options;
     const std::string& criterion = params.GetString("criterion");
@@ -223,7 +223,7 @@ void RegisterSmEllipsoid(Registry& registry) {
     }
     options.criterion = *parsed;
     options.det_iterations = static_cast<int>(params.GetInt("det_iterations"));
-    return std::make_unique<SmEllipsoid>(model, options);
+    return std::make_unique<SmEllipsoid>(model.linear, options);
   };
   registry.Add(std::move(info));
 }

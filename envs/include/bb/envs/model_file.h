@@ -4,6 +4,7 @@
 #include <string>
 
 #include "bb/core/linear_model.h"
+#include "bb/core/system_model.h"
 #include "bb/core/trajectory.h"
 
 namespace bb {
@@ -17,6 +18,6 @@ LinearModel ReadModelFile(const std::string& path);
 // Header t,u0..u{m-1},y0..y{p-1}[,x0..x{n-1}] in this order. Row t: y_t (all y cells empty = no
 // observation), u_t. Wrong header, wrong cell count, a non-number, NaN or infinity: InputError
 // naming the file and row (1-based line number).
-Trajectory ReadDataFile(const std::string& path, const LinearModel& model);
+Trajectory ReadDataFile(const std::string& path, const SystemModel& model);
 
 }  // namespace bb

@@ -1,11 +1,11 @@
-// Built-in scenarios: a linear UBB model with a known input schedule.
+// Built-in scenarios: a UBB system model (linear or nonlinear) with a known input schedule.
 #pragma once
 
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "bb/core/linear_model.h"
+#include "bb/core/system_model.h"
 #include "bb/core/params.h"
 
 namespace bb {
@@ -13,7 +13,7 @@ namespace bb {
 class Scenario {
  public:
   virtual ~Scenario() = default;
-  virtual const LinearModel& model() const = 0;
+  virtual const SystemModel& model() const = 0;
   // The known input u_t (input_dim entries; a deterministic excitation or zero). The built-ins
   // return u_j(t) = input_amplitude sin(2 pi t / input_period + phase_j) (phases per scenario, see
   // its description; all zero when input_amplitude = 0). Deterministic, defined for every t >= 0.

@@ -14,7 +14,7 @@ struct SimulationOptions {
 };
 
 // x_0 drawn in the initial set (on its boundary for worst-case generators); then for each t:
-// y_t = C x_t + v_t (or missing), u_t = scenario.Input(t), x_{t+1} = A x_t + B u_t + w_t, with
+// y_t = h(x_t) + v_t (or missing), u_t = scenario.Input(t), x_{t+1} = f(x_t, u_t) + w_t, with
 // w_t, v_t from `noise`. Deterministic given the rng state.
 //
 // Details: the missing-observation mask comes from its own stream (seeded by the first draw from

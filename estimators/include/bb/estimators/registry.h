@@ -10,20 +10,23 @@
 #include <vector>
 
 #include "bb/core/belief.h"
-#include "bb/core/linear_model.h"
+#include "bb/core/system_model.h"
 #include "bb/core/params.h"
 #include "bb/estimators/estimator.h"
 
 namespace bb {
 
 using EstimatorFactory =
-    std::function<std::unique_ptr<Estimator>(const LinearModel& model, const ParamValues& params)>;
+    std::function<std::unique_ptr<Estimator>(const SystemModel& model, const ParamValues& params)>;
 
 struct EstimatorInfo {
   std::string name;         // "sm-ellipsoid"
   std::string description;  // one line
   Guarantee guarantee = Guarantee::kGuaranteed;
   std::vector<ParamSpec> params;
+  // True when the factory accepts models with a nonlinear f or h; Create rejects nonlinear models
+  // with an InputError otherwise (never a silently linearised filter).
+  bool accepts_nonlinear = false;
   EstimatorFactory factory;
 };
 
@@ -34,11 +37,14 @@ class Registry {
   bool Contains(std::string_view name) const;
   // Sorted.
   std::vector<std::string> names() const;
+  // Sorted names of the estimators that accept nonlinear models.
+  std::vector<std::string> NonlinearNames() const;
   // Throws InputError naming the unknown estimator and listing the valid ones.
   const EstimatorInfo& Info(std::string_view name) const;
   // Validates `raw` against the declared parameters (InputError on an unknown name, a bad value,
-  // listing the valid ones), validates the model, then calls the factory.
-  std::unique_ptr<Estimator> Create(std::string_view name, const LinearModel& model,
+  // listing the valid ones), validates the model, rejects a nonlinear model for an estimator that
+  // does not accept one (InputError naming the estimator), then calls the factory.
+  std::unique_ptr<Estimator> Create(std::string_view name, const SystemModel& model,
                                     const RawParams& raw = {}) const;
 
  private:
