@@ -11,7 +11,7 @@ BB_CMAKE_ARGS=${BB_CMAKE_ARGS:-}
 BB_PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libboost-dev libfmt-dev libyaml-cpp-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libnlopt-dev libnlopt-cxx-dev libsdpa-dev
 )
 
 bb_install_packages() {

@@ -121,6 +121,11 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
       try {
         const std::unique_ptr<Estimator> estimator =
             registry.Create(est_entry.type, scenario->model(), est_entry.params);
+        // The estimator's own stream (pf) is keyed like the trajectory's, plus the entry's name:
+        // the same for any thread count, and independent of the other entries.
+        estimator->SetSeed(MakeRng(suite.seed, {StableHash(fmt::format("{}/{}/{}", entry.name,
+                                                                      entry.noise, est_entry.name)),
+                                                static_cast<std::uint64_t>(k)})());
         out.stats.AddTrial(RunTrial(*estimator, trajectory, scenario->model().initial_set()));
         out.guarantee = estimator->belief().guarantee;
         out.level = estimator->belief().level;

@@ -12,6 +12,7 @@
 //    a StepStatus, never thrown; the belief stays usable and, for guaranteed estimators, sound.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -33,6 +34,11 @@ class Estimator {
   // Starts a new trial from a set known to contain x_0. Throws std::invalid_argument on a
   // dimension mismatch.
   void Reset(const Ellipsoid& initial_set);
+  // Seeds the estimator's own random stream (sampling estimators such as pf; a no-op for the
+  // others). The runner calls it before each trial's Reset with a seed derived from the trial's
+  // stream, so runs are reproducible for any thread count. Without a call, an estimator uses the
+  // seed from its parameters.
+  void SetSeed(std::uint64_t seed) { DoSetSeed(seed); }
   // Propagates the belief through the dynamics with the known input u (m entries).
   StepStatus Predict(const VecRef& u);
   // Conditions the belief on an observation y (p entries, finite).
@@ -58,6 +64,7 @@ class Estimator {
   virtual StepStatus DoPredict(const VecRef& u) = 0;
   virtual StepStatus DoUpdate(const VecRef& y) = 0;
   virtual StepStatus DoUpdateMissing() { return StepStatus::kOk; }
+  virtual void DoSetSeed(std::uint64_t /*seed*/) {}
 
   int n_;
   int m_;
