@@ -1,12 +1,16 @@
-// Per-step cost (Update with y_t, then Predict with u_t) of each estimator on the random-stable
-// scenario, over state dimensions, with box and with ellipsoidal noise bounds. Names:
-// "step/<estimator>/<bounds>/n:<n>", parsed by main.cc to report the ratio targets of
-// docs/benchmarks.md.
+// Per-step cost (Update with y_t, then Predict with u_t) of every registered estimator, on
+// precomputed trajectories. Names, parsed by main.cc for the ratio targets of docs/benchmarks.md:
+//   step/<estimator>/<bounds>/n:<n>     random-stable, state dimension n, p = max(1, n/2) outputs
+//   pendulum/<estimator>/<measurement>  the nonlinear pendulum (estimators that accept it)
+//   pf/particles:<N>/n:<n>              the particle filter by particle count (random-stable, box)
+// sm-sdp solves an SDP per step, so it runs at n = 2, 4, 8 only; pf at its default 1000
+// particles in the step/ family as well.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "bb/core/random.h"
 #include "bb/envs/noise.h"
@@ -27,27 +31,30 @@ struct StepFixture {
   std::unique_ptr<Estimator> estimator;
 };
 
-StepFixture MakeFixture(const std::string& estimator, const std::string& bounds, int n) {
+StepFixture MakeFixture(const std::string& scenario, const RawParams& scenario_params,
+                        const std::string& estimator, const RawParams& estimator_params) {
   StepFixture f;
-  const int p = n / 2 > 0 ? n / 2 : 1;
-  f.scenario = MakeScenario("random-stable", {{"state_dim", std::to_string(n)},
-                                              {"input_dim", "1"},
-                                              {"obs_dim", std::to_string(p)},
-                                              {"noise_shape", bounds},
-                                              {"seed", "7"}});
+  f.scenario = MakeScenario(scenario, scenario_params);
   auto noise = MakeNoiseGenerator("uniform", {});
-  Rng rng = MakeRng(2024, {static_cast<std::uint64_t>(n)});
+  Rng rng = MakeRng(2024, {StableHash(scenario), f.scenario->model().state_dim()});
   SimulationOptions options;
   options.steps = kSteps;
   f.trajectory = Simulate(*f.scenario, *noise, options, rng);
-  f.estimator = BuiltinRegistry().Create(estimator, f.scenario->model());
+  f.estimator = BuiltinRegistry().Create(estimator, f.scenario->model(), estimator_params);
+  f.estimator->SetSeed(11);
   return f;
 }
 
-void BM_EstimatorStep(benchmark::State& state, const std::string& estimator,
-                      const std::string& bounds) {
-  const int n = static_cast<int>(state.range(0));
-  StepFixture f = MakeFixture(estimator, bounds, n);
+RawParams RandomStable(int n, const std::string& bounds) {
+  const int p = n / 2 > 0 ? n / 2 : 1;
+  return {{"state_dim", std::to_string(n)},
+          {"input_dim", "1"},
+          {"obs_dim", std::to_string(p)},
+          {"noise_shape", bounds},
+          {"seed", "7"}};
+}
+
+void RunSteps(benchmark::State& state, StepFixture& f) {
   const Ellipsoid& initial = f.scenario->model().initial_set();
   f.estimator->Reset(initial);
   int t = 0;
@@ -56,28 +63,75 @@ void BM_EstimatorStep(benchmark::State& state, const std::string& estimator,
       f.estimator->Reset(initial);
       t = 0;
     }
-    f.estimator->Update(f.trajectory.observations.col(t));
+    if (f.trajectory.observed[static_cast<std::size_t>(t)] != 0) {
+      f.estimator->Update(f.trajectory.observations.col(t));
+    } else {
+      f.estimator->UpdateMissing();
+    }
     f.estimator->Predict(f.trajectory.inputs.col(t));
     benchmark::DoNotOptimize(f.estimator->belief().set.shape().data());
     ++t;
   }
-  state.SetLabel(fmt::format("p={}", n / 2 > 0 ? n / 2 : 1));
+}
+
+std::vector<int> SizesFor(const std::string& estimator) {
+  if (estimator == "sm-sdp") return {2, 4, 8};
+  return {2, 4, 8, 16, 32, 64};
 }
 
 int RegisterStepBenchmarks() {
+  const Registry& registry = BuiltinRegistry();
   for (const std::string bounds : {"box", "ellipsoid"}) {
-    for (const std::string name : {"kf", "sm-ellipsoid"}) {
+    for (const std::string& name : registry.names()) {
       auto* b = benchmark::RegisterBenchmark(
-          fmt::format("step/{}/{}", name, bounds).c_str(),
-          [name, bounds](benchmark::State& s) { BM_EstimatorStep(s, name, bounds); });
+          fmt::format("step/{}/{}", name, bounds).c_str(), [name, bounds](benchmark::State& s) {
+            const int n = static_cast<int>(s.range(0));
+            StepFixture f = MakeFixture("random-stable", RandomStable(n, bounds), name, {});
+            RunSteps(s, f);
+            s.SetLabel(fmt::format("p={}", n / 2 > 0 ? n / 2 : 1));
+          });
       b->ArgName("n");
-      for (int n : {2, 4, 8, 16, 32, 64}) b->Arg(n);
+      for (int n : SizesFor(name)) b->Arg(n);
+    }
+  }
+  // Particle counts at n = 4 (the pf target) and n = 16.
+  if (registry.Contains("pf")) {
+    for (int particles : {100, 1000, 10000}) {
+      auto* b = benchmark::RegisterBenchmark(
+          fmt::format("pf/particles:{}", particles).c_str(), [particles](benchmark::State& s) {
+            const int n = static_cast<int>(s.range(0));
+            StepFixture f = MakeFixture("random-stable", RandomStable(n, "box"), "pf",
+                                        {{"particles", std::to_string(particles)}});
+            RunSteps(s, f);
+          });
+      b->ArgName("n")->Arg(4)->Arg(16);
     }
   }
   return 0;
 }
 
-[[maybe_unused]] const int kRegistered = RegisterStepBenchmarks();
+int RegisterPendulumBenchmarks() {
+  const Registry& registry = BuiltinRegistry();
+  bool has_pendulum = false;
+  for (const ScenarioInfo& info : Scenarios())
+    has_pendulum = has_pendulum || info.name == "pendulum";
+  if (!has_pendulum) return 0;
+  for (const std::string measurement : {"angle", "horizontal"}) {
+    for (const std::string& name : registry.names()) {
+      if (!registry.Info(name).accepts_nonlinear) continue;
+      benchmark::RegisterBenchmark(
+          fmt::format("pendulum/{}/{}", name, measurement).c_str(),
+          [name, measurement](benchmark::State& s) {
+            StepFixture f = MakeFixture("pendulum", {{"measurement", measurement}}, name, {});
+            RunSteps(s, f);
+          });
+    }
+  }
+  return 0;
+}
+
+[[maybe_unused]] const int kRegisteredSteps = RegisterStepBenchmarks();
+[[maybe_unused]] const int kRegisteredPendulum = RegisterPendulumBenchmarks();
 
 }  // namespace
 }  // namespace bb

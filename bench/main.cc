@@ -34,11 +34,17 @@ struct RatioTarget {
   std::string numerator;    // benchmark family prefix, e.g. "step/sm-ellipsoid"
   std::string denominator;  // e.g. "step/kf"
   double max_ratio;
+  // The denominator's time is multiplied by this (pf: 1000 particles against 1000 times one
+  // particle's propagate-and-weigh).
+  double denominator_scale = 1.0;
 };
 
 // The targets of the issues, see docs/benchmarks.md.
 const std::vector<RatioTarget> kTargets = {
     {"step/sm-ellipsoid", "step/kf", 3.0},
+    {"step/ukf", "step/kf", 4.0},
+    {"pendulum/sm-ellipsoid", "pendulum/ekf", 4.0},
+    {"pf/particles:1000", "pf/one-particle", 10.0, 1000.0},
 };
 
 // Prints every numerator/denominator pair that share the same argument suffix ("/n:8").
@@ -53,11 +59,13 @@ int ReportRatios(const std::vector<std::pair<std::string, double>>& ns) {
       auto den =
           std::find_if(ns.begin(), ns.end(), [&](const auto& e) { return e.first == den_name; });
       if (den == ns.end() || den->second <= 0) continue;
-      const double ratio = num_ns / den->second;
+      const double ratio = num_ns / (target.denominator_scale * den->second);
       const bool ok = ratio <= target.max_ratio;
       missed += ok ? 0 : 1;
-      std::printf("  %-40s %8.2fx  (target <= %.1fx vs %s)  %s\n", name.c_str(), ratio,
-                  target.max_ratio, (target.denominator + suffix).c_str(), ok ? "ok" : "MISSED");
+      const std::string scale =
+          target.denominator_scale == 1.0 ? "" : fmt::format("{:g} x ", target.denominator_scale);
+      std::printf("  %-40s %8.2fx  (target <= %.1fx vs %s%s)  %s\n", name.c_str(), ratio,
+                  target.max_ratio, scale.c_str(), den_name.c_str(), ok ? "ok" : "MISSED");
     }
   }
   return missed;
