@@ -3,8 +3,11 @@
 add_executable(beliefbench
   args.cc
   estimate_command.cc
+  falsify_command.cc
+  fit_gain_command.cc
   list_command.cc
   main.cc
+  param_option.cc
   run_command.cc)
 target_link_libraries(beliefbench PRIVATE bb::suites bb::reports bb::envs bb::estimators bb::core
                                           fmt::fmt yaml-cpp)

@@ -10,5 +10,7 @@ namespace bb::cli {
 int RunCommand(const std::vector<std::string>& args);
 int EstimateCommand(const std::vector<std::string>& args);
 int ListCommand(const std::vector<std::string>& args);
+int FalsifyCommand(const std::vector<std::string>& args);
+int FitGainCommand(const std::vector<std::string>& args);
 
 }  // namespace bb::cli

@@ -1,4 +1,5 @@
-// beliefbench estimate --model M.yaml --data D.csv --estimator NAME [--param k=v ...] --out F.csv
+// beliefbench estimate (--model M.yaml | --scenario S [--scenario-param k=v ...]) --data D.csv
+//                      --estimator NAME [--param k=v ...] --out F.csv
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -7,6 +8,7 @@
 #include "args.h"
 #include "bb/core/error.h"
 #include "bb/envs/model_file.h"
+#include "bb/envs/scenario.h"
 #include "bb/estimators/registry.h"
 #include "bb/reports/atomic_file.h"
 #include "bb/reports/csv.h"
@@ -14,6 +16,7 @@
 #include "bb/suites/trial.h"
 #include "commands.h"
 #include "exit_codes.h"
+#include "param_option.h"
 
 namespace bb::cli {
 namespace {
@@ -21,12 +24,18 @@ namespace {
 constexpr const char* kHelp =
     R"(usage: beliefbench estimate --model M.yaml --data D.csv --estimator NAME
                             [--param name=value ...] --out F.csv
+       beliefbench estimate --scenario S [--scenario-param name=value ...] --data D.csv
+                            --estimator NAME [--param name=value ...] --out F.csv
 
 Runs one estimator over logged data and writes the set for x_t given y_0..y_t at every row.
 
 options:
   --model M.yaml       the system: A, optional B, C, process_noise, observation_noise,
                        initial_set (docs/file-formats.md)
+  --scenario S         or the system of a built-in scenario (`beliefbench list`), e.g. to replay
+                       a `beliefbench falsify` counterexample
+  --scenario-param name=value
+                       a parameter of that scenario (repeatable)
   --data D.csv         header t,u0..u{m-1},y0..y{p-1}[,x0..x{n-1}]; row t holds y_t (all y cells
                        empty: no observation) and the input u_t applied after it; x = ground truth
   --estimator NAME     an estimator from `beliefbench list`
@@ -42,22 +51,6 @@ output file.
 
 // Warnings list at most this many steps, then "and K more".
 constexpr std::size_t kMaxListed = 10;
-
-RawParams ParseParams(const ParsedArgs& parsed) {
-  RawParams raw;
-  if (!parsed.has("param")) return raw;
-  for (const std::string& text : parsed.values.at("param")) {
-    const std::size_t eq = text.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw InputError("--param", fmt::format("'{}' is not of the form name=value", text));
-    }
-    const std::string name = text.substr(0, eq);
-    if (!raw.emplace(name, text.substr(eq + 1)).second) {
-      throw InputError("--param " + name, "given more than once");
-    }
-  }
-  return raw;
-}
 
 std::vector<std::string> Header(int n, bool truth) {
   std::vector<std::string> h = {"t", "status"};
@@ -76,9 +69,15 @@ std::vector<std::string> Header(int n, bool truth) {
 }  // namespace
 
 int EstimateCommand(const std::vector<std::string>& args) {
-  const ParsedArgs parsed =
-      ParseArgs(args, {{"model"}, {"data"}, {"estimator"}, {"param", /*repeatable=*/true}, {"out"}},
-                "estimate");
+  const ParsedArgs parsed = ParseArgs(args,
+                                      {{"model"},
+                                       {"scenario"},
+                                       {"scenario-param", /*repeatable=*/true},
+                                       {"data"},
+                                       {"estimator"},
+                                       {"param", /*repeatable=*/true},
+                                       {"out"}},
+                                      "estimate");
   if (parsed.help) {
     std::cout << kHelp;
     return kExitOk;
@@ -86,19 +85,36 @@ int EstimateCommand(const std::vector<std::string>& args) {
   if (!parsed.positional.empty()) {
     throw InputError("estimate", fmt::format("unexpected argument '{}'", parsed.positional[0]));
   }
-  const std::string& model_path = parsed.Required("model");
+  if (parsed.has("model") == parsed.has("scenario")) {
+    throw InputError(parsed.has("model") ? "--scenario" : "--model",
+                     parsed.has("model") ? "is an alternative to --model; give one of them"
+                                         : "missing (required, or --scenario S)");
+  }
+  if (parsed.has("scenario-param") && !parsed.has("scenario")) {
+    throw InputError("--scenario-param", "needs --scenario");
+  }
   const std::string& data_path = parsed.Required("data");
   const std::string& name = parsed.Required("estimator");
   const std::string& out_path = parsed.Required("out");
-  const RawParams params = ParseParams(parsed);
-  for (const std::string* input : {&model_path, &data_path}) {
+  const RawParams params = ParseParamOption(parsed, "param");
+  std::vector<std::string> inputs = {data_path};
+  if (parsed.has("model")) inputs.push_back(parsed.Required("model"));
+  for (const std::string& input : inputs) {
     std::error_code ec;
-    if (std::filesystem::equivalent(out_path, *input, ec)) {
+    if (std::filesystem::equivalent(out_path, input, ec)) {
       throw InputError("--out " + out_path, "is also an input file; choose another name");
     }
   }
 
-  const LinearModel model = ReadModelFile(model_path);
+  SystemModel model;
+  if (parsed.has("scenario")) {
+    const std::string& scenario_name = parsed.Required("scenario");
+    const std::unique_ptr<Scenario> scenario = MakeScenario(
+        scenario_name, ParseParamOption(parsed, "scenario-param"), "--scenario " + scenario_name);
+    model = scenario->model();
+  } else {
+    model = ReadModelFile(parsed.Required("model"));
+  }
   const Trajectory data = ReadDataFile(data_path, model);
   const std::unique_ptr<Estimator> estimator = BuiltinRegistry().Create(name, model, params);
 
@@ -142,7 +158,7 @@ int EstimateCommand(const std::vector<std::string>& args) {
     if (!record.contained) ++misses;
     trace_sum += record.trace;
   };
-  RunTrial(*estimator, data, model.initial_set, write_row);
+  RunTrial(*estimator, data, model.initial_set(), write_row);
   WriteFileAtomically(out_path, csv);
 
   const int steps = data.steps();

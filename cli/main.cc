@@ -26,6 +26,10 @@ commands:
   estimate  run one estimator over logged data: beliefbench estimate --model M.yaml --data D.csv
             --estimator sm-ellipsoid --out F.csv
   list      list the estimators, scenarios and noise generators with their parameters
+  falsify   search the noise inside its bounds for a counterexample to an estimator's guarantee:
+            beliefbench falsify --scenario constant-velocity --estimator sm-ellipsoid
+  fit-gain  learn a constant gain for the sbm estimator on a scenario: beliefbench fit-gain
+            --scenario constant-velocity --out gain.yaml
 
 `beliefbench <command> --help` describes a command's options.
 
@@ -33,7 +37,8 @@ exit status:
   0  success (inconsistent data in `estimate` is reported as a warning, not an error)
   1  internal error (a bug: please report it)
   2  bad input or usage: one line on stderr names the file, key, row or option; nothing written
-  3  `run` finished and wrote its results, but at least one cell failed
+  3  `run` finished and wrote its results, but at least one cell failed; `falsify` found a
+     counterexample: a guaranteed estimator's set missed the true state
 )";
 
 // Messages quote user input; keep the promise of one line per error.
@@ -46,7 +51,8 @@ std::string OneLine(std::string text) {
 
 int Dispatch(const std::vector<std::string>& args) {
   if (args.empty()) {
-    throw InputError("", "missing command (run, estimate or list; see beliefbench --help)");
+    throw InputError("",
+                     "missing command (run, estimate, list, fit-gain or falsify; see beliefbench --help)");
   }
   const std::string& command = args[0];
   const std::vector<std::string> rest(args.begin() + 1, args.end());
@@ -61,12 +67,15 @@ int Dispatch(const std::vector<std::string>& args) {
   if (command == "run") return RunCommand(rest);
   if (command == "estimate") return EstimateCommand(rest);
   if (command == "list") return ListCommand(rest);
+  if (command == "falsify") return FalsifyCommand(rest);
+  if (command == "fit-gain") return FitGainCommand(rest);
   if (!command.empty() && command[0] == '-') {
     throw InputError("", fmt::format("unknown option '{}' (valid: --help, --version, or a command: "
-                                     "run, estimate, list)",
+                                     "run, estimate, list, fit-gain, falsify)",
                                      command));
   }
-  throw InputError("", fmt::format("unknown command '{}' (valid: run, estimate, list)", command));
+  throw InputError(
+      "", fmt::format("unknown command '{}' (valid: run, estimate, list, fit-gain, falsify)", command));
 }
 
 }  // namespace

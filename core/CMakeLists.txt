@@ -7,6 +7,7 @@ bb_add_library(core
     src/linalg.cc
     src/linear_model.cc
     src/minkowski.cc
+    src/mvee.cc
     src/noise_bound.cc
     src/params.cc
     src/random.cc

@@ -9,8 +9,10 @@ bb_add_library(envs
     src/sampling.cc
     src/scenario.cc
     src/scenario_constant_velocity.cc
+    src/scenario_pendulum.cc
     src/scenario_random_stable.cc
     src/scenario_scalar.cc
+    src/scenario_van_der_pol.cc
     src/simulate.cc
     src/text_file.cc
     src/yaml_values.cc

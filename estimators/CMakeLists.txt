@@ -2,6 +2,18 @@ bb_add_library(estimators
   SOURCES
     src/estimator.cc
     src/registry.cc
+    src/gaussian/ekf.cc
+    src/gaussian/gaussian_common.cc
     src/gaussian/kf.cc
+    src/gaussian/ukf.cc
+    src/set_membership/linearization.cc
+    src/set_membership/sbm.cc
+    src/set_membership/sbm_estimator.cc
+    src/set_membership/sbm_fit.cc
+    src/set_membership/sbm_gain_file.cc
+    src/set_membership/sbm_update.cc
+    src/set_membership/joint_ellipsoid_sdp.cc
+    src/set_membership/sdp_problem.cc
     src/set_membership/sm_ellipsoid.cc
-  DEPS bb::core)
+    src/set_membership/sm_sdp.cc
+  DEPS bb::core NLopt::nlopt yaml-cpp SDPA::sdpa)

@@ -1,8 +1,12 @@
 # Suites: the suite-file schema, its expansion into cells, the trial loop that drives an Estimator
 # over a Trajectory, the threaded runner and the conversion of a run into a Report. The one library
-# that sees every other one.
+# that sees every other one. Also the falsification problem (decision space, objective, search) and
+# the data-file writer for its counterexamples.
 bb_add_library(suites
   SOURCES
+    src/data_file_text.cc
+    src/falsification.cc
+    src/falsification_space.cc
     src/parallel_for.cc
     src/read_suite_file.cc
     src/runner.cc

@@ -6,6 +6,7 @@ add_subdirectory(verify)
 add_subdirectory(reports)
 add_subdirectory(suites)
 add_subdirectory(cli)
+add_subdirectory(conformance)
 
 # The benchmark program must keep running (a smoke test on the smallest size; it measures nothing
 # and enforces no ratio: speed targets are read from full bb_bench runs, see docs/benchmarks.md).

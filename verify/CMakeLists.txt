@@ -1,10 +1,12 @@
-# Monte Carlo verification over core types only: per-step records, containment statistics with
-# Clopper-Pearson intervals, and the per-cell summary. It never sees an estimator or a scenario
-# (the trial loop that drives an Estimator lives in suites/), so it depends on bb::core alone.
+# Verification over core types only: per-step records, containment statistics with Clopper-Pearson
+# intervals, the per-cell summary, and the budgeted search over the cube that falsification uses
+# (NLopt). It never sees an estimator or a scenario (the trial loop that drives an Estimator and
+# the falsification problem live in suites/), so of the project it depends on bb::core alone.
 bb_add_library(verify
   SOURCES
     src/clopper_pearson.cc
+    src/falsify.cc
     src/quantile.cc
     src/step_record.cc
     src/summarize.cc
-  DEPS bb::core Boost::headers fmt::fmt)
+  DEPS bb::core Boost::headers fmt::fmt NLopt::nlopt)

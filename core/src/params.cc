@@ -74,6 +74,12 @@ std::string Canonical(const ParamSpec& spec, const std::string& text, const std:
       if (text == "false" || text == "0" || text == "no" || text == "off") return "false";
       throw InputError(field, fmt::format("'{}' is not a boolean (true or false)", text));
     case ParamType::kChoice:
+      if (spec.choices.empty()) {
+        if (text.find_first_of("\n\r") != std::string::npos) {
+          throw InputError(field, "must be a single line of text");
+        }
+        return text;
+      }
       for (const auto& choice : spec.choices) {
         if (choice == text) return text;
       }
@@ -118,6 +124,10 @@ ParamSpec ParamSpec::Bool(std::string name, bool default_value, std::string help
   return spec;
 }
 
+ParamSpec ParamSpec::Text(std::string name, std::string default_value, std::string help) {
+  return Choice(std::move(name), std::move(default_value), {}, std::move(help));
+}
+
 ParamSpec ParamSpec::Choice(std::string name, std::string default_value,
                             std::vector<std::string> choices, std::string help) {
   ParamSpec spec;
@@ -140,11 +150,12 @@ std::string ParamSpec::Describe() const {
       range = "true|false";
       break;
     case ParamType::kChoice:
-      range = Join(choices, "|");
+      range = choices.empty() ? "text" : Join(choices, "|");
       break;
   }
-  return fmt::format("{:<24} {:<7} {:<10} {:<24} {}", name, TypeName(type), default_value, range,
-                     help);
+  const std::string_view type_name =
+      type == ParamType::kChoice && choices.empty() ? "text" : TypeName(type);
+  return fmt::format("{:<24} {:<7} {:<10} {:<24} {}", name, type_name, default_value, range, help);
 }
 
 ParamValues ParamValues::Parse(const std::vector<ParamSpec>& specs, const RawParams& raw,

@@ -41,6 +41,8 @@ const std::vector<envs_internal::ScenarioDef>& Definitions() {
       envs_internal::ConstantVelocityScenario(),
       envs_internal::RandomStableScenario(),
       envs_internal::ScalarScenario(),
+      envs_internal::PendulumScenario(),
+      envs_internal::VanDerPolScenario(),
   };
   return defs;
 }

@@ -35,5 +35,7 @@ struct ScenarioDef {
 ScenarioDef ConstantVelocityScenario();  // scenario_constant_velocity.cc
 ScenarioDef RandomStableScenario();      // scenario_random_stable.cc
 ScenarioDef ScalarScenario();            // scenario_scalar.cc
+ScenarioDef PendulumScenario();          // scenario_pendulum.cc
+ScenarioDef VanDerPolScenario();         // scenario_van_der_pol.cc
 
 }  // namespace bb::envs_internal

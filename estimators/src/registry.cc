@@ -6,8 +6,12 @@
 #include <stdexcept>
 
 #include "bb/core/error.h"
+#include "bb/estimators/gaussian/ekf.h"
 #include "bb/estimators/gaussian/kf.h"
+#include "bb/estimators/gaussian/ukf.h"
+#include "bb/estimators/set_membership/sbm.h"
 #include "bb/estimators/set_membership/sm_ellipsoid.h"
+#include "bb/estimators/set_membership/sm_sdp.h"
 
 namespace bb {
 
@@ -69,7 +73,11 @@ std::unique_ptr<Estimator> Registry::Create(std::string_view name, const SystemM
 
 void RegisterBuiltinEstimators(Registry& registry) {
   RegisterSmEllipsoid(registry);
+  RegisterSmSdp(registry);
+  RegisterSbm(registry);
   RegisterKalmanFilter(registry);
+  RegisterExtendedKalmanFilter(registry);
+  RegisterUnscentedKalmanFilter(registry);
 }
 
 const Registry& BuiltinRegistry() {

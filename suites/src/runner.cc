@@ -127,8 +127,12 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
                                                                       entry.noise, est_entry.name)),
                                                 static_cast<std::uint64_t>(k)})());
         out.stats.AddTrial(RunTrial(*estimator, trajectory, scenario->model().initial_set()));
-        out.guarantee = estimator->belief().guarantee;
-        out.level = estimator->belief().level;
+        // The verdict is on the guarantee the estimator declares in the registry (what it
+        // promises), not on what its belief says about itself; the level is the belief's (a
+        // confidence estimator's parameter), 1 for a guarantee.
+        out.guarantee = registry.Info(est_entry.type).guarantee;
+        out.level =
+            out.guarantee == Guarantee::kGuaranteed ? 1.0 : estimator->belief().level;
       } catch (...) {
         out.stats = CellAccumulator();
         out.error = What(std::current_exception());

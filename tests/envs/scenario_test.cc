@@ -27,7 +27,7 @@ std::string ErrorOf(const std::string& name, const RawParams& raw) {
   return "";
 }
 
-TEST(ScenariosTest, ListsTheThreeBuiltinsWithDeclaredParameters) {
+TEST(ScenariosTest, ListsTheBuiltinsWithDeclaredParameters) {
   std::vector<std::string> names;
   for (const auto& info : Scenarios()) {
     names.push_back(info.name);
@@ -35,7 +35,8 @@ TEST(ScenariosTest, ListsTheThreeBuiltinsWithDeclaredParameters) {
     EXPECT_FALSE(info.params.empty()) << info.name;
     for (const auto& spec : info.params) EXPECT_FALSE(spec.help.empty()) << spec.name;
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"constant-velocity", "random-stable", "scalar"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"constant-velocity", "random-stable", "scalar",
+                                             "pendulum", "van-der-pol"}));
 }
 
 TEST(ScenariosTest, EveryScenarioBuildsAValidModelFromItsDefaults) {
@@ -55,7 +56,9 @@ TEST(ScenariosTest, UnknownScenarioListsTheValidOnes) {
   const std::string message = ErrorOf("constant-acceleration", {});
   EXPECT_NE(message.find("suite.yaml: scenarios[0]"), std::string::npos) << message;
   EXPECT_NE(message.find("'constant-acceleration'"), std::string::npos) << message;
-  EXPECT_NE(message.find("constant-velocity, random-stable, scalar"), std::string::npos) << message;
+  EXPECT_NE(message.find("constant-velocity, random-stable, scalar, pendulum, van-der-pol"),
+            std::string::npos)
+      << message;
 }
 
 TEST(ScenariosTest, UnknownParameterListsTheValidOnes) {

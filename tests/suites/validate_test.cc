@@ -49,7 +49,8 @@ TEST(ValidateSuite, UnknownNamesListTheValidOnes) {
   std::string e = ErrorOf("type: constant-velocity", "type: constant-velocityy");
   EXPECT_TRUE(StartsWith(e,
                          "suite.yaml: scenarios[0].type: unknown scenario 'constant-velocityy' "
-                         "(valid: constant-velocity, random-stable, scalar)"))
+                         "(valid: constant-velocity, random-stable, scalar, pendulum, "
+                         "van-der-pol)"))
       << e;
   e = ErrorOf("type: truncated-gaussian", "type: gaussian");
   EXPECT_TRUE(StartsWith(e,

@@ -1,23 +1,13 @@
-// Counts heap allocations on the current thread, to check the "no allocation per step" contract.
-// Linking bb_test_alloc interposes operator new and malloc & co. (Eigen allocates with malloc) for
-// the whole test executable; under AddressSanitizer only operator new is counted.
+// The allocation counter moved to the conformance library (bb/conformance/alloc_counter.h, target
+// bb::alloc_counter) so that plugin authors get it with the suite; this header keeps the tests'
+// spelling bb::testing::AllocationScope.
 #pragma once
 
-#include <cstdint>
+#include "bb/conformance/alloc_counter.h"
 
 namespace bb::testing {
 
-// Number of calls to operator new on this thread since the program started.
-std::int64_t AllocationCount();
-
-// Allocations made on this thread during the scope's lifetime.
-class AllocationScope {
- public:
-  AllocationScope() : start_(AllocationCount()) {}
-  std::int64_t count() const { return AllocationCount() - start_; }
-
- private:
-  std::int64_t start_;
-};
+using conformance::AllocationCount;
+using conformance::AllocationScope;
 
 }  // namespace bb::testing

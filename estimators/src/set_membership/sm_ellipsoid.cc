@@ -1,17 +1,21 @@
-// sm-ellipsoid: the ellipsoidal set-membership filter for linear UBB models (docs/estimators/
-// sm-ellipsoid.md). Predict: outer bound of A E A^T (+) W (SEED-NOTES item 1). Update: outer bound
-// of the intersection with the measurement set (item 2), one strip per row for box noise, the
-// lambda-optimal ellipsoidal update for ellipsoidal noise.
+// sm-ellipsoid: the ellipsoidal set-membership filter for UBB models (docs/estimators/
+// sm-ellipsoid.md). Predict: outer bound of f(E) (+) W by SetPredictor (SEED-NOTES item 1; item 5
+// for a nonlinear f). Update: outer bound of the intersection with the measurement set (item 2),
+// one strip per row for box noise, the lambda-optimal ellipsoidal update for ellipsoidal noise; a
+// nonlinear h is linearised at the predicted centre by ObservationLinearizer and its remainder
+// widens the measurement set (item 5 applied to h).
 #include "bb/estimators/set_membership/sm_ellipsoid.h"
 
 #include <fmt/format.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "bb/core/error.h"
 #include "bb/core/intersection.h"
 #include "bb/core/minkowski.h"
+#include "bb/estimators/set_membership/linearization.h"
 
 namespace bb {
 namespace {
@@ -38,25 +42,16 @@ struct SmEllipsoidOptions {
 // to ~100: Eigen's blocked products take their buffers from the stack below 128 KB).
 class SmEllipsoid final : public Estimator {
  public:
-  SmEllipsoid(const LinearModel& model, const SmEllipsoidOptions& options)
+  SmEllipsoid(const SystemModel& model, const SmEllipsoidOptions& options)
       : Estimator(model.state_dim(), model.input_dim(), model.obs_dim()),
         options_(options),
-        a_(model.A),
-        b_(model.B),
-        c_(model.C),
-        c_t_(model.C.transpose()),
-        process_box_(model.process_noise.is_box()),
-        process_widths_(model.process_noise.half_widths()),
-        process_shape_(model.process_noise.ellipsoid_shape()),
-        builder_(model.state_dim(), 2, model.state_dim(), options.det_iterations),
+        predictor_(model, options.criterion, options.det_iterations),
+        linearizer_(model),
         strip_(model.state_dim()),
         ellipsoidal_(model.state_dim(), model.obs_dim()),
-        center_tmp_(model.state_dim()),
-        ap_(model.state_dim(), model.state_dim()),
-        apat_(model.state_dim(), model.state_dim()),
         saved_center_(model.state_dim()),
         saved_shape_(model.state_dim(), model.state_dim()) {
-    const NoiseBound& obs = model.observation_noise;
+    const NoiseBound& obs = model.observation_noise();
     if (obs.is_box()) {
       strips_ = true;
       obs_widths_ = obs.half_widths();
@@ -73,11 +68,16 @@ class SmEllipsoid final : public Estimator {
         if (eig.eigenvalues().minCoeff() < kRegularize * l_max) {
           obs_shape_.diagonal().array() += kRegularize * l_max;
         }
+        if (!linearizer_.is_linear()) {
+          // E(0, R) (+) remainder box, one shape and p axis segments, per step.
+          r_builder_.emplace(model.obs_dim(), 1, model.obs_dim());
+          effective_r_ = obs_shape_;
+        }
       }
     }
     belief_.guarantee = Guarantee::kGuaranteed;
     belief_.level = 1.0;
-    belief_.set = model.initial_set;
+    belief_.set = model.initial_set();
   }
 
  private:
@@ -87,72 +87,46 @@ class SmEllipsoid final : public Estimator {
     belief_.level = 1.0;
   }
 
-  StepStatus DoPredict(const VecRef& u) override {
-    Vec& c = belief_.set.mutable_center();
-    Mat& p = belief_.set.mutable_shape();
-    center_tmp_.noalias() = a_ * c;
-    if (b_.cols() > 0) center_tmp_.noalias() += b_ * u;
-    c = center_tmp_;
-    ap_.noalias() = a_ * p;
-    apat_.noalias() = ap_ * a_.transpose();
-    if (options_.criterion == SetCriterion::kMinTrace) {
-      MinTraceSum(p);
-      return Health();
-    }
-    builder_.Clear();
-    builder_.AddShape(apat_);
-    if (process_box_) {
-      // A box is the sum of its axis segments, never a ball (SEED-NOTES item 1).
-      for (int i = 0; i < state_dim(); ++i) builder_.AddAxisSegment(i, process_widths_(i));
-    } else {
-      builder_.AddShape(process_shape_);
-    }
-    builder_.Finish(options_.criterion, p);
-    return Health();
-  }
-
-  // The minimum-trace bound of A P A^T (+) W, the closed form that MinkowskiSumBuilder::Finish
-  // computes for these terms (SEED-NOTES item 1), fused into one symmetric pass for the common
-  // case: P = s (A P A^T / s_0 + sum_i W_i / s_i), s_i = sqrt(tr W_i), s = sum_i s_i, with the
-  // box as its n axis segments (s_i = q_i, W_i / s_i = q_i e_i e_i^T) or Q as one term. Terms of
-  // zero trace are skipped.
-  void MinTraceSum(Mat& p) const {
-    const int n = state_dim();
-    const double s0 = std::sqrt(std::max(0.0, apat_.trace()));
-    const double s_noise =
-        process_box_ ? process_widths_.sum() : std::sqrt(std::max(0.0, process_shape_.trace()));
-    const double total = s0 + s_noise;
-    const double w0 = s0 > 0 ? total / s0 : 0.0;
-    const double w1 = s_noise > 0 ? (process_box_ ? total : total / s_noise) : 0.0;
-    for (int j = 0; j < n; ++j) {
-      for (int i = j; i < n; ++i) {
-        double value = w0 * 0.5 * (apat_(i, j) + apat_(j, i));
-        if (!process_box_) value += w1 * process_shape_(i, j);
-        p(i, j) = value;
-        p(j, i) = value;
-      }
-      if (process_box_) p(j, j) += w1 * process_widths_(j);
-    }
-  }
+  StepStatus DoPredict(const VecRef& u) override { return predictor_.Predict(belief_.set, u); }
 
   StepStatus DoUpdate(const VecRef& y) override {
     Vec& c = belief_.set.mutable_center();
     Mat& p = belief_.set.mutable_shape();
+    // The linearisation (identity for a linear h) is taken once, at the predicted set: the truth
+    // lies in its box hull, where the remainder bound holds, whatever the strips do afterwards.
+    if (!linearizer_.Linearize(belief_.set, y)) return StepStatus::kDegenerate;
+    const Vec& y_lin = linearizer_.linear_observation();
+    const Vec& remainder = linearizer_.remainder();
     IntersectionStatus outcome = IntersectionStatus::kUnchanged;
     if (strips_) {
       // Rows are applied one after the other: keep the predicted set for the recovery. (The
       // ellipsoidal update leaves (c, P) untouched itself when it reports empty.)
       saved_center_ = c;
       saved_shape_ = p;
+      const Mat& h_t = linearizer_.jacobian_transpose();
       for (int i = 0; i < obs_dim(); ++i) {
-        outcome =
-            strip_.Intersect(c, p, c_t_.col(i), y(i), obs_widths_(i), options_.criterion).status;
+        // |h_i(x) - y_i| <= r_i and |h_i(x) - (H x)_i - (y_lin - y)_i| <= rho_i give the exact
+        // strip |(H x)_i - y_lin_i| <= r_i + rho_i (rho = 0 for a linear h).
+        outcome = strip_
+                      .Intersect(c, p, h_t.col(i), y_lin(i), obs_widths_(i) + remainder(i),
+                                 options_.criterion)
+                      .status;
         if (outcome == IntersectionStatus::kEmpty || outcome == IntersectionStatus::kNonFinite) {
           break;
         }
       }
     } else {
-      outcome = ellipsoidal_.Intersect(c, p, c_, y, obs_shape_, options_.criterion).status;
+      const Mat* r = &obs_shape_;
+      if (r_builder_) {
+        // v + r lies in E(0, R) (+) box(rho): its min-trace outer bound is the effective R.
+        r_builder_->Clear();
+        r_builder_->AddShape(obs_shape_);
+        for (int i = 0; i < obs_dim(); ++i) r_builder_->AddAxisSegment(i, remainder(i));
+        r_builder_->Finish(SetCriterion::kMinTrace, effective_r_);
+        r = &effective_r_;
+      }
+      outcome = ellipsoidal_.Intersect(c, p, linearizer_.jacobian(), y_lin, *r, options_.criterion)
+                    .status;
     }
     if (outcome == IntersectionStatus::kEmpty || outcome == IntersectionStatus::kNonFinite) {
       // Documented recovery: keep the predicted set. It is sound whenever the model holds (an
@@ -178,22 +152,15 @@ class SmEllipsoid final : public Estimator {
   }
 
   SmEllipsoidOptions options_;
-  Mat a_;
-  Mat b_;
-  Mat c_;
-  Mat c_t_;  // C^T: rows of C as contiguous columns
-  bool process_box_;
-  Vec process_widths_;
-  Mat process_shape_;
+  SetPredictor predictor_;
+  ObservationLinearizer linearizer_;
   bool strips_ = true;
   Vec obs_widths_;
   Mat obs_shape_;
-  MinkowskiSumBuilder builder_;
+  std::optional<MinkowskiSumBuilder> r_builder_;  // nonlinear h with ellipsoidal noise only
+  Mat effective_r_;
   StripIntersector strip_;
   EllipsoidalIntersector ellipsoidal_;
-  Vec center_tmp_;
-  Mat ap_;
-  Mat apat_;
   Vec saved_center_;
   Mat saved_shape_;
 };
@@ -204,8 +171,10 @@ void RegisterSmEllipsoid(Registry& registry) {
   EstimatorInfo info;
   info.name = "sm-ellipsoid";
   info.description =
-      "ellipsoidal set-membership filter: guaranteed outer bounds (min-trace or min-determinant)";
+      "ellipsoidal set-membership filter: guaranteed outer bounds (min-trace or min-determinant); "
+      "nonlinear models by linearisation with a bounded Lagrange remainder";
   info.guarantee = Guarantee::kGuaranteed;
+  info.accepts_nonlinear = true;
   info.params = {
       ParamSpec::Choice("criterion", "trace", {"trace", "determinant"},
                         "outer bound to pick: minimum trace or minimum determinant (volume)"),
@@ -223,7 +192,7 @@ void RegisterSmEllipsoid(Registry& registry) {
     }
     options.criterion = *parsed;
     options.det_iterations = static_cast<int>(params.GetInt("det_iterations"));
-    return std::make_unique<SmEllipsoid>(model.linear, options);
+    return std::make_unique<SmEllipsoid>(model, options);
   };
   registry.Add(std::move(info));
 }

@@ -21,7 +21,7 @@ struct ParamSpec {
   std::string default_value;
   double min = -std::numeric_limits<double>::infinity();  // inclusive, numeric types only
   double max = std::numeric_limits<double>::infinity();   // inclusive, numeric types only
-  std::vector<std::string> choices;                        // kChoice only
+  std::vector<std::string> choices;                        // kChoice only; empty: free text
   std::string help;
 
   static ParamSpec Double(std::string name, double default_value, double min, double max,
@@ -31,6 +31,10 @@ struct ParamSpec {
   static ParamSpec Bool(std::string name, bool default_value, std::string help);
   static ParamSpec Choice(std::string name, std::string default_value,
                           std::vector<std::string> choices, std::string help);
+  // Free single-line text (a file path, a matrix literal): a kChoice with no listed choices, which
+  // accepts any text without a line break. Declared as a choice so that every consumer that
+  // handles choices (reports, suites) handles it unchanged; the estimator parses the text itself.
+  static ParamSpec Text(std::string name, std::string default_value, std::string help);
 
   // "confidence  double  0.99  [0.5, 0.999999]  belief set = chi-square ellipsoid at this level"
   std::string Describe() const;

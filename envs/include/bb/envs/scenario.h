@@ -26,7 +26,7 @@ struct ScenarioInfo {
   std::vector<ParamSpec> params;
 };
 
-// constant-velocity, random-stable, scalar.
+// constant-velocity, random-stable, scalar (linear); pendulum, van-der-pol (nonlinear).
 const std::vector<ScenarioInfo>& Scenarios();
 // Throws InputError(where, ...) for an unknown name (listing the valid ones) or a bad parameter.
 std::unique_ptr<Scenario> MakeScenario(const std::string& name, const RawParams& raw,

@@ -52,7 +52,9 @@ int ResolveThreads(const Suite& suite, const RunOptions& options);
 // reordered. Each (cell, trial) is reduced to a CellAccumulator on its worker (the step records
 // are dropped after the trial; 8 bytes per step, the timing, are kept for the quantiles) and the
 // accumulators are merged in trial order, so every summary field except the timings (ns_median,
-// ns_p99) is bit-identical for any thread count.
+// ns_p99) is bit-identical for any thread count. A cell's guarantee is the one its estimator
+// declares in the registry (EstimatorInfo::guarantee; the level, for a confidence set, is the
+// belief's), and guarantee_held is CellAccumulator::Finish's verdict on it.
 //
 // A failure inside a cell (an exception from the simulation or the estimator) does not stop the
 // run: the cell carries the error and the other cells complete. The suite must have passed

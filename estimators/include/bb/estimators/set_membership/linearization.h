@@ -4,6 +4,8 @@
 // methods agree.
 #pragma once
 
+#include <memory>
+
 #include "bb/core/ellipsoid.h"
 #include "bb/core/minkowski.h"
 #include "bb/core/step_status.h"
@@ -17,6 +19,13 @@ namespace bb {
 // (+) remainder box (+) W, with J = df/dx(c, u) and the remainder box from LinearizationRemainder
 // over the box hull of E(c, P) (half-widths sqrt(diag P)), added as axis segments.
 // Allocation-free after construction.
+//
+// Why it is sound: for x in E(c, P), f(x, u) = f(c, u) + J (x - c) + r with |r_i| <= rho_i
+// (Taylor with the Lagrange remainder over the box hull, which contains E(c, P)); J (x - c) lies
+// in E(0, J P J^T), r in the box, w in W, and the Minkowski-sum bound of item 1 holds for every
+// weight vector (minkowski.h). With the min-trace criterion the closed form of item 1 is computed
+// in one fused pass over the terms (the same formula as MinkowskiSumBuilder::Finish); the
+// min-determinant criterion goes through MinkowskiSumBuilder.
 class SetPredictor {
  public:
   SetPredictor(const SystemModel& model, SetCriterion criterion, int det_iterations);
@@ -24,20 +33,63 @@ class SetPredictor {
   // included: the set is then non-finite and contains nothing, never a false bound) or the set
   // lost every direction (tr P = 0).
   StepStatus Predict(Ellipsoid& set, const VecRef& u);
+
+  // The remainder half-widths of the last nonlinear Predict (zero for a linear f). Diagnostics.
+  const Vec& remainder() const { return remainder_; }
+
+ private:
+  // P = (sum_i sqrt(tr P_i)) (sum_i P_i / sqrt(tr P_i)) over the terms core_ (+) W (+) the axis
+  // segments of `extra_axes` (null: none), written into p.
+  void MinTraceSum(const Vec* extra_axes, Mat& p) const;
+
+  SetCriterion criterion_;
+  Mat a_;
+  Mat b_;
+  std::shared_ptr<const SmoothMap> dynamics_;  // null: linear
+  bool process_box_;
+  Vec process_widths_;
+  Mat process_shape_;
+  MinkowskiSumBuilder builder_;
+  Vec center_tmp_;
+  Mat jac_;    // A, or J = df/dx(c, u)
+  Mat jp_;     // J P
+  Mat core_;   // J P J^T
+  Vec delta_;  // sqrt(diag P)
+  Vec remainder_;
+  Mat hessian_;  // (n n) x n workspace of LinearizationRemainder
 };
 
 // y = h(x) + v with x in E(c, P) becomes the linear measurement y_lin = H x + v + r with
 // H = dh/dx(c), y_lin = y - h(c) + H c and |r_i| <= remainder_i over the box hull of E(c, P).
 // For a linear h: H = C, y_lin = y, remainder = 0 (no work beyond a copy).
 // Allocation-free after construction.
+//
+// For a nonlinear h the remainder also covers the rounding of y - h(c) (kRoundoffCover relative to
+// |y_i| + |h_i(c)|), which the intersector's own slack, scaled by |y_lin| + |H| |c|, need not
+// cover when h(c) is large and H small.
 class ObservationLinearizer {
  public:
   explicit ObservationLinearizer(const SystemModel& model);
   // false when the remainder is not finite (the update must then be skipped: kDegenerate).
   bool Linearize(const Ellipsoid& set, const VecRef& y);
-  const Mat& jacobian() const;             // H, p x n
-  const Vec& linear_observation() const;   // y_lin, p entries
-  const Vec& remainder() const;            // half-widths of r, p entries (zero when h is linear)
+  const Mat& jacobian() const { return jacobian_; }         // H, p x n
+  const Vec& linear_observation() const { return y_lin_; }  // y_lin, p entries
+  const Vec& remainder() const { return remainder_; }       // half-widths of r, p entries
+  // Additive: H^T (n x p), the rows of H as contiguous columns (what a strip update takes).
+  const Mat& jacobian_transpose() const { return jacobian_t_; }
+  // Additive: true when h is linear (H, remainder constant; Linearize only copies y).
+  bool is_linear() const { return !observation_; }
+
+ private:
+  std::shared_ptr<const SmoothMap> observation_;  // null: linear
+  Mat jacobian_;
+  Mat jacobian_t_;
+  Vec y_lin_;
+  Vec remainder_;
+  Vec h_center_;
+  Vec delta_;
+  Mat hessian_;  // (p n) x n
+  Vec no_input_;
 };
 
 }  // namespace bb

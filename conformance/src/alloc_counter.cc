@@ -5,7 +5,7 @@
 // glibc exports its allocator as __libc_malloc & co., so the interposed functions count and
 // forward. Under AddressSanitizer the sanitizer owns malloc, so there only operator new is counted
 // (the Release test run is the one that checks the contract fully).
-#include "support/alloc_counter.h"
+#include "bb/conformance/alloc_counter.h"
 
 #include <cerrno>
 #include <cstddef>
@@ -16,9 +16,9 @@ namespace {
 thread_local std::int64_t g_allocations = 0;
 }  // namespace
 
-namespace bb::testing {
+namespace bb::conformance {
 std::int64_t AllocationCount() { return g_allocations; }
-}  // namespace bb::testing
+}  // namespace bb::conformance
 
 #if defined(__SANITIZE_ADDRESS__)
 #define BB_COUNT_MALLOC 0

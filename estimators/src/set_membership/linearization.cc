@@ -1,0 +1,165 @@
+// SetPredictor and ObservationLinearizer (SEED-NOTES items 1 and 5; Scholte and Campbell 2003).
+#include "bb/estimators/set_membership/linearization.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace bb {
+namespace {
+
+// Rounding cover of y - h(c) for a nonlinear h: the evaluation of h (a few transcendental calls
+// and products, each within a few ulps) and the subtraction lose at most ~10 ulps of
+// |y| + |h(c)|; 1e-13 (450 ulps) is the convention of intersection.h for the innovation and
+// leaves room for maps of a few dozen operations.
+constexpr double kRoundoffCover = 1e-13;
+
+// The outcome of a prediction: the checks documented on SetPredictor::Predict.
+StepStatus PredictedHealth(const Ellipsoid& set) {
+  if (!set.center().allFinite() || !set.shape().allFinite()) return StepStatus::kDegenerate;
+  if (!(set.shape().trace() > 0)) return StepStatus::kDegenerate;
+  return StepStatus::kOk;
+}
+
+// sqrt(diag P), the half-widths of the box hull of E(c, P). Negative round-off on a flat diagonal
+// entry is clamped (the box is then thin, as the set is).
+void BoxHullHalfWidths(const Mat& p, Vec& delta) {
+  for (Eigen::Index i = 0; i < p.rows(); ++i) delta(i) = std::sqrt(std::max(0.0, p(i, i)));
+}
+
+}  // namespace
+
+SetPredictor::SetPredictor(const SystemModel& model, SetCriterion criterion, int det_iterations)
+    : criterion_(criterion),
+      a_(model.linear.A),
+      b_(model.linear.B),
+      dynamics_(model.dynamics),
+      process_box_(model.process_noise().is_box()),
+      process_widths_(model.process_noise().half_widths()),
+      process_shape_(model.process_noise().ellipsoid_shape()),
+      // Terms: J P J^T and an ellipsoidal W (2 shapes); the n axis segments of a box W and the n
+      // of the remainder box (2 n segments).
+      builder_(model.state_dim(), 2, 2 * model.state_dim(), det_iterations),
+      center_tmp_(model.state_dim()),
+      jac_(model.linear.A),
+      jp_(model.state_dim(), model.state_dim()),
+      core_(model.state_dim(), model.state_dim()),
+      delta_(Vec::Zero(model.state_dim())),
+      remainder_(Vec::Zero(model.state_dim())),
+      hessian_(model.dynamics ? model.state_dim() * model.state_dim() : 0, model.state_dim()) {}
+
+StepStatus SetPredictor::Predict(Ellipsoid& set, const VecRef& u) {
+  Vec& c = set.mutable_center();
+  Mat& p = set.mutable_shape();
+  const int n = static_cast<int>(c.size());
+  if (!dynamics_) {
+    center_tmp_.noalias() = a_ * c;
+    if (b_.cols() > 0) center_tmp_.noalias() += b_ * u;
+    c = center_tmp_;
+    jp_.noalias() = a_ * p;
+    core_.noalias() = jp_ * a_.transpose();
+    if (criterion_ == SetCriterion::kMinTrace) {
+      MinTraceSum(nullptr, p);
+      return PredictedHealth(set);
+    }
+    builder_.Clear();
+    builder_.AddShape(core_);
+    if (process_box_) {
+      // A box is the sum of its axis segments, never a ball (SEED-NOTES item 1).
+      for (int i = 0; i < n; ++i) builder_.AddAxisSegment(i, process_widths_(i));
+    } else {
+      builder_.AddShape(process_shape_);
+    }
+    builder_.Finish(criterion_, p);
+    return PredictedHealth(set);
+  }
+
+  // Nonlinear f: everything at the prior (c, P) first, then overwrite the set.
+  BoxHullHalfWidths(p, delta_);
+  LinearizationRemainder(*dynamics_, c, delta_, u, hessian_, remainder_);
+  if (!remainder_.allFinite()) {
+    // No finite bound on the linearisation error: a set that contains nothing (documented),
+    // never a finite set that could pass for a bound.
+    p.setConstant(std::numeric_limits<double>::infinity());
+    return StepStatus::kDegenerate;
+  }
+  dynamics_->Jacobian(c, u, jac_);
+  dynamics_->Evaluate(c, u, center_tmp_);
+  c = center_tmp_;
+  jp_.noalias() = jac_ * p;
+  core_.noalias() = jp_ * jac_.transpose();
+  if (criterion_ == SetCriterion::kMinTrace) {
+    MinTraceSum(&remainder_, p);
+    return PredictedHealth(set);
+  }
+  builder_.Clear();
+  builder_.AddShape(core_);
+  for (int i = 0; i < n; ++i) builder_.AddAxisSegment(i, remainder_(i));
+  if (process_box_) {
+    for (int i = 0; i < n; ++i) builder_.AddAxisSegment(i, process_widths_(i));
+  } else {
+    builder_.AddShape(process_shape_);
+  }
+  builder_.Finish(criterion_, p);
+  return PredictedHealth(set);
+}
+
+// The minimum-trace bound of core (+) W (+) extra axis segments, the closed form that
+// MinkowskiSumBuilder::Finish computes for these terms (SEED-NOTES item 1), fused into one
+// symmetric pass for the common case: P = s (core / s_0 + sum_i W_i / s_i), s_i = sqrt(tr W_i),
+// s = sum_i s_i, with a box as its n axis segments (s_i = q_i, W_i / s_i = q_i e_i e_i^T) or Q as
+// one term. Terms of zero trace are skipped (their weight is zero and they add nothing).
+void SetPredictor::MinTraceSum(const Vec* extra_axes, Mat& p) const {
+  const int n = static_cast<int>(p.rows());
+  const double s0 = std::sqrt(std::max(0.0, core_.trace()));
+  const double s_noise =
+      process_box_ ? process_widths_.sum() : std::sqrt(std::max(0.0, process_shape_.trace()));
+  const double s_extra = extra_axes ? extra_axes->sum() : 0.0;
+  const double total = s0 + s_noise + s_extra;
+  const double w0 = s0 > 0 ? total / s0 : 0.0;
+  const double w1 = s_noise > 0 ? (process_box_ ? total : total / s_noise) : 0.0;
+  for (int j = 0; j < n; ++j) {
+    for (int i = j; i < n; ++i) {
+      double value = w0 * 0.5 * (core_(i, j) + core_(j, i));
+      if (!process_box_) value += w1 * process_shape_(i, j);
+      p(i, j) = value;
+      p(j, i) = value;
+    }
+    if (process_box_) p(j, j) += w1 * process_widths_(j);
+  }
+  // Each remainder axis segment rho_j e_j has sqrt(trace) rho_j and adds total * rho_j to P_jj.
+  if (extra_axes && s_extra > 0) {
+    for (int j = 0; j < n; ++j) p(j, j) += total * (*extra_axes)(j);
+  }
+}
+
+ObservationLinearizer::ObservationLinearizer(const SystemModel& model)
+    : observation_(model.observation),
+      jacobian_(model.linear.C),
+      jacobian_t_(model.linear.C.transpose()),
+      y_lin_(Vec::Zero(model.obs_dim())),
+      remainder_(Vec::Zero(model.obs_dim())),
+      h_center_(Vec::Zero(model.obs_dim())),
+      delta_(Vec::Zero(model.state_dim())),
+      hessian_(model.observation ? model.obs_dim() * model.state_dim() : 0, model.state_dim()) {}
+
+bool ObservationLinearizer::Linearize(const Ellipsoid& set, const VecRef& y) {
+  if (!observation_) {
+    y_lin_ = y;
+    return true;
+  }
+  const Vec& c = set.center();
+  BoxHullHalfWidths(set.shape(), delta_);
+  LinearizationRemainder(*observation_, c, delta_, no_input_, hessian_, remainder_);
+  observation_->Jacobian(c, no_input_, jacobian_);
+  observation_->Evaluate(c, no_input_, h_center_);
+  jacobian_t_ = jacobian_.transpose();
+  y_lin_.noalias() = jacobian_ * c;
+  for (Eigen::Index i = 0; i < y_lin_.size(); ++i) {
+    y_lin_(i) += y(i) - h_center_(i);
+    remainder_(i) += kRoundoffCover * (std::abs(y(i)) + std::abs(h_center_(i)));
+  }
+  return remainder_.allFinite() && y_lin_.allFinite() && jacobian_.allFinite();
+}
+
+}  // namespace bb
