@@ -109,8 +109,8 @@ int EstimateCommand(const std::vector<std::string>& args) {
   SystemModel model;
   if (parsed.has("scenario")) {
     const std::string& scenario_name = parsed.Required("scenario");
-    const std::unique_ptr<Scenario> scenario = MakeScenario(
-        scenario_name, ParseParamOption(parsed, "scenario-param"), "--scenario " + scenario_name);
+    const std::unique_ptr<Scenario> scenario =
+        MakeScenario(scenario_name, ParseParamOption(parsed, "scenario-param"), "--scenario");
     model = scenario->model();
   } else {
     model = ReadModelFile(parsed.Required("model"));

@@ -111,7 +111,7 @@ int FalsifyCommand(const std::vector<std::string>& args) {
   }
 
   const std::unique_ptr<Scenario> scenario =
-      MakeScenario(scenario_name, scenario_params, "--scenario " + scenario_name);
+      MakeScenario(scenario_name, scenario_params, "--scenario");
   const FalsificationResult r =
       Falsify(*scenario, BuiltinRegistry(), estimator_name, estimator_params, options);
   if (!out_path.empty()) WriteFileAtomically(out_path, DataFileText(r.trajectory));

@@ -82,6 +82,54 @@ void JacobiEigen(Eigen::Ref<Mat> a, Eigen::Ref<Mat> v) {
   }
 }
 
+// Products of a small matrix with many columns, written out: Eigen's GEMM and row-major GEMV
+// kernels pack and zero-fill their operands on every call, which costs more than the arithmetic
+// when the inner dimension is at most n + 1 and there are thousands of columns (measured: 3-10x
+// slower here).
+
+// out.col(i) = a * in.col(i), as a sum of columns of a (contiguous, vectorisable).
+void MultiplyColumns(const MatRef& a, const MatRef& in, Eigen::Ref<Mat> out) {
+  const Eigen::Index rows = a.rows();
+  const Eigen::Index inner = a.cols();
+  for (Eigen::Index i = 0; i < in.cols(); ++i) {
+    double* o = &out(0, i);
+    for (Eigen::Index k = 0; k < rows; ++k) o[k] = 0;
+    for (Eigen::Index j = 0; j < inner; ++j) {
+      const double coef = in(j, i);
+      const double* col = a.col(j).data();
+      for (Eigen::Index k = 0; k < rows; ++k) o[k] += coef * col[k];
+    }
+  }
+}
+
+// out(i) = |L in.col(i)|^2 for a lower-triangular L; `scratch` has L.rows() entries.
+void LowerProductSquaredNorms(const MatRef& l, const MatRef& in, double* scratch,
+                              Eigen::Ref<Vec> out) {
+  const Eigen::Index k = l.rows();
+  for (Eigen::Index i = 0; i < in.cols(); ++i) {
+    for (Eigen::Index r = 0; r < k; ++r) scratch[r] = 0;
+    for (Eigen::Index j = 0; j < k; ++j) {
+      const double coef = in(j, i);
+      const double* col = l.col(j).data();
+      for (Eigen::Index r = j; r < k; ++r) scratch[r] += coef * col[r];
+    }
+    double sum = 0;
+    for (Eigen::Index r = 0; r < k; ++r) sum += scratch[r] * scratch[r];
+    out(i) = sum;
+  }
+}
+
+// out(i) = a.col(i) . v.
+void ColumnDots(const MatRef& a, const VecRef& v, Eigen::Ref<Vec> out) {
+  const Eigen::Index rows = a.rows();
+  for (Eigen::Index i = 0; i < a.cols(); ++i) {
+    const double* col = a.col(i).data();
+    double sum = 0;
+    for (Eigen::Index k = 0; k < rows; ++k) sum += col[k] * v(k);
+    out(i) = sum;
+  }
+}
+
 }  // namespace
 
 MveeSolver::MveeSolver(int dim, int max_points) : n_(dim), max_m_(max_points) {
@@ -112,6 +160,7 @@ MveeSolver::MveeSolver(int dim, int max_points) : n_(dim), max_m_(max_points) {
   small_.resize(n_, n_);
   shape_.resize(n_, n_);
   inv_factor_.resize(n_, n_);
+  inv_factor_lifted_.resize(n_ + 1, n_ + 1);
   center_.resize(n_);
 }
 
@@ -168,7 +217,7 @@ MveeReport MveeSolver::Compute(const MatRef& points, const MveeOptions& options,
   report.rank = r;
 
   auto q = lifted_.topLeftCorner(r + 1, m);
-  q.topRows(r).noalias() = to_white_.topRows(r) * y;
+  MultiplyColumns(to_white_.topRows(r), y, q.topRows(r));
   q.row(r).setOnes();
   report.converged = IterateKhachiyan(r, mi, options, &report);
 
@@ -215,9 +264,9 @@ MveeReport MveeSolver::Compute(const MatRef& points, const MveeOptions& options,
   inv_factor_.setIdentity();
   llt.matrixL().solveInPlace(inv_factor_);
   y = points.colwise() - center_;
-  auto d = work_.topLeftCorner(n_, m);
-  d.noalias() = inv_factor_ * y;  // L^-1 is lower triangular (zeros above, exactly)
-  const double s = d.colwise().squaredNorm().maxCoeff();
+  auto d = products_.head(m);
+  LowerProductSquaredNorms(inv_factor_, y, g_.data(), d);
+  const double s = d.maxCoeff();
   const double factor = s * (1 + kMveeScaleSlack);
   report.scale = s;
   report.volume_ratio_bound = r == n_ && report.converged
@@ -272,7 +321,7 @@ void MveeSolver::InitializeKumarYildirim(int r, int m) {
       }
     }
     direction_.head(r).normalize();
-    proj.noalias() = z.transpose() * direction_.head(r);
+    ColumnDots(z, direction_.head(r), proj);
     Eigen::Index hi = 0;
     Eigen::Index lo = 0;
     proj.maxCoeff(&hi);
@@ -297,15 +346,16 @@ bool MveeSolver::ComputeDesignInverse(int r, int active) {
     if (weights_(i) > 0) x.selfadjointView<Eigen::Lower>().rankUpdate(q.col(i), weights_(i));
   }
   x.triangularView<Eigen::StrictlyUpper>() = x.transpose();
-  auto x_inv = design_inv_.topLeftCorner(r + 1, r + 1);
-  x_inv.setIdentity();
+  // X = L L^T: X^-1 = L^-T L^-1 and M_i = |L^-1 q_i|^2.
   Eigen::Ref<Mat> xr(x);
   Eigen::LLT<Eigen::Ref<Mat>> llt(xr);
   if (llt.info() != Eigen::Success) return false;
-  llt.solveInPlace(x_inv);
-  auto w = work_.topLeftCorner(r + 1, active);
-  w.noalias() = x_inv * q;
-  lifted_norms_.head(active) = q.cwiseProduct(w).colwise().sum().transpose();
+  auto l_inv = inv_factor_lifted_.topLeftCorner(r + 1, r + 1);
+  l_inv.setIdentity();
+  llt.matrixL().solveInPlace(l_inv);
+  auto x_inv = design_inv_.topLeftCorner(r + 1, r + 1);
+  x_inv.noalias() = l_inv.transpose() * l_inv;
+  LowerProductSquaredNorms(l_inv, q, g_.data(), lifted_norms_.head(active));
   return true;
 }
 
@@ -349,7 +399,7 @@ void MveeSolver::ApplyStep(int r, int active, int index, double beta) {
   auto g = g_.head(r + 1);
   g.noalias() = x_inv * q.col(index);
   auto w = products_.head(active);
-  w.noalias() = q.transpose() * g;
+  ColumnDots(q, g, w);
   // X+ = (1 - beta) X + beta q q^T, so X+^-1 = (X^-1 - c g g^T) / (1 - beta) with
   // c = beta / (1 - beta + beta M_index), and M_i+ = (M_i - c (q_i^T g)^2) / (1 - beta).
   const double c = beta / (1 - beta + beta * lifted_norms_(index));

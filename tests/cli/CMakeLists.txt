@@ -10,3 +10,12 @@ target_compile_definitions(cli_test PRIVATE
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(cli_test PRIVATE -Wno-restrict)
 endif()
+
+# fit-gain end to end (writes a gain file; estimate and run use it).
+bb_add_test(cli_fit_gain_test SOURCES fit_gain_test.cc DEPS nlohmann_json::nlohmann_json)
+add_dependencies(cli_fit_gain_test beliefbench)
+target_compile_definitions(cli_fit_gain_test PRIVATE
+  BB_CLI_PATH="$<TARGET_FILE:beliefbench>" BB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(cli_fit_gain_test PRIVATE -Wno-restrict)  # GCC bug 105329, as above
+endif()

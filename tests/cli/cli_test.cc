@@ -371,4 +371,131 @@ TEST_F(CliTest, EstimateBadEstimatorAndOptions) {
   ExpectBadInput(args, "--out: missing");
 }
 
+// The largest `distance` of an estimate output file and its row's t.
+std::pair<double, std::string> MaxDistance(const std::string& csv) {
+  const auto lines = Lines(csv);
+  std::vector<std::string> header;
+  std::stringstream hs(lines.at(0));
+  for (std::string cell; std::getline(hs, cell, ',');) header.push_back(cell);
+  const auto column = static_cast<std::size_t>(std::find(header.begin(), header.end(), "distance") -
+                                               header.begin());
+  double best = -1;
+  std::string best_t;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    std::vector<std::string> cells;
+    std::stringstream ss(lines[i]);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    const double d = std::stod(cells.at(column));
+    if (d > best) {
+      best = d;
+      best_t = cells.at(0);
+    }
+  }
+  return {best, best_t};
+}
+
+// "... largest normalised distance V at step S ..." from falsify's stdout.
+std::pair<double, std::string> PrintedDistance(const std::string& out) {
+  const std::string key = "largest normalised distance ";
+  const std::size_t at = out.find(key);
+  if (at == std::string::npos) return {-1, ""};
+  std::istringstream in(out.substr(at + key.size()));
+  double value = -1;
+  std::string at_word, step_word, step;
+  in >> value >> at_word >> step_word >> step;
+  return {value, step};
+}
+
+TEST_F(CliTest, FalsifyWritesACounterexampleThatEstimateReplays) {
+  for (const char* estimator : {"kf", "sm-ellipsoid"}) {
+    const Result r = Run({"falsify", "--scenario", "constant-velocity", "--estimator", estimator,
+                          "--horizon", "12", "--budget", "600", "--seed", "4", "--out", "ce.csv"});
+    ASSERT_EQ(r.status, 0) << estimator << ": " << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+    EXPECT_NE(r.out.find("wrote ce.csv; replay: beliefbench estimate --scenario "
+                         "constant-velocity --data ce.csv --estimator " +
+                         std::string(estimator)),
+              std::string::npos)
+        << r.out;
+    const auto [printed, step] = PrintedDistance(r.out);
+    const auto data = Lines(Slurp(dir_ / "ce.csv"));
+    ASSERT_EQ(data.size(), 13u);  // header + 12 steps
+    EXPECT_EQ(data[0], "t,u0,u1,y0,y1,x0,x1,x2,x3");
+    const Result replay = Run({"estimate", "--scenario", "constant-velocity", "--data", "ce.csv",
+                               "--estimator", estimator, "--out", "out.csv"});
+    ASSERT_EQ(replay.status, 0) << replay.err;
+    const auto [replayed, replayed_t] = MaxDistance(Slurp(dir_ / "out.csv"));
+    // The same maximum at the same step (printed with 12 significant digits).
+    EXPECT_NEAR(replayed, printed, 1e-11 * std::max(1.0, printed)) << estimator;
+    EXPECT_EQ(replayed_t, step) << estimator;
+    if (std::string(estimator) == "kf") {
+      EXPECT_GT(printed, 1.0);  // the search pushes the truth out of kf's 99 % ellipsoid
+      EXPECT_NE(r.out.find("guarantee: confidence 0.99"), std::string::npos) << r.out;
+    } else {
+      EXPECT_LE(printed, 1.0 + 1e-9);
+      EXPECT_NE(r.out.find("no counterexample found"), std::string::npos) << r.out;
+    }
+  }
+}
+
+TEST_F(CliTest, FalsifyDefaultsAndScenarioParameters) {
+  // Defaults (horizon 20, budget 20000) on the smallest scenario, a scenario parameter, no --out.
+  const Result r =
+      Run({"falsify", "--scenario", "scalar", "--param", "q=0.2", "--estimator", "sm-ellipsoid"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("horizon 20, budget 20000, seed 0"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("wrote"), std::string::npos);
+  EXPECT_EQ(Entries(), (std::vector<std::string>{"data.csv", "model.yaml"}));
+  const Result help = Run({"falsify", "--help"});
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("usage: beliefbench falsify"), std::string::npos);
+  EXPECT_NE(Run({"--help"}).out.find("falsify"), std::string::npos);
+}
+
+TEST_F(CliTest, FalsifyBadInput) {
+  const std::vector<std::string> base = {"falsify", "--scenario", "scalar", "--estimator",
+                                         "kf",      "--budget",   "50"};
+  const auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  ExpectBadInput({"falsify", "--scenario", "scalr", "--estimator", "kf", "--out", "ce.csv"},
+                 "unknown scenario 'scalr'");
+  ExpectBadInput({"falsify", "--scenario", "scalar", "--estimator", "kff", "--out", "ce.csv"},
+                 "unknown estimator 'kff'");
+  ExpectBadInput({"falsify", "--estimator", "kf"}, "--scenario: missing");
+  ExpectBadInput({"falsify", "--scenario", "scalar"}, "--estimator: missing");
+  ExpectBadInput(with({"--param", "q=-1", "--out", "ce.csv"}), "--scenario scalar: q");
+  ExpectBadInput(with({"--param", "qq=1"}), "qq");
+  ExpectBadInput(with({"--estimator-param", "confidance=0.9", "--out", "ce.csv"}), "confidance");
+  ExpectBadInput(with({"--estimator-param", "novalue"}), "--estimator-param: 'novalue'");
+  ExpectBadInput(with({"--horizon", "0"}), "--horizon: '0'");
+  ExpectBadInput(with({"--budget", "x"}), "--budget: given more than once");
+  ExpectBadInput({"falsify", "--scenario", "scalar", "--estimator", "kf", "--budget", "-3"},
+                 "--budget: '-3'");
+  ExpectBadInput(with({"--seed", "-1"}), "--seed: '-1'");
+  ExpectBadInput(with({"--out", "no-such-dir/ce.csv"}), "--out no-such-dir/ce.csv");
+  ExpectBadInput(with({"extra"}), "unexpected argument 'extra'");
+  // A linear-only estimator on a nonlinear scenario.
+  ExpectBadInput({"falsify", "--scenario", "pendulum", "--estimator", "kf", "--out", "ce.csv"},
+                 "estimator kf: needs a linear model");
+}
+
+TEST_F(CliTest, EstimateScenarioOptions) {
+  ExpectBadInput({"estimate", "--model", "model.yaml", "--scenario", "scalar", "--data", "data.csv",
+                  "--estimator", "kf", "--out", "out.csv"},
+                 "--scenario: is an alternative to --model");
+  ExpectBadInput({"estimate", "--model", "model.yaml", "--scenario-param", "q=1", "--data",
+                  "data.csv", "--estimator", "kf", "--out", "out.csv"},
+                 "--scenario-param: needs --scenario");
+  ExpectBadInput({"estimate", "--scenario", "scalr", "--data", "data.csv", "--estimator", "kf",
+                  "--out", "out.csv"},
+                 "unknown scenario 'scalr'");
+  // data.csv is the cart example (1 input, 1 output): not constant-velocity's header.
+  ExpectBadInput({"estimate", "--scenario", "constant-velocity", "--data", "data.csv",
+                  "--estimator", "kf", "--out", "out.csv"},
+                 "data.csv:1: expected the header t,u0,u1,y0,y1");
+}
+
 }  // namespace

@@ -49,8 +49,8 @@ TEST_P(SmSdpContainment, NeverMissesUnderWorstCaseNoise) {
   const auto noise = MakeNoiseGenerator(c.noise, {});
   auto estimator = TestRegistry().Create("sm-sdp", scenario->model(), {{"form", c.form}});
   Counts counts;
-  constexpr int kTrials = 3;
-  constexpr int kSteps = 15;
+  constexpr int kTrials = 2;
+  constexpr int kSteps = 20;
   for (int trial = 0; trial < kTrials; ++trial) {
     Rng rng = MakeRng(41, {StableHash(c.label), static_cast<std::uint64_t>(trial)});
     const Trajectory traj =

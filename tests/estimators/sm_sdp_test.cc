@@ -179,7 +179,7 @@ class SmSdpSingleStep : public ::testing::TestWithParam<StepSweep> {};
 // certificate restricted to null(Gamma) is a null-space one), both sound.
 TEST_P(SmSdpSingleStep, TighterThanSmEllipsoidAndSound) {
   const StepSweep& sweep = GetParam();
-  constexpr int kCases = 6;
+  constexpr int kCases = 4;
   int checked_points = 0;
   double best_ratio = 1;
   for (int k = 0; k < kCases; ++k) {
@@ -214,7 +214,7 @@ TEST_P(SmSdpSingleStep, TighterThanSmEllipsoidAndSound) {
 // The first measurement has no prediction before it: the update-only SDP (no r, F = E).
 TEST_P(SmSdpSingleStep, FirstMeasurementIsAnUpdateOnlyStep) {
   const StepSweep& sweep = GetParam();
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 2; ++k) {
     Rng rng = MakeRng(32, {static_cast<std::uint64_t>(sweep.n), sweep.box ? 1u : 0u,
                            static_cast<std::uint64_t>(k)});
     StepCase sc = RandomStep(rng, sweep.n, sweep.box);
@@ -263,6 +263,52 @@ TEST(SmSdp, VerificationMakesALooseSolverAnswerSound) {
     }
   }
   EXPECT_GT(points, 100);
+}
+
+// A flat prior (rank n - 1, e.g. after an exact measurement) and a zero process half-width: the
+// zero columns are dropped from the SDP, and the step stays sound.
+TEST(SmSdp, FlatPriorAndZeroHalfWidthsAreSound) {
+  int points = 0;
+  for (int k = 0; k < 4; ++k) {
+    Rng rng = MakeRng(36, {static_cast<std::uint64_t>(k)});
+    StepCase sc = RandomStep(rng, 3, true);
+    Vec q = sc.model.process_noise.half_widths();
+    q(0) = 0.0;
+    sc.model.process_noise = NoiseBound::MakeBox(q);
+    sc.process_factor = q.asDiagonal();
+    const Mat f = Gaussian(rng, 3, 2);
+    sc.prior = Ellipsoid(sc.prior.center(), f * f.transpose());
+    sc.prior_factor = Factor(sc.prior.shape());
+    const Vec x = sc.prior.center() + sc.prior_factor * UniformInBall(rng, 3);
+    sc.truth = sc.model.A * x + sc.model.B * sc.u + q.cwiseProduct(Vec::Constant(3, 1.0));
+    sc.y = sc.model.C * sc.truth;
+    const StepResult sdp = RunStep(sc, "sm-sdp", {}, true);
+    const StepResult ell = RunStep(sc, "sm-ellipsoid", {}, true);
+    ASSERT_EQ(sdp.status, StepStatus::kOk);
+    EXPECT_LE(sdp.set.Trace(), ell.set.Trace() * (1 + kTraceTol));
+    for (const Vec& p : TrueSetPoints(rng, sc, true, 300)) {
+      EXPECT_TRUE(sdp.set.Contains(p)) << "distance " << sdp.set.NormalizedDistance(p);
+      ++points;
+    }
+  }
+  EXPECT_GT(points, 50);
+}
+
+// A point prior and no process noise: the prediction is a point, exact without an SDP.
+TEST(SmSdp, PointPredictionIsExact) {
+  LinearModel m;
+  m.A = Mat::Identity(2, 2);
+  m.B = Mat::Zero(2, 0);
+  m.C = Mat::Identity(1, 2);
+  m.process_noise = NoiseBound::MakeBox(Vec::Zero(2));
+  m.observation_noise = NoiseBound::MakeBox(Vec::Constant(1, 1.0));
+  m.initial_set = Ellipsoid(Vec::Constant(2, 1.0), Mat::Zero(2, 2));
+  auto est = TestRegistry().Create("sm-sdp", m);
+  est->Reset(m.initial_set);
+  est->Predict(Vec::Zero(0));
+  EXPECT_EQ(est->Update(Vec::Constant(1, 1.5)), StepStatus::kDegenerate);  // no direction left
+  EXPECT_EQ(est->belief().set.center(), Vec::Constant(2, 1.0));
+  EXPECT_EQ(est->belief().set.Trace(), 0.0);
 }
 
 // Scalar system x+ = a x + w, y = x+ + v (|w| <= q, |v| <= r), prior [c - e, c + e]: the

@@ -127,6 +127,9 @@ Vec Clamped(const Vec& z) { return z.cwiseMax(-1.0).cwiseMin(1.0); }
 std::string ValidateCubeSearchOptions(const CubeSearchOptions& options, int dim) {
   if (dim < 1) return fmt::format("dimension {} (must be >= 1)", dim);
   if (options.budget < 1) return fmt::format("budget {} (must be >= 1)", options.budget);
+  if (!(options.vertex_fraction >= 0 && options.vertex_fraction <= 1)) {
+    return fmt::format("vertex_fraction {} (must be in [0, 1])", options.vertex_fraction);
+  }
   if (!(options.global_fraction >= 0 && options.global_fraction <= 1)) {
     return fmt::format("global_fraction {} (must be in [0, 1])", options.global_fraction);
   }
@@ -171,6 +174,16 @@ CubeSearchResult MaximizeOnCube(int dim, const CubeObjective& f, const CubeSearc
     return true;
   };
 
+  {
+    Rng rng = MakeRng(options.seed, {StableHash("cube-search/vertices")});
+    const int vertices = static_cast<int>(options.vertex_fraction * tracker.remaining());
+    Vec z(dim);
+    for (int k = 0; k < vertices && !tracker.done(); ++k) {
+      for (int i = 0; i < dim; ++i) z(i) = Uniform(rng, 0.0, 1.0) < 0.5 ? -1.0 : 1.0;
+      tracker.Evaluate(z);
+    }
+    tracker.RethrowIfFailed();
+  }
   if (!tracker.done()) {
     global_round(static_cast<int>(options.global_fraction * tracker.remaining()));
   }

@@ -4,9 +4,8 @@
 // Noise model and belief as kf (gaussian_common.h). Every step is one unscented transform of the
 // current Gaussian (x, Sigma) through f (Predict) or h (Update), with 2n + 1 sigma points
 //   X_0 = x,  X_i = x + L_i,  X_{n+i} = x - L_i,  L L^T = (n + lambda) Sigma (lower Cholesky),
-//   lambda = alpha^2 (n + kappa) - n,
-//   Wm_0 = lambda / (n + lambda),  Wc_0 = Wm_0 + 1 - alpha^2 + beta,  Wm_i = Wc_i = 1 / (2 (n +
-//   lambda)).
+//   lambda = alpha^2 (n + kappa) - n,  Wm_0 = lambda / (n + lambda),
+//   Wc_0 = Wm_0 + 1 - alpha^2 + beta,  Wm_i = Wc_i = 1 / (2 (n + lambda))  (i >= 1).
 // The noise is additive, so Qc (Predict) and Rc (Update) are added to the transformed covariance;
 // the update redraws its sigma points from the predicted moments (the update may also follow a
 // Reset directly).

@@ -38,8 +38,8 @@ struct ScaledStep {
   std::vector<std::pair<int, int>> groups;  // [begin, end) of each constraint |xi_g|^2 <= 1
 };
 
-// Appends the nonzero columns of `factor` (and `obs_part`, its image in the measurement) as xi
-// coordinates: one group for all of them (a ball) or one group each (a box's segments).
+// Appends the nonzero columns of `state_part` (with `obs_part`, their image in the measurement) as
+// xi coordinates: one group for all of them (a ball) or one group each (a box's segments).
 void AppendColumns(const Mat& state_part, const Mat& obs_part, bool each_own_group,
                    ScaledStep& step, std::vector<std::pair<Vec, Vec>>& columns) {
   int begin = -1;
@@ -64,6 +64,7 @@ ScaledStep Scale(const JointStepData& data) {
   step.p = static_cast<int>(data.y.size());
   step.scale = std::sqrt(data.state_factor.squaredNorm() + data.process_factor.squaredNorm());
   const double s = step.scale;
+  if (s == 0) return step;  // a point prediction: SolveJointStep needs nothing else
   std::vector<std::pair<Vec, Vec>> columns;  // (state column, measurement column), unscaled
   AppendColumns(data.state_factor, data.obs_matrix * data.state_factor, false, step, columns);
   AppendColumns(data.process_factor, data.obs_matrix * data.process_factor, data.process_box, step,
@@ -104,14 +105,13 @@ Mat ShapeFrom(const Vec& x, int n) {
   return p;
 }
 
-// Multipliers tau_g >= 0, their LP rows, and their coefficients in the block's lower-right part
-// (added by the caller's `coefficient`).
+// Multipliers tau_g >= 0 (one per group, consecutive), their LP rows, and their coefficients in
+// the LMI (added by the caller's `coefficient`). Returns the index of the first.
 template <typename Coefficient>
 int AddMultipliers(SdpProblem& problem, const ScaledStep& step, Coefficient coefficient) {
-  int first = -1;
+  const int first = problem.num_variables();
   for (std::size_t g = 0; g < step.groups.size(); ++g) {
     const int v = problem.AddVariable(fmt::format("tau{}", g));
-    if (first < 0) first = v;
     const int row = problem.AddScalarConstraint();
     problem.AddScalarEntry(row, v, 1.0);
     coefficient(v, step.groups[g]);
@@ -324,12 +324,7 @@ JointStepResult SolveGain(const JointStepData& data, const ScaledStep& step,
 
 JointStepResult SolveJointStep(const JointStepData& data, const JointSdpOptions& options) {
   const ScaledStep step = Scale(data);
-  if (!(std::isfinite(step.scale)) || !step.phi0.allFinite() || !step.gamma.allFinite()) {
-    JointStepResult failed;
-    failed.phase = "non-finite data";
-    return failed;
-  }
-  if (step.scale == 0) {
+  if (step.scale == 0 && data.predicted_center.allFinite()) {
     // The predicted set is the point c_hat: nothing to optimise, and the point is exact.
     JointStepResult point;
     point.solver = SdpStatus::kOptimal;
@@ -337,6 +332,11 @@ JointStepResult SolveJointStep(const JointStepData& data, const JointSdpOptions&
     point.phase = "point";
     point.set = Ellipsoid::Unchecked(data.predicted_center, Mat::Zero(step.n, step.n));
     return point;
+  }
+  if (!std::isfinite(step.scale) || !step.phi0.allFinite() || !step.gamma.allFinite()) {
+    JointStepResult failed;
+    failed.phase = "non-finite data";
+    return failed;
   }
   return options.form == JointSdpForm::kNullSpace ? SolveNullSpace(data, step, options)
                                                   : SolveGain(data, step, options);

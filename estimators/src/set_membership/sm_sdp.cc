@@ -118,12 +118,12 @@ class SmSdp final : public Estimator {
     data.y = y;
     data.obs_factor = obs_factor_;
     data.obs_box = obs_box_;
-    last_ = SolveJointStep(data, options_);
-    if (!last_.verified) {
+    const JointStepResult result = SolveJointStep(data, options_);
+    if (!result.verified) {
       belief_.set = inner_->belief().set;
       return Worst(StepStatus::kSolverFailed, fallback_status);
     }
-    belief_.set = last_.set;
+    belief_.set = result.set;
     return Health();
   }
 
@@ -151,7 +151,6 @@ class SmSdp final : public Estimator {
   Ellipsoid prior_;  // the set before the pending prediction
   Vec u_;            // the input of the pending prediction
   bool predicted_ = false;
-  JointStepResult last_;
 };
 
 }  // namespace

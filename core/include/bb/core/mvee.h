@@ -126,6 +126,7 @@ class MveeSolver {
   Mat small_;       // n x n scratch
   Mat shape_;       // n x n: the shape before scaling, then its Cholesky factor
   Mat inv_factor_;  // n x n: L^-1
+  Mat inv_factor_lifted_;  // (n + 1) x (n + 1): the inverse Cholesky factor of X
   Vec center_;
 };
 

@@ -26,8 +26,13 @@ struct CubeSearchOptions {
   // Points evaluated first, in order (clamped into the cube; each must have d entries), e.g. the
   // decision vectors of known worst-case inputs: the result is never worse than the best of them.
   std::vector<Vec> starts = {};
-  // Share of the budget left after the starts that goes to the global phase; the rest polishes
-  // locally. In [0, 1].
+  // Share of the budget left after the starts spent on random vertices of the cube (every
+  // coordinate +-1, independent fair signs): extreme points, where worst cases of bounded inputs
+  // often sit (bang-bang noise) and where uniform sampling in high dimension never comes close.
+  // In [0, 1].
+  double vertex_fraction = 0.05;
+  // Share of the budget left after the starts and vertices that goes to the global phase; the rest
+  // polishes locally. In [0, 1].
   double global_fraction = 0.5;
   // Stop as soon as a value above this is found (+infinity: spend the whole budget).
   double stop_above = std::numeric_limits<double>::infinity();
@@ -50,10 +55,12 @@ struct CubeSearchResult {
 
 // Maximises f over [-1, 1]^dim (dim >= 1):
 //  1. the starts, in order;
-//  2. global: NLopt's GN_CRS2_LM (controlled random search with local mutation, Kaelo and Ali
-//     2006) on the cube, from the best start, with global_fraction of the remaining budget;
-//  3. local: NLopt's LN_SBPLX (Rowan's subplex) from the best point so far with the rest, restarted
-//     from the best point with a smaller initial step whenever it converges early.
+//  2. vertex_fraction of the remaining budget on random vertices of the cube;
+//  3. global: NLopt's GN_CRS2_LM (controlled random search with local mutation, Kaelo and Ali
+//     2006) on the cube, from the best point so far, with global_fraction of the remaining budget;
+//  4. local: NLopt's LN_SBPLX (Rowan's subplex) from the best point so far with the rest, restarted
+//     from the best point with a smaller initial step whenever it converges early, and with a new
+//     global round (3) when the step has shrunk to nothing.
 // Every evaluation is tracked, so the result is the best point of all phases. NaN is "no
 // information": NLopt sees -HUGE_VAL there and the point is never the result. +infinity is the
 // largest possible value and ends the search (nothing can beat it). An exception thrown by f stops
