@@ -51,8 +51,8 @@ std::string OneLine(std::string text) {
 
 int Dispatch(const std::vector<std::string>& args) {
   if (args.empty()) {
-    throw InputError("",
-                     "missing command (run, estimate, list, fit-gain or falsify; see beliefbench --help)");
+    throw InputError(
+        "", "missing command (run, estimate, list, fit-gain or falsify; see beliefbench --help)");
   }
   const std::string& command = args[0];
   const std::vector<std::string> rest(args.begin() + 1, args.end());
@@ -75,7 +75,8 @@ int Dispatch(const std::vector<std::string>& args) {
                                      command));
   }
   throw InputError(
-      "", fmt::format("unknown command '{}' (valid: run, estimate, list, fit-gain, falsify)", command));
+      "",
+      fmt::format("unknown command '{}' (valid: run, estimate, list, fit-gain, falsify)", command));
 }
 
 }  // namespace

@@ -102,19 +102,19 @@ void MultiplyColumns(const MatRef& a, const MatRef& in, Eigen::Ref<Mat> out) {
   }
 }
 
-// out(i) = |L in.col(i)|^2 for a lower-triangular L; `scratch` has L.rows() entries.
-void LowerProductSquaredNorms(const MatRef& l, const MatRef& in, double* scratch,
-                              Eigen::Ref<Vec> out) {
+// out(i) = |L in.col(i)|^2 for a lower-triangular L (row by row, no stores in the inner loop).
+void LowerProductSquaredNorms(const MatRef& l, const MatRef& in, Eigen::Ref<Vec> out) {
   const Eigen::Index k = l.rows();
+  const Eigen::Index ld = l.outerStride();
+  const double* lp = l.data();
   for (Eigen::Index i = 0; i < in.cols(); ++i) {
-    for (Eigen::Index r = 0; r < k; ++r) scratch[r] = 0;
-    for (Eigen::Index j = 0; j < k; ++j) {
-      const double coef = in(j, i);
-      const double* col = l.col(j).data();
-      for (Eigen::Index r = j; r < k; ++r) scratch[r] += coef * col[r];
-    }
+    const double* x = in.col(i).data();
     double sum = 0;
-    for (Eigen::Index r = 0; r < k; ++r) sum += scratch[r] * scratch[r];
+    for (Eigen::Index r = 0; r < k; ++r) {
+      double t = 0;
+      for (Eigen::Index j = 0; j <= r; ++j) t += lp[j * ld + r] * x[j];
+      sum += t * t;
+    }
     out(i) = sum;
   }
 }
@@ -265,7 +265,7 @@ MveeReport MveeSolver::Compute(const MatRef& points, const MveeOptions& options,
   llt.matrixL().solveInPlace(inv_factor_);
   y = points.colwise() - center_;
   auto d = products_.head(m);
-  LowerProductSquaredNorms(inv_factor_, y, g_.data(), d);
+  LowerProductSquaredNorms(inv_factor_, y, d);
   const double s = d.maxCoeff();
   const double factor = s * (1 + kMveeScaleSlack);
   report.scale = s;
@@ -355,7 +355,7 @@ bool MveeSolver::ComputeDesignInverse(int r, int active) {
   llt.matrixL().solveInPlace(l_inv);
   auto x_inv = design_inv_.topLeftCorner(r + 1, r + 1);
   x_inv.noalias() = l_inv.transpose() * l_inv;
-  LowerProductSquaredNorms(l_inv, q, g_.data(), lifted_norms_.head(active));
+  LowerProductSquaredNorms(l_inv, q, lifted_norms_.head(active));
   return true;
 }
 
@@ -382,7 +382,7 @@ int MveeSolver::EliminatePoints(int r, int active, double m_max) {
   // check runs over every point again, so the rule only saves work and never decides the result.
   const double h = r + 1.0;
   const double eps = std::max(0.0, m_max / h - 1);
-  const double cut = h * (1 + eps / 2 - std::sqrt(eps * (4 + eps - 4 / h)) / 2);
+  const double cut = h * 2;
   for (int i = 0; i < active;) {
     if (weights_(i) == 0 && lifted_norms_(i) < cut) {
       SwapPoints(r, i, --active);
@@ -447,6 +447,7 @@ bool MveeSolver::IterateKhachiyan(int r, int m, const MveeOptions& options,
       active = m;
       RefreshDesign(r, active);
       since_refresh = 0;
+      fresh_eliminate = true;
       continue;
     }
     if (fresh_eliminate) {

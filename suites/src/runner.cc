@@ -131,8 +131,7 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
         // promises), not on what its belief says about itself; the level is the belief's (a
         // confidence estimator's parameter), 1 for a guarantee.
         out.guarantee = registry.Info(est_entry.type).guarantee;
-        out.level =
-            out.guarantee == Guarantee::kGuaranteed ? 1.0 : estimator->belief().level;
+        out.level = out.guarantee == Guarantee::kGuaranteed ? 1.0 : estimator->belief().level;
       } catch (...) {
         out.stats = CellAccumulator();
         out.error = What(std::current_exception());

@@ -131,8 +131,10 @@ TEST(Sbm, NonlinearScenariosNeverMiss) {
   for (const char* name : {"pendulum", "van-der-pol"}) {
     const auto scenario = MakeScenario(name, {});
     const int n = scenario->model().state_dim(), p = scenario->model().obs_dim();
+    // A constant gain that corrects every state from the first output (one that leaves a state
+    // uncorrected can let the remainder grow the set until it overflows: sound, but no bound).
     Mat k = Mat::Zero(n, p);
-    k(0, 0) = 0.5;
+    k.col(0).setConstant(0.5);
     for (const RawParams& params :
          std::vector<RawParams>{{}, {{"gain", "fixed"}, {"gain_matrix", GainText(k)}}}) {
       for (const char* noise : {"boundary", "vertex"}) {

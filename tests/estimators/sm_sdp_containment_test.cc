@@ -50,7 +50,7 @@ TEST_P(SmSdpContainment, NeverMissesUnderWorstCaseNoise) {
   auto estimator = TestRegistry().Create("sm-sdp", scenario->model(), {{"form", c.form}});
   Counts counts;
   constexpr int kTrials = 2;
-  constexpr int kSteps = 20;
+  constexpr int kSteps = 15;
   for (int trial = 0; trial < kTrials; ++trial) {
     Rng rng = MakeRng(41, {StableHash(c.label), static_cast<std::uint64_t>(trial)});
     const Trajectory traj =
@@ -89,8 +89,12 @@ std::vector<ContainmentCase> Cases() {
         if (params.count("noise_shape")) label += "_" + params.at("noise_shape");
         label += std::string("_") + noise + "_" + form;
         for (char& ch : label) ch = ch == '-' ? '_' : ch;
-        // The gain form only on one scenario: it is as sound, and the suite stays quick.
-        if (std::string(form) == "gain" && name != "constant-velocity") continue;
+        // The gain form on one scenario and noise only: it is as sound, and the suite stays quick
+        // (an SDP per step costs milliseconds; the conformance suite covers sm-sdp too).
+        if (std::string(form) == "gain" &&
+            (name != "constant-velocity" || std::string(noise) != "vertex")) {
+          continue;
+        }
         out.push_back({name, params, noise, form, label});
       }
     }

@@ -175,6 +175,7 @@ TEST(MaximizeOnCube, InvalidOptions) {
   EXPECT_THROW(MaximizeOnCube(0, f), std::invalid_argument);
   EXPECT_THROW(MaximizeOnCube(2, f, {.budget = 0}), std::invalid_argument);
   EXPECT_THROW(MaximizeOnCube(2, f, {.global_fraction = 1.5}), std::invalid_argument);
+  EXPECT_THROW(MaximizeOnCube(2, f, {.vertex_fraction = -0.1}), std::invalid_argument);
   EXPECT_THROW(MaximizeOnCube(2, f, {.starts = {Vec::Zero(3)}}), std::invalid_argument);
   EXPECT_THROW(MaximizeOnCube(2, f, {.starts = {Vec::Constant(2, NAN)}}), std::invalid_argument);
   EXPECT_THROW(MaximizeOnCube(2, nullptr), std::invalid_argument);

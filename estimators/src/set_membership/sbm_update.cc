@@ -25,6 +25,9 @@ constexpr std::uintmax_t kBrentIterations = 100;
 // quadratically: 3-6 sweeps for p <= 32.
 constexpr double kJacobiTol = 1e-12;
 constexpr int kJacobiMaxSweeps = 50;
+// Directions of the whitened S with mu_i <= kUnseenDirection mu_max are invisible to P (their
+// exact g_i is 0): 1e-13 is a few hundred eps, the round-off level of S' for p <= 64.
+constexpr double kUnseenDirection = 1e-13;
 // Off-diagonal entries below this fraction of |a_pp| + |a_qq| are negligible (1e-18 < eps^2 / 100:
 // far below what moves an eigenvalue or a g_i).
 constexpr double kJacobiNegligible = 1e-18;
@@ -95,17 +98,16 @@ SbmUpdate::SbmUpdate(int n, int p)
       k_(Mat::Zero(n, p)),
       pht_(n, p),
       s_(p, p),
-      w_(p, p),
-      kt_(p, n),
-      llt_(p),
       r_reg_(p, p),
       r_llt_(p),
       ss_(p, p),
       sst_(p, p),
-      mm_(p, p),
-      mmt_(p, p),
       u_(p, p),
       mu_(p),
+      x_(p, n),
+      yt_(p, n),
+      zt_(p, p),
+      zc_(p, p),
       gq_(p),
       m_(n, n),
       mp_(n, n),
@@ -118,72 +120,76 @@ SbmUpdate::SbmUpdate(int n, int p)
       sqrt_r_(p),
       f_(n),
       g_(n),
+      delta_(n),
       new_center_(n) {
   if (n < 1 || p < 0) {
     throw std::invalid_argument(fmt::format("SbmUpdate: bad dimensions n = {}, p = {}", n, p));
   }
 }
 
-double SbmUpdate::OptimalGainAt(double eta, const MatRef& r) {
-  // K = P H^T (S + a R)^-1 with a = (1 - eta) / eta; K^T = W^-1 (P H^T)^T since W is symmetric.
-  const double a = (1 - eta) / eta;
-  w_.noalias() = s_ + a * r;
-  const double scale = w_.diagonal().maxCoeff();
-  if (!(scale > 0) || !std::isfinite(scale)) {
-    // S = 0 means P H^T = 0 (P is PSD): the measurement says nothing about the set.
-    k_.setZero();
-    return trace_p_ / (1 - eta);
-  }
-  w_.diagonal().array() += kGainRegularize * scale;
-  llt_.compute(w_);
-  if (llt_.info() != Eigen::Success) {
-    k_.setZero();
-    return trace_p_ / (1 - eta);
-  }
-  kt_ = pht_.transpose();
-  llt_.solveInPlace(kt_);
-  k_ = kt_.transpose();
-  // At the optimum P+ = (I - K H) P / (1 - eta), so tr P+ = (tr P - <K, P H^T>) / (1 - eta).
-  return (trace_p_ - k_.cwiseProduct(pht_).sum()) / (1 - eta);
-}
-
-double SbmUpdate::OptimalLogit(const MatRef& r) {
-  // In the generalised eigenbasis S u_i = mu_i R u_i (u_i^T R u_j = delta_ij), with
-  // q = eta / (1 - eta) and M = H P P H^T (so tr(K H P) = tr(W^-1 M) at the optimal gain):
-  //   phi(q) = (1 + q) (tr P - sum_i g_i q / (1 + q mu_i)),  g_i = u_i^T M u_i,
-  // O(p) per evaluation. R is regularised like W (kGainRegularize): only the choice of eta
-  // depends on it. R = 0 (exact measurements): the noise term vanishes for every gain and eta,
-  // so the smallest eta is best.
+bool SbmUpdate::PrepareGain(const MatRef& r) {
+  // Whitening by the (regularised) R: with R = L L^T and S' = L^-1 S L^-T = U diag(mu) U^T,
+  //   K(a) = P H^T (S + a R)^-1 = Y diag(1 / (mu_i + a)) Z,  Y = P H^T L^-T U,  Z = U^T L^-1,
+  // which stays accurate however small a = (1 - eta) / eta is (no (S + a R) to factor), and the
+  // columns of Y give g_i = |Y e_i|^2 for the eta search. Only the gain depends on the
+  // regulariser (any gain is sound).
+  const double s_scale = s_.diagonal().maxCoeff();
+  if (!(s_scale > 0) || !std::isfinite(s_scale)) return false;  // S = 0: P H^T = 0, K = 0 is best
   const double r_scale = r.diagonal().maxCoeff();
-  if (!(r_scale > 0) || !std::isfinite(r_scale)) return -kLogitRange;
   r_reg_ = r;
-  r_reg_.diagonal().array() += kGainRegularize * r_scale;
+  r_reg_.diagonal().array() +=
+      kGainRegularize * (r_scale > 0 && std::isfinite(r_scale) ? r_scale : s_scale);
   r_llt_.compute(r_reg_);
-  if (r_llt_.info() != Eigen::Success) return -kLogitRange;
-  // S' = L^-1 S L^-T and M' = L^-1 M L^-T, both symmetric.
+  if (r_llt_.info() != Eigen::Success) return false;
   const auto lower = r_llt_.matrixL();
+  const auto upper = r_llt_.matrixU();
   ss_ = s_;
-  lower.solveInPlace(ss_);
+  lower.solveInPlace(ss_);  // L^-1 S
   sst_ = ss_.transpose();
-  lower.solveInPlace(sst_);
-  mm_.noalias() = pht_.transpose() * pht_;
-  lower.solveInPlace(mm_);
-  mmt_ = mm_.transpose();
-  lower.solveInPlace(mmt_);
+  lower.solveInPlace(sst_);  // L^-1 S L^-T
   JacobiEigen(sst_, u_);
+  double mu_max = 0;
   for (int i = 0; i < p_; ++i) {
     mu_(i) = std::max(0.0, sst_(i, i));  // S is PSD; a negative value is round-off
-    double g = 0;
-    for (int k = 0; k < p_; ++k) {
-      for (int j = 0; j < p_; ++j) g += u_(j, i) * mmt_(j, k) * u_(k, i);
-    }
-    gq_(i) = std::max(0.0, g);
+    mu_max = std::max(mu_max, mu_(i));
   }
+  // Y^T = U^T L^-1 H P (p x n) and Z = U^T L^-1, i.e. Z^T = L^-T U.
+  x_ = pht_.transpose();
+  lower.solveInPlace(x_);
+  yt_.noalias() = u_.transpose() * x_;
+  zt_ = u_;
+  upper.solveInPlace(zt_);
+  for (int i = 0; i < p_; ++i) {
+    // 0 <= g_i <= tr P mu_i (Cauchy-Schwarz: |P h|^2 <= tr P h^T P h with h = H^T L^-T u_i). A
+    // direction P does not see (mu_i at round-off level) is dropped from the gain: its exact
+    // g_i is 0, and its round-off divided by a small mu_i + a would only add noise to K.
+    const bool seen = mu_(i) > kUnseenDirection * mu_max;
+    gq_(i) = seen ? std::min(yt_.row(i).squaredNorm(), trace_p_ * mu_(i)) : 0.0;
+    if (!seen) yt_.row(i).setZero();
+  }
+  return true;
+}
+
+void SbmUpdate::GainAt(double eta) {
+  // K = Y diag(1 / (mu_i + a)) Z with a = (1 - eta) / eta, written as (1 / (mu_i + a)) =
+  // q / (1 + q mu_i), q = eta / (1 - eta), which has no overflow for eta near 1.
+  const double q = eta / (1 - eta);
+  for (int i = 0; i < p_; ++i) {
+    const double c = q / (1 + q * mu_(i));
+    for (int j = 0; j < p_; ++j) zc_(i, j) = c * zt_(j, i);
+  }
+  k_.noalias() = yt_.transpose() * zc_;
+}
+
+double SbmUpdate::OptimalLogit() const {
+  // With q = eta / (1 - eta), at the optimal gain tr(K H P) = sum_i g_i q / (1 + q mu_i), so
+  //   phi(q) = (1 + q) (tr P - sum_i g_i q / (1 + q mu_i)),
+  // O(p) per evaluation (SEED-NOTES item 2's formula with sigma2 = 1).
   const auto phi = [this](double log_q) {
     const double q = std::exp(log_q);
     double sum = 0;
     for (int i = 0; i < p_; ++i) sum += gq_(i) * q / (1 + q * mu_(i));
-    return (1 + q) * (trace_p_ - sum);
+    return (1 + q) * std::max(0.0, trace_p_ - sum);  // tr(K H P) <= tr P
   };
   std::uintmax_t iterations = kBrentIterations;
   return boost::math::tools::brent_find_minima(phi, -kLogitRange, kLogitRange, kBrentBits,
@@ -210,10 +216,10 @@ bool SbmUpdate::Apply(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRe
   } else {
     pht_.noalias() = shape * h.transpose();
     s_.noalias() = h * pht_;
-    if (!optimal_eta) {
-      OptimalGainAt(eta, r);
+    if (!PrepareGain(r)) {
+      k_.setZero();
     } else {
-      OptimalGainAt(1 / (1 + std::exp(-OptimalLogit(r))), r);
+      GainAt(optimal_eta ? 1 / (1 + std::exp(-OptimalLogit())) : eta);
     }
   }
 
@@ -242,8 +248,13 @@ bool SbmUpdate::Apply(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRe
     eta_ = eta;
   }
 
-  // Gershgorin cover (kShapeRoundoff): f = (|M| + |K| |H|) sqrt(diag P) also covers the round-off
-  // of M itself; g = |K| sqrt(diag R).
+  // Gershgorin cover of the round-off of w1 A1 + w2 A2 (see kShapeRoundoff). With h = sqrt(diag P),
+  // m = |M| h and delta = kShapeRoundoff (h + |K| |H| h) (the error of M = I - K H itself times h),
+  // the entries of the computed A1 are within kShapeRoundoff m m^T + m delta^T + delta m^T +
+  // delta delta^T of the exact (I - K H) P (I - K H)^T (|P_kl| <= h_k h_l); those of A2 within
+  // kShapeRoundoff g g^T, g = |K| sqrt(diag R). The cover adds each bound's Gershgorin row sums to
+  // the diagonal. The delta terms are second order when M is small (a gain that inverts H), where
+  // w1 is large.
   for (int j = 0; j < n_; ++j) sqrt_diag_(j) = std::sqrt(std::max(0.0, shape(j, j)));
   for (int k = 0; k < p_; ++k) sqrt_r_(k) = std::sqrt(std::max(0.0, r(k, k)));
   // Column-wise loops (contiguous); an Eigen product with |.| would evaluate |.| into a
@@ -251,17 +262,19 @@ bool SbmUpdate::Apply(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRe
   hh_.setZero();
   f_.setZero();
   g_.setZero();
+  delta_ = sqrt_diag_;
   for (int j = 0; j < n_; ++j) {
     for (int k = 0; k < p_; ++k) hh_(k) += std::abs(h(k, j)) * sqrt_diag_(j);
     for (int i = 0; i < n_; ++i) f_(i) += std::abs(m_(i, j)) * sqrt_diag_(j);
   }
   for (int k = 0; k < p_; ++k) {
     for (int i = 0; i < n_; ++i) {
-      f_(i) += std::abs(k_(i, k)) * hh_(k);
+      delta_(i) += std::abs(k_(i, k)) * hh_(k);
       g_(i) += std::abs(k_(i, k)) * sqrt_r_(k);
     }
   }
-  const double sum_f = f_.sum(), sum_g = g_.sum();
+  delta_ *= kShapeRoundoff;
+  const double sum_f = f_.sum(), sum_g = g_.sum(), sum_delta = delta_.sum();
 
   d_ = y;
   d_.noalias() -= h * center;
@@ -278,7 +291,9 @@ bool SbmUpdate::Apply(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRe
     }
   }
   for (int i = 0; i < n_; ++i) {
-    a1_(i, i) += kShapeRoundoff * (w1 * f_(i) * sum_f + w2 * g_(i) * sum_g);
+    const double cover_a1 = kShapeRoundoff * f_(i) * sum_f + f_(i) * sum_delta + delta_(i) * sum_f +
+                            delta_(i) * sum_delta;
+    a1_(i, i) += w1 * cover_a1 + w2 * kShapeRoundoff * g_(i) * sum_g;
   }
   if (!new_center_.allFinite() || !a1_.allFinite()) return false;
   center = new_center_;

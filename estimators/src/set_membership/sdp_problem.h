@@ -105,16 +105,17 @@ struct SdpSolution {
 // std::invalid_argument for a problem without variables or constraints.
 //
 // Details: a variable with no coefficient anywhere is fixed at 0 when its cost is 0 (SDPA rejects
-// empty coefficient matrices) and makes the problem kUnbounded otherwise. SDPA's phase maps to
-// the status as: pdOPT -> kOptimal; pdFEAS with |primal - dual| <= 10 tolerance max(1, |primal|)
+// empty coefficient matrices) and makes the problem kUnbounded otherwise. SDPA's phase string
+// (the documented naming, in which the x-problem above is the primal) maps to the status as: pdOPT
+// -> kOptimal; pdFEAS with |primal - dual| <= 10 tolerance max(1, |primal|)
 // -> kOptimal (SDPA reports pdFEAS on some degenerate problems it has in fact solved; the caller
 // verifies the answer anyway); dUNBD, pINF_dFEAS, pdINF -> kInfeasible; pUNBD, pFEAS_dINF ->
 // kUnbounded; anything else -> kFailed. Solves are serialised by a process-wide mutex: SDPA
-// keeps static state (timers and the mutex/condition variable of its threaded Schur step), so two
-// solves must not run at once; SDPA is told to use one thread. SDPA's diagnostic messages to
-// std::cout are discarded during the solve (std::cout's buffer is swapped while the mutex is
-// held; nothing else in beliefbench writes to std::cout while estimating).
-// Allocates (SDPA sizes its own workspaces per problem).
+// keeps static state (timers, counters and the mutex/condition variable of its threaded Schur
+// step), so two solves must not run at once; SDPA is told to use one thread (it still starts one
+// worker thread per iteration). SDPA's diagnostic messages to std::cout are discarded during the
+// solve (std::cout's buffer is swapped while the mutex is held; nothing else in beliefbench writes
+// to std::cout while estimating). Allocates (SDPA sizes its own workspaces per problem).
 SdpSolution SolveSdp(const SdpProblem& problem, const SdpOptions& options = {});
 
 }  // namespace bb::sdp

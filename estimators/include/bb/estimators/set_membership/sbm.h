@@ -26,8 +26,14 @@ inline constexpr double kSbmOptimalEta = 0.0;
 //  - gain: a fixed K (any n x p matrix), or the minimum-trace gain for the eta,
 //      K(eta) = P H^T (H P H^T + (1 - eta) / eta R)^-1,
 //    the stationary point of the convex tr P+(K) (its derivative in K is
-//    2 [K ((1 - eta)^-1 H P H^T + eta^-1 R) - (1 - eta)^-1 P H^T]). A singular
-//    H P H^T + a R is regularised relatively (kGainRegularize): any K is sound.
+//    2 [K ((1 - eta)^-1 H P H^T + eta^-1 R) - (1 - eta)^-1 P H^T]). It is computed in the
+//    generalised eigenbasis H P H^T u_i = mu_i R u_i (u_i^T R u_j = delta_ij; a Cholesky factor
+//    L of R, then a Jacobi eigendecomposition of L^-1 H P H^T L^-T, both p x p):
+//      K = sum_i (P H^T u_i) u_i^T / (mu_i + (1 - eta) / eta),
+//    which stays accurate for eta near 0 or 1, where H P H^T + a R is too ill-conditioned to
+//    factor. A singular R is regularised (kGainRegularize); directions that P does not see are
+//    dropped (their exact contribution is 0). Only the gain depends on these choices: any K is
+//    sound.
 //  - eta: fixed in (0, 1), or kSbmOptimalEta for the minimum-trace eta. For a given K, (*) is the
 //    two-term family of item 1 and its minimum-trace member is the closed form
 //      eta = sqrt(tr A2) / (sqrt(tr A1) + sqrt(tr A2)),  tr P+ = (sqrt(tr A1) + sqrt(tr A2))^2
@@ -35,33 +41,33 @@ inline constexpr double kSbmOptimalEta = 0.0;
 //    vanishes, which is then exact).
 //  - both optimal: tr P+(K, eta) is jointly convex in (K, eta) (each term is a squared Frobenius
 //    norm of an affine map of K over a linear function of eta), so phi(eta) = min_K tr P+ is
-//    convex in eta. With q = eta / (1 - eta) and the generalised eigenbasis H P H^T u_i =
-//    mu_i R u_i (u_i^T R u_j = delta_ij), phi(q) = (1 + q)(tr P - sum_i g_i q / (1 + q mu_i)),
+//    convex in eta. With q = eta / (1 - eta), phi(q) = (1 + q)(tr P - sum_i g_i q / (1 + q mu_i)),
 //    g_i = |P H^T u_i|^2 (the sigma2 = 1 case of SEED-NOTES item 2's O(p) formula), O(p) per
-//    evaluation after an O(n^2 p + p^3) set-up (a Cholesky factor of R and a Jacobi
-//    eigendecomposition, both p x p). It is minimised by Brent's method over log q = logit(eta)
-//    in [-kLogitRange, kLogitRange]; then K = K(eta*), and eta is re-optimised in closed form for
-//    that K (which can only lower the trace). This solves the joint problem rather than
-//    alternating (alternation converges too, as coordinate descent on a convex function, but
-//    linearly).
+//    evaluation. It is minimised by Brent's method over log q = logit(eta) in [-kLogitRange,
+//    kLogitRange]; then K = K(eta*), and eta is re-optimised in closed form for that K (which can
+//    only lower the trace). This solves the joint problem rather than alternating (alternation
+//    converges too, as coordinate descent on a convex function, but only linearly).
 //
 // Numerics: P+ is computed in the product form (*) (no subtraction, so PSD by construction) for
 // the K actually used, plus a Gershgorin cover of its round-off (kShapeRoundoff), so the bound is
-// sound for the computed K up to the containment tolerance. Cost: O(n^3 + n^2 p + p^3) per call.
+// sound for the computed K up to the containment tolerance.
+// Cost: O(n^3 + n^2 p) for the shape; the optimal gain adds O(n p^2) and the Jacobi
+// eigendecomposition, ~6 sweeps of O(p^3); the optimal eta adds O(p) per Brent evaluation.
 class SbmUpdate {
  public:
-  // Relative regulariser of H P H^T + a R before the gain's Cholesky factorisation: 1e-12 of its
-  // largest diagonal entry. Only the gain depends on it (any gain is sound); it keeps a singular
-  // matrix (exact or missing directions) factorisable at a relative gain error of ~1e-12.
+  // Regulariser of R for the optimal gain: R + 1e-12 max_i R_ii I (H P H^T's largest diagonal
+  // entry instead when R = 0: exact measurements are then weighted 1e12 above the prior). It
+  // makes R factorisable for exact or missing noise directions at a relative gain change of
+  // ~1e-12 elsewhere; only the gain depends on it.
   static constexpr double kGainRegularize = 1e-12;
   // Search range of logit(eta) = log(eta / (1 - eta)) for the optimal eta with the optimal gain:
-  // eta in [1.4e-11, 1 - 1.4e-11], beyond the ratios (1 - eta) / eta of R to H P H^T that double
-  // precision resolves in H P H^T + (1 - eta) / eta R.
+  // eta in [1.4e-11, 1 - 1.4e-11]; the ends stand for the limits "no update" and "measurement
+  // only", which the closed-form eta that follows reaches exactly when a term vanishes.
   static constexpr double kLogitRange = 25.0;
-  // Relative size of the Gershgorin cover of the round-off of P+: each entry of A1 and A2 (two
-  // products) is within 2 (n + p) eps (|I - K H| h)_i (|I - K H| h)_j, h = sqrt(diag P) (and the
-  // same with |K| sqrt(diag R)); 1e-13 ~ 450 eps covers n + p up to ~200 in the worst case and
-  // adds a relative ~1e-13 n to tr P+.
+  // Relative round-off bound behind the Gershgorin cover added to P+: each entry of a product of
+  // ~n + p terms (A1 = M P M^T, A2 = K R K^T, and M = I - K H itself) is within ~(n + p) eps of
+  // its exact value relative to the product of absolute values; 1e-13 ~ 450 eps covers n + p up
+  // to ~200 in the worst case and adds a relative ~1e-13 n to tr P+ (see Apply for the terms).
   static constexpr double kShapeRoundoff = 1e-13;
 
   SbmUpdate(int n, int p);
@@ -83,11 +89,13 @@ class SbmUpdate {
   double eta() const { return eta_; }
 
  private:
-  // Optimal gain for eta in (0, 1) into k_ (needs pht_, s_); returns tr P+ as predicted by the
-  // optimality condition, tr((I - K H) P) / (1 - eta).
-  double OptimalGainAt(double eta, const MatRef& r);
-  // logit of the eta that minimises tr P+ at the optimal gain (needs pht_, s_, trace_p_).
-  double OptimalLogit(const MatRef& r);
+  // The eigen set-up of the optimal gain (needs pht_, s_, trace_p_); false when S = 0 (then
+  // P H^T = 0 and K = 0 is optimal) or R cannot be factored.
+  bool PrepareGain(const MatRef& r);
+  // k_ = K(eta) after PrepareGain, O(n p^2).
+  void GainAt(double eta);
+  // logit of the eta minimising tr P+ at the optimal gain, after PrepareGain.
+  double OptimalLogit() const;
 
   int n_;
   int p_;
@@ -96,19 +104,18 @@ class SbmUpdate {
   Mat k_;    // n x p
   Mat pht_;  // P H^T, n x p
   Mat s_;    // H P H^T, p x p
-  Mat w_;    // H P H^T + a R, p x p
-  Mat kt_;   // K^T, p x n
-  Eigen::LLT<Mat> llt_;
-  // The eta search (OptimalLogit), all p x p or p.
+  // The optimal gain (PrepareGain), all p x p, p or p x n.
   Mat r_reg_;
   Eigen::LLT<Mat> r_llt_;
   Mat ss_;
   Mat sst_;  // L^-1 S L^-T, then its eigenvalues on the diagonal
-  Mat mm_;
-  Mat mmt_;  // L^-1 H P P H^T L^-T
-  Mat u_;    // eigenvectors of sst_
+  Mat u_;    // its eigenvectors
   Vec mu_;
-  Vec gq_;
+  Mat x_;          // L^-1 H P
+  Mat yt_;         // U^T L^-1 H P = Y^T
+  Mat zt_;         // L^-T U = Z^T
+  Mat zc_;         // diag(1 / (mu_i + a)) Z
+  Vec gq_;         // g_i = |Y e_i|^2
   Mat m_;          // I - K H
   Mat mp_;         // (I - K H) P
   Mat a1_;         // (I - K H) P (I - K H)^T
@@ -120,6 +127,7 @@ class SbmUpdate {
   Vec sqrt_r_;     // sqrt(diag R), p
   Vec f_;          // Gershgorin vectors, n
   Vec g_;
+  Vec delta_;  // round-off of M, times sqrt(diag P)
   Vec new_center_;
 };
 
