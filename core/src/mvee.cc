@@ -376,13 +376,14 @@ void MveeSolver::SwapPoints(int r, int i, int j) {
 }
 
 int MveeSolver::EliminatePoints(int r, int active, double m_max) {
-  // Harman and Pronzato (2007): with eps = max_i M_i / h - 1 (h = r + 1), a point with
-  // M_i < h (1 + eps / 2 - sqrt(eps (4 + eps - 4 / h)) / 2) supports no optimal design. Only
-  // zero-weight points are moved out (behind `active`), so the design is unchanged; the final
-  // check runs over every point again, so the rule only saves work and never decides the result.
+  // Harman and Pronzato (2007): with eps = max_i M_i / h - 1 over all points (h = r + 1), a point
+  // with M_i < h (1 + eps / 2 - sqrt(eps (4 + eps - 4 / h)) / 2) supports no optimal design. Only
+  // zero-weight points are moved out (behind `active`), so the design is unchanged; the stopping
+  // rule is checked over every point again, so the rule only saves work and never decides the
+  // result.
   const double h = r + 1.0;
   const double eps = std::max(0.0, m_max / h - 1);
-  const double cut = h * 2;
+  const double cut = h * (1 + eps / 2 - std::sqrt(eps * (4 + eps - 4 / h)) / 2);
   for (int i = 0; i < active;) {
     if (weights_(i) == 0 && lifted_norms_(i) < cut) {
       SwapPoints(r, i, --active);
@@ -451,6 +452,8 @@ bool MveeSolver::IterateKhachiyan(int r, int m, const MveeOptions& options,
       continue;
     }
     if (fresh_eliminate) {
+      // Only on exact values over every point, where eps is the true maximum and the rule is
+      // valid: eliminated points support no optimal design.
       active = EliminatePoints(r, active, m_up);
       fresh_eliminate = false;
       continue;
@@ -479,7 +482,6 @@ bool MveeSolver::IterateKhachiyan(int r, int m, const MveeOptions& options,
     if (++since_refresh >= kRefreshPeriod) {
       RefreshDesign(r, active);
       since_refresh = 0;
-      fresh_eliminate = true;
     }
   }
 }

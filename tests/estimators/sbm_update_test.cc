@@ -75,7 +75,7 @@ Mat RandomGain(Rng& rng, const Step& s, int kind) {
 // Relative slack 1e-10: the support of P+ is computed through products of ~n + p terms each with
 // relative round-off ~1e-16 cond; 1e-10 is far above that and far below any real violation
 // (dropping the 1 / (1 - eta) factor alone is a relative error of eta).
-void ExpectSupportsDominate(Rng& rng, const Step& s, const Mat& k, const Mat& shape) {
+void ExpectSupportsDominate(Rng& rng, const Step& s, const Mat& k, const Mat& shape, double eta_used = 0) {
   const int n = static_cast<int>(s.h.cols());
   const Mat m = Mat::Identity(n, n) - k * s.h;
   for (int trial = 0; trial < 10; ++trial) {
@@ -83,7 +83,7 @@ void ExpectSupportsDominate(Rng& rng, const Step& s, const Mat& k, const Mat& sh
     const double exact =
         (d.transpose() * m * s.prior.factor).norm() + (d.transpose() * k * s.noise_factor).norm();
     const double bound = std::sqrt(std::max(0.0, d.dot(shape * d)));
-    ASSERT_GE(bound, exact * (1 - 1e-10)) << "direction " << d.transpose();
+    ASSERT_GE(bound, exact * (1 - 1e-10)) << "direction " << d.transpose() << " a " << (d.transpose() * m * s.prior.factor).norm() << " b " << (d.transpose() * k * s.noise_factor).norm() << " |K| " << k.norm() << " |M| " << m.norm() << " |F| " << s.prior.factor.norm() << " cols " << s.prior.factor.cols() << " eta " << eta_used << " trA1 " << (m * s.prior.shape() * m.transpose()).trace() << " dPd " << d.dot(shape * d) << " dA2d " << d.dot(k * s.r * k.transpose() * d);
   }
 }
 
@@ -110,7 +110,7 @@ TEST_P(SbmUpdateSoundness, ContainsTheTruthForAnyGainAndEta) {
     ++checked;
     EXPECT_TRUE(IsSymmetricPsd(shape)) << "trial " << trial;
     EXPECT_TRUE(InSet(Ellipsoid::Unchecked(c, shape), s.x)) << "trial " << trial;
-    ExpectSupportsDominate(rng, s, update.gain(), shape);
+    ExpectSupportsDominate(rng, s, update.gain(), shape, update.eta());
     // The centre follows the documented formula c + K (y - H c).
     const Vec expected = s.prior.center + update.gain() * (s.y - s.h * s.prior.center);
     EXPECT_LE((c - expected).norm(), 1e-12 * (1 + expected.norm() + s.y.norm()))

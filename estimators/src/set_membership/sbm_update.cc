@@ -231,30 +231,14 @@ bool SbmUpdate::Apply(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRe
   kr_.noalias() = k_ * r;
   a2_.noalias() = kr_ * k_.transpose();
 
-  const double t1 = std::max(0.0, a1_.trace());
-  const double t2 = std::max(0.0, a2_.trace());
-  double w1 = 0, w2 = 0;
-  if (optimal_eta) {
-    // Minimum-trace member of the two-term family (SEED-NOTES item 1): alpha_i ∝ sqrt(tr A_i);
-    // a term of zero trace is zero (PSD) and drops out exactly.
-    const double s1 = std::sqrt(t1), s2 = std::sqrt(t2);
-    const double total = s1 + s2;
-    w1 = s1 > 0 ? total / s1 : 0.0;
-    w2 = s2 > 0 ? total / s2 : 0.0;
-    eta_ = total > 0 ? s2 / total : 0.0;
-  } else {
-    w1 = 1 / (1 - eta);
-    w2 = 1 / eta;
-    eta_ = eta;
-  }
-
-  // Gershgorin cover of the round-off of w1 A1 + w2 A2 (see kShapeRoundoff). With h = sqrt(diag P),
+  // Gershgorin cover of the round-off of A1 and A2 (see kShapeRoundoff). With h = sqrt(diag P),
   // m = |M| h and delta = kShapeRoundoff (h + |K| |H| h) (the error of M = I - K H itself times h),
   // the entries of the computed A1 are within kShapeRoundoff m m^T + m delta^T + delta m^T +
   // delta delta^T of the exact (I - K H) P (I - K H)^T (|P_kl| <= h_k h_l); those of A2 within
-  // kShapeRoundoff g g^T, g = |K| sqrt(diag R). The cover adds each bound's Gershgorin row sums to
-  // the diagonal. The delta terms are second order when M is small (a gain that inverts H), where
-  // w1 is large.
+  // kShapeRoundoff g g^T, g = |K| sqrt(diag R). Adding each bound's Gershgorin row sums to the
+  // diagonal gives terms A1 + C1 and A2 + C2 that dominate the exact ones. The covers go in before
+  // the weights: when a gain cancels a direction of P (A1 at round-off level, even with a
+  // negative computed trace) the cover is what the bound keeps of it.
   for (int j = 0; j < n_; ++j) sqrt_diag_(j) = std::sqrt(std::max(0.0, shape(j, j)));
   for (int k = 0; k < p_; ++k) sqrt_r_(k) = std::sqrt(std::max(0.0, r(k, k)));
   // Column-wise loops (contiguous); an Eigen product with |.| would evaluate |.| into a
@@ -275,13 +259,35 @@ bool SbmUpdate::Apply(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRe
   }
   delta_ *= kShapeRoundoff;
   const double sum_f = f_.sum(), sum_g = g_.sum(), sum_delta = delta_.sum();
+  for (int i = 0; i < n_; ++i) {
+    f_(i) = kShapeRoundoff * f_(i) * sum_f + f_(i) * sum_delta + delta_(i) * sum_f +
+            delta_(i) * sum_delta;           // C1
+    g_(i) = kShapeRoundoff * g_(i) * sum_g;  // C2
+  }
+
+  const double t1 = std::max(0.0, a1_.trace()) + f_.sum();
+  const double t2 = std::max(0.0, a2_.trace()) + g_.sum();
+  double w1 = 0, w2 = 0;
+  if (optimal_eta) {
+    // Minimum-trace member of the two-term family (SEED-NOTES item 1): alpha_i ∝ sqrt(tr A_i);
+    // a term of zero trace (and zero cover) is zero (PSD) and drops out exactly.
+    const double s1 = std::sqrt(t1), s2 = std::sqrt(t2);
+    const double total = s1 + s2;
+    w1 = s1 > 0 ? total / s1 : 0.0;
+    w2 = s2 > 0 ? total / s2 : 0.0;
+    eta_ = total > 0 ? s2 / total : 0.0;
+  } else {
+    w1 = 1 / (1 - eta);
+    w2 = 1 / eta;
+    eta_ = eta;
+  }
 
   d_ = y;
   d_.noalias() -= h * center;
   new_center_ = center;
   new_center_.noalias() += k_ * d_;
 
-  // P+ = w1 A1 + w2 A2, symmetrised, plus the cover; a1_ holds the result.
+  // P+ = w1 (A1 + C1) + w2 (A2 + C2), symmetrised; a1_ holds the result.
   for (int j = 0; j < n_; ++j) {
     for (int i = j; i < n_; ++i) {
       double value = 0.5 * (w1 * (a1_(i, j) + a1_(j, i)));
@@ -289,11 +295,7 @@ bool SbmUpdate::Apply(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRe
       a1_(i, j) = value;
       a1_(j, i) = value;
     }
-  }
-  for (int i = 0; i < n_; ++i) {
-    const double cover_a1 = kShapeRoundoff * f_(i) * sum_f + f_(i) * sum_delta + delta_(i) * sum_f +
-                            delta_(i) * sum_delta;
-    a1_(i, i) += w1 * cover_a1 + w2 * kShapeRoundoff * g_(i) * sum_g;
+    a1_(j, j) += w1 * f_(j) + w2 * g_(j);
   }
   if (!new_center_.allFinite() || !a1_.allFinite()) return false;
   center = new_center_;

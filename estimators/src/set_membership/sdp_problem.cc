@@ -1,6 +1,7 @@
 // SdpProblem bookkeeping and the SDPA call (sdp_problem.h).
 #include "sdp_problem.h"
 
+#include <dlfcn.h>
 #include <fmt/format.h>
 #include <sdpa_call.h>
 
@@ -24,6 +25,20 @@ constexpr double kFeasibleGapFactor = 10.0;
 std::mutex& SdpaMutex() {
   static std::mutex mutex;
   return mutex;
+}
+
+// SDPA's BLAS is OpenBLAS on Debian (the libblas.so.3 alternative), whose worker threads
+// busy-wait (sched_yield) between calls: on the small blocks of beliefbench's SDPs (sizes below
+// ~40) that multiplied the CPU time of a solve by 5-10 in a measurement on 2 cores, for no gain.
+// So the first solve sets OpenBLAS to one thread, if OpenBLAS is the BLAS (looked up at run time:
+// a no-op with the reference BLAS). Process-wide; SDPA is beliefbench's only BLAS user.
+void UseOneBlasThread() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    using SetThreads = void (*)(int);
+    void* symbol = dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
+    if (symbol != nullptr) reinterpret_cast<SetThreads>(symbol)(1);
+  });
 }
 
 // Discards everything written to it (SDPA's rMessage diagnostics go to std::cout).
@@ -227,6 +242,7 @@ SdpSolution SolveSdp(const SdpProblem& problem, const SdpOptions& options) {
     return solution;
   }
 
+  UseOneBlasThread();
   const std::lock_guard<std::mutex> lock(SdpaMutex());
   const CoutSilencer silence;
   SDPA sdpa;
