@@ -6,6 +6,9 @@ bb_add_library(estimators
     src/gaussian/gaussian_common.cc
     src/gaussian/kf.cc
     src/gaussian/ukf.cc
+    src/particle/particle_kernel.cc
+    src/particle/pf.cc
+    src/particle/systematic_resampling.cc
     src/set_membership/linearization.cc
     src/set_membership/sbm.cc
     src/set_membership/sbm_estimator.cc

@@ -480,8 +480,12 @@ bool MveeSolver::IterateKhachiyan(int r, int m, const MveeOptions& options,
     }
     if (!stepped) ApplyStep(r, active, up, gain_up / (lifted_dim * (m_up - 1)));
     if (++since_refresh >= kRefreshPeriod) {
+      // Exact values over every point, then a valid elimination pass (O(m r^2) per
+      // kRefreshPeriod steps, against O(active r) per step).
+      active = m;
       RefreshDesign(r, active);
       since_refresh = 0;
+      fresh_eliminate = true;
     }
   }
 }

@@ -9,6 +9,7 @@
 #include "bb/estimators/gaussian/ekf.h"
 #include "bb/estimators/gaussian/kf.h"
 #include "bb/estimators/gaussian/ukf.h"
+#include "bb/estimators/particle/pf.h"
 #include "bb/estimators/set_membership/sbm.h"
 #include "bb/estimators/set_membership/sm_ellipsoid.h"
 #include "bb/estimators/set_membership/sm_sdp.h"
@@ -78,6 +79,7 @@ void RegisterBuiltinEstimators(Registry& registry) {
   RegisterKalmanFilter(registry);
   RegisterExtendedKalmanFilter(registry);
   RegisterUnscentedKalmanFilter(registry);
+  RegisterParticleFilter(registry);
 }
 
 const Registry& BuiltinRegistry() {

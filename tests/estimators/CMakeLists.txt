@@ -20,5 +20,5 @@ bb_add_test(estimators_gaussian_filters_test
 bb_add_test(estimators_ekf_test SOURCES ekf_test.cc DEPS bb::estimators bb::envs)
 bb_add_test(estimators_ukf_test SOURCES ukf_test.cc DEPS bb::estimators bb::envs)
 bb_add_test(estimators_sbm_update_test SOURCES sbm_update_test.cc DEPS bb::estimators bb_test_alloc)
-bb_add_test(estimators_sbm_test SOURCES sbm_test.cc DEPS bb::estimators bb::envs)
+bb_add_test(estimators_sbm_test SOURCES sbm_test.cc DEPS bb::estimators bb::envs bb_test_alloc)
 bb_add_test(estimators_sbm_gain_test SOURCES sbm_gain_test.cc DEPS bb::estimators bb::envs)

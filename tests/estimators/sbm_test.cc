@@ -16,6 +16,7 @@
 #include "bb/envs/scenario.h"
 #include "bb/envs/simulate.h"
 #include "bb/estimators/registry.h"
+#include "support/alloc_counter.h"
 
 namespace bb {
 namespace {
@@ -145,6 +146,35 @@ TEST(Sbm, NonlinearScenariosNeverMiss) {
   }
 }
 
+// No allocation per step with every gain mode, on a nonlinear model too (per-step Jacobian,
+// remainder and R).
+TEST(Sbm, StepsDoNotAllocate) {
+  for (const char* name : {"pendulum", "random-stable"}) {
+    const auto scenario = MakeScenario(name, {});
+    const SystemModel& model = scenario->model();
+    const int n = model.state_dim(), p = model.obs_dim();
+    Mat k = Mat::Constant(n, p, 0.3);
+    for (const RawParams& params : std::vector<RawParams>{
+             {}, {{"eta", "0.4"}}, {{"gain", "fixed"}, {"gain_matrix", GainText(k)}}}) {
+      auto estimator = BuiltinRegistry().Create("sbm", model, params);
+      const auto noise = MakeNoiseGenerator("uniform", {});
+      Rng rng = MakeRng(3, {});
+      const Trajectory traj = Simulate(*scenario, *noise, {.steps = 40}, rng);
+      estimator->Reset(model.initial_set());
+      testing::AllocationScope scope;
+      for (int t = 0; t < traj.steps(); ++t) {
+        if (t % 7 == 3) {
+          estimator->UpdateMissing();
+        } else {
+          estimator->Update(traj.observations.col(t));
+        }
+        estimator->Predict(traj.inputs.col(t));
+      }
+      EXPECT_EQ(scope.count(), 0) << name;
+    }
+  }
+}
+
 TEST(Sbm, RegisteredWithItsParameters) {
   const EstimatorInfo& info = BuiltinRegistry().Info("sbm");
   EXPECT_EQ(info.guarantee, Guarantee::kGuaranteed);
@@ -167,7 +197,8 @@ TEST(Sbm, MissingObservationAndZeroGain) {
   EXPECT_EQ(estimator->belief().set.shape(), predicted.shape());
   EXPECT_EQ(estimator->Update(Vec::Constant(2, 0.3)), StepStatus::kOk);
   EXPECT_EQ(estimator->belief().set.center(), predicted.center());
-  EXPECT_NEAR(estimator->belief().set.Trace(), predicted.Trace(), 1e-12 * predicted.Trace());
+  // Up to the round-off cover (SbmUpdate::kShapeRoundoff: relative ~1e-13 n).
+  EXPECT_NEAR(estimator->belief().set.Trace(), predicted.Trace(), 1e-11 * predicted.Trace());
 }
 
 // The update with the optimal gain never enlarges the set (K = 0 is a member of the family).

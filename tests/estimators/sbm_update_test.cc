@@ -75,7 +75,7 @@ Mat RandomGain(Rng& rng, const Step& s, int kind) {
 // Relative slack 1e-10: the support of P+ is computed through products of ~n + p terms each with
 // relative round-off ~1e-16 cond; 1e-10 is far above that and far below any real violation
 // (dropping the 1 / (1 - eta) factor alone is a relative error of eta).
-void ExpectSupportsDominate(Rng& rng, const Step& s, const Mat& k, const Mat& shape, double eta_used = 0) {
+void ExpectSupportsDominate(Rng& rng, const Step& s, const Mat& k, const Mat& shape) {
   const int n = static_cast<int>(s.h.cols());
   const Mat m = Mat::Identity(n, n) - k * s.h;
   for (int trial = 0; trial < 10; ++trial) {
@@ -83,7 +83,7 @@ void ExpectSupportsDominate(Rng& rng, const Step& s, const Mat& k, const Mat& sh
     const double exact =
         (d.transpose() * m * s.prior.factor).norm() + (d.transpose() * k * s.noise_factor).norm();
     const double bound = std::sqrt(std::max(0.0, d.dot(shape * d)));
-    ASSERT_GE(bound, exact * (1 - 1e-10)) << "direction " << d.transpose() << " a " << (d.transpose() * m * s.prior.factor).norm() << " b " << (d.transpose() * k * s.noise_factor).norm() << " |K| " << k.norm() << " |M| " << m.norm() << " |F| " << s.prior.factor.norm() << " cols " << s.prior.factor.cols() << " eta " << eta_used << " trA1 " << (m * s.prior.shape() * m.transpose()).trace() << " dPd " << d.dot(shape * d) << " dA2d " << d.dot(k * s.r * k.transpose() * d);
+    ASSERT_GE(bound, exact * (1 - 1e-10)) << "direction " << d.transpose();
   }
 }
 
@@ -110,7 +110,7 @@ TEST_P(SbmUpdateSoundness, ContainsTheTruthForAnyGainAndEta) {
     ++checked;
     EXPECT_TRUE(IsSymmetricPsd(shape)) << "trial " << trial;
     EXPECT_TRUE(InSet(Ellipsoid::Unchecked(c, shape), s.x)) << "trial " << trial;
-    ExpectSupportsDominate(rng, s, update.gain(), shape, update.eta());
+    ExpectSupportsDominate(rng, s, update.gain(), shape);
     // The centre follows the documented formula c + K (y - H c).
     const Vec expected = s.prior.center + update.gain() * (s.y - s.h * s.prior.center);
     EXPECT_LE((c - expected).norm(), 1e-12 * (1 + expected.norm() + s.y.norm()))
@@ -198,29 +198,44 @@ TEST(SbmUpdate, ClosedFormEtaForAFixedGain) {
     const double t2 = (k * s.r * k.transpose()).trace();
     const double expected = std::pow(std::sqrt(t1) + std::sqrt(t2), 2);
     const double got = TraceWith(update, s, &k, kSbmOptimalEta);
+    // Tolerance: the round-off cover (SbmUpdate::kShapeRoundoff, relative ~1e-13 n per term) is
+    // part of both traces the closed form weighs.
     EXPECT_NEAR(got, expected, 1e-10 * expected) << "trial " << trial;
-    EXPECT_NEAR(update.eta(), std::sqrt(t2) / (std::sqrt(t1) + std::sqrt(t2)), 1e-12);
+    EXPECT_NEAR(update.eta(), std::sqrt(t2) / (std::sqrt(t1) + std::sqrt(t2)), 1e-10);
     for (double e = 0.1; e < 1; e += 0.1) {
       EXPECT_LE(got, TraceWith(update, s, &k, e) * (1 + 1e-12)) << "trial " << trial;
     }
   }
 }
 
-// SEED-NOTES item 3: sbm is item 2 with sigma2 = 1, so at its own optimum it is never tighter than
-// the optimal ellipsoidal intersection (what sm-ellipsoid's ellipsoidal update computes).
-// Tolerance: the intersector adds its round-off cover and slack (relative ~1e-13) and finds its
-// lambda to ~1e-12; 1e-9 relative is far above both.
-TEST(SbmUpdate, NeverTighterThanTheOptimalIntersection) {
+// SEED-NOTES item 3: sbm is item 2 with sigma2 = 1. For every lambda, the optimal-gain sbm set at
+// eta = lambda is item 2's set at lambda divided by sigma2(lambda) <= 1, and so at its own optimum
+// sbm is never tighter than the optimal ellipsoidal intersection (what sm-ellipsoid's ellipsoidal
+// update computes). Tolerance: the intersector adds its round-off cover and slack (relative
+// ~1e-13) and finds its lambda to ~1e-12; 1e-9 relative is far above both. The optima are
+// compared for p < n, where both are interior (as lambda -> 1 the unobserved directions grow
+// like 1 / (1 - lambda)); for p >= n the optimum can be the limit lambda -> 1, which the
+// intersector's search range (q mu_max <= 1e12) approaches only to ~1e-5, so there the check is
+// pointwise in lambda.
+TEST(SbmUpdate, NeverTighterThanTheIntersection) {
   Rng rng = MakeRng(34, {});
-  int strictly_looser = 0;
+  int strictly_looser = 0, optima = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    const int n = 1 + trial % 5, p = 1 + trial % 4;
+    const int n = 2 + trial % 4, p = 1 + (trial / 4) % (n + 1);
     SbmUpdate update(n, p);
     Step s = RandomStep(rng, n, p, false);
     s.prior.factor = RandomFactor(rng, n, ShapeKind::kFull, 1.0);
     s.prior.center.setZero();
     s.x = BoundaryPoint(rng, s.prior);
     s.y = s.h * s.x + s.v;
+    EllipsoidalIntersector intersector(n, p);
+    ASSERT_TRUE(intersector.Prepare(s.prior.center, s.prior.shape(), s.h, s.y, s.r));
+    for (const double lambda : {0.05, 0.2, 0.5, 0.8, 0.95, 0.999}) {
+      EXPECT_GE(TraceWith(update, s, nullptr, lambda), intersector.TraceAt(lambda) * (1 - 1e-9))
+          << "trial " << trial << " lambda " << lambda;
+    }
+    if (p >= n) continue;
+    ++optima;
     const double sbm = TraceWith(update, s, nullptr, kSbmOptimalEta);
     const IntersectionResult item2 =
         IntersectEllipsoidalMeasurement(s.prior.set(), s.h, s.y, s.r, SetCriterion::kMinTrace);
@@ -229,7 +244,8 @@ TEST(SbmUpdate, NeverTighterThanTheOptimalIntersection) {
     strictly_looser += sbm > item2.set.Trace() * (1 + 1e-6) ? 1 : 0;
   }
   // Not vacuous: the intersection usually helps (sigma2 < 1 whenever the innovation is not 0).
-  EXPECT_GT(strictly_looser, 200);
+  EXPECT_GT(optima, 100);
+  EXPECT_GT(strictly_looser, optima / 2);
 }
 
 // 1-D with H = 1: the family with the optimal gain reaches min(P, R) (the better of the prior and

@@ -136,6 +136,7 @@ TEST(SdpProblem, MisuseThrows) {
   EXPECT_THROW(problem.AddLmiEntry(block, x + 1, 0, 0, 1.0), std::invalid_argument);
   EXPECT_THROW(problem.AddScalarEntry(0, x, 1.0), std::invalid_argument);
   EXPECT_THROW(problem.AddLmiBlock(block, x, 0, 0, Mat::Ones(1, 2)), std::invalid_argument);
+  EXPECT_THROW(problem.AddLmiBlock(block, x, 0, 1, Mat::Ones(2, 1)), std::invalid_argument);
 }
 
 }  // namespace

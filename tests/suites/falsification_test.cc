@@ -107,12 +107,12 @@ TEST(Falsify, APureSearchBreaksThemToo) {
 // fewer generator starts when the budget is small. The assertion does not depend on the plan: a
 // sound estimator has nothing to find at any budget; the plan only decides how hard it is pushed.
 constexpr double kCellSeconds = 0.25;
-constexpr int kMinBudget = 12;
-constexpr int kHorizons[] = {12, 6, 3};
+constexpr int kMinBudget = 8;
+constexpr int kHorizons[] = {12, 6, 3, 2};
 
 FalsificationOptions SweepPlan(const Scenario& scenario, const Registry& registry,
                                const std::string& name) {
-  constexpr int kProbeHorizon = 3;
+  constexpr int kProbeHorizon = 2;
   const FalsificationObjective probe(scenario, registry, name, {}, kProbeHorizon);
   const Vec vertex = Vec::Ones(probe.space().dim());
   constexpr int kProbes = 2;

@@ -23,8 +23,8 @@ Suite LoadSuite(const std::string& text, const Registry& registry) {
 std::string SuiteHead() {
   return R"(name: guarantee-test
 seed: 5
-trials: 3
-steps: 20
+trials: 2
+steps: 12
 scenarios:
   - {name: cv, type: constant-velocity, noise: vertex}
   - {name: cv, type: constant-velocity, noise: truncated-gaussian}

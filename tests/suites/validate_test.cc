@@ -57,8 +57,8 @@ TEST(ValidateSuite, UnknownNamesListTheValidOnes) {
                          "suite.yaml: scenarios[0].noise: unknown noise generator 'gaussian' "
                          "(valid: uniform, boundary"))
       << e;
-  e = ErrorOf("type: kf", "type: ekf");
-  EXPECT_TRUE(StartsWith(e, "suite.yaml: estimators[1].type: unknown estimator 'ekf' (valid: "))
+  e = ErrorOf("type: kf", "type: kff");
+  EXPECT_TRUE(StartsWith(e, "suite.yaml: estimators[1].type: unknown estimator 'kff' (valid: "))
       << e;
   EXPECT_NE(e.find("kf"), std::string::npos);
   EXPECT_NE(e.find("sm-ellipsoid"), std::string::npos);

@@ -15,7 +15,7 @@ namespace {
 constexpr double kRoundoffCover = 1e-13;
 
 // The outcome of a prediction: the checks documented on SetPredictor::Predict.
-StepStatus PredictedHealth(const Ellipsoid& set) {
+inline StepStatus PredictedHealth(const Ellipsoid& set) {
   if (!set.center().allFinite() || !set.shape().allFinite()) return StepStatus::kDegenerate;
   if (!(set.shape().trace() > 0)) return StepStatus::kDegenerate;
   return StepStatus::kOk;
@@ -25,6 +25,36 @@ StepStatus PredictedHealth(const Ellipsoid& set) {
 // entry is clamped (the box is then thin, as the set is).
 void BoxHullHalfWidths(const Mat& p, Vec& delta) {
   for (Eigen::Index i = 0; i < p.rows(); ++i) delta(i) = std::sqrt(std::max(0.0, p(i, i)));
+}
+
+// The minimum-trace bound of core (+) W (+) the remainder's axis segments (kWithRemainder), the
+// closed form that MinkowskiSumBuilder::Finish computes for these terms (SEED-NOTES item 1), fused
+// into one symmetric pass for the common case: P = s (core / s_0 + sum_i W_i / s_i),
+// s_i = sqrt(tr W_i), s = sum_i s_i, with a box as its n axis segments (s_i = q_i,
+// W_i / s_i = q_i e_i e_i^T) or Q as one term. Terms of zero trace are skipped (their weight is
+// zero and they add nothing).
+// Internal linkage and one call site per instantiation, so it is inlined into Predict.
+template <bool kWithRemainder>
+void FusedMinTraceSum(const Mat& core, bool box, const Vec& widths, const Mat& shape,
+                      const Vec& remainder, Mat& p) {
+  const int n = static_cast<int>(p.rows());
+  const double s0 = std::sqrt(std::max(0.0, core.trace()));
+  const double s_noise = box ? widths.sum() : std::sqrt(std::max(0.0, shape.trace()));
+  const double s_extra = kWithRemainder ? remainder.sum() : 0.0;
+  const double total = s0 + s_noise + s_extra;
+  const double w0 = s0 > 0 ? total / s0 : 0.0;
+  const double w1 = s_noise > 0 ? (box ? total : total / s_noise) : 0.0;
+  for (int j = 0; j < n; ++j) {
+    for (int i = j; i < n; ++i) {
+      double value = w0 * 0.5 * (core(i, j) + core(j, i));
+      if (!box) value += w1 * shape(i, j);
+      p(i, j) = value;
+      p(j, i) = value;
+    }
+    if (box) p(j, j) += w1 * widths(j);
+    // Each remainder axis segment rho_j e_j has sqrt(trace) rho_j and adds total * rho_j to P_jj.
+    if (kWithRemainder) p(j, j) += total * remainder(j);
+  }
 }
 
 }  // namespace
@@ -52,18 +82,42 @@ StepStatus SetPredictor::Predict(Ellipsoid& set, const VecRef& u) {
   Vec& c = set.mutable_center();
   Mat& p = set.mutable_shape();
   const int n = static_cast<int>(c.size());
-  if (!dynamics_) {
+  const bool nonlinear = dynamics_ != nullptr;
+  if (!nonlinear) {
     center_tmp_.noalias() = a_ * c;
     if (b_.cols() > 0) center_tmp_.noalias() += b_ * u;
-    c = center_tmp_;
-    jp_.noalias() = a_ * p;
-    core_.noalias() = jp_ * a_.transpose();
-    if (criterion_ == SetCriterion::kMinTrace) {
-      MinTraceSum(nullptr, p);
-      return PredictedHealth(set);
+  } else {
+    // Everything at the prior (c, P) first, then overwrite the set.
+    BoxHullHalfWidths(p, delta_);
+    LinearizationRemainder(*dynamics_, c, delta_, u, hessian_, remainder_);
+    if (!remainder_.allFinite()) {
+      // No finite bound on the linearisation error: a set that contains nothing (documented),
+      // never a finite set that could pass for a bound.
+      p.setConstant(std::numeric_limits<double>::infinity());
+      return StepStatus::kDegenerate;
     }
+    dynamics_->Jacobian(c, u, jac_);
+    dynamics_->Evaluate(c, u, center_tmp_);
+  }
+  c = center_tmp_;
+  // J = A on the linear path: one product code for both (the linear path is the common case and
+  // must stay as fast as a plain A P A^T).
+  const Mat& j = nonlinear ? jac_ : a_;
+  jp_.noalias() = j * p;
+  core_.noalias() = jp_ * j.transpose();
+  if (criterion_ == SetCriterion::kMinTrace) {
+    // Two instantiations, so the linear fast path carries no remainder code.
+    if (nonlinear) {
+      FusedMinTraceSum<true>(core_, process_box_, process_widths_, process_shape_, remainder_, p);
+    } else {
+      FusedMinTraceSum<false>(core_, process_box_, process_widths_, process_shape_, remainder_, p);
+    }
+  } else {
     builder_.Clear();
     builder_.AddShape(core_);
+    if (nonlinear) {
+      for (int i = 0; i < n; ++i) builder_.AddAxisSegment(i, remainder_(i));
+    }
     if (process_box_) {
       // A box is the sum of its axis segments, never a ball (SEED-NOTES item 1).
       for (int i = 0; i < n; ++i) builder_.AddAxisSegment(i, process_widths_(i));
@@ -71,66 +125,8 @@ StepStatus SetPredictor::Predict(Ellipsoid& set, const VecRef& u) {
       builder_.AddShape(process_shape_);
     }
     builder_.Finish(criterion_, p);
-    return PredictedHealth(set);
   }
-
-  // Nonlinear f: everything at the prior (c, P) first, then overwrite the set.
-  BoxHullHalfWidths(p, delta_);
-  LinearizationRemainder(*dynamics_, c, delta_, u, hessian_, remainder_);
-  if (!remainder_.allFinite()) {
-    // No finite bound on the linearisation error: a set that contains nothing (documented),
-    // never a finite set that could pass for a bound.
-    p.setConstant(std::numeric_limits<double>::infinity());
-    return StepStatus::kDegenerate;
-  }
-  dynamics_->Jacobian(c, u, jac_);
-  dynamics_->Evaluate(c, u, center_tmp_);
-  c = center_tmp_;
-  jp_.noalias() = jac_ * p;
-  core_.noalias() = jp_ * jac_.transpose();
-  if (criterion_ == SetCriterion::kMinTrace) {
-    MinTraceSum(&remainder_, p);
-    return PredictedHealth(set);
-  }
-  builder_.Clear();
-  builder_.AddShape(core_);
-  for (int i = 0; i < n; ++i) builder_.AddAxisSegment(i, remainder_(i));
-  if (process_box_) {
-    for (int i = 0; i < n; ++i) builder_.AddAxisSegment(i, process_widths_(i));
-  } else {
-    builder_.AddShape(process_shape_);
-  }
-  builder_.Finish(criterion_, p);
   return PredictedHealth(set);
-}
-
-// The minimum-trace bound of core (+) W (+) extra axis segments, the closed form that
-// MinkowskiSumBuilder::Finish computes for these terms (SEED-NOTES item 1), fused into one
-// symmetric pass for the common case: P = s (core / s_0 + sum_i W_i / s_i), s_i = sqrt(tr W_i),
-// s = sum_i s_i, with a box as its n axis segments (s_i = q_i, W_i / s_i = q_i e_i e_i^T) or Q as
-// one term. Terms of zero trace are skipped (their weight is zero and they add nothing).
-void SetPredictor::MinTraceSum(const Vec* extra_axes, Mat& p) const {
-  const int n = static_cast<int>(p.rows());
-  const double s0 = std::sqrt(std::max(0.0, core_.trace()));
-  const double s_noise =
-      process_box_ ? process_widths_.sum() : std::sqrt(std::max(0.0, process_shape_.trace()));
-  const double s_extra = extra_axes ? extra_axes->sum() : 0.0;
-  const double total = s0 + s_noise + s_extra;
-  const double w0 = s0 > 0 ? total / s0 : 0.0;
-  const double w1 = s_noise > 0 ? (process_box_ ? total : total / s_noise) : 0.0;
-  for (int j = 0; j < n; ++j) {
-    for (int i = j; i < n; ++i) {
-      double value = w0 * 0.5 * (core_(i, j) + core_(j, i));
-      if (!process_box_) value += w1 * process_shape_(i, j);
-      p(i, j) = value;
-      p(j, i) = value;
-    }
-    if (process_box_) p(j, j) += w1 * process_widths_(j);
-  }
-  // Each remainder axis segment rho_j e_j has sqrt(trace) rho_j and adds total * rho_j to P_jj.
-  if (extra_axes && s_extra > 0) {
-    for (int j = 0; j < n; ++j) p(j, j) += total * (*extra_axes)(j);
-  }
 }
 
 ObservationLinearizer::ObservationLinearizer(const SystemModel& model)

@@ -25,8 +25,8 @@ constexpr double kMinGainScale = 1e-3;
 // Initial step and half-width of the bounds, relative to the gain scale.
 constexpr double kInitialStep = 0.1;
 constexpr double kBoundSpan = 10.0;
-// Stop on relative changes of the objective (log mean trace) below this: 1e-12 in the log is a
-// relative 1e-12 in the mean trace, below what a different gain can make visible.
+// Stop when the objective (the log of the mean trace) changes by less than this: an absolute
+// 1e-12 in the log is a relative 1e-12 in the mean trace, below what a better gain could show.
 constexpr double kFtolAbs = 1e-12;
 
 void CheckTrajectories(const SystemModel& model, const std::vector<Trajectory>& trajectories) {

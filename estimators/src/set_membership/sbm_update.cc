@@ -20,9 +20,10 @@ constexpr int kBrentBits = 30;
 constexpr std::uintmax_t kBrentIterations = 100;
 
 // Cyclic Jacobi on a small symmetric matrix: stops when the off-diagonal mass is below
-// (kJacobiTol)^2 of the diagonal's (the eigenvalues are then accurate to ~kJacobiTol |A|; the
-// search only needs them to pick eta, since the gain is recomputed directly). Converges
-// quadratically: 3-6 sweeps for p <= 32.
+// (kJacobiTol)^2 of the diagonal's, i.e. off-diagonal entries ~1e-12 |A|. The eigenvectors then
+// carry errors ~1e-12 / gap, which move the gain off its optimum by as much and the trace by the
+// square of that (the trace is stationary there); the soundness does not depend on them at all.
+// Converges quadratically: 3-7 sweeps for p <= 32.
 constexpr double kJacobiTol = 1e-12;
 constexpr int kJacobiMaxSweeps = 50;
 // Directions of the whitened S with mu_i <= kUnseenDirection mu_max are invisible to P (their
@@ -122,7 +123,7 @@ SbmUpdate::SbmUpdate(int n, int p)
       g_(n),
       delta_(n),
       new_center_(n) {
-  if (n < 1 || p < 0) {
+  if (n < 1 || p < 1) {
     throw std::invalid_argument(fmt::format("SbmUpdate: bad dimensions n = {}, p = {}", n, p));
   }
 }

@@ -137,6 +137,11 @@ void SdpProblem::AddLmiBlock(int block, int var, int row0, int col0, const MatRe
   if (row0 == col0 && m.rows() != m.cols()) {
     throw std::invalid_argument("SdpProblem::AddLmiBlock: a diagonal block must be square");
   }
+  const bool disjoint = row0 + m.rows() <= col0 || col0 + m.cols() <= row0;
+  if (row0 != col0 && !disjoint) {
+    throw std::invalid_argument(
+        "SdpProblem::AddLmiBlock: an off-diagonal block must not overlap the diagonal");
+  }
   for (Eigen::Index c = 0; c < m.cols(); ++c) {
     for (Eigen::Index r = 0; r < m.rows(); ++r) {
       const int i = row0 + static_cast<int>(r);

@@ -36,8 +36,8 @@ class SdpProblem {
   void AddLmiEntry(int block, int var, int i, int j, double value);
   // Adds the symmetric part (m + m^T) / 2 of `m`, placed at rows/columns [row0, row0 + rows) x
   // [col0, col0 + cols) and mirrored, i.e. a rectangular off-diagonal block m contributes m at
-  // (row0, col0) and m^T at (col0, row0). For a diagonal placement (row0 == col0) m must be
-  // square and is symmetrised. Zero entries are skipped.
+  // (row0, col0) and m^T at (col0, row0); it must not overlap the diagonal. For a diagonal
+  // placement (row0 == col0) m must be square and is symmetrised. Zero entries are skipped.
   void AddLmiBlock(int block, int var, int row0, int col0, const MatRef& m);
   // Adds `value` to the coefficient of `var` (kConstant: g) in scalar row `row`.
   void AddScalarEntry(int row, int var, double value);

@@ -92,40 +92,32 @@ class SmEllipsoid final : public Estimator {
   StepStatus DoUpdate(const VecRef& y) override {
     Vec& c = belief_.set.mutable_center();
     Mat& p = belief_.set.mutable_shape();
-    // The linearisation (identity for a linear h) is taken once, at the predicted set: the truth
-    // lies in its box hull, where the remainder bound holds, whatever the strips do afterwards.
-    if (!linearizer_.Linearize(belief_.set, y)) return StepStatus::kDegenerate;
-    const Vec& y_lin = linearizer_.linear_observation();
-    const Vec& remainder = linearizer_.remainder();
+    // A nonlinear h is linearised once, at the predicted set: the truth lies in its box hull,
+    // where the remainder bound holds, whatever the strips do afterwards. For a linear h the
+    // linearizer holds H = C (and H^T) and y is used as it is.
+    const bool linear_h = linearizer_.is_linear();
+    if (!linear_h && !linearizer_.Linearize(belief_.set, y)) return StepStatus::kDegenerate;
     IntersectionStatus outcome = IntersectionStatus::kUnchanged;
     if (strips_) {
       // Rows are applied one after the other: keep the predicted set for the recovery. (The
       // ellipsoidal update leaves (c, P) untouched itself when it reports empty.)
       saved_center_ = c;
       saved_shape_ = p;
-      const Mat& h_t = linearizer_.jacobian_transpose();
-      for (int i = 0; i < obs_dim(); ++i) {
-        // |h_i(x) - y_i| <= r_i and |h_i(x) - (H x)_i - (y_lin - y)_i| <= rho_i give the exact
-        // strip |(H x)_i - y_lin_i| <= r_i + rho_i (rho = 0 for a linear h).
-        outcome = strip_
-                      .Intersect(c, p, h_t.col(i), y_lin(i), obs_widths_(i) + remainder(i),
-                                 options_.criterion)
-                      .status;
-        if (outcome == IntersectionStatus::kEmpty || outcome == IntersectionStatus::kNonFinite) {
-          break;
-        }
-      }
+      outcome =
+          linear_h ? ApplyStrips<false>(y) : ApplyStrips<true>(linearizer_.linear_observation());
+    } else if (linear_h) {
+      outcome =
+          ellipsoidal_.Intersect(c, p, linearizer_.jacobian(), y, obs_shape_, options_.criterion)
+              .status;
     } else {
-      const Mat* r = &obs_shape_;
-      if (r_builder_) {
-        // v + r lies in E(0, R) (+) box(rho): its min-trace outer bound is the effective R.
-        r_builder_->Clear();
-        r_builder_->AddShape(obs_shape_);
-        for (int i = 0; i < obs_dim(); ++i) r_builder_->AddAxisSegment(i, remainder(i));
-        r_builder_->Finish(SetCriterion::kMinTrace, effective_r_);
-        r = &effective_r_;
-      }
-      outcome = ellipsoidal_.Intersect(c, p, linearizer_.jacobian(), y_lin, *r, options_.criterion)
+      // v + r lies in E(0, R) (+) box(rho): its min-trace outer bound is the effective R.
+      r_builder_->Clear();
+      r_builder_->AddShape(obs_shape_);
+      for (int i = 0; i < obs_dim(); ++i) r_builder_->AddAxisSegment(i, linearizer_.remainder()(i));
+      r_builder_->Finish(SetCriterion::kMinTrace, effective_r_);
+      outcome = ellipsoidal_
+                    .Intersect(c, p, linearizer_.jacobian(), linearizer_.linear_observation(),
+                               effective_r_, options_.criterion)
                     .status;
     }
     if (outcome == IntersectionStatus::kEmpty || outcome == IntersectionStatus::kNonFinite) {
@@ -139,6 +131,24 @@ class SmEllipsoid final : public Estimator {
                                                    : StepStatus::kDegenerate;
     }
     return Health();
+  }
+
+  // The strips |(H x)_i - y_i| <= r_i (+ rho_i with kWithRemainder), one row after the other; the
+  // status of the last row applied. With the remainder: |h_i(x) - y_i| <= r_i and
+  // |h_i(x) - (H x)_i - (y_lin - y)_i| <= rho_i give exactly |(H x)_i - y_lin_i| <= r_i + rho_i.
+  template <bool kWithRemainder>
+  IntersectionStatus ApplyStrips(const VecRef& y) {
+    Vec& c = belief_.set.mutable_center();
+    Mat& p = belief_.set.mutable_shape();
+    const Mat& h_t = linearizer_.jacobian_transpose();
+    IntersectionStatus outcome = IntersectionStatus::kUnchanged;
+    for (int i = 0; i < obs_dim(); ++i) {
+      const double half_width =
+          kWithRemainder ? obs_widths_(i) + linearizer_.remainder()(i) : obs_widths_(i);
+      outcome = strip_.Intersect(c, p, h_t.col(i), y(i), half_width, options_.criterion).status;
+      if (outcome == IntersectionStatus::kEmpty || outcome == IntersectionStatus::kNonFinite) break;
+    }
+    return outcome;
   }
 
   // kDegenerate when the set collapsed to a point (tr P = 0: every direction lost) or the numbers
@@ -157,7 +167,7 @@ class SmEllipsoid final : public Estimator {
   bool strips_ = true;
   Vec obs_widths_;
   Mat obs_shape_;
-  std::optional<MinkowskiSumBuilder> r_builder_;  // nonlinear h with ellipsoidal noise only
+  std::optional<MinkowskiSumBuilder> r_builder_;  // set for a nonlinear h with ellipsoidal noise
   Mat effective_r_;
   StripIntersector strip_;
   EllipsoidalIntersector ellipsoidal_;

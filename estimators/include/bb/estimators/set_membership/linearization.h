@@ -38,10 +38,6 @@ class SetPredictor {
   const Vec& remainder() const { return remainder_; }
 
  private:
-  // P = (sum_i sqrt(tr P_i)) (sum_i P_i / sqrt(tr P_i)) over the terms core_ (+) W (+) the axis
-  // segments of `extra_axes` (null: none), written into p.
-  void MinTraceSum(const Vec* extra_axes, Mat& p) const;
-
   SetCriterion criterion_;
   Mat a_;
   Mat b_;

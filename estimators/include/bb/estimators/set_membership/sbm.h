@@ -70,6 +70,7 @@ class SbmUpdate {
   // to ~200 in the worst case and adds a relative ~1e-13 n to tr P+ (see Apply for the terms).
   static constexpr double kShapeRoundoff = 1e-13;
 
+  // Throws std::invalid_argument unless n >= 1 and p >= 1.
   SbmUpdate(int n, int p);
 
   int state_dim() const { return n_; }

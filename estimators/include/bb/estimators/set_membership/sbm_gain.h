@@ -87,8 +87,9 @@ struct GainFitResult {
 // after the update at each t, initial set = model.initial_set()). Derivative-free: NLopt
 // LN_BOBYQA over the n p entries (LN_SBPLX when n p = 1), started from the better of two averages
 // of the per-step optimal gains (over all steps, over the second half of each trajectory), with
-// an initial step of 10 % of the largest start entry (at least 1e-3) and bounds of +-(10 times
-// that entry + 1) around the start. The log of the mean trace is minimised (same minimiser,
+// an initial step of 0.1 s and bounds of +-10 s around the start, s = max(max_ij |K0_ij|, 1e-3).
+// It stops at the budget, at a relative change of options.xtol_rel in the gain or at an absolute
+// change of 1e-12 in the objective. The log of the mean trace is minimised (same minimiser,
 // better scaled when a bad gain makes the sets grow geometrically); a gain whose run overflows
 // scores worse than every finite one. The result is the best gain evaluated, so
 // objective <= initial_objective. Deterministic. Throws std::invalid_argument for no

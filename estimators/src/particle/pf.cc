@@ -1,0 +1,257 @@
+// pf: the bootstrap particle filter (see pf.h and docs/estimators/pf.md).
+#include "bb/estimators/particle/pf.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+#include "bb/core/error.h"
+
+namespace bb {
+namespace {
+
+std::uint64_t StreamId() {
+  static const std::uint64_t id = StableHash("pf");
+  return id;
+}
+
+double Chi2Quantile(int n, double p) {
+  return boost::math::quantile(boost::math::chi_squared(n), p);
+}
+
+}  // namespace
+
+std::string_view ToString(PfLikelihood likelihood) {
+  return likelihood == PfLikelihood::kBounded ? "bounded" : "gaussian";
+}
+
+std::string_view ToString(PfBelief belief) {
+  return belief == PfBelief::kCovariance ? "covariance" : "mvee";
+}
+
+void PfOptions::Validate() const {
+  auto fail = [](const char* field, double value, const char* range) {
+    throw std::invalid_argument(
+        fmt::format("PfOptions: {} = {} is not in {}", field, value, range));
+  };
+  if (particles < 1) fail("particles", particles, "[1, inf)");
+  if (!(resample_threshold >= 0 && resample_threshold <= 1)) {
+    fail("resample_threshold", resample_threshold, "[0, 1]");
+  }
+  if (!(floor >= 0 && floor < 1)) fail("floor", floor, "[0, 1)");
+  if (!(roughening >= 0) || !std::isfinite(roughening)) fail("roughening", roughening, "[0, inf)");
+  if (!(confidence > 0 && confidence < 1)) fail("confidence", confidence, "(0, 1)");
+  if (!(mvee_tolerance > 0) || !std::isfinite(mvee_tolerance)) {
+    fail("mvee_tolerance", mvee_tolerance, "(0, inf)");
+  }
+}
+
+ParticleFilter::ParticleFilter(const SystemModel& model, const PfOptions& options)
+    : Estimator(model.state_dim(), model.input_dim(), model.obs_dim()),
+      options_((options.Validate(), options)),
+      kernel_(model, options.likelihood, options.floor),
+      seed_(options.seed),
+      rng_(MakeRng(options.seed, {StreamId()})),
+      count_(options.particles),
+      chi2_(Chi2Quantile(model.state_dim(), options.confidence)),
+      particles_(model.state_dim(), options.particles),
+      next_(model.state_dim(), options.particles),
+      weights_(options.particles),
+      log_likelihoods_(options.particles),
+      indices_(static_cast<std::size_t>(options.particles)),
+      mean_(model.state_dim()),
+      centered_(model.state_dim(), options.particles),
+      scaled_(model.state_dim(), options.particles),
+      covariance_(model.state_dim(), model.state_dim()),
+      mvee_(model.state_dim(), options.belief == PfBelief::kMvee ? options.particles : 1) {
+  belief_.set = Ellipsoid(state_dim());
+  belief_.guarantee = Guarantee::kConfidence;
+  belief_.level = options.belief == PfBelief::kMvee ? MveeLevel() : options.confidence;
+  Reset(model.initial_set());
+}
+
+double ParticleFilter::MveeLevel() const {
+  const double n = state_dim();
+  return std::max(0.0, 1 - n * (n + 3) / (2 * (count_ + 1.0)));
+}
+
+void ParticleFilter::DoSetSeed(std::uint64_t seed) {
+  seed_ = seed;
+  rng_ = MakeRng(seed_, {StreamId()});
+}
+
+void ParticleFilter::DoReset(const Ellipsoid& initial_set) {
+  rng_ = MakeRng(seed_, {StreamId()});
+  // Uniform in E(c, P0): c + F z, z uniform in the unit ball of R^k, F F^T = P0 on its range
+  // (the flat ellipsoid when P0 is singular). Reset may allocate; the steps do not.
+  Eigen::SelfAdjointEigenSolver<Mat> eig(initial_set.shape());
+  const Vec& l = eig.eigenvalues();
+  const double l_max = l.size() > 0 ? std::max(0.0, l.maxCoeff()) : 0.0;
+  std::vector<int> range;
+  for (Eigen::Index i = 0; i < l.size(); ++i) {
+    if (l(i) > kRankTol * l_max && l(i) > 0) range.push_back(static_cast<int>(i));
+  }
+  const int k = static_cast<int>(range.size());
+  Mat factor(state_dim(), k);
+  for (int j = 0; j < k; ++j) {
+    factor.col(j) = eig.eigenvectors().col(range[static_cast<std::size_t>(j)]) *
+                    std::sqrt(l(range[static_cast<std::size_t>(j)]));
+  }
+  Vec z(k);
+  for (int i = 0; i < count_; ++i) {
+    particles_.col(i) = initial_set.center();
+    if (k == 0) continue;
+    double norm_sq = 0;
+    do {
+      for (int j = 0; j < k; ++j) z(j) = StandardNormal(rng_);
+      norm_sq = z.squaredNorm();
+    } while (norm_sq < 1e-300);
+    z *= std::pow(Uniform(rng_, 0.0, 1.0), 1.0 / k) / std::sqrt(norm_sq);
+    particles_.col(i).noalias() += factor * z;
+  }
+  weights_.setConstant(1.0 / count_);
+  ess_ = count_;
+  resampled_ = false;
+  Publish();
+}
+
+StepStatus ParticleFilter::DoPredict(const VecRef& u) {
+  for (int i = 0; i < count_; ++i) kernel_.Propagate(particles_.col(i), u, rng_, next_.col(i));
+  particles_.swap(next_);
+  return Publish();
+}
+
+StepStatus ParticleFilter::DoUpdate(const VecRef& y) {
+  resampled_ = false;
+  const bool bounded = options_.likelihood == PfLikelihood::kBounded;
+  double l_max = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < count_; ++i) {
+    const double l = kernel_.LogLikelihood(particles_.col(i), y);
+    log_likelihoods_(i) = l;
+    if (weights_(i) > 0 && l > l_max) l_max = l;
+  }
+  if (!(l_max > -std::numeric_limits<double>::infinity())) {
+    // Every weighted particle has likelihood zero: no reweighting is possible, keep the weights.
+    ess_ = 1 / weights_.squaredNorm();
+    return StepStatus::kDegenerate;
+  }
+  // Under `bounded` a consistent particle has log-likelihood exactly 0, the maximum possible.
+  const StepStatus status =
+      bounded && l_max < 0 ? StepStatus::kInconsistent : StepStatus::kOk;
+  // w_i <- w_i exp(l_i - l_max): the largest factor is 1, so the sum cannot underflow to zero.
+  double total = 0;
+  for (int i = 0; i < count_; ++i) {
+    const double l = log_likelihoods_(i);
+    const double w = l == l_max ? weights_(i) : weights_(i) * std::exp(l - l_max);
+    weights_(i) = w;
+    total += w;
+  }
+  weights_ /= total;
+  ess_ = 1 / weights_.squaredNorm();
+  if (ess_ < options_.resample_threshold * count_) Resample();
+  return Worst(status, Publish());
+}
+
+void ParticleFilter::Resample() {
+  SystematicResample(std::span<const double>(weights_.data(), static_cast<std::size_t>(count_)),
+                     Uniform(rng_, 0.0, 1.0), indices_);
+  for (int k = 0; k < count_; ++k) {
+    next_.col(k) = particles_.col(indices_[static_cast<std::size_t>(k)]);
+  }
+  particles_.swap(next_);
+  weights_.setConstant(1.0 / count_);
+  resampled_ = true;
+  if (options_.roughening > 0) Roughen();
+}
+
+void ParticleFilter::Roughen() {
+  // Gordon, Salmond and Smith (1993), section 4: add N(0, sigma_j^2) to coordinate j of every
+  // particle, sigma_j = K E_j N^(-1/n), E_j the range of coordinate j over the particles. It
+  // counters sample impoverishment (many copies of a few particles after resampling).
+  const double scale =
+      options_.roughening * std::pow(static_cast<double>(count_), -1.0 / state_dim());
+  for (int j = 0; j < state_dim(); ++j) {
+    const double range = particles_.row(j).maxCoeff() - particles_.row(j).minCoeff();
+    const double sigma = scale * range;
+    if (!(sigma > 0)) continue;
+    for (int i = 0; i < count_; ++i) particles_(j, i) += sigma * StandardNormal(rng_);
+  }
+}
+
+StepStatus ParticleFilter::Publish() {
+  if (!particles_.allFinite()) return StepStatus::kDegenerate;  // keep the last belief
+  if (options_.belief == PfBelief::kMvee) {
+    mvee_report_ = mvee_.Compute(particles_, {.tolerance = options_.mvee_tolerance}, &belief_.set);
+    return StepStatus::kOk;
+  }
+  // Weighted mean and covariance (weights normalised): Sigma = sum_i w_i d_i d_i^T with
+  // d_i = x_i - mean, computed from the centred particles (no cancellation for large offsets).
+  mean_.noalias() = particles_ * weights_;
+  centered_ = particles_.colwise() - mean_;
+  scaled_.noalias() = centered_ * weights_.asDiagonal();
+  covariance_.noalias() = scaled_ * centered_.transpose();
+  Symmetrize(covariance_);
+  belief_.set.mutable_center() = mean_;
+  belief_.set.mutable_shape() = chi2_ * covariance_;
+  return StepStatus::kOk;
+}
+
+void RegisterParticleFilter(Registry& registry) {
+  EstimatorInfo info;
+  info.name = "pf";
+  info.description =
+      "bootstrap particle filter, noise uniform in its bounds, systematic resampling; belief = "
+      "weighted-covariance chi-square ellipsoid or the particles' minimum-volume ellipsoid";
+  info.guarantee = Guarantee::kConfidence;
+  info.accepts_nonlinear = true;
+  // 2^53 - 1: the largest seed that the parameter ranges (doubles) represent exactly.
+  constexpr long long kMaxSeed = (1LL << 53) - 1;
+  info.params = {
+      ParamSpec::Int("particles", 1000, 1, 10000000, "number of particles N"),
+      ParamSpec::Double("resample_threshold", 0.5, 0.0, 1.0,
+                        "systematic resampling when the effective sample size < threshold N"),
+      ParamSpec::Choice("likelihood", "bounded", {"bounded", "gaussian"},
+                        "observation likelihood: uniform on the bound (with a floor) or the "
+                        "moment-matched Gaussian"),
+      ParamSpec::Double("floor", kPfDefaultFloor, 0.0, 0.5,
+                        "bounded likelihood outside the bound, relative (times a Gaussian tail "
+                        "in the gauge)"),
+      ParamSpec::Double("roughening", 0.0, 0.0, 10.0,
+                        "Gordon et al. jitter K after resampling (sigma = K range N^(-1/n)); 0 "
+                        "= off"),
+      ParamSpec::Choice("belief", "covariance", {"covariance", "mvee"},
+                        "belief set: weighted-covariance chi-square ellipsoid, or the "
+                        "minimum-volume ellipsoid enclosing the particles"),
+      ParamSpec::Double("confidence", 0.99, 0.5, 0.999999,
+                        "covariance belief: chi-square ellipsoid at this level"),
+      ParamSpec::Double("mvee_tolerance", 1e-3, 1e-12, 1.0,
+                        "mvee belief: volume within (1 + tol)^(n/2) of the particles' MVEE"),
+      ParamSpec::Int("seed", 0, 0, kMaxSeed,
+                     "random stream seed (the runner overrides it per trial with SetSeed)"),
+  };
+  info.factory = [](const SystemModel& model,
+                    const ParamValues& params) -> std::unique_ptr<Estimator> {
+    PfOptions options;
+    options.particles = static_cast<int>(params.GetInt("particles"));
+    options.resample_threshold = params.GetDouble("resample_threshold");
+    options.likelihood = params.GetString("likelihood") == "bounded" ? PfLikelihood::kBounded
+                                                                     : PfLikelihood::kGaussian;
+    options.floor = params.GetDouble("floor");
+    options.roughening = params.GetDouble("roughening");
+    options.belief =
+        params.GetString("belief") == "mvee" ? PfBelief::kMvee : PfBelief::kCovariance;
+    options.confidence = params.GetDouble("confidence");
+    options.mvee_tolerance = params.GetDouble("mvee_tolerance");
+    options.seed = static_cast<std::uint64_t>(params.GetInt("seed"));
+    return std::make_unique<ParticleFilter>(model, options);
+  };
+  registry.Add(std::move(info));
+}
+
+}  // namespace bb
