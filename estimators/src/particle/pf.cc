@@ -216,9 +216,9 @@ void RegisterParticleFilter(Registry& registry) {
       ParamSpec::Int("particles", 1000, 1, 10000000, "number of particles N"),
       ParamSpec::Double("resample_threshold", 0.5, 0.0, 1.0,
                         "systematic resampling when the effective sample size < threshold N"),
-      ParamSpec::Choice("likelihood", "bounded", {"bounded", "gaussian"},
-                        "observation likelihood: uniform on the bound (with a floor) or the "
-                        "moment-matched Gaussian"),
+      ParamSpec::Choice("likelihood", "gaussian", {"gaussian", "bounded"},
+                        "observation likelihood: the moment-matched Gaussian, or uniform on the "
+                        "bound (with a floor; flags inconsistent data)"),
       ParamSpec::Double("floor", kPfDefaultFloor, 0.0, 0.5,
                         "bounded likelihood outside the bound, relative (times a Gaussian tail "
                         "in the gauge)"),

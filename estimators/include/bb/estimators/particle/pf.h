@@ -44,7 +44,9 @@ inline constexpr double kPfDefaultFloor = 1e-6;
 struct PfOptions {
   int particles = 1000;              // N >= 1
   double resample_threshold = 0.5;   // resample when ESS < threshold N; in [0, 1]
-  PfLikelihood likelihood = PfLikelihood::kBounded;
+  // The default is gaussian: see docs/estimators/pf.md for the measured containment rates that
+  // decided it (the bounded likelihood loses most particles at its sharp edges).
+  PfLikelihood likelihood = PfLikelihood::kGaussian;
   double floor = kPfDefaultFloor;    // bounded likelihood floor; in [0, 1)
   double roughening = 0;             // Gordon et al.'s K (jitter after resampling); >= 0, 0 = off
   PfBelief belief = PfBelief::kCovariance;
