@@ -22,3 +22,4 @@ bb_add_test(estimators_ukf_test SOURCES ukf_test.cc DEPS bb::estimators bb::envs
 bb_add_test(estimators_sbm_update_test SOURCES sbm_update_test.cc DEPS bb::estimators bb_test_alloc)
 bb_add_test(estimators_sbm_test SOURCES sbm_test.cc DEPS bb::estimators bb::envs bb_test_alloc)
 bb_add_test(estimators_sbm_gain_test SOURCES sbm_gain_test.cc DEPS bb::estimators bb::envs)
+bb_add_test(estimators_pf_test SOURCES pf_test.cc DEPS bb::estimators bb::envs bb_test_alloc)

@@ -133,9 +133,9 @@ TEST(GainFile, ErrorsNameTheFileAndField) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"", "g.yaml: empty gain file"},
       {"[1, 2]", "g.yaml: expected a mapping"},
-      {"format: [", "g.yaml:"},
+      {"format: [\n", "g.yaml:2:1: YAML does not parse"},
       {std::string(kGood) + "extra: 1\n", "g.yaml: extra: unknown key"},
-      {std::string(kGood) + "eta: 0.2\n", "g.yaml:"},  // duplicate key (or parse error)
+      {std::string(kGood) + "eta: 0.2\n", "g.yaml: eta: duplicate key"},
       {Replace(kGood, "format: beliefbench-sbm-gain\n", ""), "g.yaml: format: missing"},
       {Replace(kGood, "beliefbench-sbm-gain", "other"), "g.yaml: format: 'other' is not"},
       {Replace(kGood, "version: 1", "version: 2"), "g.yaml: version: 2 is not supported"},
