@@ -25,8 +25,9 @@ namespace {
 // centre's natural scale is the larger of its magnitude and the belief's size) and shape error /
 // |P_kf|_max. The filters do the same O(n^3) algebra in different orders (Joseph vs short-form
 // update; A Sigma A^T vs A L (A L)^T with L L^T = (n + lambda) Sigma; Pxy S^-1 vs an explicit
-// S^-1 C Sigma); measured worst ~1e-13 over 60 steps of these stable models (see the report in
-// the test output), so 1e-9 is loose yet catches any algebraic difference (which shows at >= 1e-3).
+// S^-1 C Sigma); measured worst 1.7e-12 over 60 steps of these stable models (printed by the
+// test), so 1e-9 leaves a 500x margin for round-off yet is far below what an algebraic difference
+// (a wrong weight, a missing noise term) changes: the size of that term relative to Sigma.
 constexpr double kAgreementTol = 1e-9;
 
 struct Candidate {

@@ -235,7 +235,11 @@ TEST(ParticleKernelTest, LikelihoodsMatchTheirDefinitions) {
         EXPECT_NEAR(lb, std::log(1e-3) - 0.5 * (g * g - 1), 1e-9 * std::abs(lb));
       }
       const double lg = gaussian.LogLikelihood(x, y);
-      EXPECT_NEAR(lg, -0.5 * v.dot(rc_inv * v), 1e-9 * (1 + std::abs(lg)));
+      // Fixed-size arithmetic (GCC 12 warns falsely on dynamic 2-vectors here).
+      const Eigen::Vector2d v2 = v;
+      const Eigen::Matrix2d r2 = rc_inv;
+      const double expected = -0.5 * v2.dot(r2 * v2);
+      EXPECT_NEAR(lg, expected, 1e-9 * (1 + std::abs(lg)));
     }
   }
 }
@@ -324,38 +328,45 @@ TEST(ParticleFilterTest, RegistryParametersReachTheFilter) {
 // mean converges to the Kalman mean; its Monte Carlo error has variance ~ V / N.
 //
 // Statistic: D_N = mean over K trials of |pf mean - kf mean|^2 at N = 100, 1000, 10000 (one
-// particle stream per N and trial, the same trajectories). If D_N = V / N up to chi-square
-// fluctuations with at least K degrees of freedom, D_N / D_10N = 10 F with F ~ F(K, K); the test
-// requires each ratio inside 10 [F_0.005(K, K), F_0.995(K, K)] (each side has probability <= 1 %
-// under the hypothesis; with K = 100: [5.9, 16.8]). A filter whose mean were biased (a wrong
-// likelihood, a biased resampler) would have D_N level off at the squared bias and fail the second
-// ratio; a sampler with an error that does not shrink like 1/N fails either.
+// particle stream per N and trial, the same trajectories). Hypothesis: D_N = V / N up to
+// chi-square fluctuations, with the Satterthwaite effective degrees of freedom nu_N = 2 K D_N^2 /
+// var_trials(squared error) (the trials differ in difficulty, so nu_N < K). Then D_N / D_10N is
+// 10 F with F ~ F(nu_N, nu_10N), and the test requires each of the two ratios inside
+// 10 [F_0.005, F_0.995] (a 1 % two-sided test per ratio). A biased mean (a wrong likelihood, a
+// biased resampler) makes D_N level off at the squared bias and fails the second ratio; an error
+// that shrinks like 1 / sqrt(N) (ratio 3.2) or not at all (ratio 1) fails both.
+//
+// Trials whose observation is extreme (|y_i - prior mean_i| > 1.5 q_i) are redrawn: conditioning
+// on y leaves E[x | y] equal to the Kalman mean, and it keeps at least ~10 % of the prior's mass
+// consistent with y, so even 100 particles always keep a consistent one (the bounded likelihood
+// with floor 0 would otherwise leave no weight at all, about once in 10^4 trials).
 
-struct ConvergenceCase {
-  Mat errors;  // K x 3: squared error per trial at N = 100, 1000, 10000
-};
-
-double FQuantile(double dof, double p) {
-  return boost::math::quantile(boost::math::fisher_f(dof, dof), p);
+double FQuantile(double dof1, double dof2, double p) {
+  return boost::math::quantile(boost::math::fisher_f(dof1, dof2), p);
 }
 
+// errors: K x 3, the squared error per trial at N = 100, 1000, 10000.
 void ExpectOneOverN(const Mat& errors, const std::string& what) {
-  const int k = static_cast<int>(errors.rows());
-  const Eigen::RowVector3d d = errors.colwise().mean();
-  const double lo = 10 * FQuantile(k, 0.005);
-  const double hi = 10 * FQuantile(k, 0.995);
-  const double r1 = d(0) / d(1);
-  const double r2 = d(1) / d(2);
-  ::testing::Test::RecordProperty(what + "_D100", std::to_string(d(0)));
-  ::testing::Test::RecordProperty(what + "_D1000", std::to_string(d(1)));
-  ::testing::Test::RecordProperty(what + "_D10000", std::to_string(d(2)));
-  std::printf("[ pf ] %s: D_100 = %.4g, D_1000 = %.4g, D_10000 = %.4g; ratios %.2f, %.2f "
-              "(band [%.2f, %.2f])\n",
-              what.c_str(), d(0), d(1), d(2), r1, r2, lo, hi);
-  EXPECT_GT(r1, lo) << what;
-  EXPECT_LT(r1, hi) << what;
-  EXPECT_GT(r2, lo) << what;
-  EXPECT_LT(r2, hi) << what;
+  const double k = static_cast<double>(errors.rows());
+  Eigen::RowVector3d d = errors.colwise().mean();
+  Eigen::RowVector3d dof;
+  for (int j = 0; j < 3; ++j) {
+    // Satterthwaite: D_N is a mean of K heterogeneous squared errors; matching its first two
+    // moments to a scaled chi-square gives dof = 2 K D^2 / var(s).
+    const double var = (errors.col(j).array() - d(j)).square().sum() / (k - 1);
+    dof(j) = 2 * k * d(j) * d(j) / var;
+  }
+  for (int j = 0; j < 2; ++j) {
+    const double ratio = d(j) / d(j + 1);
+    const double lo = 10 * FQuantile(dof(j), dof(j + 1), 0.005);
+    const double hi = 10 * FQuantile(dof(j), dof(j + 1), 0.995);
+    const std::string pair = j == 0 ? "D100/D1000" : "D1000/D10000";
+    ::testing::Test::RecordProperty(what + "_" + pair, std::to_string(ratio));
+    std::printf("[ pf ] %s: %s = %.4g / %.4g = %.2f (dof %.0f, %.0f; band [%.2f, %.2f])\n",
+                what.c_str(), pair.c_str(), d(j), d(j + 1), ratio, dof(j), dof(j + 1), lo, hi);
+    EXPECT_GT(ratio, lo) << what << " " << pair;
+    EXPECT_LT(ratio, hi) << what << " " << pair;
+  }
 }
 
 TEST(ParticleFilterConvergenceTest, MeanApproachesTheKalmanMeanLikeOneOverN) {
@@ -374,7 +385,8 @@ TEST(ParticleFilterConvergenceTest, MeanApproachesTheKalmanMeanLikeOneOverN) {
   auto kf = BuiltinRegistry().Create("kf", m);
   std::vector<std::unique_ptr<ParticleFilter>> pfs;
   for (int n : counts) {
-    pfs.push_back(MakePf(m, {.particles = n, .likelihood = PfLikelihood::kBounded, .floor = 0}));
+    pfs.push_back(MakePf(
+        m, {.particles = n, .likelihood = PfLikelihood::kBounded, .floor = 0, .roughening = 0}));
   }
   Rng truth_rng = MakeRng(6, {});
   Mat errors(kTrials, 3);
@@ -388,6 +400,12 @@ TEST(ParticleFilterConvergenceTest, MeanApproachesTheKalmanMeanLikeOneOverN) {
     }
     Vec y = x;
     for (int i = 0; i < 2; ++i) y(i) += Uniform(truth_rng, -q(i), q(i));
+    Vec prior_mean = c;
+    for (const Vec& u : inputs) prior_mean += m.B * u;
+    if (((y - prior_mean).cwiseAbs().array() > 1.5 * q.array()).any()) {
+      --trial;  // redraw (see above)
+      continue;
+    }
     kf->Reset(m.initial_set);
     for (const Vec& u : inputs) {
       kf->UpdateMissing();
@@ -412,7 +430,9 @@ TEST(ParticleFilterConvergenceTest, MeanApproachesTheKalmanMeanLikeOneOverN) {
 
 // The same test for the gaussian likelihood, against the exact posterior mean of the filter's own
 // model by quadrature: scalar x_0 = c, three predictions with U(-q, q) noise (prior c + Irwin-Hall
-// sum of three uniforms), then y with the Gaussian likelihood N(0, r^2 / 3).
+// sum of three uniforms, standard deviation q), then y with the Gaussian likelihood N(0, r^2 / 3).
+// That posterior is not Gaussian, so its mean is not the Kalman mean: the exact mean is the
+// target here.
 double IrwinHallDensity(int k, double s) {  // density of a sum of k U(0, 1)
   if (s <= 0 || s >= k) return 0;
   double sum = 0;
@@ -461,7 +481,7 @@ TEST(ParticleFilterConvergenceTest, GaussianLikelihoodMeanApproachesTheExactPost
   constexpr int kPredictions = 3;
   const std::vector<int> counts = {100, 1000, 10000};
   std::vector<std::unique_ptr<ParticleFilter>> pfs;
-  for (int n : counts) pfs.push_back(MakePf(m, {.particles = n}));
+  for (int n : counts) pfs.push_back(MakePf(m, {.particles = n, .roughening = 0}));
   Rng truth_rng = MakeRng(7, {});
   Mat errors(kTrials, 3);
   for (int trial = 0; trial < kTrials; ++trial) {
@@ -474,6 +494,12 @@ TEST(ParticleFilterConvergenceTest, GaussianLikelihoodMeanApproachesTheExactPost
       x += inputs.back()(0) + Uniform(truth_rng, -q, q);
     }
     const double y = x + Uniform(truth_rng, -r, r);
+    // As above: redraw extreme observations (beyond 1.5 prior standard deviations), where few
+    // particles carry the weight; this evens out the trials' Monte Carlo variance.
+    if (std::abs(y - (c + shift)) > 1.5 * q) {
+      --trial;
+      continue;
+    }
     const double exact = ExactPosteriorMean(c + shift, q, kPredictions, y, r);
     for (std::size_t j = 0; j < counts.size(); ++j) {
       ParticleFilter& pf = *pfs[j];
@@ -534,8 +560,11 @@ TEST(ParticleFilterTest, MveeBeliefContainsEveryParticle) {
               << "model " << which << " N " << n << " step " << k << " predicted " << predicted;
           farthest = std::max(farthest, d);
         }
-        // The scaling is exact: some particle is on the boundary.
-        EXPECT_GT(farthest, 1 - 1e-6);
+        // The scaling is exact: some particle is on the boundary (unless resampling left a
+        // single distinct particle: then the set is that point).
+        if (pf->mvee_report().rank > 0) {
+          EXPECT_GT(farthest, 1 - 1e-6);
+        }
         ++checked;
       };
       pf->Reset(model.initial_set());

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "bb/estimators/particle/pf.h"
+#include "normals.h"
 
 namespace bb {
 namespace {
@@ -90,7 +91,7 @@ void ParticleKernel::SampleUnitBall(Rng& rng, Eigen::Ref<Vec> z) {
   const Eigen::Index k = z.size();
   double norm_sq = 0;
   do {
-    for (Eigen::Index i = 0; i < k; ++i) z(i) = StandardNormal(rng);
+    particle_internal::FillStandardNormals(rng, z.data(), k);
     norm_sq = z.squaredNorm();
   } while (norm_sq < 1e-300);
   const double radius = std::pow(Uniform(rng, 0.0, 1.0), 1.0 / static_cast<double>(k));

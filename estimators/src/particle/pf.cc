@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "bb/core/error.h"
+#include "normals.h"
 
 namespace bb {
 namespace {
@@ -109,7 +110,7 @@ void ParticleFilter::DoReset(const Ellipsoid& initial_set) {
     if (k == 0) continue;
     double norm_sq = 0;
     do {
-      for (int j = 0; j < k; ++j) z(j) = StandardNormal(rng_);
+      particle_internal::FillStandardNormals(rng_, z.data(), k);
       norm_sq = z.squaredNorm();
     } while (norm_sq < 1e-300);
     z *= std::pow(Uniform(rng_, 0.0, 1.0), 1.0 / k) / std::sqrt(norm_sq);
@@ -178,10 +179,11 @@ void ParticleFilter::Roughen() {
       options_.roughening * std::pow(static_cast<double>(count_), -1.0 / state_dim());
   for (int j = 0; j < state_dim(); ++j) {
     const double range = particles_.row(j).maxCoeff() - particles_.row(j).minCoeff();
-    const double sigma = scale * range;
-    if (!(sigma > 0)) continue;
-    for (int i = 0; i < count_; ++i) particles_(j, i) += sigma * StandardNormal(rng_);
+    mean_(j) = scale * range;  // sigma_j (mean_ is free until Publish)
   }
+  // One deviate per entry, drawn for the whole (contiguous) particle matrix at once.
+  particle_internal::FillStandardNormals(rng_, next_.data(), next_.size());
+  particles_.noalias() += mean_.asDiagonal() * next_;
 }
 
 StepStatus ParticleFilter::Publish() {
@@ -222,7 +224,7 @@ void RegisterParticleFilter(Registry& registry) {
       ParamSpec::Double("floor", kPfDefaultFloor, 0.0, 0.5,
                         "bounded likelihood outside the bound, relative (times a Gaussian tail "
                         "in the gauge)"),
-      ParamSpec::Double("roughening", 0.0, 0.0, 10.0,
+      ParamSpec::Double("roughening", 0.2, 0.0, 10.0,
                         "Gordon et al. jitter K after resampling (sigma = K range N^(-1/n)); 0 "
                         "= off"),
       ParamSpec::Choice("belief", "covariance", {"covariance", "mvee"},

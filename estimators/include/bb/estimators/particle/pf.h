@@ -48,7 +48,9 @@ struct PfOptions {
   // decided it (the bounded likelihood loses most particles at its sharp edges).
   PfLikelihood likelihood = PfLikelihood::kGaussian;
   double floor = kPfDefaultFloor;    // bounded likelihood floor; in [0, 1)
-  double roughening = 0;             // Gordon et al.'s K (jitter after resampling); >= 0, 0 = off
+  // Gordon et al.'s K (jitter after resampling); >= 0, 0 = off. The default 0.2 is their value;
+  // docs/estimators/pf.md shows what it buys against sample impoverishment.
+  double roughening = 0.2;
   PfBelief belief = PfBelief::kCovariance;
   double confidence = 0.99;          // covariance belief level; in (0, 1)
   double mvee_tolerance = 1e-3;      // Khachiyan's epsilon for the mvee belief; > 0
