@@ -4,6 +4,9 @@
 set -euo pipefail
 
 BB_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+# SDPA solves through OpenBLAS, whose thread pool oversubscribes the cores when ctest runs tests in
+# parallel (36 sm-sdp steps: 28 s wall against 0.78 s single-threaded on a loaded 2-core machine).
+export OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1}
 BB_BUILD_DIR=${BB_BUILD_DIR:-$BB_ROOT/build}
 BB_BUILD_TYPE=${BB_BUILD_TYPE:-Release}
 BB_CMAKE_ARGS=${BB_CMAKE_ARGS:-}
