@@ -164,17 +164,15 @@ MveeSolver::MveeSolver(int dim, int max_points) : n_(dim), max_m_(max_points) {
   center_.resize(n_);
 }
 
-MveeReport MveeSolver::Compute(const MatRef& points, const MveeOptions& options,
-                               Ellipsoid* out) {
+MveeReport MveeSolver::Compute(const MatRef& points, const MveeOptions& options, Ellipsoid* out) {
   const Eigen::Index m = points.cols();
   if (points.rows() != n_ || m < 1 || m > max_m_) {
     throw std::invalid_argument(
-        fmt::format("MveeSolver::Compute: points are {} x {}, expected {} x [1, {}]",
-                    points.rows(), m, n_, max_m_));
+        fmt::format("MveeSolver::Compute: points are {} x {}, expected {} x [1, {}]", points.rows(),
+                    m, n_, max_m_));
   }
   if (!points.allFinite()) throw std::invalid_argument("MveeSolver::Compute: points not finite");
-  if (!(options.tolerance > 0) || !std::isfinite(options.tolerance) ||
-      options.max_iterations < 0) {
+  if (!(options.tolerance > 0) || !std::isfinite(options.tolerance) || options.max_iterations < 0) {
     throw std::invalid_argument(
         fmt::format("MveeSolver::Compute: tolerance {} must be > 0 and max_iterations {} >= 0",
                     options.tolerance, options.max_iterations));
@@ -246,8 +244,8 @@ MveeReport MveeSolver::Compute(const MatRef& points, const MveeOptions& options,
     e.noalias() = flat_.leftCols(flat).transpose() * y;
     const double deviation = std::sqrt(e.colwise().squaredNorm().maxCoeff());
     const double rho = std::max(deviation, kMveeFlatRatio * std::sqrt(l_max));
-    shape_.noalias() += (rho * rho / (1 - alpha)) * flat_.leftCols(flat) *
-                        flat_.leftCols(flat).transpose();
+    shape_.noalias() +=
+        (rho * rho / (1 - alpha)) * flat_.leftCols(flat) * flat_.leftCols(flat).transpose();
   }
   Symmetrize(shape_);
   center_ = reference_ + mean_;
@@ -269,9 +267,8 @@ MveeReport MveeSolver::Compute(const MatRef& points, const MveeOptions& options,
   const double s = d.maxCoeff();
   const double factor = s * (1 + kMveeScaleSlack);
   report.scale = s;
-  report.volume_ratio_bound = r == n_ && report.converged
-                                  ? std::pow(factor, 0.5 * n_)
-                                  : std::numeric_limits<double>::infinity();
+  report.volume_ratio_bound =
+      r == n_ ? std::pow(factor, 0.5 * n_) : std::numeric_limits<double>::infinity();
   out->mutable_center() = center_;
   out->mutable_shape() = factor * shape_;
   return report;
@@ -413,8 +410,7 @@ void MveeSolver::ApplyStep(int r, int active, int index, double beta) {
   weights_(index) += beta;
 }
 
-bool MveeSolver::IterateKhachiyan(int r, int m, const MveeOptions& options,
-                                  MveeReport* report) {
+bool MveeSolver::IterateKhachiyan(int r, int m, const MveeOptions& options, MveeReport* report) {
   InitializeKumarYildirim(r, m);
   int active = m;
   RefreshDesign(r, active);
@@ -492,8 +488,7 @@ bool MveeSolver::IterateKhachiyan(int r, int m, const MveeOptions& options,
 
 Ellipsoid MinVolumeEnclosingEllipsoid(const MatRef& points, const MveeOptions& options,
                                       MveeReport* report) {
-  MveeSolver solver(static_cast<int>(points.rows()),
-                    std::max(1, static_cast<int>(points.cols())));
+  MveeSolver solver(static_cast<int>(points.rows()), std::max(1, static_cast<int>(points.cols())));
   Ellipsoid out(static_cast<int>(points.rows()));
   const MveeReport r = solver.Compute(points, options, &out);
   if (report != nullptr) *report = r;

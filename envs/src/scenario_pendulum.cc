@@ -1,7 +1,7 @@
 // pendulum: a damped, torque-driven pendulum, x = [angle, rate], discretised by explicit Euler;
 // the angle is measured directly (linear h) or through the horizontal position of the bob (or the
 // whole bob position), which makes h nonlinear. Hessian bounds of sin and cos over an interval come
-// from Boost.Interval.
+// from Boost.Interval (the sine and cosine over an interval).
 #include <boost/numeric/interval.hpp>
 #include <cmath>
 #include <limits>
@@ -17,19 +17,25 @@ namespace bb::envs_internal {
 namespace {
 
 namespace interval_lib = boost::numeric::interval_lib;
-// Interval arithmetic with directed rounding for sin and cos (rounding mode saved and restored
-// around each operation).
+// Boost.Interval does the case analysis of sin and cos over an interval (monotone pieces, a peak
+// or a trough inside, a whole period), here in round-to-nearest with no rounding-mode switches:
+// the directed-rounding policies (save_state with rounded_transc_std) switch the FPU mode around
+// every operation, which cost ~750 ns per pendulum step, more than the rest of the step. The
+// rounding is covered instead by the outward widening kTrigSlack below.
 using Interval = boost::numeric::interval<
     double,
-    interval_lib::policies<interval_lib::save_state<interval_lib::rounded_transc_std<double>>,
+    interval_lib::policies<interval_lib::save_state_nothing<interval_lib::rounded_transc_exact<
+                               double, interval_lib::rounded_arith_exact<double>>>,
                            interval_lib::checking_base<double>>>;
 
-// Outward widening of the interval enclosures of sin and cos, absolute, per unit of
-// 1 + max(|lo|, |hi|). Boost.Interval's enclosures are exact only if libm honours the rounding
-// mode (glibc's sin and cos are within 1 ulp in every mode) and if the compiler keeps the mode
-// across the argument reduction (GCC without -frounding-math may not): 4 ulps of the values (<= 1)
-// and of the reduced argument (|x| eps per reduction step) cover both with room.
-constexpr double kTrigSlack = 4 * std::numeric_limits<double>::epsilon();
+// Outward widening of the enclosures of sin and cos, absolute, per unit of 1 + max(|lo|, |hi|).
+// sin and cos are 1-Lipschitz, so an error e in an argument moves a value by at most e. The
+// errors in round-to-nearest: lo, hi themselves (c +- delta, 1/2 ulp of |x|), the reduction
+// x - n (2 pi) and the shift by pi/2 (a few ulps of |x| + 2 pi, Boost's pi enclosures included),
+// and libm's cos (within 1 ulp of a value <= 1 in glibc): at most ~10 ulps of 1 + |x| for
+// |x| >= 1 and ~10 ulps of 2 pi below. 64 ulps per unit of 1 + |x| (1.4e-14) cover that sum with
+// a wide margin and stay far below any remainder that matters.
+constexpr double kTrigSlack = 64 * std::numeric_limits<double>::epsilon();
 
 // max |sin(x)| (or |cos(x)|) over |x - center| <= delta: a sound upper bound in [0, 1].
 double MaxAbsTrig(double center, double delta, bool cosine) {

@@ -173,7 +173,8 @@ Mat RandomCloud(Rng& rng, Cloud kind, int n, int m, double scale) {
     }
     case Cloud::kHeavyTailed:  // Cauchy-like: a few far outliers carry the hull
       for (int j = 0; j < m; ++j) {
-        for (int i = 0; i < n; ++i) p(i, j) = std::tan(std::numbers::pi * Uniform(rng, -0.49, 0.49));
+        for (int i = 0; i < n; ++i)
+          p(i, j) = std::tan(std::numbers::pi * Uniform(rng, -0.49, 0.49));
       }
       break;
     case Cloud::kSimplex:  // n + 1 affinely independent points (the MVEE touches all)
@@ -196,9 +197,8 @@ TEST(MveeTest, RandomCloudsAreEnclosedAtTinyAndHugeScales) {
           for (double tol : {1e-2, 1e-7}) {
             MveeReport report;
             const Ellipsoid e = MinVolumeEnclosingEllipsoid(points, {.tolerance = tol}, &report);
-            const std::string where = "scale=" + std::to_string(scale) + " n=" +
-                                      std::to_string(n) + " kind=" +
-                                      std::to_string(static_cast<int>(kind)) +
+            const std::string where = "scale=" + std::to_string(scale) + " n=" + std::to_string(n) +
+                                      " kind=" + std::to_string(static_cast<int>(kind)) +
                                       " m=" + std::to_string(m) + " tol=" + std::to_string(tol);
             ASSERT_TRUE(ContainsAll(e, points)) << where;
             // The scaling is exact: the farthest point is on the boundary.
@@ -276,7 +276,8 @@ TEST(MveeTest, PointsOnALineOrAPlaneAreEnclosed) {
     const Vec q(Eigen::Vector2d(1.5, 0.5) * scale);
     Mat square(2, 4 + 30);
     square.leftCols(4) = BoxVertices(Vec::Zero(2), q);
-    for (int k = 0; k < 30; ++k) square.col(4 + k) << Uniform(rng, -q(0), q(0)), Uniform(rng, -q(1), q(1));
+    for (int k = 0; k < 30; ++k)
+      square.col(4 + k) << Uniform(rng, -q(0), q(0)), Uniform(rng, -q(1), q(1));
     const Mat plane = (frame.leftCols(2) * square).colwise() + a;
     const Ellipsoid p = MinVolumeEnclosingEllipsoid(plane, {.tolerance = 1e-10}, &report);
     EXPECT_EQ(report.rank, 2) << scale;
@@ -333,8 +334,14 @@ TEST(MveeTest, IterationCapStillEncloses) {
       MinVolumeEnclosingEllipsoid(points, {.tolerance = 1e-12, .max_iterations = 3}, &report);
   EXPECT_FALSE(report.converged);
   EXPECT_EQ(report.iterations, 3);
-  EXPECT_TRUE(std::isinf(report.volume_ratio_bound));
   EXPECT_TRUE(ContainsAll(e, points));
+  // The certificate is valid for any weights: against a converged run (whose volume is at least
+  // the optimum's), the early result is within it.
+  MveeReport tight_report;
+  const Ellipsoid tight = MinVolumeEnclosingEllipsoid(points, {.tolerance = 1e-10}, &tight_report);
+  EXPECT_TRUE(std::isfinite(report.volume_ratio_bound));
+  EXPECT_GT(report.volume_ratio_bound, std::pow(1 + 1e-12, 2));
+  EXPECT_LE(LogVolumeRatio(e, tight), std::log(report.volume_ratio_bound) + 1e-12);
 }
 
 TEST(MveeTest, SolverIsAllocationFreeAndReusable) {

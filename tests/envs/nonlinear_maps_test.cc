@@ -219,7 +219,8 @@ TEST(PendulumHessianBound, CoversAPeakInsideTheInterval) {
   center << std::numbers::pi / 2, 0.0;
   delta << 0.3, 1.0;
   f.HessianBound(center, delta, Vec::Zero(1), bound);
-  // Slack of the interval enclosure: a few ulps (see kTrigSlack in scenario_pendulum.cc).
+  // Slack of the interval enclosure: 64 ulps per unit of 1 + |angle| (kTrigSlack in
+  // scenario_pendulum.cc), times dt g/l: below 1e-13.
   EXPECT_NEAR(bound(2, 0), dt * g_over_l, 1e-13);
   // And away from the peak it follows |sin| at the nearer end: [0.1, 0.5] gives sin(0.5).
   center << 0.3, 0.0;

@@ -78,7 +78,8 @@ SystemModel PendulumModel() {
   lin.C(0, 0) = 1;
   lin.process_noise = NoiseBound::MakeBox(Eigen::Vector2d(0.005, 0.05));
   lin.observation_noise = NoiseBound::MakeBox(Vec::Constant(1, 0.05));
-  lin.initial_set = Ellipsoid(Eigen::Vector2d(0.5, 0), Mat(Eigen::Vector2d(0.04, 0.04).asDiagonal()));
+  lin.initial_set =
+      Ellipsoid(Eigen::Vector2d(0.5, 0), Mat(Eigen::Vector2d(0.04, 0.04).asDiagonal()));
   SystemModel model(lin);
   model.dynamics = std::make_shared<PendulumMap>();
   return model;
@@ -194,8 +195,8 @@ TEST(ParticleKernelTest, ProcessNoiseIsUniformInsideItsBound) {
                                                 : m.process_noise.ellipsoid_shape());
     for (int s = 0; s < samples; ++s) {
       kernel.Propagate(Vec::Zero(4), Vec::Zero(1), rng, out);
-      const double g = m.process_noise.is_box() ? m.process_noise.Gauge(out)
-                                                : bound_set.NormalizedDistance(out);
+      const double g =
+          m.process_noise.is_box() ? m.process_noise.Gauge(out) : bound_set.NormalizedDistance(out);
       ASSERT_LE(g, 1 + kContainmentTol) << "kind " << kind;
       max_gauge = std::max(max_gauge, g);
       mean += out / samples;
@@ -206,8 +207,8 @@ TEST(ParticleKernelTest, ProcessNoiseIsUniformInsideItsBound) {
     // ... with the uniform distribution's moments: mean 0 and covariance UniformCovariance()
     // (rank-2 ellipsoid: Q / (2 + 2)). Standard errors are ~sigma / sqrt(20000) < 1% of sigma;
     // 5 % of the largest variance is > 5 standard errors.
-    const Mat expected =
-        kind == 2 ? Mat(m.process_noise.ellipsoid_shape() / 4.0) : m.process_noise.UniformCovariance();
+    const Mat expected = kind == 2 ? Mat(m.process_noise.ellipsoid_shape() / 4.0)
+                                   : m.process_noise.UniformCovariance();
     const double scale = expected.diagonal().maxCoeff();
     EXPECT_LT(mean.norm(), 0.05 * std::sqrt(scale)) << kind;
     EXPECT_LT((second - expected).cwiseAbs().maxCoeff(), 0.05 * scale) << kind;
@@ -602,8 +603,8 @@ TEST(ParticleFilterTest, CovarianceBeliefContainmentRateUnderUniformNoise) {
     }
     const double rate = static_cast<double>(inside) / total;
     ::testing::Test::RecordProperty(name + "_containment_rate", std::to_string(rate));
-    std::printf("[ pf ] %s: covariance belief containment %.4f over %d steps\n", name.c_str(),
-                rate, total);
+    std::printf("[ pf ] %s: covariance belief containment %.4f over %d steps\n", name.c_str(), rate,
+                total);
     EXPECT_GT(rate, 0.9) << name;
   }
 }
@@ -717,10 +718,8 @@ TEST(ParticleFilterTest, StepsDoNotAllocate) {
       for (PfLikelihood likelihood : {PfLikelihood::kBounded, PfLikelihood::kGaussian}) {
         for (int n : {1000, 10000}) {
           if (n == 10000 && (!box || likelihood == PfLikelihood::kBounded)) continue;
-          auto pf = MakePf(m, {.particles = n,
-                               .likelihood = likelihood,
-                               .roughening = 0.2,
-                               .belief = belief});
+          auto pf = MakePf(
+              m, {.particles = n, .likelihood = likelihood, .roughening = 0.2, .belief = belief});
           const Vec u = Vec::Constant(1, 0.1);
           Rng rng = MakeRng(13, {});
           std::vector<Vec> ys;

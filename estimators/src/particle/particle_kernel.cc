@@ -24,7 +24,8 @@ Mat RangeFactor(const Mat& shape) {
   Mat factor(shape.rows(), rank);
   int k = 0;
   for (Eigen::Index i = 0; i < l.size(); ++i) {
-    if (l(i) > kRankTol * l_max && l(i) > 0) factor.col(k++) = eig.eigenvectors().col(i) * std::sqrt(l(i));
+    if (l(i) > kRankTol * l_max && l(i) > 0)
+      factor.col(k++) = eig.eigenvectors().col(i) * std::sqrt(l(i));
   }
   return factor;
 }
@@ -98,8 +99,7 @@ void ParticleKernel::SampleUnitBall(Rng& rng, Eigen::Ref<Vec> z) {
   z *= radius / std::sqrt(norm_sq);
 }
 
-void ParticleKernel::Propagate(const VecRef& x, const VecRef& u, Rng& rng,
-                               Eigen::Ref<Vec> out) {
+void ParticleKernel::Propagate(const VecRef& x, const VecRef& u, Rng& rng, Eigen::Ref<Vec> out) {
   model_.Propagate(x, u, out);
   if (process_box_) {
     const Eigen::Index n = out.size();
@@ -142,8 +142,8 @@ double ParticleKernel::LogLikelihood(const VecRef& x, const VecRef& y) {
   return log_floor_ - 0.5 * (sq - 1);
 }
 
-double PropagateAndWeigh(ParticleKernel& kernel, const VecRef& x, const VecRef& u,
-                         const VecRef& y, Rng& rng, Eigen::Ref<Vec> x_out) {
+double PropagateAndWeigh(ParticleKernel& kernel, const VecRef& x, const VecRef& u, const VecRef& y,
+                         Rng& rng, Eigen::Ref<Vec> x_out) {
   kernel.Propagate(x, u, rng, x_out);
   return kernel.LogLikelihood(x_out, y);
 }

@@ -143,8 +143,7 @@ StepStatus ParticleFilter::DoUpdate(const VecRef& y) {
     return StepStatus::kDegenerate;
   }
   // Under `bounded` a consistent particle has log-likelihood exactly 0, the maximum possible.
-  const StepStatus status =
-      bounded && l_max < 0 ? StepStatus::kInconsistent : StepStatus::kOk;
+  const StepStatus status = bounded && l_max < 0 ? StepStatus::kInconsistent : StepStatus::kOk;
   // w_i <- w_i exp(l_i - l_max): the largest factor is 1, so the sum cannot underflow to zero.
   double total = 0;
   for (int i = 0; i < count_; ++i) {
@@ -246,8 +245,7 @@ void RegisterParticleFilter(Registry& registry) {
                                                                      : PfLikelihood::kGaussian;
     options.floor = params.GetDouble("floor");
     options.roughening = params.GetDouble("roughening");
-    options.belief =
-        params.GetString("belief") == "mvee" ? PfBelief::kMvee : PfBelief::kCovariance;
+    options.belief = params.GetString("belief") == "mvee" ? PfBelief::kMvee : PfBelief::kCovariance;
     options.confidence = params.GetDouble("confidence");
     options.mvee_tolerance = params.GetDouble("mvee_tolerance");
     options.seed = static_cast<std::uint64_t>(params.GetInt("seed"));

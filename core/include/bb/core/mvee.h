@@ -68,16 +68,20 @@ struct MveeReport {
   // for coincident points or a shape that could not be factored).
   int rank = 0;
   // vol(result) / vol(MVEE) <= volume_ratio_bound: s^(n/2) (1 + kMveeScaleSlack)^(n/2) for a
-  // full-dimensional cloud, +inf when the flat regularisation or the ball fallback was used.
+  // full-dimensional cloud (the weak-duality bound holds for any weights, so also when the
+  // iteration stopped early), +inf for the flat regularisation or the ball fallback.
   double volume_ratio_bound = 0;
   double scale = 0;  // s, the largest normalised distance before the final scaling
 };
 
 // Allocation-free solver: all workspaces are sized for `dim` and up to `max_points` points at
 // construction, so Compute performs no heap allocation when `out` already has dimension dim.
-// Cost: O(m n^2 + n^3) for the centring, whitening and scaling plus O(m n) per iteration (the
-// inverse of the design matrix is kept by Sherman-Morrison updates and recomputed exactly every
-// few iterations and before the stopping test).
+// Cost: O(m n^2 + n^3) for the centring, whitening and scaling plus O(a n) per iteration over the
+// a <= m points still in play (the inverse of the design matrix is kept by Sherman-Morrison
+// updates and recomputed exactly, over every point, every few iterations and before the stopping
+// rule is accepted; points that provably support no optimal design, Harman and Pronzato 2007, are
+// left out of the iterations in between). Measured at n = 4, tolerance 1e-3: about 0.03, 0.2 and
+// 2-3 ms for 100, 1000 and 10000 points (docs/estimators/pf.md).
 class MveeSolver {
  public:
   // Throws std::invalid_argument unless dim >= 1 and max_points >= 1.
@@ -103,29 +107,29 @@ class MveeSolver {
 
   int n_;
   int max_m_;
-  Vec reference_;   // the first point: centring on differences keeps large offsets out
-  Vec mean_;        // mean of the differences
-  Mat centered_;    // n x max_m: points - reference - mean
-  Mat scatter_;     // n x n, then its eigenvalues on the diagonal (Jacobi, in place)
-  Mat axes_;        // n x n eigenvectors
-  Mat to_white_;    // rows 0..r-1: the whitening map of the active axes
-  Mat from_white_;  // columns 0..r-1: its inverse (axes scaled by their spread)
-  Mat flat_;        // columns 0..n-r-1: the flat axes
-  Mat lifted_;      // (n + 1) x max_m: whitened points with a row of ones (Khachiyan's lifting)
-  Mat work_;        // (n + 1) x max_m
-  Vec weights_;     // u, max_m
+  Vec reference_;     // the first point: centring on differences keeps large offsets out
+  Vec mean_;          // mean of the differences
+  Mat centered_;      // n x max_m: points - reference - mean
+  Mat scatter_;       // n x n, then its eigenvalues on the diagonal (Jacobi, in place)
+  Mat axes_;          // n x n eigenvectors
+  Mat to_white_;      // rows 0..r-1: the whitening map of the active axes
+  Mat from_white_;    // columns 0..r-1: its inverse (axes scaled by their spread)
+  Mat flat_;          // columns 0..n-r-1: the flat axes
+  Mat lifted_;        // (n + 1) x max_m: whitened points with a row of ones (Khachiyan's lifting)
+  Mat work_;          // (n + 1) x max_m
+  Vec weights_;       // u, max_m
   Vec lifted_norms_;  // M_i = q_i^T X^-1 q_i, max_m
-  Vec products_;    // q_i^T g, max_m
-  Mat design_;      // X = sum_i u_i q_i q_i^T, (n + 1) x (n + 1)
-  Mat design_inv_;  // X^-1
-  Vec g_;           // X^-1 q_j
-  Mat basis_;       // Kumar-Yildirim: orthonormal basis of the chosen differences
+  Vec products_;      // q_i^T g, max_m
+  Mat design_;        // X = sum_i u_i q_i q_i^T, (n + 1) x (n + 1)
+  Mat design_inv_;    // X^-1
+  Vec g_;             // X^-1 q_j
+  Mat basis_;         // Kumar-Yildirim: orthonormal basis of the chosen differences
   Vec direction_;
   Vec center_white_;
   Mat shape_white_;
-  Mat small_;       // n x n scratch
-  Mat shape_;       // n x n: the shape before scaling, then its Cholesky factor
-  Mat inv_factor_;  // n x n: L^-1
+  Mat small_;              // n x n scratch
+  Mat shape_;              // n x n: the shape before scaling, then its Cholesky factor
+  Mat inv_factor_;         // n x n: L^-1
   Mat inv_factor_lifted_;  // (n + 1) x (n + 1): the inverse Cholesky factor of X
   Vec center_;
 };

@@ -21,7 +21,7 @@ struct ParamSpec {
   std::string default_value;
   double min = -std::numeric_limits<double>::infinity();  // inclusive, numeric types only
   double max = std::numeric_limits<double>::infinity();   // inclusive, numeric types only
-  std::vector<std::string> choices;                        // kChoice only; empty: free text
+  std::vector<std::string> choices;                       // kChoice only; empty: free text
   std::string help;
 
   static ParamSpec Double(std::string name, double default_value, double min, double max,

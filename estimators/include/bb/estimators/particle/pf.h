@@ -42,19 +42,19 @@ std::string_view ToString(PfBelief belief);
 inline constexpr double kPfDefaultFloor = 1e-6;
 
 struct PfOptions {
-  int particles = 1000;              // N >= 1
-  double resample_threshold = 0.5;   // resample when ESS < threshold N; in [0, 1]
+  int particles = 1000;             // N >= 1
+  double resample_threshold = 0.5;  // resample when ESS < threshold N; in [0, 1]
   // The default is gaussian: see docs/estimators/pf.md for the measured containment rates that
   // decided it (the bounded likelihood loses most particles at its sharp edges).
   PfLikelihood likelihood = PfLikelihood::kGaussian;
-  double floor = kPfDefaultFloor;    // bounded likelihood floor; in [0, 1)
+  double floor = kPfDefaultFloor;  // bounded likelihood floor; in [0, 1)
   // Gordon et al.'s K (jitter after resampling); >= 0, 0 = off. The default 0.2 is their value;
   // docs/estimators/pf.md shows what it buys against sample impoverishment.
   double roughening = 0.2;
   PfBelief belief = PfBelief::kCovariance;
-  double confidence = 0.99;          // covariance belief level; in (0, 1)
-  double mvee_tolerance = 1e-3;      // Khachiyan's epsilon for the mvee belief; > 0
-  std::uint64_t seed = 0;            // used until SetSeed is called
+  double confidence = 0.99;      // covariance belief level; in (0, 1)
+  double mvee_tolerance = 1e-3;  // Khachiyan's epsilon for the mvee belief; > 0
+  std::uint64_t seed = 0;        // used until SetSeed is called
   // Throws std::invalid_argument naming the first invalid field.
   void Validate() const;
 };
@@ -65,8 +65,7 @@ struct PfOptions {
 class ParticleKernel {
  public:
   // Throws std::invalid_argument for floor outside [0, 1).
-  ParticleKernel(const SystemModel& model, PfLikelihood likelihood,
-                 double floor = kPfDefaultFloor);
+  ParticleKernel(const SystemModel& model, PfLikelihood likelihood, double floor = kPfDefaultFloor);
 
   const SystemModel& model() const { return model_; }
   PfLikelihood likelihood() const { return likelihood_; }
@@ -114,8 +113,8 @@ class ParticleKernel {
 // + w, then LogLikelihood(x_out, y). The filter's Predict calls kernel.Propagate and its Update
 // calls kernel.LogLikelihood once per particle, exactly as here; everything else it does per step
 // (weight normalisation, resampling, the belief) is the overhead the ratio measures.
-double PropagateAndWeigh(ParticleKernel& kernel, const VecRef& x, const VecRef& u,
-                         const VecRef& y, Rng& rng, Eigen::Ref<Vec> x_out);
+double PropagateAndWeigh(ParticleKernel& kernel, const VecRef& x, const VecRef& u, const VecRef& y,
+                         Rng& rng, Eigen::Ref<Vec> x_out);
 
 // Systematic resampling (Kitagawa 1996; Douc, Cappe and Moulines 2005): with T = sum_i w_i,
 // output k (k = 0 .. K-1, K = indices.size()) is the particle whose cumulative-weight interval
@@ -181,7 +180,7 @@ class ParticleFilter final : public Estimator {
   ParticleKernel kernel_;
   std::uint64_t seed_;
   Rng rng_;
-  int count_;   // N
+  int count_;    // N
   double chi2_;  // chi2_n quantile at the confidence level
   Mat particles_;
   Mat next_;
