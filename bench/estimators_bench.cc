@@ -3,6 +3,7 @@
 //   step/<estimator>/<bounds>/n:<n>     random-stable, state dimension n, p = max(1, n/2) outputs
 //   pendulum/<estimator>/<measurement>  the nonlinear pendulum (estimators that accept it)
 //   pf/particles:<N>/n:<n>              the particle filter by particle count (random-stable, box)
+//   pf/one-particle/n:<n>               one particle's propagate-and-weigh (the pf target's unit)
 // sm-sdp solves an SDP per step, so it runs at n = 2, 4, 8 only; pf at its default 1000
 // particles in the step/ family as well.
 #include <benchmark/benchmark.h>
@@ -16,6 +17,7 @@
 #include "bb/envs/noise.h"
 #include "bb/envs/scenario.h"
 #include "bb/envs/simulate.h"
+#include "bb/estimators/particle/pf.h"
 #include "bb/estimators/registry.h"
 
 namespace bb {
@@ -36,7 +38,8 @@ StepFixture MakeFixture(const std::string& scenario, const RawParams& scenario_p
   StepFixture f;
   f.scenario = MakeScenario(scenario, scenario_params);
   auto noise = MakeNoiseGenerator("uniform", {});
-  Rng rng = MakeRng(2024, {StableHash(scenario), f.scenario->model().state_dim()});
+  Rng rng = MakeRng(
+      2024, {StableHash(scenario), static_cast<std::uint64_t>(f.scenario->model().state_dim())});
   SimulationOptions options;
   options.steps = kSteps;
   f.trajectory = Simulate(*f.scenario, *noise, options, rng);
@@ -106,6 +109,26 @@ int RegisterStepBenchmarks() {
           });
       b->ArgName("n")->Arg(4)->Arg(16);
     }
+    // The unit of the pf target: the filter's own per-particle work (PropagateAndWeigh, the same
+    // kernel calls its Predict and Update make), on the same model with the filter's default
+    // likelihood. The particle walks along the true trajectory, so its values stay typical.
+    auto* b = benchmark::RegisterBenchmark("pf/one-particle", [](benchmark::State& s) {
+      const int n = static_cast<int>(s.range(0));
+      const auto scenario = MakeScenario("random-stable", RandomStable(n, "box"));
+      const auto noise = MakeNoiseGenerator("uniform", {});
+      Rng rng = MakeRng(2024, {StableHash("random-stable"), static_cast<std::uint64_t>(n)});
+      const Trajectory traj = Simulate(*scenario, *noise, {.steps = kSteps}, rng);
+      ParticleKernel kernel(scenario->model(), PfOptions{}.likelihood);
+      Vec out(n);
+      int t = 0;
+      for (auto _ : s) {
+        if (t + 1 == kSteps) t = 0;
+        benchmark::DoNotOptimize(PropagateAndWeigh(kernel, traj.states.col(t), traj.inputs.col(t),
+                                                   traj.observations.col(t + 1), rng, out));
+        ++t;
+      }
+    });
+    b->ArgName("n")->Arg(4)->Arg(16);
   }
   return 0;
 }

@@ -1,4 +1,4 @@
-// beliefbench falsify --scenario S [--param k=v ...] --estimator NAME [--estimator-param k=v ...]
+// beliefbench falsify --scenario S [--scenario-param k=v ...] --estimator NAME [--param k=v ...]
 //                     [--horizon T] [--budget N] [--seed K] [--out counterexample.csv]
 #include <fmt/format.h>
 
@@ -22,8 +22,8 @@ namespace bb::cli {
 namespace {
 
 constexpr const char* kHelp =
-    R"(usage: beliefbench falsify --scenario S [--param name=value ...] --estimator NAME
-                           [--estimator-param name=value ...] [--horizon T] [--budget N]
+    R"(usage: beliefbench falsify --scenario S [--scenario-param name=value ...] --estimator NAME
+                           [--param name=value ...] [--horizon T] [--budget N]
                            [--seed K] [--out counterexample.csv]
 
 Searches the admissible trajectories of a scenario (every noise sequence inside its bounds, every
@@ -34,9 +34,9 @@ boundary). NLopt's controlled random search, then subplex, seeded with the traje
 
 options:
   --scenario S                  a scenario from `beliefbench list`
-  --param name=value            a scenario parameter (repeatable)
+  --scenario-param name=value   a scenario parameter (repeatable)
   --estimator NAME              an estimator from `beliefbench list`
-  --estimator-param name=value  an estimator parameter (repeatable)
+  --param name=value            an estimator parameter (repeatable), as in `estimate`
   --horizon T                   steps of each candidate trajectory, 1 to 100000 (default 20)
   --budget N                    trajectories to evaluate, 1 to 100000000 (default 20000)
   --seed K                      seed of the search, 0 to 2147483647 (default 0)
@@ -68,9 +68,9 @@ std::string ParamFlags(const std::string& flag, const RawParams& params) {
 int FalsifyCommand(const std::vector<std::string>& args) {
   const ParsedArgs parsed = ParseArgs(args,
                                       {{"scenario"},
-                                       {"param", /*repeatable=*/true},
+                                       {"scenario-param", /*repeatable=*/true},
                                        {"estimator"},
-                                       {"estimator-param", /*repeatable=*/true},
+                                       {"param", /*repeatable=*/true},
                                        {"horizon"},
                                        {"budget"},
                                        {"seed"},
@@ -85,8 +85,8 @@ int FalsifyCommand(const std::vector<std::string>& args) {
   }
   const std::string& scenario_name = parsed.Required("scenario");
   const std::string& estimator_name = parsed.Required("estimator");
-  const RawParams scenario_params = ParseParamOption(parsed, "param");
-  const RawParams estimator_params = ParseParamOption(parsed, "estimator-param");
+  const RawParams scenario_params = ParseParamOption(parsed, "scenario-param");
+  const RawParams estimator_params = ParseParamOption(parsed, "param");
   FalsificationOptions options;
   if (parsed.has("horizon")) {
     options.horizon = ParseIntOption("horizon", parsed.Required("horizon"), 1, kMaxFalsifyHorizon);

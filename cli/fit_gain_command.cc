@@ -1,4 +1,4 @@
-// beliefbench fit-gain --scenario S [--param k=v ...] [--noise N] [--trials T] [--steps T]
+// beliefbench fit-gain --scenario S [--scenario-param k=v ...] [--noise N] [--trials T] [--steps T]
 //                      [--eta E] [--seed K] [--evaluations N] --out gain.yaml
 #include <fmt/format.h>
 
@@ -18,13 +18,14 @@
 #include "bb/suites/version.h"
 #include "commands.h"
 #include "exit_codes.h"
+#include "param_option.h"
 
 namespace bb::cli {
 namespace {
 
 constexpr const char* kHelp =
-    R"(usage: beliefbench fit-gain --scenario S [--param name=value ...] [--noise N]
-                            [--trials T] [--steps T] [--eta E] [--seed K]
+    R"(usage: beliefbench fit-gain --scenario S [--scenario-param name=value ...]
+                            [--noise N] [--trials T] [--steps T] [--eta E] [--seed K]
                             [--evaluations N] --out gain.yaml
 
 Learns one constant gain K (state_dim x obs_dim) for the sbm estimator: simulates T training
@@ -37,7 +38,8 @@ keeps sbm's guarantee; learning only makes the sets smaller. Use the file with
 
 options:
   --scenario S         a scenario from `beliefbench list`
-  --param name=value   a scenario parameter (repeatable)
+  --scenario-param name=value
+                       a scenario parameter (repeatable)
   --noise N            noise generator of the training data, default parameters (default:
                        uniform)
   --trials T           training trajectories, 1 to 100000 (default 20)
@@ -56,23 +58,6 @@ Exit status: 0 ok, 2 bad input (one error line, nothing written), 1 internal err
 constexpr int kDefaultTrials = 20;
 constexpr int kDefaultSteps = 100;
 constexpr int kDefaultSeed = 1;
-
-// --param name=value pairs (the same form as `estimate --param`).
-RawParams ParseParams(const ParsedArgs& parsed) {
-  RawParams raw;
-  if (!parsed.has("param")) return raw;
-  for (const std::string& text : parsed.values.at("param")) {
-    const std::size_t eq = text.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw InputError("--param", fmt::format("'{}' is not of the form name=value", text));
-    }
-    const std::string name = text.substr(0, eq);
-    if (!raw.emplace(name, text.substr(eq + 1)).second) {
-      throw InputError("--param " + name, "given more than once");
-    }
-  }
-  return raw;
-}
 
 double ParseEta(const std::string& text) {
   if (text == "optimal") return kSbmOptimalEta;
@@ -114,7 +99,7 @@ void CheckOutputFile(const std::filesystem::path& out) {
 int FitGainCommand(const std::vector<std::string>& args) {
   const ParsedArgs parsed = ParseArgs(args,
                                       {{"scenario"},
-                                       {"param", /*repeatable=*/true},
+                                       {"scenario-param", /*repeatable=*/true},
                                        {"noise"},
                                        {"trials"},
                                        {"steps"},
@@ -149,7 +134,7 @@ int FitGainCommand(const std::vector<std::string>& args) {
     options.max_evaluations =
         ParseIntOption("evaluations", parsed.Required("evaluations"), 1, 1000000);
   }
-  const RawParams scenario_params = ParseParams(parsed);
+  const RawParams scenario_params = ParseParamOption(parsed, "scenario-param");
 
   // Everything the user typed is checked before the (long) fit starts.
   const auto scenario = MakeScenario(scenario_name, scenario_params, "--scenario " + scenario_name);

@@ -69,8 +69,15 @@ void ValidateSuite(const Suite& suite, const Registry& registry) {
     Checked(s.where + ".noise",
             [&] { return MakeNoiseGenerator(s.noise, s.noise_params, s.where); });
     for (const EstimatorEntry& e : suite.estimators) {
-      Checked(fmt::format("{} on {}", e.where, s.where.substr(s.where.rfind(' ') + 1)),
-              [&] { return registry.Create(e.type, built->model(), e.params); });
+      // The registry's own InputError names only the estimator ("estimator sm-sdp: needs a
+      // linear model"), so unlike the scenario's it is prefixed with both suite entries.
+      const std::string where =
+          fmt::format("{} on {}", e.where, s.where.substr(s.where.rfind(' ') + 1));
+      try {
+        Checked(where, [&] { return registry.Create(e.type, built->model(), e.params); });
+      } catch (const InputError& error) {
+        throw InputError(where, error.what());
+      }
     }
   }
 }

@@ -440,8 +440,8 @@ TEST_F(CliTest, FalsifyWritesACounterexampleThatEstimateReplays) {
 
 TEST_F(CliTest, FalsifyDefaultsAndScenarioParameters) {
   // Defaults (horizon 20, budget 20000) on the smallest scenario, a scenario parameter, no --out.
-  const Result r =
-      Run({"falsify", "--scenario", "scalar", "--param", "q=0.2", "--estimator", "sm-ellipsoid"});
+  const Result r = Run({"falsify", "--scenario", "scalar", "--scenario-param", "q=0.2",
+                        "--estimator", "sm-ellipsoid"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("horizon 20, budget 20000, seed 0"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("wrote"), std::string::npos);
@@ -466,10 +466,12 @@ TEST_F(CliTest, FalsifyBadInput) {
                  "unknown estimator 'kff'");
   ExpectBadInput({"falsify", "--estimator", "kf"}, "--scenario: missing");
   ExpectBadInput({"falsify", "--scenario", "scalar"}, "--estimator: missing");
-  ExpectBadInput(with({"--param", "q=-1", "--out", "ce.csv"}), "--scenario scalar: q");
-  ExpectBadInput(with({"--param", "qq=1"}), "qq");
-  ExpectBadInput(with({"--estimator-param", "confidance=0.9", "--out", "ce.csv"}), "confidance");
-  ExpectBadInput(with({"--estimator-param", "novalue"}), "--estimator-param: 'novalue'");
+  ExpectBadInput(with({"--scenario-param", "q=-1", "--out", "ce.csv"}), "--scenario scalar: q");
+  ExpectBadInput(with({"--scenario-param", "qq=1"}), "qq");
+  ExpectBadInput(with({"--param", "confidance=0.9", "--out", "ce.csv"}), "confidance");
+  ExpectBadInput(with({"--param", "novalue"}), "--param: 'novalue'");
+  // The old spelling of estimator parameters is not silently accepted.
+  ExpectBadInput(with({"--estimator-param", "confidence=0.9"}), "--estimator-param");
   ExpectBadInput(with({"--horizon", "0"}), "--horizon: '0'");
   ExpectBadInput(with({"--budget", "x"}), "--budget: given more than once");
   ExpectBadInput({"falsify", "--scenario", "scalar", "--estimator", "kf", "--budget", "-3"},

@@ -41,11 +41,11 @@ std::string Quote(const std::string& arg) {
 const std::vector<std::string> kFit = {"fit-gain",
                                        "--scenario",
                                        "random-stable",
-                                       "--param",
+                                       "--scenario-param",
                                        "state_dim=2",
-                                       "--param",
+                                       "--scenario-param",
                                        "obs_dim=1",
-                                       "--param",
+                                       "--scenario-param",
                                        "input_dim=1",
                                        "--trials",
                                        "4",
@@ -197,7 +197,7 @@ TEST_F(FitGainCli, BadInputNamesTheOptionAndWritesNothing) {
   ExpectBadInput(With(kFit, {"--out", "g.yaml", "--trials", "0"}), "--trials");
   ExpectBadInput(With(kFit, {"--out", "missing/g.yaml"}), "--out missing/g.yaml");
   ExpectBadInput({"fit-gain", "--scenario", "nowhere", "--out", "g.yaml"}, "nowhere");
-  ExpectBadInput(With(kFit, {"--out", "g.yaml", "--param", "bogus=1"}), "bogus");
+  ExpectBadInput(With(kFit, {"--out", "g.yaml", "--scenario-param", "bogus=1"}), "bogus");
   ExpectBadInput(With(kFit, {"--out", "g.yaml", "--noise", "loud"}), "loud");
   ExpectBadInput({"fit-gain", "--out", "g.yaml"}, "--scenario: missing");
 }

@@ -82,6 +82,14 @@ TEST(ValidateSuite, ParametersAreCheckedAgainstTheirSpecs) {
       << e;
 }
 
+TEST(ValidateSuite, LinearOnlyEstimatorOnANonlinearScenarioNamesBothEntries) {
+  const std::string e = ErrorOf("  - type: constant-velocity\n    params: {dt: 0.1}",
+                                "  - type: pendulum\n    params: {dt: 0.05}");
+  EXPECT_TRUE(StartsWith(e, "suite.yaml: estimators[1] on scenarios[0]: estimator kf: needs a "
+                            "linear model"))
+      << e;
+}
+
 TEST(ValidateSuite, DefaultSuiteIsValid) {
   const Suite suite = ReadSuiteFile(BB_SOURCE_DIR "/suites/default.yaml");
   EXPECT_EQ(suite.name, "default");
@@ -89,6 +97,13 @@ TEST(ValidateSuite, DefaultSuiteIsValid) {
   ASSERT_EQ(suite.estimators.size(), 2u);
   EXPECT_EQ(suite.estimators[0].type, "sm-ellipsoid");
   EXPECT_EQ(suite.estimators[1].type, "kf");
+}
+
+TEST(ValidateSuite, EveryCheckedInSuiteIsValid) {
+  for (const char* name : {"default", "family", "nonlinear"}) {
+    const std::string path = std::string(BB_SOURCE_DIR "/suites/") + name + ".yaml";
+    EXPECT_NO_THROW(ValidateSuite(ReadSuiteFile(path))) << path;
+  }
 }
 
 TEST(ReadSuiteFile, MissingFileNamesIt) {
