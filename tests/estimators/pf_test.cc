@@ -7,9 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/fisher_f.hpp>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -577,10 +579,11 @@ TEST(ParticleFilterTest, MveeBeliefContainsEveryParticle) {
 }
 
 // Containment rate of the covariance belief under uniform noise: over 24 trials x 60 steps on
-// random-stable (n = 4) and constant-velocity, with the default options. Measured (this seed):
-// see the printed rates (about 0.98 and 0.92). The floor 0.9 is a regression bound far above what
-// a broken set gives: without the chi-square scaling (chi2_4(0.99) = 13.3, semi-axes 3.6x too
-// small) the rate falls to about 0.3.
+// random-stable (n = 4) and constant-velocity, with the default options (progressive correction
+// on). Measured at this seed: 0.9993 and 0.9986; without progressive correction constant-velocity
+// falls to about 0.92 (the first update keeps a few particles and the set under-covers for ~20
+// steps, docs/estimators/pf.md). The floor 0.97 sits between the two; without the chi-square
+// scaling (chi2_4(0.99) = 13.3, semi-axes 3.6x too small) the rate falls to about 0.3.
 TEST(ParticleFilterTest, CovarianceBeliefContainmentRateUnderUniformNoise) {
   for (const std::string name : {"random-stable", "constant-velocity"}) {
     const auto scenario =
@@ -605,7 +608,7 @@ TEST(ParticleFilterTest, CovarianceBeliefContainmentRateUnderUniformNoise) {
     ::testing::Test::RecordProperty(name + "_containment_rate", std::to_string(rate));
     std::printf("[ pf ] %s: covariance belief containment %.4f over %d steps\n", name.c_str(), rate,
                 total);
-    EXPECT_GT(rate, 0.9) << name;
+    EXPECT_GT(rate, 0.97) << name;
   }
 }
 
@@ -656,7 +659,7 @@ TEST(ParticleFilterTest, ResamplesExactlyWhenTheEffectiveSampleSizeIsLow) {
   const LinearModel m = Model4(true);
   const Vec y = Eigen::Vector2d(0.3, -0.2);
   for (double threshold : {0.0, 0.5, 1.0}) {
-    auto pf = MakePf(m, {.particles = 400, .resample_threshold = threshold});
+    auto pf = MakePf(m, {.particles = 400, .resample_threshold = threshold, .progressive = false});
     for (int k = 0; k < 10; ++k) {
       pf->Update(y);
       const double ess = pf->effective_sample_size();
@@ -666,6 +669,85 @@ TEST(ParticleFilterTest, ResamplesExactlyWhenTheEffectiveSampleSizeIsLow) {
       }
       EXPECT_NEAR(pf->weights().sum(), 1, 1e-12);
       pf->Predict(Vec::Zero(1));
+    }
+  }
+}
+
+// With progressive correction, every stage keeps ESS >= threshold N, so the update ends with
+// ESS >= threshold N unless the stage cap was reached; it resamples exactly when a stage ran or
+// the final ESS is low; and it never runs at thresholds 0 and 1 (no stage could keep ESS >= N).
+TEST(ParticleFilterTest, ProgressiveCorrectionStagesKeepTheEffectiveSampleSize) {
+  const LinearModel m = Model4(true);
+  const Vec y = Eigen::Vector2d(0.3, -0.2);
+  int staged_updates = 0;
+  for (double threshold : {0.0, 0.3, 0.5, 0.8, 1.0}) {
+    auto pf = MakePf(m, {.particles = 400, .resample_threshold = threshold});
+    for (int k = 0; k < 10; ++k) {
+      pf->Update(y);
+      const int stages = pf->correction_stages();
+      const double ess = pf->effective_sample_size();
+      SCOPED_TRACE(::testing::Message() << threshold << " " << k);
+      EXPECT_LE(stages, kPfMaxStages);
+      if (threshold == 0.0 || threshold == 1.0) {
+        EXPECT_EQ(stages, 0);
+      }
+      if (threshold > 0 && threshold < 1 && stages < kPfMaxStages) {
+        EXPECT_GE(ess, threshold * 400 * (1 - 1e-12));
+      }
+      EXPECT_EQ(pf->resampled(), stages > 0 || ess < threshold * 400);
+      EXPECT_NEAR(pf->weights().sum(), 1, 1e-12);
+      staged_updates += stages > 0 ? 1 : 0;
+      pf->Predict(Vec::Zero(1));
+    }
+  }
+  // The first update on the unit ball against a 0.2-wide box keeps few particles: stages run.
+  EXPECT_GT(staged_updates, 0);
+}
+
+// Progressive correction keeps the first update's covariance belief consistent when the
+// likelihood is much narrower than the prior: constant-velocity (x_0 uniform in
+// E(0, diag(1, 1, 1/4, 1/4)), position observed) with x_0 drawn from the initial set and
+// y = position + N(0, s^2 I), s = 0.1 / sqrt(3): exactly the filter's own model with the gaussian
+// likelihood. For the exact posterior mean m and covariance S, E[(x - m)^T S^-1 (x - m)] = n = 4
+// whatever the posterior's shape; a belief from a few effective particles is too small and its
+// NEES too large. Over K = 200 trials the average NEES must lie in the two-sided 1 % band of
+// chi2(K n) / K ([3.50, 4.54]); the posterior is lighter-tailed than a Gaussian (uniform
+// velocity), so the band is conservative. The single-stage update keeps a median of 18 of 1000
+// particles (ESS) and fails it (measured: see the printout).
+TEST(ParticleFilterConvergenceTest, ProgressiveCorrectionKeepsTheFirstUpdateConsistent) {
+  const auto scenario = MakeScenario("constant-velocity", {});
+  const SystemModel& model = scenario->model();
+  const int n = model.state_dim();
+  const double s = 0.1 / std::sqrt(3.0);
+  constexpr int kTrials = 200;
+  const double chi2 = boost::math::quantile(boost::math::chi_squared(n), 0.99);
+  const boost::math::chi_squared sum_dist(kTrials * n);
+  const double low = boost::math::quantile(sum_dist, 0.005) / kTrials;
+  const double high = boost::math::quantile(sum_dist, 0.995) / kTrials;
+  for (const bool progressive : {true, false}) {
+    auto pf =
+        BuiltinRegistry().Create("pf", model, {{"progressive", progressive ? "true" : "false"}});
+    Rng rng = MakeRng(11, {});
+    double anees = 0;
+    for (int trial = 0; trial < kTrials; ++trial) {
+      const Ellipsoid& x0_set = model.initial_set();
+      // The shape is diagonal: its entrywise square root is its square root.
+      const Vec x = x0_set.center() + x0_set.shape().cwiseSqrt() * UniformInBall(rng, n);
+      const Vec y = x.head(2) + s * Eigen::Vector2d(StandardNormal(rng), StandardNormal(rng));
+      pf->SetSeed(static_cast<std::uint64_t>(trial));
+      pf->Reset(x0_set);
+      ASSERT_EQ(pf->Update(y), StepStatus::kOk);
+      const Mat cov = pf->belief().set.shape() / chi2;
+      const Vec d = x - pf->belief().set.center();
+      anees += d.dot(cov.ldlt().solve(d)) / kTrials;
+    }
+    ::testing::Test::RecordProperty(progressive ? "anees_staged" : "anees_single",
+                                    std::to_string(anees));
+    std::printf("[ pf ] first-update ANEES, progressive %d: %.3f (band [%.3f, %.3f])\n",
+                progressive ? 1 : 0, anees, low, high);
+    if (progressive) {
+      EXPECT_GE(anees, low);
+      EXPECT_LE(anees, high);
     }
   }
 }

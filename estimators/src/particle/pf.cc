@@ -130,32 +130,80 @@ StepStatus ParticleFilter::DoPredict(const VecRef& u) {
 
 StepStatus ParticleFilter::DoUpdate(const VecRef& y) {
   resampled_ = false;
+  stages_ = 0;
   const bool bounded = options_.likelihood == PfLikelihood::kBounded;
-  double l_max = -std::numeric_limits<double>::infinity();
-  for (int i = 0; i < count_; ++i) {
-    const double l = kernel_.LogLikelihood(particles_.col(i), y);
-    log_likelihoods_(i) = l;
-    if (weights_(i) > 0 && l > l_max) l_max = l;
-  }
-  if (!(l_max > -std::numeric_limits<double>::infinity())) {
+  constexpr double kMinusInf = -std::numeric_limits<double>::infinity();
+  // Weighs every particle and returns the largest log-likelihood among those with positive weight.
+  auto weigh = [&] {
+    double l_max = kMinusInf;
+    for (int i = 0; i < count_; ++i) {
+      const double l = kernel_.LogLikelihood(particles_.col(i), y);
+      log_likelihoods_(i) = l;
+      if (weights_(i) > 0 && l > l_max) l_max = l;
+    }
+    return l_max;
+  };
+  double l_max = weigh();
+  if (!(l_max > kMinusInf)) {
     // Every weighted particle has likelihood zero: no reweighting is possible, keep the weights.
     ess_ = 1 / weights_.squaredNorm();
     return StepStatus::kDegenerate;
   }
+  // The exponent of the likelihood still to apply (progressive correction, see pf.h).
+  double left = 1;
+  const double target = options_.resample_threshold * count_;
+  const bool progressive =
+      options_.progressive && options_.resample_threshold > 0 && options_.resample_threshold < 1;
+  while (progressive && stages_ < kPfMaxStages && EssAt(left, l_max) < target) {
+    // ESS(a) is non-increasing (pf.h): keep the largest a in (0, left) with ESS(a) >= target.
+    double lo = 0, hi = left;
+    for (int k = 0; k < kPfStageBisections; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (EssAt(mid, l_max) >= target ? lo : hi) = mid;
+    }
+    // ESS falls below the target within 2^-kPfStageBisections of `left`: take that step.
+    const double a = lo > 0 ? lo : hi;
+    double total = 0;
+    for (int i = 0; i < count_; ++i) {
+      weights_(i) *= std::exp(a * (log_likelihoods_(i) - l_max));
+      total += weights_(i);
+    }
+    weights_ /= total;
+    Resample();
+    ++stages_;
+    left -= a;
+    // The particles moved (roughening): weigh them again for the rest of the likelihood.
+    l_max = weigh();
+    if (!(l_max > kMinusInf)) {
+      ess_ = 1 / weights_.squaredNorm();
+      return Worst(StepStatus::kDegenerate, Publish());
+    }
+  }
   // Under `bounded` a consistent particle has log-likelihood exactly 0, the maximum possible.
   const StepStatus status = bounded && l_max < 0 ? StepStatus::kInconsistent : StepStatus::kOk;
-  // w_i <- w_i exp(l_i - l_max): the largest factor is 1, so the sum cannot underflow to zero.
+  // w_i <- w_i exp(left (l_i - l_max)): the largest factor is 1, so the sum cannot underflow to
+  // zero.
   double total = 0;
   for (int i = 0; i < count_; ++i) {
     const double l = log_likelihoods_(i);
-    const double w = l == l_max ? weights_(i) : weights_(i) * std::exp(l - l_max);
+    const double w = l == l_max ? weights_(i) : weights_(i) * std::exp(left * (l - l_max));
     weights_(i) = w;
     total += w;
   }
   weights_ /= total;
   ess_ = 1 / weights_.squaredNorm();
-  if (ess_ < options_.resample_threshold * count_) Resample();
+  if (ess_ < target) Resample();
   return Worst(status, Publish());
+}
+
+double ParticleFilter::EssAt(double a, double l_max) const {
+  double sum = 0, sum_sq = 0;
+  for (int i = 0; i < count_; ++i) {
+    const double w = weights_(i) * std::exp(a * (log_likelihoods_(i) - l_max));
+    sum += w;
+    sum_sq += w * w;
+  }
+  return sum * sum / sum_sq;
 }
 
 void ParticleFilter::Resample() {
@@ -226,6 +274,9 @@ void RegisterParticleFilter(Registry& registry) {
       ParamSpec::Double("roughening", 0.2, 0.0, 10.0,
                         "Gordon et al. jitter K after resampling (sigma = K range N^(-1/n)); 0 "
                         "= off"),
+      ParamSpec::Bool("progressive", true,
+                      "progressive correction: apply the likelihood in stages that each keep "
+                      "ESS >= resample_threshold N, resampling and roughening in between"),
       ParamSpec::Choice("belief", "covariance", {"covariance", "mvee"},
                         "belief set: weighted-covariance chi-square ellipsoid, or the "
                         "minimum-volume ellipsoid enclosing the particles"),
@@ -245,6 +296,7 @@ void RegisterParticleFilter(Registry& registry) {
                                                                      : PfLikelihood::kGaussian;
     options.floor = params.GetDouble("floor");
     options.roughening = params.GetDouble("roughening");
+    options.progressive = params.GetBool("progressive");
     options.belief = params.GetString("belief") == "mvee" ? PfBelief::kMvee : PfBelief::kCovariance;
     options.confidence = params.GetDouble("confidence");
     options.mvee_tolerance = params.GetDouble("mvee_tolerance");

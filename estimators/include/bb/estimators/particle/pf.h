@@ -41,6 +41,15 @@ std::string_view ToString(PfBelief belief);
 // ones (smallest gauge) dominate, so the filter moves towards the data instead of dying.
 inline constexpr double kPfDefaultFloor = 1e-6;
 
+// Progressive correction (ParticleFilter): at most this many stages per Update. Each stage keeps
+// ESS >= resample_threshold N, so 16 stages at the default threshold 0.5 cover an update whose
+// single-stage ESS would be about 0.5^16 N, fewer than one particle in 60 000 (the first update on
+// constant-velocity needs about 6). Each stage costs one more likelihood pass over the particles.
+inline constexpr int kPfMaxStages = 16;
+// Bisection steps for a stage exponent: 2^-10 of the exponent left, ample since ESS(a) is smooth
+// and the stage only needs ESS near resample_threshold N; each step is one pass of N exps.
+inline constexpr int kPfStageBisections = 10;
+
 struct PfOptions {
   int particles = 1000;             // N >= 1
   double resample_threshold = 0.5;  // resample when ESS < threshold N; in [0, 1]
@@ -51,6 +60,11 @@ struct PfOptions {
   // Gordon et al.'s K (jitter after resampling); >= 0, 0 = off. The default 0.2 is their value;
   // docs/estimators/pf.md shows what it buys against sample impoverishment.
   double roughening = 0.2;
+  // Progressive correction (Oudjane and Musso 2000): when the update would leave the effective
+  // sample size below resample_threshold N, the likelihood is applied in stages (see
+  // ParticleFilter). Without it the first update on a wide initial set keeps a handful of
+  // particles, and the covariance belief under-covers for tens of steps (docs/estimators/pf.md).
+  bool progressive = true;
   PfBelief belief = PfBelief::kCovariance;
   double confidence = 0.99;      // covariance belief level; in (0, 1)
   double mvee_tolerance = 1e-3;  // Khachiyan's epsilon for the mvee belief; > 0
@@ -132,6 +146,17 @@ void SystematicResample(std::span<const double> weights, double offset, std::spa
 // falls below resample_threshold N; Predict(u) propagates every particle through f with a fresh
 // noise sample. The belief is recomputed after each call.
 //
+// Progressive correction (options.progressive, 0 < resample_threshold < 1; Oudjane and Musso
+// 2000; Musso, Oudjane and Le Gland 2001, sec. 12.5): when weighing by the whole likelihood L
+// would give ESS < resample_threshold N, Update applies L^a_1, L^a_2, ... (sum a_k = 1) instead:
+// each a_k is the largest exponent (bisection, to 2^-kPfStageBisections of what is left) whose
+// weights keep ESS >= resample_threshold N; after each stage the particles are resampled and
+// roughened, and their log-likelihoods recomputed. ESS(a) is non-increasing in a, since
+// d log ESS / da = 2 (E_a[l] - E_2a[l]) <= 0 (E_b the mean of l under weights w exp(b l)). At most
+// kPfMaxStages stages; what is left then is applied at once. The product of the stages is L, so
+// the target posterior is unchanged; what changes is that the particles move (roughening) towards
+// the likelihood between stages instead of all but a few being discarded at once.
+//
 // Determinism: all randomness comes from one stream MakeRng(seed, {StableHash("pf")}); Reset and
 // SetSeed restart it, so two runs from the same seed and data are bit-identical.
 //
@@ -152,10 +177,14 @@ class ParticleFilter final : public Estimator {
   // n x N, one particle per column, and their normalised weights.
   const Mat& particles() const { return particles_; }
   const Vec& weights() const { return weights_; }
-  // 1 / sum w_i^2 after the most recent Update (before any resampling), N after Reset.
+  // 1 / sum w_i^2 after the most recent Update (after its last progressive-correction stage,
+  // before the final resampling decision), N after Reset.
   double effective_sample_size() const { return ess_; }
-  // Whether the most recent Update resampled.
+  // Whether the most recent Update resampled (in a progressive-correction stage or at the end).
   bool resampled() const { return resampled_; }
+  // Progressive-correction stages of the most recent Update that were followed by a resampling
+  // (0 when the whole likelihood was applied at once; at most kPfMaxStages).
+  int correction_stages() const { return stages_; }
   // The level reported with the mvee belief: 1 - n (n + 3) / (2 (N + 1)), clipped at 0. An
   // ellipsoid in R^n has d = n (n + 3) / 2 parameters, so the MVEE of N exchangeable draws has at
   // most d support points and a further draw falls outside it with probability at most
@@ -172,6 +201,8 @@ class ParticleFilter final : public Estimator {
   StepStatus DoUpdateMissing() override { return StepStatus::kOk; }
   void DoSetSeed(std::uint64_t seed) override;
 
+  // 1 / sum_i (w_i exp(a (l_i - l_max)))^2 after normalisation, from log_likelihoods_.
+  double EssAt(double a, double l_max) const;
   void Resample();
   void Roughen();
   StepStatus Publish();
@@ -189,6 +220,7 @@ class ParticleFilter final : public Estimator {
   std::vector<int> indices_;
   double ess_ = 0;
   bool resampled_ = false;
+  int stages_ = 0;
   // Belief workspaces.
   Vec mean_;
   Mat centered_;
