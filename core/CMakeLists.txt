@@ -13,5 +13,6 @@ bb_add_library(core
     src/random.cc
     src/smooth_map.cc
     src/step_status.cc
+    src/text_file.cc
     src/system_model.cc
   DEPS Eigen3::Eigen fmt::fmt Boost::headers)

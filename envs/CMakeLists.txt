@@ -14,6 +14,5 @@ bb_add_library(envs
     src/scenario_scalar.cc
     src/scenario_van_der_pol.cc
     src/simulate.cc
-    src/text_file.cc
     src/yaml_values.cc
   DEPS bb::core yaml-cpp fmt::fmt Boost::headers)

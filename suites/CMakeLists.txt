@@ -12,7 +12,6 @@ bb_add_library(suites
     src/runner.cc
     src/suite_file.cc
     src/suite_report.cc
-    src/text_file.cc
     src/trial.cc
     src/validate.cc
     src/version.cc

@@ -15,7 +15,7 @@
 
 #include "bb/core/error.h"
 #include "bb/envs/model_file.h"
-#include "text_file.h"
+#include "bb/core/text_file.h"
 
 namespace bb {
 namespace {
@@ -88,7 +88,7 @@ class DataReader {
 }  // namespace
 
 Trajectory ReadDataFile(const std::string& path, const SystemModel& model) {
-  const std::string text = envs_internal::ReadTextFile(path);
+  const std::string text = ReadTextFile(path);
   const DataReader reader(path);
   const int n = model.state_dim();
   const int m = model.input_dim();

@@ -8,7 +8,7 @@
 
 #include "bb/core/box.h"
 #include "bb/core/error.h"
-#include "text_file.h"
+#include "bb/core/text_file.h"
 #include "yaml_values.h"
 
 namespace bb {
@@ -142,7 +142,7 @@ LinearModel ReadModel(const YamlReader& reader, const YAML::Node& root) {
 }  // namespace
 
 LinearModel ReadModelFile(const std::string& path) {
-  const std::string text = envs_internal::ReadTextFile(path);
+  const std::string text = ReadTextFile(path);
   YAML::Node root;
   try {
     root = YAML::Load(text);

@@ -2,12 +2,12 @@
 // ParseSuite does not.
 #include "bb/suites/suite_file.h"
 #include "bb/suites/validate.h"
-#include "text_file.h"
+#include "bb/core/text_file.h"
 
 namespace bb {
 
 Suite ReadSuiteFile(const std::string& path, const Registry& registry) {
-  Suite suite = ParseSuite(suites_internal::ReadTextFile(path), path);
+  Suite suite = ParseSuite(ReadTextFile(path), path);
   ValidateSuite(suite, registry);
   return suite;
 }

@@ -196,7 +196,7 @@ TEST_F(CliTest, UsageErrors) {
 }
 
 TEST_F(CliTest, RunBadSuites) {
-  ExpectBadInput({"run", "nope.yaml"}, "nope.yaml: cannot open the file");
+  ExpectBadInput({"run", "nope.yaml"}, "nope.yaml: no such file");
   Write(dir_ / "syntax.yaml", "name: x\nseed: [1, 2\n");
   ExpectBadInput({"run", "syntax.yaml"}, "syntax.yaml:");
   std::string text = kSmallSuite;

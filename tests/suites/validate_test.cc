@@ -85,8 +85,9 @@ TEST(ValidateSuite, ParametersAreCheckedAgainstTheirSpecs) {
 TEST(ValidateSuite, LinearOnlyEstimatorOnANonlinearScenarioNamesBothEntries) {
   const std::string e = ErrorOf("  - type: constant-velocity\n    params: {dt: 0.1}",
                                 "  - type: pendulum\n    params: {dt: 0.05}");
-  EXPECT_TRUE(StartsWith(e, "suite.yaml: estimators[1] on scenarios[0]: estimator kf: needs a "
-                            "linear model"))
+  EXPECT_TRUE(StartsWith(e,
+                         "suite.yaml: estimators[1] on scenarios[0]: estimator kf: needs a "
+                         "linear model"))
       << e;
 }
 
@@ -111,7 +112,7 @@ TEST(ReadSuiteFile, MissingFileNamesIt) {
     ReadSuiteFile("/nonexistent/suite.yaml");
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_TRUE(StartsWith(e.what(), "/nonexistent/suite.yaml: cannot open the file")) << e.what();
+    EXPECT_TRUE(StartsWith(e.what(), "/nonexistent/suite.yaml: no such file")) << e.what();
   }
 }
 

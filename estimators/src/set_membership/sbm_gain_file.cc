@@ -4,18 +4,14 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <system_error>
 
 #include "bb/core/error.h"
+#include "bb/core/text_file.h"
 #include "bb/estimators/set_membership/sbm.h"
 #include "bb/estimators/set_membership/sbm_gain.h"
 
@@ -377,21 +373,6 @@ GainFile ParseGainFile(const std::string& text, const std::string& where) {
   }
 }
 
-GainFile ReadGainFile(const std::string& path) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) throw InputError(path, "no such file");
-  if (std::filesystem::is_directory(status)) throw InputError(path, "is a directory, not a file");
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw InputError(path, std::string("cannot open file: ") +
-                               (errno != 0 ? std::strerror(errno) : "unknown error"));
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw InputError(path, "read error");
-  return ParseGainFile(buffer.str(), path);
-}
+GainFile ReadGainFile(const std::string& path) { return ParseGainFile(ReadTextFile(path), path); }
 
 }  // namespace bb

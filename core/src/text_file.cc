@@ -1,4 +1,4 @@
-#include "text_file.h"
+#include "bb/core/text_file.h"
 
 #include <cerrno>
 #include <cstring>
@@ -8,7 +8,7 @@
 
 #include "bb/core/error.h"
 
-namespace bb::envs_internal {
+namespace bb {
 
 std::string ReadTextFile(const std::string& path) {
   std::error_code ec;
@@ -27,4 +27,4 @@ std::string ReadTextFile(const std::string& path) {
   return buffer.str();
 }
 
-}  // namespace bb::envs_internal
+}  // namespace bb
