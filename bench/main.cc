@@ -37,14 +37,19 @@ struct RatioTarget {
   // The denominator's time is multiplied by this (pf: 1000 particles against 1000 times one
   // particle's propagate-and-weigh).
   double denominator_scale = 1.0;
+  // When set, the target binds only at this argument suffix ("/n:4"); the other sizes are printed
+  // for information.
+  std::string only_at;
 };
 
 // The targets of the issues, see docs/benchmarks.md.
 const std::vector<RatioTarget> kTargets = {
-    {"step/sm-ellipsoid", "step/kf", 3.0},
-    {"step/ukf", "step/kf", 4.0},
-    {"pendulum/sm-ellipsoid", "pendulum/ekf", 4.0},
-    {"pf/particles:1000", "pf/one-particle", 10.0, 1000.0},
+    {"step/sm-ellipsoid", "step/kf", 3.0, 1.0, ""},
+    {"step/ukf", "step/kf", 4.0, 1.0, ""},
+    {"pendulum/sm-ellipsoid", "pendulum/ekf", 4.0, 1.0, ""},
+    // Issue 3 sets it at n = 4. At larger n progressive correction runs more stages per update
+    // (an informative update), so the ratio grows by design (docs/estimators/pf.md).
+    {"pf/particles:1000", "pf/one-particle", 10.0, 1000.0, "/n:4"},
 };
 
 // Prints every numerator/denominator pair that share the same argument suffix ("/n:8").
@@ -60,12 +65,16 @@ int ReportRatios(const std::vector<std::pair<std::string, double>>& ns) {
           std::find_if(ns.begin(), ns.end(), [&](const auto& e) { return e.first == den_name; });
       if (den == ns.end() || den->second <= 0) continue;
       const double ratio = num_ns / (target.denominator_scale * den->second);
+      const bool binding = target.only_at.empty() || suffix == target.only_at;
       const bool ok = ratio <= target.max_ratio;
-      missed += ok ? 0 : 1;
+      missed += ok || !binding ? 0 : 1;
       const std::string scale =
           target.denominator_scale == 1.0 ? "" : fmt::format("{:g} x ", target.denominator_scale);
       std::printf("  %-40s %8.2fx  (target <= %.1fx vs %s%s)  %s\n", name.c_str(), ratio,
-                  target.max_ratio, scale.c_str(), den_name.c_str(), ok ? "ok" : "MISSED");
+                  target.max_ratio, scale.c_str(), den_name.c_str(),
+                  !binding ? "(information only)"
+                  : ok     ? "ok"
+                           : "MISSED");
     }
   }
   return missed;

@@ -16,7 +16,7 @@ RawParams ParseParamOption(const ParsedArgs& parsed, const std::string& option) 
     }
     const std::string name = text.substr(0, eq);
     if (!raw.emplace(name, text.substr(eq + 1)).second) {
-      throw InputError("--" + option + " " + name, "given more than once");
+      throw InputError(fmt::format("--{} {}", option, name), "given more than once");
     }
   }
   return raw;

@@ -28,10 +28,13 @@ std::int64_t AllocationCount() { return g_allocations; }
 
 #if BB_COUNT_MALLOC
 extern "C" {
+// glibc's real allocators, which the counting replacements forward to (reserved names by design).
+// NOLINTBEGIN(bugprone-reserved-identifier)
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t count, std::size_t size);
 void* __libc_realloc(void* ptr, std::size_t size);
 void* __libc_memalign(std::size_t alignment, std::size_t size);
+// NOLINTEND(bugprone-reserved-identifier)
 
 void* malloc(std::size_t size) {
   ++g_allocations;

@@ -166,6 +166,7 @@ ParamValues ParamValues::Parse(const std::vector<ParamSpec>& specs, const RawPar
     for (const auto& spec : specs) known = known || spec.name == name;
     if (!known) {
       std::vector<std::string> valid;
+      valid.reserve(specs.size());
       for (const auto& spec : specs) valid.push_back(spec.name);
       throw InputError(where, fmt::format("unknown parameter '{}' (valid: {})", name,
                                           valid.empty() ? "none" : Join(valid, ", ")));

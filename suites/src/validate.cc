@@ -23,6 +23,7 @@ const Info* Find(const std::vector<Info>& infos, const std::string& name) {
 template <typename Info>
 std::string Names(const std::vector<Info>& infos) {
   std::vector<std::string> names;
+  names.reserve(infos.size());
   for (const Info& info : infos) names.push_back(info.name);
   return fmt::format("{}", fmt::join(names, ", "));
 }

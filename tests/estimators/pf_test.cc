@@ -579,18 +579,19 @@ TEST(ParticleFilterTest, MveeBeliefContainsEveryParticle) {
 }
 
 // Containment rate of the covariance belief under uniform noise: over 24 trials x 60 steps on
-// random-stable (n = 4) and constant-velocity, with the default options (progressive correction
-// on). Measured at this seed: 0.9993 and 0.9986; without progressive correction constant-velocity
-// falls to about 0.92 (the first update keeps a few particles and the set under-covers for ~20
-// steps, docs/estimators/pf.md). The floor 0.97 sits between the two; without the chi-square
-// scaling (chi2_4(0.99) = 13.3, semi-axes 3.6x too small) the rate falls to about 0.3.
+// random-stable (n = 4) and constant-velocity, with progressive correction on (it is off by
+// default). Measured at this seed: 0.9993 and 0.9986; without progressive correction
+// constant-velocity falls to about 0.92 (the first update keeps a few particles and the set
+// under-covers for ~20 steps, docs/estimators/pf.md). The floor 0.97 sits between the two; without
+// the chi-square scaling (chi2_4(0.99) = 13.3, semi-axes 3.6x too small) the rate falls to about
+// 0.3.
 TEST(ParticleFilterTest, CovarianceBeliefContainmentRateUnderUniformNoise) {
   for (const std::string name : {"random-stable", "constant-velocity"}) {
     const auto scenario =
         MakeScenario(name, name == "random-stable" ? RawParams{{"state_dim", "4"}} : RawParams{});
     const SystemModel& model = scenario->model();
     auto noise = MakeNoiseGenerator("uniform", {});
-    auto pf = BuiltinRegistry().Create("pf", model);
+    auto pf = BuiltinRegistry().Create("pf", model, {{"progressive", "true"}});
     int inside = 0, total = 0;
     for (int trial = 0; trial < 24; ++trial) {
       Rng rng = MakeRng(10, {StableHash(name), static_cast<std::uint64_t>(trial)});
@@ -681,7 +682,7 @@ TEST(ParticleFilterTest, ProgressiveCorrectionStagesKeepTheEffectiveSampleSize) 
   const Vec y = Eigen::Vector2d(0.3, -0.2);
   int staged_updates = 0;
   for (double threshold : {0.0, 0.3, 0.5, 0.8, 1.0}) {
-    auto pf = MakePf(m, {.particles = 400, .resample_threshold = threshold});
+    auto pf = MakePf(m, {.particles = 400, .resample_threshold = threshold, .progressive = true});
     for (int k = 0; k < 10; ++k) {
       pf->Update(y);
       const int stages = pf->correction_stages();

@@ -142,7 +142,9 @@ double ParticleKernel::LogLikelihood(const VecRef& x, const VecRef& y) {
   return log_floor_ - 0.5 * (sq - 1);
 }
 
+// x_out is an Eigen::Ref, a view passed by value as Eigen recommends (tidy takes it for a copy).
 double PropagateAndWeigh(ParticleKernel& kernel, const VecRef& x, const VecRef& u, const VecRef& y,
+                         // NOLINTNEXTLINE(performance-unnecessary-value-param)
                          Rng& rng, Eigen::Ref<Vec> x_out) {
   kernel.Propagate(x, u, rng, x_out);
   return kernel.LogLikelihood(x_out, y);

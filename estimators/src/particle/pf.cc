@@ -274,7 +274,7 @@ void RegisterParticleFilter(Registry& registry) {
       ParamSpec::Double("roughening", 0.2, 0.0, 10.0,
                         "Gordon et al. jitter K after resampling (sigma = K range N^(-1/n)); 0 "
                         "= off"),
-      ParamSpec::Bool("progressive", true,
+      ParamSpec::Bool("progressive", false,
                       "progressive correction: apply the likelihood in stages that each keep "
                       "ESS >= resample_threshold N, resampling and roughening in between"),
       ParamSpec::Choice("belief", "covariance", {"covariance", "mvee"},

@@ -64,7 +64,10 @@ struct PfOptions {
   // sample size below resample_threshold N, the likelihood is applied in stages (see
   // ParticleFilter). Without it the first update on a wide initial set keeps a handful of
   // particles, and the covariance belief under-covers for tens of steps (docs/estimators/pf.md).
-  bool progressive = true;
+  // Off by default: each stage roughens the cloud again, which fixes that transient at n = 4 but
+  // diffuses the cloud where updates are informative in more dimensions (random-stable n = 8:
+  // RMSE 0.89 staged vs 0.19 single-stage, and 10x the cost), see docs/estimators/pf.md.
+  bool progressive = false;
   PfBelief belief = PfBelief::kCovariance;
   double confidence = 0.99;      // covariance belief level; in (0, 1)
   double mvee_tolerance = 1e-3;  // Khachiyan's epsilon for the mvee belief; > 0
