@@ -62,8 +62,9 @@ std::string Canonical(const ParamSpec& spec, const std::string& text, const std:
     }
     case ParamType::kInt: {
       long long value = 0;
-      if (!ParseInt(text, value))
+      if (!ParseInt(text, value)) {
         throw InputError(field, fmt::format("'{}' is not an integer", text));
+      }
       if (static_cast<double>(value) < spec.min || static_cast<double>(value) > spec.max) {
         throw InputError(field, fmt::format("{} is outside [{}, {}]", text, spec.min, spec.max));
       }

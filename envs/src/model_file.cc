@@ -30,8 +30,9 @@ Vec HalfWidths(const YamlReader& reader, const YAML::Node& node, const std::stri
                                  q.size()));
   }
   for (Eigen::Index i = 0; i < q.size(); ++i) {
-    if (q(i) < 0)
+    if (q(i) < 0) {
       reader.Fail(fmt::format("{}[{}]", key, i), fmt::format("negative half-width {}", q(i)));
+    }
   }
   return q;
 }
@@ -92,8 +93,9 @@ Ellipsoid ReadInitialSet(const YamlReader& reader, const YAML::Node& node, int n
                 fmt::format("expected {} entries (the state dimension), got {}", n, center.size()));
   }
   try {
-    if (has_shape)
+    if (has_shape) {
       return Ellipsoid(center, Shape(reader, node["shape"], key + ".shape", n, "state"));
+    }
     const Vec q = HalfWidths(reader, node["box"], key + ".box", n, "state");
     // The box enters every estimator through its minimum-trace enclosing ellipsoid (a sound
     // outer bound: SEED-NOTES item 1 applied to the box's axis segments).

@@ -24,8 +24,9 @@ Mat RangeFactor(const Mat& shape) {
   Mat factor(shape.rows(), rank);
   int k = 0;
   for (Eigen::Index i = 0; i < l.size(); ++i) {
-    if (l(i) > kRankTol * l_max && l(i) > 0)
+    if (l(i) > kRankTol * l_max && l(i) > 0) {
       factor.col(k++) = eig.eigenvectors().col(i) * std::sqrt(l(i));
+    }
   }
   return factor;
 }
