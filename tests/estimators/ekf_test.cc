@@ -121,49 +121,8 @@ double RunAgainstReference(const Scenario& scenario, Linearize where, const RawP
   return worst;
 }
 
-LinearModel Bounds(int n, int m, int p, bool box) {
-  LinearModel linear;
-  linear.A = Mat::Identity(n, n);
-  linear.B = Mat::Zero(n, m);
-  linear.C = Mat::Identity(p, n);
-  if (box) {
-    linear.process_noise = NoiseBound::MakeBox(Vec::Constant(n, 0.02));
-    linear.observation_noise = NoiseBound::MakeBox(Vec::Constant(p, 0.1));
-  } else {
-    linear.process_noise = NoiseBound::MakeEllipsoid(4e-4 * Mat::Identity(n, n));
-    linear.observation_noise = NoiseBound::MakeEllipsoid(0.01 * Mat::Identity(p, p));
-  }
-  return linear;
-}
-
-std::vector<std::unique_ptr<Scenario>> NonlinearScenarios() {
-  std::vector<std::unique_ptr<Scenario>> out;
-  for (const bool box : {true, false}) {
-    LinearModel linear = Bounds(2, 1, 2, box);
-    linear.initial_set = Ellipsoid(Vec::Constant(2, 0.6), 0.09 * Mat::Identity(2, 2));
-    SystemModel model(linear);
-    model.dynamics = std::make_shared<testing::SineDynamics2D>(0.1, 9.81, 0.5);
-    model.observation = std::make_shared<testing::CurvedObservation2D>();
-    out.push_back(std::make_unique<testing::ModelScenario>(model, 1.0));
-
-    LinearModel scalar = Bounds(1, 1, 1, box);
-    scalar.initial_set = Ellipsoid(Vec::Constant(1, 1.5), 0.25 * Mat::Identity(1, 1));
-    SystemModel model1(scalar);
-    model1.dynamics = std::make_shared<testing::SineDynamics1D>(0.3);
-    model1.observation = std::make_shared<testing::SquareObservation1D>();
-    out.push_back(std::make_unique<testing::ModelScenario>(model1, 0.05));
-  }
-  for (const char* measurement : {"horizontal", "position"}) {
-    for (const char* shape : {"box", "ellipsoid"}) {
-      out.push_back(
-          MakeScenario("pendulum", {{"measurement", measurement}, {"noise_shape", shape}}));
-    }
-  }
-  return out;
-}
-
 TEST(ExtendedKalmanFilterTest, MatchesAFiniteDifferenceEkfOnNonlinearModels) {
-  const auto scenarios = NonlinearScenarios();
+  const auto scenarios = testing::NonlinearScenarios({"horizontal", "position"});
   double overall = 0;
   for (std::size_t k = 0; k < scenarios.size(); ++k) {
     for (const char* form : {"joseph", "standard"}) {
@@ -179,7 +138,7 @@ TEST(ExtendedKalmanFilterTest, MatchesAFiniteDifferenceEkfOnNonlinearModels) {
 // The reference has teeth: linearising f after the propagation instead of at the estimate moves
 // the result far beyond kFdAgreementTol on every nonlinear model.
 TEST(ExtendedKalmanFilterTest, ReferenceDetectsAJacobianAtTheWrongPoint) {
-  const auto scenarios = NonlinearScenarios();
+  const auto scenarios = testing::NonlinearScenarios({"horizontal", "position"});
   for (std::size_t k = 0; k < scenarios.size(); ++k) {
     EXPECT_GT(RunAgainstReference(*scenarios[k], Linearize::kAfterPropagation, {}, 10 + k), 1e-4)
         << "scenario #" << k;

@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <memory>
 #include <utility>
+#include <vector>
 
 #include "bb/core/belief.h"
 #include "bb/core/smooth_map.h"
@@ -193,6 +195,53 @@ inline double ShapeError(const Mat& p, const Mat& p_ref) {
 inline double BeliefError(const Belief& a, const Belief& ref) {
   return std::max(CenterError(a.set.center(), ref.set.center(), ref.set.shape()),
                   ShapeError(a.set.shape(), ref.set.shape()));
+}
+
+// A = I (n x n), B = 0 (n x m), C = the first p rows of I, with small box or ellipsoidal bounds:
+// the base of the hand-built nonlinear models below.
+inline LinearModel Bounds(int n, int m, int p, bool box) {
+  LinearModel linear;
+  linear.A = Mat::Identity(n, n);
+  linear.B = Mat::Zero(n, m);
+  linear.C = Mat::Identity(p, n);
+  if (box) {
+    linear.process_noise = NoiseBound::MakeBox(Vec::Constant(n, 0.02));
+    linear.observation_noise = NoiseBound::MakeBox(Vec::Constant(p, 0.1));
+  } else {
+    linear.process_noise = NoiseBound::MakeEllipsoid(4e-4 * Mat::Identity(n, n));
+    linear.observation_noise = NoiseBound::MakeEllipsoid(0.01 * Mat::Identity(p, p));
+  }
+  return linear;
+}
+
+// The nonlinear models the Gaussian filters are checked on: two hand-built ones (2-D sine dynamics
+// with a curved observation, 1-D sine dynamics with a squared observation) per bound kind, then
+// the pendulum with each given measurement and both bound shapes.
+inline std::vector<std::unique_ptr<Scenario>> NonlinearScenarios(
+    std::initializer_list<const char*> pendulum_measurements) {
+  std::vector<std::unique_ptr<Scenario>> out;
+  for (const bool box : {true, false}) {
+    LinearModel linear = Bounds(2, 1, 2, box);
+    linear.initial_set = Ellipsoid(Vec::Constant(2, 0.6), 0.09 * Mat::Identity(2, 2));
+    SystemModel model(linear);
+    model.dynamics = std::make_shared<SineDynamics2D>(0.1, 9.81, 0.5);
+    model.observation = std::make_shared<CurvedObservation2D>();
+    out.push_back(std::make_unique<ModelScenario>(model, 1.0));
+
+    LinearModel scalar = Bounds(1, 1, 1, box);
+    scalar.initial_set = Ellipsoid(Vec::Constant(1, 1.5), 0.25 * Mat::Identity(1, 1));
+    SystemModel model1(scalar);
+    model1.dynamics = std::make_shared<SineDynamics1D>(0.3);
+    model1.observation = std::make_shared<SquareObservation1D>();
+    out.push_back(std::make_unique<ModelScenario>(model1, 0.05));
+  }
+  for (const char* measurement : pendulum_measurements) {
+    for (const char* shape : {"box", "ellipsoid"}) {
+      out.push_back(
+          MakeScenario("pendulum", {{"measurement", measurement}, {"noise_shape", shape}}));
+    }
+  }
+  return out;
 }
 
 }  // namespace bb::testing

@@ -107,47 +107,6 @@ struct PlainUkf {
   std::vector<double> wm, wc;
 };
 
-LinearModel Bounds(int n, int m, int p, bool box) {
-  LinearModel linear;
-  linear.A = Mat::Identity(n, n);
-  linear.B = Mat::Zero(n, m);
-  linear.C = Mat::Identity(p, n);
-  if (box) {
-    linear.process_noise = NoiseBound::MakeBox(Vec::Constant(n, 0.02));
-    linear.observation_noise = NoiseBound::MakeBox(Vec::Constant(p, 0.1));
-  } else {
-    linear.process_noise = NoiseBound::MakeEllipsoid(4e-4 * Mat::Identity(n, n));
-    linear.observation_noise = NoiseBound::MakeEllipsoid(0.01 * Mat::Identity(p, p));
-  }
-  return linear;
-}
-
-std::vector<std::unique_ptr<Scenario>> NonlinearScenarios() {
-  std::vector<std::unique_ptr<Scenario>> out;
-  for (const bool box : {true, false}) {
-    LinearModel linear = Bounds(2, 1, 2, box);
-    linear.initial_set = Ellipsoid(Vec::Constant(2, 0.6), 0.09 * Mat::Identity(2, 2));
-    SystemModel model(linear);
-    model.dynamics = std::make_shared<testing::SineDynamics2D>(0.1, 9.81, 0.5);
-    model.observation = std::make_shared<testing::CurvedObservation2D>();
-    out.push_back(std::make_unique<testing::ModelScenario>(model, 1.0));
-
-    LinearModel scalar = Bounds(1, 1, 1, box);
-    scalar.initial_set = Ellipsoid(Vec::Constant(1, 1.5), 0.25 * Mat::Identity(1, 1));
-    SystemModel model1(scalar);
-    model1.dynamics = std::make_shared<testing::SineDynamics1D>(0.3);
-    model1.observation = std::make_shared<testing::SquareObservation1D>();
-    out.push_back(std::make_unique<testing::ModelScenario>(model1, 0.05));
-  }
-  for (const char* measurement : {"angle", "horizontal", "position"}) {
-    for (const char* shape : {"box", "ellipsoid"}) {
-      out.push_back(
-          MakeScenario("pendulum", {{"measurement", measurement}, {"noise_shape", shape}}));
-    }
-  }
-  return out;
-}
-
 // Relative agreement (testing::BeliefError) with PlainUkf over 60 steps. The filter forms the
 // moments from deviations g(X_i) - g(X_0); the plain recursion sums raw images with weights of
 // size 1 / (alpha^2 n) and so loses log10(1 / alpha^2) digits of the mean, and both evaluate g at
@@ -163,7 +122,7 @@ struct Setting {
 TEST(UnscentedKalmanFilterTest, MatchesPlainSigmaPointsOnNonlinearModels) {
   const std::vector<Setting> settings = {
       {{1, 2, 0}, 1e-10}, {{0.5, 0, 1}, 1e-10}, {{1, 0, 2}, 1e-10}, {{1e-3, 2, 0}, 1e-7}};
-  const auto scenarios = NonlinearScenarios();
+  const auto scenarios = testing::NonlinearScenarios({"angle", "horizontal", "position"});
   const auto noise = MakeNoiseGenerator("uniform", {});
   for (const Setting& setting : settings) {
     double worst = 0;
@@ -278,7 +237,7 @@ double MaxRelative(const OneStep& a, const OneStep& b) {
 }
 
 SystemModel QuadraticModel(double c) {
-  LinearModel linear = Bounds(1, 1, 1, true);
+  LinearModel linear = testing::Bounds(1, 1, 1, true);
   linear.initial_set = Ellipsoid(Vec::Zero(1), Mat::Identity(1, 1));
   SystemModel model(linear);
   model.dynamics = std::make_shared<testing::QuadraticDynamics1D>(c);
@@ -327,7 +286,7 @@ TEST(UnscentedKalmanFilterTest, QuadraticMapsMatchGaussianMomentsByQuadrature) {
 // (measured 50-70x). The variances are both off at O(s^4) (printed, no order claimed).
 TEST(UnscentedKalmanFilterTest, SineMapMeanIsCloserThanTheEkfs) {
   const double dt = 0.5;
-  LinearModel linear = Bounds(1, 1, 1, true);
+  LinearModel linear = testing::Bounds(1, 1, 1, true);
   linear.initial_set = Ellipsoid(Vec::Zero(1), Mat::Identity(1, 1));
   SystemModel model(linear);
   model.dynamics = std::make_shared<testing::SineDynamics1D>(dt);
@@ -429,7 +388,7 @@ TEST(UnscentedKalmanFilterTest, SingularInnovationCovarianceKeepsThePrediction) 
 // must be skipped (kDegenerate) with the belief kept; with the default parameters it is fine.
 TEST(UnscentedKalmanFilterTest, IndefiniteTransformedCovarianceKeepsTheBelief) {
   const double c = 1.0;
-  LinearModel linear = Bounds(1, 1, 1, true);
+  LinearModel linear = testing::Bounds(1, 1, 1, true);
   linear.process_noise = NoiseBound::MakeBox(Vec::Constant(1, 1e-6));
   linear.initial_set = Ellipsoid(Vec::Constant(1, -0.5 / c), Mat::Constant(1, 1, 0.03));
   SystemModel model(linear);
