@@ -16,6 +16,10 @@ option(BB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(BB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 if(BB_SANITIZE)
+  # -O1 -g1 (they come after the build type's -O2 -g, and the last one wins): ASan's recommended
+  # level, line tables for the reports, and ~30 % less compile time and memory than -O2 -g on the
+  # Eigen-heavy sources, which dominate the CI run.
+  add_compile_options(-O1 -g1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
