@@ -192,7 +192,8 @@ TEST_P(SmSdpSingleStep, TighterThanSmEllipsoidAndSound) {
     ASSERT_EQ(ell.status, StepStatus::kOk);
     ASSERT_EQ(sdp.status, StepStatus::kOk) << "case " << k;
     ASSERT_EQ(gain.status, StepStatus::kOk) << "case " << k;
-    EXPECT_LE(sdp.set.Trace(), ell.set.Trace() * (1 + kTraceTol)) << "case " << k;
+    // Exactly: the null-space step publishes the smaller of its SDP set and sm-ellipsoid's.
+    EXPECT_LE(sdp.set.Trace(), ell.set.Trace()) << "case " << k;
     EXPECT_GE(gain.set.Trace(), sdp.set.Trace() * (1 - kTraceTol)) << "case " << k;
     best_ratio = std::min(best_ratio, sdp.set.Trace() / ell.set.Trace());
     for (const Vec& x : TrueSetPoints(rng, sc, true, 400)) {
@@ -377,6 +378,15 @@ TEST(SmSdp, ScalarPartialOverlapContainsTheExactInterval) {
   EXPECT_TRUE(set.Contains(Vec::Constant(1, 0.4)));
   EXPECT_TRUE(set.Contains(Vec::Constant(1, 1.1)));
   EXPECT_LT(set.Trace(), 1.1 * 1.1);  // better than the prediction
+  // The null-space form publishes sm-ellipsoid's exact interval here (it is the smaller set);
+  // the gain form keeps the SDP's own answer, which is looser.
+  EXPECT_NEAR(set.center()(0), 0.75, 1e-9);
+  EXPECT_NEAR(set.Trace(), 0.35 * 0.35, 1e-9);
+  auto gain = TestRegistry().Create("sm-sdp", m, {{"form", "gain"}});
+  gain->Reset(m.initial_set);
+  gain->Predict(Vec::Zero(0));
+  ASSERT_EQ(gain->Update(Vec::Constant(1, 0.9)), StepStatus::kOk);
+  EXPECT_GT(gain->belief().set.Trace(), set.Trace() * (1 + 1e-3));
 }
 
 // A random-stable-like model for the run-level tests.

@@ -123,6 +123,16 @@ class SmSdp final : public Estimator {
       belief_.set = inner_->belief().set;
       return Worst(StepStatus::kSolverFailed, fallback_status);
     }
+    // The null-space form promises a set never looser than sm-ellipsoid's from the same prior.
+    // The SDP optimum satisfies that (sm-ellipsoid's set is a feasible point), but the published
+    // set is an interior-point answer plus the verification's inflation, and in 1-D sm-ellipsoid's
+    // exact interval is outside the SDP's certificate family. Both sets are sound, so the step
+    // publishes the smaller one. The gain form is the paper's method and is published as it is.
+    if (options_.form == JointSdpForm::kNullSpace &&
+        inner_->belief().set.Trace() < result.set.Trace()) {
+      belief_.set = inner_->belief().set;
+      return fallback_status;
+    }
     belief_.set = result.set;
     return Health();
   }
