@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -15,11 +16,24 @@
 namespace bb {
 namespace {
 
-// A factor G with G G^T = shape (eigen-based: valid for singular shapes too). The set
-// {G r : |r| <= 1} is then exactly E(0, shape).
+// A factor G with G G^T >= shape in floating point, so that {G r : |r| <= 1} contains E(0, shape)
+// (eigen-based: valid for singular shapes too). The eigendecomposition V L V^T reproduces the
+// shape only to a residual R of order n eps |shape|, which along a thin direction of the shape can
+// exceed its width. Adding delta to every eigenvalue gives G G^T = V L V^T + delta V V^T, and with
+// V V^T = I + F, |F| <= n eps: G G^T - shape >= (delta (1 - |F|) - |R|) I >= 0 for delta = 2 |R|,
+// |R| bounded by its largest Gershgorin row sum plus the round-off of computing R itself.
 Mat SymmetricFactor(const Mat& shape) {
+  const Eigen::Index n = shape.rows();
   Eigen::SelfAdjointEigenSolver<Mat> eig(shape);
-  return eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  const Vec eigenvalues = eig.eigenvalues().cwiseMax(0.0);
+  const Mat& v = eig.eigenvectors();
+  const Mat residual = shape - v * eigenvalues.asDiagonal() * v.transpose();
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double scale = shape.cwiseAbs().rowwise().sum().maxCoeff();
+  const double residual_bound =
+      residual.cwiseAbs().rowwise().sum().maxCoeff() + 4.0 * static_cast<double>(n) * eps * scale;
+  const Vec widened = (eigenvalues.array() + 2.0 * residual_bound).sqrt();
+  return v * widened.asDiagonal();
 }
 
 // The noise factor of a bound: diag(q) for a box (each column a segment), Q^1/2 for an ellipsoid.
