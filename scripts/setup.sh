@@ -17,10 +17,14 @@ BB_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev libnlopt-dev libnlopt-cxx-dev libsdpa-dev
 )
 
+# bb_install_packages [PACKAGE ...]: installs those of the packages (default: BB_PACKAGES) that
+# are missing.
 bb_install_packages() {
+  local wanted=("$@")
+  if ((${#wanted[@]} == 0)); then wanted=("${BB_PACKAGES[@]}"); fi
   local missing=()
   local pkg
-  for pkg in "${BB_PACKAGES[@]}"; do
+  for pkg in "${wanted[@]}"; do
     if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed'; then
       missing+=("$pkg")
     fi
@@ -35,10 +39,16 @@ bb_install_packages() {
 }
 
 bb_build() {
-  local jobs
+  local jobs launcher=()
   jobs=$(nproc 2>/dev/null || echo 2)
+  # ccache, where installed, only shortens rebuilds; paths relative to the checkout let two
+  # clones share its entries.
+  if command -v ccache >/dev/null; then
+    export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$BB_ROOT}
+    launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  fi
   # shellcheck disable=SC2086
-  cmake -S "$BB_ROOT" -B "$BB_BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BB_BUILD_TYPE" $BB_CMAKE_ARGS \
+  cmake -S "$BB_ROOT" -B "$BB_BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BB_BUILD_TYPE" "${launcher[@]}" $BB_CMAKE_ARGS \
     > "$BB_BUILD_DIR.configure.log" 2>&1 || { cat "$BB_BUILD_DIR.configure.log"; return 1; }
   cmake --build "$BB_BUILD_DIR" -j "$jobs"
 }
