@@ -42,12 +42,12 @@ struct RatioTarget {
   std::string only_at;
 };
 
-// The targets of the issues, see docs/benchmarks.md.
+// The speed targets, with their reasons in docs/benchmarks.md.
 const std::vector<RatioTarget> kTargets = {
     {"step/sm-ellipsoid", "step/kf", 3.0, 1.0, ""},
     {"step/ukf", "step/kf", 4.0, 1.0, ""},
     {"pendulum/sm-ellipsoid", "pendulum/ekf", 4.0, 1.0, ""},
-    // Issue 3 sets it at n = 4. At larger n progressive correction runs more stages per update
+    // It binds at n = 4. At larger n progressive correction runs more stages per update
     // (an informative update), so the ratio grows by design (docs/estimators/pf.md).
     {"pf/particles:1000", "pf/one-particle", 10.0, 1000.0, "/n:4"},
 };
