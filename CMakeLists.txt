@@ -37,6 +37,7 @@ find_package(SDPA REQUIRED)
 include(cmake/BbHelpers.cmake)
 
 add_subdirectory(core)
+add_subdirectory(yaml)
 add_subdirectory(estimators)
 add_subdirectory(envs)
 add_subdirectory(verify)

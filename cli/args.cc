@@ -3,9 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 
 #include "bb/core/error.h"
+#include "bb/core/number_text.h"
+#include "bb/core/quote.h"
 
 namespace bb::cli {
 
@@ -37,16 +38,16 @@ ParsedArgs ParseArgs(const std::vector<std::string>& args, const std::vector<Opt
       continue;
     }
     if (arg.rfind("--", 0) != 0) {
-      throw InputError(command,
-                       fmt::format("unknown option '{}' (valid: {})", arg, fmt::join(valid, ", ")));
+      throw InputError(command, fmt::format("unknown option {} (valid: {})", QuoteExcerpt(arg),
+                                            fmt::join(valid, ", ")));
     }
     const std::size_t eq = arg.find('=');
     const std::string name = arg.substr(2, eq == std::string::npos ? std::string::npos : eq - 2);
     const auto spec = std::find_if(specs.begin(), specs.end(),
                                    [&](const OptionSpec& s) { return s.name == name; });
     if (spec == specs.end()) {
-      throw InputError(
-          command, fmt::format("unknown option '--{}' (valid: {})", name, fmt::join(valid, ", ")));
+      throw InputError(command, fmt::format("unknown option {} (valid: {})",
+                                            QuoteExcerpt("--" + name), fmt::join(valid, ", ")));
     }
     std::string value;
     if (eq != std::string::npos) {
@@ -56,6 +57,9 @@ ParsedArgs ParseArgs(const std::vector<std::string>& args, const std::vector<Opt
     } else {
       throw InputError("--" + name, "needs a value");
     }
+    // No option of beliefbench takes empty text ("--out ''" would otherwise fail later, in a
+    // message that names no option).
+    if (value.empty()) throw InputError("--" + name, "empty value");
     auto& slot = out.values[name];
     if (!slot.empty() && !spec->repeatable) throw InputError("--" + name, "given more than once");
     slot.push_back(std::move(value));
@@ -64,14 +68,11 @@ ParsedArgs ParseArgs(const std::vector<std::string>& args, const std::vector<Opt
 }
 
 int ParseIntOption(const std::string& name, const std::string& text, int min, int max) {
-  int value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end || value < min || value > max) {
-    throw InputError("--" + name,
-                     fmt::format("'{}' is not a whole number in [{}, {}]", text, min, max));
-  }
-  return value;
+  return static_cast<int>(ParseInteger(text, min, max, "--" + name));
+}
+
+std::uint64_t ParseSeedOption(const std::string& name, const std::string& text) {
+  return ParseSeed(text, "--" + name);
 }
 
 }  // namespace bb::cli

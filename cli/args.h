@@ -2,6 +2,7 @@
 // positional arguments, -h/--help. Every mistake is an InputError naming the option.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -24,12 +25,14 @@ struct ParsedArgs {
 };
 
 // All options take a value. "--" ends the options. `command` prefixes messages ("run").
-// Errors: an unknown option (listing the valid ones), a missing value, a repeated non-repeatable
-// option, a stray "-x".
+// Errors: an unknown option (listing the valid ones), a missing or empty value, a repeated
+// non-repeatable option, a stray "-x".
 ParsedArgs ParseArgs(const std::vector<std::string>& args, const std::vector<OptionSpec>& specs,
                      const std::string& command);
 
 // A whole number in [min, max] for the option `name` (InputError naming it otherwise).
 int ParseIntOption(const std::string& name, const std::string& text, int min, int max);
+// A seed in [0, kMaxSeed] (bb/core/number_text.h), the one seed range of every command.
+std::uint64_t ParseSeedOption(const std::string& name, const std::string& text);
 
 }  // namespace bb::cli

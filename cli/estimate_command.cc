@@ -115,7 +115,8 @@ int EstimateCommand(const std::vector<std::string>& args) {
   } else {
     model = ReadModelFile(parsed.Required("model"));
   }
-  const Trajectory data = ReadDataFile(data_path, model);
+  std::vector<int> data_lines;  // the file line of each step, as in ReadDataFile's errors
+  const Trajectory data = ReadDataFile(data_path, model, &data_lines);
   const std::unique_ptr<Estimator> estimator = BuiltinRegistry().Create(name, model, params);
 
   const int n = model.state_dim();
@@ -173,8 +174,9 @@ int EstimateCommand(const std::vector<std::string>& args) {
     std::vector<std::string> listed;
     for (std::size_t i = 0; i < inconsistent.size() && i < kMaxListed; ++i) {
       const int t = inconsistent[i];
-      listed.push_back(fmt::format("t = {} (data row {})",
-                                   FormatNumber(data.times[static_cast<std::size_t>(t)]), t + 1));
+      listed.push_back(fmt::format("{}:{} (t = {})", data_path,
+                                   data_lines[static_cast<std::size_t>(t)],
+                                   FormatNumber(data.times[static_cast<std::size_t>(t)])));
     }
     std::string more;
     if (inconsistent.size() > kMaxListed) {

@@ -39,7 +39,7 @@ options:
   --param name=value            an estimator parameter (repeatable), as in `estimate`
   --horizon T                   steps of each candidate trajectory, 1 to 100000 (default 20)
   --budget N                    trajectories to evaluate, 1 to 100000000 (default 20000)
-  --seed K                      seed of the search, 0 to 2147483647 (default 0)
+  --seed K                      seed of the search, 0 to 9007199254740991 (2^53 - 1; default 0)
   --out F.csv                   write the worst trajectory found as a data file with the true
                                 state (docs/file-formats.md); `beliefbench estimate --scenario S
                                 --data F.csv --estimator NAME --out out.csv` replays it
@@ -54,7 +54,6 @@ broken (the counterexample is written to --out if given); 2 bad input (one error
 written); 1 internal error.
 )";
 
-constexpr int kMaxSeed = 2147483647;
 
 // " --flag k=v" for every parameter, for the replay command line.
 std::string ParamFlags(const std::string& flag, const RawParams& params) {
@@ -95,8 +94,7 @@ int FalsifyCommand(const std::vector<std::string>& args) {
     options.budget = ParseIntOption("budget", parsed.Required("budget"), 1, kMaxFalsifyBudget);
   }
   if (parsed.has("seed")) {
-    options.seed =
-        static_cast<std::uint64_t>(ParseIntOption("seed", parsed.Required("seed"), 0, kMaxSeed));
+    options.seed = ParseSeedOption("seed", parsed.Required("seed"));
   }
   std::string out_path;
   if (parsed.has("out")) {

@@ -2,12 +2,12 @@
 //                      [--eta E] [--seed K] [--evaluations N] --out gain.yaml
 #include <fmt/format.h>
 
-#include <charconv>
 #include <filesystem>
 #include <iostream>
 
 #include "args.h"
 #include "bb/core/error.h"
+#include "bb/core/number_text.h"
 #include "bb/core/random.h"
 #include "bb/envs/noise.h"
 #include "bb/envs/scenario.h"
@@ -45,8 +45,10 @@ options:
   --trials T           training trajectories, 1 to 100000 (default 20)
   --steps T            steps per trajectory, 1 to 1000000 (default 100)
   --eta E              eta of the sbm update during training and in the file: `optimal` (the
-                       per-step minimum-trace eta, also written 0; default) or a number in (0, 1)
-  --seed K             seed of the training data and of NLopt, 0 to 2147483647 (default 1)
+                       per-step minimum-trace eta, also written 0; default) or a number in
+                       [0, 0.999999]
+  --seed K             seed of the training data and of NLopt, 0 to 9007199254740991 (2^53 - 1;
+                       default 1)
   --evaluations N      NLopt budget in objective evaluations (one sbm run over all trajectories
                        each), 1 to 1000000 (default 400)
   --out F.yaml         the gain file to write
@@ -57,17 +59,12 @@ Exit status: 0 ok, 2 bad input (one error line, nothing written), 1 internal err
 
 constexpr int kDefaultTrials = 20;
 constexpr int kDefaultSteps = 100;
-constexpr int kDefaultSeed = 1;
+constexpr std::uint64_t kDefaultSeed = 1;
 
 double ParseEta(const std::string& text) {
   if (text == "optimal") return kSbmOptimalEta;
-  double eta = -1;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, eta);
-  if (ec != std::errc() || ptr != end || !(eta == 0 || (eta > 0 && eta < 1))) {
-    throw InputError("--eta", fmt::format("'{}' is not `optimal` or a number in (0, 1)", text));
-  }
-  return eta;
+  // The range of sbm's `eta` parameter, 0 included (also optimal).
+  return ParseDouble(text, 0, kSbmMaxEta, "--eta");
 }
 
 // The canonical values (defaults included) of `raw` for the named catalog entry, for the record.
@@ -124,11 +121,9 @@ int FitGainCommand(const std::vector<std::string>& args) {
   const int steps = parsed.has("steps")
                         ? ParseIntOption("steps", parsed.Required("steps"), 1, 1000000)
                         : kDefaultSteps;
-  const int seed = parsed.has("seed")
-                       ? ParseIntOption("seed", parsed.Required("seed"), 0, 2147483647)
-                       : kDefaultSeed;
   GainFitOptions options;
-  options.seed = static_cast<std::uint64_t>(seed);
+  options.seed =
+      parsed.has("seed") ? ParseSeedOption("seed", parsed.Required("seed")) : kDefaultSeed;
   if (parsed.has("eta")) options.eta = ParseEta(parsed.Required("eta"));
   if (parsed.has("evaluations")) {
     options.max_evaluations =

@@ -1,7 +1,10 @@
 // beliefbench list
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <iostream>
+#include <vector>
 
 #include "args.h"
 #include "bb/core/error.h"
@@ -23,9 +26,42 @@ options:
   -h, --help   show this help
 )";
 
-void PrintParams(const std::vector<ParamSpec>& params) {
+// Widths of the name, type, default and range columns: the longest value of each over one
+// section (estimators, scenarios or noise generators), so the columns line up within it and a
+// long value never runs into the next column.
+using ColumnWidths = std::array<std::size_t, 4>;
+
+template <typename Info>
+ColumnWidths Widths(const std::vector<const Info*>& infos) {
+  ColumnWidths widths{};
+  for (const Info* info : infos) {
+    for (const ParamSpec& spec : info->params) {
+      const std::vector<std::string> columns = spec.DescribeColumns();
+      for (std::size_t i = 0; i < widths.size(); ++i) {
+        widths[i] = std::max(widths[i], columns[i].size());
+      }
+    }
+  }
+  return widths;
+}
+
+void PrintParams(const std::vector<ParamSpec>& params, const ColumnWidths& widths) {
   if (params.empty()) std::cout << "      (no parameters)\n";
-  for (const ParamSpec& spec : params) std::cout << "      " << spec.Describe() << '\n';
+  for (const ParamSpec& spec : params) {
+    const std::vector<std::string> columns = spec.DescribeColumns();
+    std::string line = "      ";
+    for (std::size_t i = 0; i < widths.size(); ++i) {
+      line += fmt::format("{:<{}}  ", columns[i], widths[i]);
+    }
+    std::cout << line << columns[4] << '\n';
+  }
+}
+
+template <typename Info>
+std::vector<const Info*> Pointers(const std::vector<Info>& infos) {
+  std::vector<const Info*> out;
+  for (const Info& info : infos) out.push_back(&info);
+  return out;
 }
 
 }  // namespace
@@ -40,22 +76,26 @@ int ListCommand(const std::vector<std::string>& args) {
     throw InputError("list", fmt::format("unexpected argument '{}'", parsed.positional[0]));
   }
   const Registry& registry = BuiltinRegistry();
+  std::vector<const EstimatorInfo*> estimators;
+  for (const std::string& name : registry.names()) estimators.push_back(&registry.Info(name));
   std::cout << "estimators:\n";
-  for (const std::string& name : registry.names()) {
-    const EstimatorInfo& info = registry.Info(name);
-    std::cout << fmt::format("  {} ({}): {}\n", info.name, ToString(info.guarantee),
-                             info.description);
-    PrintParams(info.params);
+  const ColumnWidths estimator_widths = Widths(estimators);
+  for (const EstimatorInfo* info : estimators) {
+    std::cout << fmt::format("  {} ({}): {}\n", info->name, ToString(info->guarantee),
+                             info->description);
+    PrintParams(info->params, estimator_widths);
   }
   std::cout << "\nscenarios:\n";
+  const ColumnWidths scenario_widths = Widths(Pointers(Scenarios()));
   for (const ScenarioInfo& info : Scenarios()) {
     std::cout << fmt::format("  {}: {}\n", info.name, info.description);
-    PrintParams(info.params);
+    PrintParams(info.params, scenario_widths);
   }
   std::cout << "\nnoise generators (every sample stays inside the declared bound):\n";
+  const ColumnWidths noise_widths = Widths(Pointers(NoiseGenerators()));
   for (const NoiseGeneratorInfo& info : NoiseGenerators()) {
     std::cout << fmt::format("  {}: {}\n", info.name, info.description);
-    PrintParams(info.params);
+    PrintParams(info.params, noise_widths);
   }
   return kExitOk;
 }

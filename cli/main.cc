@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bb/core/error.h"
+#include "bb/core/quote.h"
 #include "bb/suites/version.h"
 #include "commands.h"
 #include "exit_codes.h"
@@ -41,13 +42,9 @@ exit status:
      counterexample: a guaranteed estimator's set missed the true state
 )";
 
-// Messages quote user input; keep the promise of one line per error.
-std::string OneLine(std::string text) {
-  for (char& c : text) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  return text;
-}
+// Messages quote user input through QuoteExcerpt; this keeps the promise of one short line per
+// error for any message that does not (a library's own text, an internal error).
+std::string OneLine(const std::string& text) { return bb::OneLineMessage(text); }
 
 int Dispatch(const std::vector<std::string>& args) {
   if (args.empty()) {

@@ -9,7 +9,9 @@ bb_add_library(core
     src/minkowski.cc
     src/mvee.cc
     src/noise_bound.cc
+    src/number_text.cc
     src/params.cc
+    src/quote.cc
     src/random.cc
     src/smooth_map.cc
     src/step_status.cc

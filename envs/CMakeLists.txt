@@ -14,5 +14,4 @@ bb_add_library(envs
     src/scenario_scalar.cc
     src/scenario_van_der_pol.cc
     src/simulate.cc
-    src/yaml_values.cc
-  DEPS bb::core yaml-cpp fmt::fmt Boost::headers)
+  DEPS bb::core bb::yaml yaml-cpp fmt::fmt Boost::headers)

@@ -19,4 +19,4 @@ bb_add_library(estimators
     src/set_membership/sdp_problem.cc
     src/set_membership/sm_ellipsoid.cc
     src/set_membership/sm_sdp.cc
-  DEPS bb::core NLopt::nlopt yaml-cpp SDPA::sdpa)
+  DEPS bb::core bb::yaml NLopt::nlopt yaml-cpp SDPA::sdpa)

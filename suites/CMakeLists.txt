@@ -15,6 +15,5 @@ bb_add_library(suites
     src/trial.cc
     src/validate.cc
     src/version.cc
-    src/yaml_fields.cc
-  DEPS bb::core bb::estimators bb::envs bb::verify bb::reports yaml-cpp Threads::Threads)
+  DEPS bb::core bb::yaml bb::estimators bb::envs bb::verify bb::reports yaml-cpp Threads::Threads)
 target_compile_definitions(bb_suites PRIVATE BB_VERSION="${PROJECT_VERSION}")

@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
-#include <charconv>
-#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 
 #include "bb/core/error.h"
+#include "bb/core/number_text.h"
+#include "bb/core/quote.h"
 
 namespace bb {
 namespace {
@@ -34,46 +36,29 @@ std::string Join(const std::vector<std::string>& items, std::string_view sep) {
   return out;
 }
 
-bool ParseDouble(const std::string& text, double& out) {
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, out);
-  return ec == std::errc() && ptr == end && std::isfinite(out);
-}
-
-bool ParseInt(const std::string& text, long long& out) {
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, out);
-  return ec == std::errc() && ptr == end;
+// An integer spec's bounds are stored as doubles (ParamSpec::Int takes long long, so they are
+// whole); back to int64, saturating at the type's ends.
+std::int64_t IntBound(double bound) {
+  constexpr double kTwoTo63 = 9223372036854775808.0;
+  if (bound >= kTwoTo63) return std::numeric_limits<std::int64_t>::max();
+  if (bound <= -kTwoTo63) return std::numeric_limits<std::int64_t>::min();
+  return static_cast<std::int64_t>(bound);
 }
 
 // Canonical text of a value: what reports show and what Get* parse back.
 std::string Canonical(const ParamSpec& spec, const std::string& text, const std::string& where) {
   const std::string field = where + ": " + spec.name;
   switch (spec.type) {
-    case ParamType::kDouble: {
-      double value = 0;
-      if (!ParseDouble(text, value)) {
-        throw InputError(field, fmt::format("'{}' is not a finite number", text));
-      }
-      if (value < spec.min || value > spec.max) {
-        throw InputError(field, fmt::format("{} is outside [{}, {}]", text, spec.min, spec.max));
-      }
-      return fmt::format("{}", value);
-    }
-    case ParamType::kInt: {
-      long long value = 0;
-      if (!ParseInt(text, value)) {
-        throw InputError(field, fmt::format("'{}' is not an integer", text));
-      }
-      if (static_cast<double>(value) < spec.min || static_cast<double>(value) > spec.max) {
-        throw InputError(field, fmt::format("{} is outside [{}, {}]", text, spec.min, spec.max));
-      }
-      return fmt::format("{}", value);
-    }
+    case ParamType::kDouble:
+      // fmt's shortest round-trip text: GetDouble reads back exactly this value.
+      return fmt::format("{}", ParseDouble(text, spec.min, spec.max, field));
+    case ParamType::kInt:
+      return fmt::format("{}", ParseInteger(text, IntBound(spec.min), IntBound(spec.max), field));
     case ParamType::kBool:
       if (text == "true" || text == "1" || text == "yes" || text == "on") return "true";
       if (text == "false" || text == "0" || text == "no" || text == "off") return "false";
-      throw InputError(field, fmt::format("'{}' is not a boolean (true or false)", text));
+      throw InputError(field,
+                       fmt::format("{} is not a boolean (true or false)", QuoteExcerpt(text)));
     case ParamType::kChoice:
       if (spec.choices.empty()) {
         if (text.find_first_of("\n\r") != std::string::npos) {
@@ -84,8 +69,8 @@ std::string Canonical(const ParamSpec& spec, const std::string& text, const std:
       for (const auto& choice : spec.choices) {
         if (choice == text) return text;
       }
-      throw InputError(field,
-                       fmt::format("'{}' is not one of: {}", text, Join(spec.choices, ", ")));
+      throw InputError(field, fmt::format("{} is not one of: {}", QuoteExcerpt(text),
+                                          Join(spec.choices, ", ")));
   }
   return text;
 }
@@ -140,12 +125,14 @@ ParamSpec ParamSpec::Choice(std::string name, std::string default_value,
   return spec;
 }
 
-std::string ParamSpec::Describe() const {
+std::vector<std::string> ParamSpec::DescribeColumns() const {
   std::string range;
   switch (type) {
     case ParamType::kDouble:
-    case ParamType::kInt:
       range = fmt::format("[{}, {}]", min, max);
+      break;
+    case ParamType::kInt:
+      range = fmt::format("[{}, {}]", IntBound(min), IntBound(max));
       break;
     case ParamType::kBool:
       range = "true|false";
@@ -156,7 +143,18 @@ std::string ParamSpec::Describe() const {
   }
   const std::string_view type_name =
       type == ParamType::kChoice && choices.empty() ? "text" : TypeName(type);
-  return fmt::format("{:<24} {:<7} {:<10} {:<24} {}", name, type_name, default_value, range, help);
+  return {name, std::string(type_name), default_value, range, help};
+}
+
+std::string ParamSpec::Describe() const {
+  const std::vector<std::string> columns = DescribeColumns();
+  // Minimum widths of the first four columns; a longer value pushes the rest right.
+  constexpr std::size_t kWidths[] = {24, 7, 10, 24};
+  std::string out;
+  for (std::size_t i = 0; i < 4; ++i) {
+    out += fmt::format("{:<{}}  ", columns[i], kWidths[i]);
+  }
+  return out + columns[4];
 }
 
 ParamValues ParamValues::Parse(const std::vector<ParamSpec>& specs, const RawParams& raw,
@@ -169,7 +167,7 @@ ParamValues ParamValues::Parse(const std::vector<ParamSpec>& specs, const RawPar
       std::vector<std::string> valid;
       valid.reserve(specs.size());
       for (const auto& spec : specs) valid.push_back(spec.name);
-      throw InputError(where, fmt::format("unknown parameter '{}' (valid: {})", name,
+      throw InputError(where, fmt::format("unknown parameter {} (valid: {})", QuoteExcerpt(name),
                                           valid.empty() ? "none" : Join(valid, ", ")));
     }
   }
@@ -189,8 +187,15 @@ const std::string& ParamValues::Raw(std::string_view name) const {
   return it->second;
 }
 
-double ParamValues::GetDouble(std::string_view name) const { return std::stod(Raw(name)); }
-long long ParamValues::GetInt(std::string_view name) const { return std::stoll(Raw(name)); }
+// The stored text is canonical (written by Canonical above), so these parse without failing; the
+// project's one parser reads it back (std::stod would throw on a subnormal value).
+double ParamValues::GetDouble(std::string_view name) const {
+  return ParseDouble(Raw(name), std::string(name));
+}
+long long ParamValues::GetInt(std::string_view name) const {
+  return ParseInteger(Raw(name), std::numeric_limits<std::int64_t>::min(),
+                      std::numeric_limits<std::int64_t>::max(), std::string(name));
+}
 bool ParamValues::GetBool(std::string_view name) const { return Raw(name) == "true"; }
 const std::string& ParamValues::GetString(std::string_view name) const { return Raw(name); }
 

@@ -1,24 +1,27 @@
 // ReadDataFile: the logged-data CSV (docs/file-formats.md).
 //
-// Rules: comma-separated, no quoting; blanks around a cell and a trailing '\r' are ignored; lines
-// that are empty (or blank) are skipped; the header names the columns exactly; every row has as
-// many cells as the header; t, u and x cells are finite numbers; the y cells are all numbers or all
-// empty (a missing observation).
+// Rules: comma-separated, no quoting; a leading UTF-8 byte-order mark, blanks around a cell and a
+// trailing '\r' are ignored; a '\r' inside a line (a file whose lines end in CR only) is an error;
+// lines that are empty (or blank) are skipped; the header names the columns exactly; every row has
+// as many cells as the header; t, u and x cells are finite numbers (bb/core/number_text.h), t
+// strictly increasing; the y cells are all numbers or all empty (a missing observation).
 #include <fmt/format.h>
 
-#include <charconv>
 #include <cmath>
 #include <optional>
 #include <string_view>
-#include <system_error>
 #include <vector>
 
 #include "bb/core/error.h"
-#include "bb/envs/model_file.h"
+#include "bb/core/number_text.h"
+#include "bb/core/quote.h"
 #include "bb/core/text_file.h"
+#include "bb/envs/model_file.h"
 
 namespace bb {
 namespace {
+
+constexpr std::string_view kUtf8ByteOrderMark = "\xEF\xBB\xBF";
 
 std::string_view Trim(std::string_view text) {
   const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
@@ -58,21 +61,7 @@ class DataReader {
   // A finite number, or nullopt for an empty cell.
   std::optional<double> Cell(std::string_view text, int line, const std::string& column) const {
     if (text.empty()) return std::nullopt;
-    std::string_view digits = text;
-    if (digits.front() == '+') digits.remove_prefix(1);  // from_chars takes '-' but not '+'
-    double value = 0;
-    const char* end = digits.data() + digits.size();
-    const auto [ptr, ec] = std::from_chars(digits.data(), end, value);
-    if (ec == std::errc::result_out_of_range) {
-      Fail(line, fmt::format("{}: '{}' is outside the range of a double", column, text));
-    }
-    if (ec != std::errc() || ptr != end || digits.empty()) {
-      Fail(line, fmt::format("{}: '{}' is not a number", column, text));
-    }
-    if (!std::isfinite(value)) {
-      Fail(line, fmt::format("{}: '{}' is not finite (NaN or infinity)", column, text));
-    }
-    return value;
+    return ParseDouble(text, fmt::format("{}:{}: {}", path_, line, column));
   }
 
   double Required(std::string_view text, int line, const std::string& column) const {
@@ -87,8 +76,13 @@ class DataReader {
 
 }  // namespace
 
-Trajectory ReadDataFile(const std::string& path, const SystemModel& model) {
-  const std::string text = ReadTextFile(path);
+Trajectory ReadDataFile(const std::string& path, const SystemModel& model,
+                        std::vector<int>* file_lines) {
+  std::string text = ReadTextFile(path);
+  // Spreadsheet programs save CSV with a byte-order mark; it is not part of the header.
+  if (std::string_view(text).substr(0, kUtf8ByteOrderMark.size()) == kUtf8ByteOrderMark) {
+    text.erase(0, kUtf8ByteOrderMark.size());
+  }
   const DataReader reader(path);
   const int n = model.state_dim();
   const int m = model.input_dim();
@@ -111,6 +105,11 @@ Trajectory ReadDataFile(const std::string& path, const SystemModel& model) {
       const std::size_t stop = newline == std::string_view::npos ? all.size() : newline;
       ++number;
       const std::string_view line = all.substr(start, stop - start);
+      const std::size_t cr = line.find('\r');
+      if (cr != std::string_view::npos && cr + 1 < line.size()) {
+        reader.Fail(number, "a line break is a bare CR (lines that end in CR only); end lines with "
+                            "LF or CR LF");
+      }
       if (!Trim(line).empty()) lines.emplace_back(number, line);
       if (newline == std::string_view::npos) break;
       start = newline + 1;
@@ -133,10 +132,10 @@ Trajectory ReadDataFile(const std::string& path, const SystemModel& model) {
   if (!has_truth && !matches(columns)) {
     reader.Fail(
         header_line,
-        fmt::format("expected the header {} (optionally followed by {}), got '{}'", Join(columns),
+        fmt::format("expected the header {} (optionally followed by {}), got {}", Join(columns),
                     Join(std::vector<std::string>(
                         with_truth.begin() + static_cast<long>(columns.size()), with_truth.end())),
-                    Trim(header_text)));
+                    QuoteExcerpt(Trim(header_text))));
   }
   const std::size_t cells_per_row = has_truth ? with_truth.size() : columns.size();
   const int steps = static_cast<int>(lines.size()) - 1;
@@ -150,14 +149,23 @@ Trajectory ReadDataFile(const std::string& path, const SystemModel& model) {
   if (has_truth) out.states.resize(n, steps);
 
   const auto& names = has_truth ? with_truth : columns;
+  if (file_lines != nullptr) file_lines->assign(static_cast<std::size_t>(steps), 0);
   for (int t = 0; t < steps; ++t) {
     const auto [line, row_text] = lines[static_cast<std::size_t>(t) + 1];
+    if (file_lines != nullptr) (*file_lines)[static_cast<std::size_t>(t)] = line;
     const std::vector<std::string_view> cells = SplitCells(row_text);
     if (cells.size() != cells_per_row) {
       reader.Fail(line, fmt::format("expected {} cells, got {}", cells_per_row, cells.size()));
     }
     std::size_t c = 0;
-    out.times[static_cast<std::size_t>(t)] = reader.Required(cells[c], line, names[c]);
+    const double time = reader.Required(cells[c], line, names[c]);
+    if (t > 0 && !(time > out.times[static_cast<std::size_t>(t) - 1])) {
+      reader.Fail(line, fmt::format("t: {} does not follow {} (line {}); t must increase strictly",
+                                    QuoteExcerpt(cells[c]),
+                                    out.times[static_cast<std::size_t>(t) - 1],
+                                    lines[static_cast<std::size_t>(t)].first));
+    }
+    out.times[static_cast<std::size_t>(t)] = time;
     ++c;
     for (int j = 0; j < m; ++j, ++c) out.inputs(j, t) = reader.Required(cells[c], line, names[c]);
     // y: all present or all empty.

@@ -8,14 +8,15 @@
 
 #include "bb/core/box.h"
 #include "bb/core/error.h"
+#include "bb/core/quote.h"
 #include "bb/core/text_file.h"
-#include "yaml_values.h"
+#include "bb/yaml/strict_yaml.h"
 
 namespace bb {
 namespace {
 
-using envs_internal::JoinKey;
-using envs_internal::YamlReader;
+using yaml::JoinKey;
+using YamlReader = yaml::StrictReader;
 
 bool Has(const std::vector<std::string>& keys, const std::string& key) {
   return std::find(keys.begin(), keys.end(), key) != keys.end();
@@ -26,12 +27,13 @@ Vec HalfWidths(const YamlReader& reader, const YAML::Node& node, const std::stri
                const char* dim_name) {
   Vec q = reader.Vector(node, key);
   if (q.size() != dim) {
-    reader.Fail(key, fmt::format("expected {} entries (the {} dimension), got {}", dim, dim_name,
+    reader.Fail(node, key, fmt::format("expected {} entries (the {} dimension), got {}", dim, dim_name,
                                  q.size()));
   }
   for (Eigen::Index i = 0; i < q.size(); ++i) {
     if (q(i) < 0) {
-      reader.Fail(fmt::format("{}[{}]", key, i), fmt::format("negative half-width {}", q(i)));
+      reader.Fail(node[static_cast<std::size_t>(i)], fmt::format("{}[{}]", key, i),
+                  fmt::format("negative half-width {}", q(i)));
     }
   }
   return q;
@@ -42,17 +44,17 @@ Mat Shape(const YamlReader& reader, const YAML::Node& node, const std::string& k
           const char* dim_name) {
   Mat p = reader.Matrix(node, key);
   if (p.rows() != dim || p.cols() != dim) {
-    reader.Fail(key, fmt::format("expected {} x {} (the {} dimension), got {} x {}", dim, dim,
+    reader.Fail(node, key, fmt::format("expected {} x {} (the {} dimension), got {} x {}", dim, dim,
                                  dim_name, p.rows(), p.cols()));
   }
   if (!IsSymmetric(p)) {
-    reader.Fail(key, fmt::format("not symmetric (largest |P - P^T| entry {:.3g})",
+    reader.Fail(node, key, fmt::format("not symmetric (largest |P - P^T| entry {:.3g})",
                                  (p - p.transpose()).cwiseAbs().maxCoeff()));
   }
   if (!IsSymmetricPsd(p)) {
     const Mat sym = (p + p.transpose()) / 2;
     Eigen::SelfAdjointEigenSolver<Mat> eig(sym, Eigen::EigenvaluesOnly);
-    reader.Fail(key, fmt::format("not positive semidefinite (smallest eigenvalue {:.3g})",
+    reader.Fail(node, key, fmt::format("not positive semidefinite (smallest eigenvalue {:.3g})",
                                  eig.eigenvalues().minCoeff()));
   }
   return p;
@@ -62,7 +64,7 @@ NoiseBound ReadNoise(const YamlReader& reader, const YAML::Node& node, const std
                      int dim, const char* dim_name) {
   const std::vector<std::string> keys = reader.Keys(node, key, {"box", "ellipsoid"});
   if (keys.size() != 1) {
-    reader.Fail(key, keys.empty() ? "expected one of box, ellipsoid"
+    reader.Fail(node, key, keys.empty() ? "expected one of box, ellipsoid"
                                   : "expected exactly one of box, ellipsoid, got both");
   }
   try {
@@ -73,23 +75,23 @@ NoiseBound ReadNoise(const YamlReader& reader, const YAML::Node& node, const std
         Shape(reader, node["ellipsoid"], key + ".ellipsoid", dim, dim_name));
   } catch (const std::invalid_argument& e) {
     // Not reached after the checks above; kept so a stricter core check still yields one line.
-    reader.Fail(JoinKey(key, keys[0]), e.what());
+    reader.Fail(node[keys[0]], JoinKey(key, keys[0]), e.what());
   }
 }
 
 Ellipsoid ReadInitialSet(const YamlReader& reader, const YAML::Node& node, int n) {
   const std::string key = "initial_set";
-  const std::vector<std::string> keys = reader.Keys(node, key, {"center", "shape", "box"});
-  if (!Has(keys, "center")) reader.Fail(key + ".center", "missing key");
+  const std::vector<std::string> keys =
+      reader.Keys(node, key, {"center", "shape", "box"}, {"center"});
   const bool has_shape = Has(keys, "shape");
   const bool has_box = Has(keys, "box");
   if (has_shape == has_box) {
-    reader.Fail(key, has_shape ? "expected exactly one of shape, box, got both"
+    reader.Fail(node, key, has_shape ? "expected exactly one of shape, box, got both"
                                : "expected one of shape, box");
   }
   const Vec center = reader.Vector(node["center"], key + ".center");
   if (center.size() != n) {
-    reader.Fail(key + ".center",
+    reader.Fail(node["center"], key + ".center",
                 fmt::format("expected {} entries (the state dimension), got {}", n, center.size()));
   }
   try {
@@ -98,30 +100,28 @@ Ellipsoid ReadInitialSet(const YamlReader& reader, const YAML::Node& node, int n
     }
     const Vec q = HalfWidths(reader, node["box"], key + ".box", n, "state");
     // The box enters every estimator through its minimum-trace enclosing ellipsoid (a sound
-    // outer bound: SEED-NOTES item 1 applied to the box's axis segments).
+    // outer bound of the box's axis segments).
     return Box::Centered(center, q).MinTraceEnclosingEllipsoid();
   } catch (const std::invalid_argument& e) {
-    reader.Fail(key, e.what());
+    reader.Fail(node, key, e.what());
   }
 }
 
 LinearModel ReadModel(const YamlReader& reader, const YAML::Node& root) {
   const std::vector<std::string> keys =
-      reader.Keys(root, "", {"A", "B", "C", "process_noise", "observation_noise", "initial_set"});
-  for (const char* required : {"A", "C", "process_noise", "observation_noise", "initial_set"}) {
-    if (!Has(keys, required)) reader.Fail(required, "missing key");
-  }
+      reader.Keys(root, "", {"A", "B", "C", "process_noise", "observation_noise", "initial_set"},
+                  {"A", "C", "process_noise", "observation_noise", "initial_set"});
   LinearModel model;
   model.A = reader.Matrix(root["A"], "A");
   if (model.A.rows() != model.A.cols()) {
     reader.Fail(
-        "A", fmt::format("expected a square matrix, got {} x {}", model.A.rows(), model.A.cols()));
+        root["A"], "A", fmt::format("expected a square matrix, got {} x {}", model.A.rows(), model.A.cols()));
   }
   const int n = static_cast<int>(model.A.rows());
   if (Has(keys, "B")) {
     model.B = reader.Matrix(root["B"], "B");
     if (model.B.rows() != n) {
-      reader.Fail("B", fmt::format("expected {} rows (the state dimension, from A), got {}", n,
+      reader.Fail(root["B"], "B", fmt::format("expected {} rows (the state dimension, from A), got {}", n,
                                    model.B.rows()));
     }
   } else {
@@ -129,7 +129,7 @@ LinearModel ReadModel(const YamlReader& reader, const YAML::Node& root) {
   }
   model.C = reader.Matrix(root["C"], "C");
   if (model.C.cols() != n) {
-    reader.Fail("C", fmt::format("expected {} columns (the state dimension, from A), got {}", n,
+    reader.Fail(root["C"], "C", fmt::format("expected {} columns (the state dimension, from A), got {}", n,
                                  model.C.cols()));
   }
   const int p = static_cast<int>(model.C.rows());
@@ -144,19 +144,10 @@ LinearModel ReadModel(const YamlReader& reader, const YAML::Node& root) {
 }  // namespace
 
 LinearModel ReadModelFile(const std::string& path) {
-  const std::string text = ReadTextFile(path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(fmt::format("{}:{}:{}", path, e.mark.line + 1, e.mark.column + 1),
-                     "YAML does not parse: " + e.msg);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, std::string("YAML does not parse: ") + e.what());
-  }
+  const YAML::Node root = yaml::Load(ReadTextFile(path), path);
   const YamlReader reader(path);
   if (root.IsNull()) {
-    reader.Fail("",
+    reader.Fail(root, "",
                 "empty model (expected keys A, C, process_noise, observation_noise, "
                 "initial_set and optionally B)");
   }
@@ -164,7 +155,7 @@ LinearModel ReadModelFile(const std::string& path) {
     return ReadModel(reader, root);
   } catch (const YAML::Exception& e) {
     // yaml-cpp reports structural surprises (e.g. an alias to nothing) as exceptions too.
-    throw InputError(path, e.what());
+    throw InputError(path, OneLineMessage(e.msg, 200));
   }
 }
 

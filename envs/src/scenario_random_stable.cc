@@ -7,6 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "bb/core/number_text.h"
 #include "bb/core/ellipsoid.h"
 #include "bb/core/noise_bound.h"
 #include "bb/core/random.h"
@@ -110,7 +111,8 @@ ScenarioDef RandomStableScenario() {
                ParamSpec::Int("obs_dim", 2, 1, 256, "observation dimension p"),
                ParamSpec::Double("spectral_radius", 0.95, 0, 1.5,
                                  "largest |eigenvalue| of A (>= 1: not stable)"),
-               ParamSpec::Int("seed", 1, 0, 2147483647, "seed of the model (not of the noise)"),
+               ParamSpec::Int("seed", 1, 0, static_cast<long long>(kMaxSeed),
+                              "seed of the model (not of the noise)"),
                ParamSpec::Choice("noise_shape", "box", {"box", "ellipsoid"},
                                  "kind of the process and observation bounds"),
                ParamSpec::Double("process_scale", 0.1, 0, 1e6,

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "bb/core/error.h"
+#include "bb/core/quote.h"
 #include "bb/envs/noise.h"
 #include "bb/envs/scenario.h"
 #include "bb/estimators/registry.h"
@@ -46,22 +47,24 @@ auto Checked(const std::string& where, F&& make) {
 void ValidateSuite(const Suite& suite, const Registry& registry) {
   for (const EstimatorEntry& e : suite.estimators) {
     if (!registry.Contains(e.type)) {
-      throw InputError(e.where + ".type", fmt::format("unknown estimator '{}' (valid: {})", e.type,
-                                                      fmt::join(registry.names(), ", ")));
+      throw InputError(e.where + ".type",
+                       fmt::format("unknown estimator {} (valid: {})", QuoteExcerpt(e.type),
+                                   fmt::join(registry.names(), ", ")));
     }
     ParamValues::Parse(registry.Info(e.type).params, e.params, e.where + ".params");
   }
   for (const ScenarioEntry& s : suite.scenarios) {
     const ScenarioInfo* scenario = Find(Scenarios(), s.type);
     if (scenario == nullptr) {
-      throw InputError(s.where + ".type", fmt::format("unknown scenario '{}' (valid: {})", s.type,
-                                                      Names(Scenarios())));
+      throw InputError(s.where + ".type", fmt::format("unknown scenario {} (valid: {})",
+                                                      QuoteExcerpt(s.type), Names(Scenarios())));
     }
     ParamValues::Parse(scenario->params, s.params, s.where + ".params");
     const NoiseGeneratorInfo* noise = Find(NoiseGenerators(), s.noise);
     if (noise == nullptr) {
-      throw InputError(s.where + ".noise", fmt::format("unknown noise generator '{}' (valid: {})",
-                                                       s.noise, Names(NoiseGenerators())));
+      throw InputError(s.where + ".noise",
+                       fmt::format("unknown noise generator {} (valid: {})", QuoteExcerpt(s.noise),
+                                   Names(NoiseGenerators())));
     }
     ParamValues::Parse(noise->params, s.noise_params, s.where + ".noise.params");
 
@@ -75,8 +78,9 @@ void ValidateSuite(const Suite& suite, const Registry& registry) {
       const std::string where =
           fmt::format("{} on {}", e.where, s.where.substr(s.where.rfind(' ') + 1));
       try {
-        Checked(where, [&] { return registry.Create(e.type, built->model(), e.params); });
-      } catch (const InputError& error) {
+        registry.Create(e.type, built->model(), e.params);
+      } catch (const std::exception& error) {
+        // Once, whether the factory raised an InputError or rejected the combination otherwise.
         throw InputError(where, error.what());
       }
     }

@@ -1,4 +1,5 @@
-bb_add_test(core_params_test SOURCES params_test.cc DEPS bb::core)
+bb_add_test(core_params_test
+  SOURCES params_test.cc number_text_test.cc quote_test.cc DEPS bb::core)
 bb_add_test(core_sets_test
   SOURCES ellipsoid_test.cc box_test.cc noise_bound_test.cc
   DEPS bb::core)

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <string>
 #include <vector>
 
@@ -119,7 +120,22 @@ TEST_F(ModelFileTest, UnreadableFile) {
 TEST_F(ModelFileTest, YamlThatDoesNotParseNamesTheLine) {
   const std::string message = ErrorFor("A: [[1]]\nC: [[1]]\nB: ]\n");
   EXPECT_EQ(message.rfind(":3:", 0), 0u) << message;
-  EXPECT_NE(message.find("YAML does not parse"), std::string::npos) << message;
+  EXPECT_NE(message.find("not valid YAML"), std::string::npos) << message;
+}
+
+// ":<line>:<column>" removed from the front of `message` (what follows the path).
+std::string WithoutPosition(const std::string& message) {
+  std::size_t at = 0;
+  for (int part = 0; part < 2; ++part) {
+    if (at >= message.size() || message[at] != ':') return message;
+    std::size_t digits = at + 1;
+    while (digits < message.size() && std::isdigit(static_cast<unsigned char>(message[digits]))) {
+      ++digits;
+    }
+    if (digits == at + 1) return message;
+    at = digits;
+  }
+  return message.substr(at);
 }
 
 struct BadModel {
@@ -137,9 +153,9 @@ TEST_F(ModelFileTest, EveryBadInputNamesTheKey) {
        "initial_set, got a list"},
       {std::string(kGoodModel) + "D: [[1]]\n",
        "D: unknown key (valid: A, B, C, process_noise, observation_noise, initial_set)"},
-      {WithLine("C", ""), "C: missing key"},
-      {WithLine("process_noise", ""), "process_noise: missing key"},
-      {WithLine("initial_set", ""), "initial_set: missing key"},
+      {WithLine("C", ""), "C: missing (required)"},
+      {WithLine("process_noise", ""), "process_noise: missing (required)"},
+      {WithLine("initial_set", ""), "initial_set: missing (required)"},
       {std::string(kGoodModel) + "A: [[1]]\n", "A: duplicate key"},
       // Matrices.
       {WithLine("A", "A: 1"), "A: expected a matrix (a list of rows), got '1'"},
@@ -152,17 +168,17 @@ TEST_F(ModelFileTest, EveryBadInputNamesTheKey) {
       {WithLine("C", "C: [[1, 0, 0]]"),
        "C: expected 2 columns (the state dimension, from A), got 3"},
       // Numbers.
-      {WithLine("A", "A: [[1, .nan], [0, 1]]"), "A[0][1]: '.nan' is not finite (NaN or infinity)"},
-      {WithLine("A", "A: [[1, 0], [.inf, 1]]"), "A[1][0]: '.inf' is not finite (NaN or infinity)"},
-      {WithLine("C", "C: [[abc, 0]]"), "C[0][0]: expected a number, got 'abc'"},
-      {WithLine("C", "C: [[1e400, 0]]"), "C[0][0]: '1e400' is outside the range of a double"},
-      {WithLine("C", "C: [[true, 0]]"), "C[0][0]: expected a number, got 'true'"},
+      {WithLine("A", "A: [[1, .nan], [0, 1]]"), "A[0][1]: '.nan' is not a finite number"},
+      {WithLine("A", "A: [[1, 0], [.inf, 1]]"), "A[1][0]: '.inf' is not a finite number"},
+      {WithLine("C", "C: [[abc, 0]]"), "C[0][0]: 'abc' is not a number"},
+      {WithLine("C", "C: [[1e400, 0]]"), "C[0][0]: '1e400' is too large for a double (above 1.798e+308)"},
+      {WithLine("C", "C: [[true, 0]]"), "C[0][0]: 'true' is not a number"},
       {WithLine("C", "C: [[~, 0]]"), "C[0][0]: expected a number, got nothing"},
       // Noise bounds.
       {WithLine("process_noise", "process_noise: {box: [0.01, -0.1]}"),
        "process_noise.box[1]: negative half-width -0.1"},
       {WithLine("process_noise", "process_noise: {box: [0.01, -.Inf]}"),
-       "process_noise.box[1]: '-.Inf' is not finite (NaN or infinity)"},
+       "process_noise.box[1]: '-.Inf' is not a finite number"},
       {WithLine("process_noise", "process_noise: {box: [0.01, 0.02, 0.03]}"),
        "process_noise.box: expected 2 entries (the state dimension), got 3"},
       {WithLine("process_noise", "process_noise: {ball: [1, 1]}"),
@@ -183,7 +199,7 @@ TEST_F(ModelFileTest, EveryBadInputNamesTheKey) {
        "observation_noise.box: expected 1 entries (the observation dimension), got 2"},
       // Initial set.
       {WithLine("initial_set", "initial_set: {shape: [[1, 0], [0, 1]]}"),
-       "initial_set.center: missing key"},
+       "initial_set.center: missing (required)"},
       {WithLine("initial_set", "initial_set: {center: [0, 0]}"),
        "initial_set: expected one of shape, box"},
       {WithLine("initial_set",
@@ -194,7 +210,7 @@ TEST_F(ModelFileTest, EveryBadInputNamesTheKey) {
       {WithLine("initial_set", "initial_set: {center: [0], box: [1, 1]}"),
        "initial_set.center: expected 2 entries (the state dimension), got 1"},
       {WithLine("initial_set", "initial_set: {center: [.inf, 0], box: [1, 1]}"),
-       "initial_set.center[0]: '.inf' is not finite (NaN or infinity)"},
+       "initial_set.center[0]: '.inf' is not a finite number"},
       {WithLine("initial_set", "initial_set: {center: [0, 0], box: [1, -2]}"),
        "initial_set.box[1]: negative half-width -2"},
       {WithLine("initial_set", "initial_set: {center: [0, 0], shape: [[1, 0], [1, 1]]}"),
@@ -205,8 +221,33 @@ TEST_F(ModelFileTest, EveryBadInputNamesTheKey) {
        "initial_set.shape: expected 2 x 2 (the state dimension), got 2 x 3"},
   };
   for (const BadModel& c : cases) {
-    EXPECT_EQ(ErrorFor(c.contents), ": " + c.message) << c.contents;
+    EXPECT_EQ(WithoutPosition(ErrorFor(c.contents)), ": " + c.message) << c.contents;
   }
+}
+
+// Every message has the shape of the other YAML readers (suite, gain file):
+// "<file>:<line>:<column>: <key>: <what>", the position of the offending value.
+TEST_F(ModelFileTest, MessagesGiveThePositionOfTheValue) {
+  EXPECT_EQ(ErrorFor(WithLine("A", "A: [[1, 0],\n    [.inf, 1]]")),
+            ":3:6: A[1][0]: '.inf' is not a finite number");
+  EXPECT_EQ(ErrorFor(WithLine("C", "")), ":2:1: C: missing (required)");
+  EXPECT_EQ(ErrorFor(std::string(kGoodModel) + "D: [[1]]\n"),
+            ":9:1: D: unknown key (valid: A, B, C, process_noise, observation_noise, initial_set)");
+}
+
+// yaml-cpp says only "bad file" when its recursion guard stops a deep nesting.
+TEST_F(ModelFileTest, DeepNestingSaysSo) {
+  const std::string message = ErrorFor("A: " + std::string(5000, '[') + std::string(5000, ']'));
+  EXPECT_NE(message.find("not valid YAML: nested too deep"), std::string::npos) << message;
+  EXPECT_EQ(message.find("bad file"), std::string::npos) << message;
+}
+
+// A key that holds a line break or control bytes is quoted, escaped: still one line.
+TEST_F(ModelFileTest, StrangeKeysAreQuotedShort) {
+  const std::string message =
+      ErrorFor(std::string(kGoodModel) + "\"x\\ny\\0" + std::string(100, 'z') + "\": 1\n");
+  EXPECT_NE(message.find(": 'x\\ny\\0zzz"), std::string::npos) << message;
+  EXPECT_LT(message.size(), 200u) << message;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -103,11 +104,12 @@ TEST(GainFile, FormatRejectsBadContent) {
 }
 
 // The error message for `text` (or "(no error)").
+// The position ("g.yaml:5:6") is removed; ErrorsGiveThePosition checks it.
 std::string ParseError(const std::string& text) {
   try {
     ParseGainFile(text, "g.yaml");
   } catch (const InputError& e) {
-    return e.what();
+    return std::regex_replace(e.what(), std::regex("^g\\.yaml:[0-9]+:[0-9]+"), "g.yaml");
   }
   return "(no error)";
 }
@@ -133,7 +135,7 @@ TEST(GainFile, ErrorsNameTheFileAndField) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"", "g.yaml: empty gain file"},
       {"[1, 2]", "g.yaml: expected a mapping"},
-      {"format: [\n", "g.yaml:2:1: YAML does not parse"},
+      {"format: [\n", "g.yaml: not valid YAML"},
       {std::string(kGood) + "extra: 1\n", "g.yaml: extra: unknown key"},
       {std::string(kGood) + "eta: 0.2\n", "g.yaml: eta: duplicate key"},
       {Replace(kGood, "format: beliefbench-sbm-gain\n", ""), "g.yaml: format: missing"},
@@ -143,11 +145,14 @@ TEST(GainFile, ErrorsNameTheFileAndField) {
       {Replace(kGood, "state_dim: 2", "state_dim: two"), "g.yaml: state_dim: 'two'"},
       {Replace(kGood, "obs_dim: 1", "obs_dim: 2"), "g.yaml: gain[0]: expected 2 entries"},
       {Replace(kGood, "[0.25]", "[.nan]"), "g.yaml: gain[1][0]: '.nan' is not a finite number"},
-      {Replace(kGood, "[0.25]", "[1e999]"), "g.yaml: gain[1][0]: '1e999' is not a finite"},
+      {Replace(kGood, "[0.25]", "[1e999]"), "g.yaml: gain[1][0]: '1e999' is too large"},
       {Replace(kGood, "[0.25]", "[abc]"), "g.yaml: gain[1][0]: 'abc'"},
       {Replace(kGood, "[0.25]", "0.25"), "g.yaml: gain[1]: expected a row"},
-      {Replace(kGood, "eta: 0.5", "eta: 1"), "g.yaml: eta: 1 is not in (0, 1)"},
-      {Replace(kGood, "eta: 0.5", "eta: best"), "g.yaml: eta: 'best' is not a finite number"},
+      {Replace(kGood, "eta: 0.5", "eta: 1"),
+       "g.yaml: eta: '1' is not 'optimal' (also written 0) or a number in [0, 0.999999]"},
+      {Replace(kGood, "eta: 0.5", "eta: -0.1"), "g.yaml: eta: '-0.1' is not 'optimal'"},
+      {Replace(kGood, "eta: 0.5", "eta: best"), "g.yaml: eta: 'best' is not a number"},
+      {Replace(kGood, "eta: 0.5", "eta: [0.5]"), "g.yaml: eta: expected 'optimal' or a number"},
       {std::string(kGood) + "training: {scenario: x}\n", "g.yaml: training.generator: missing"},
       {std::string(kGood) + "training: 3\n", "g.yaml: training: expected a mapping"},
   };
@@ -160,6 +165,23 @@ TEST(GainFile, ErrorsNameTheFileAndField) {
   EXPECT_EQ(
       ParseError(Replace(training, "trials: 20", "trials: -1")).rfind("g.yaml: training.trials", 0),
       0u);
+}
+
+// The shape of every YAML reader's messages: "<file>:<line>:<column>: <key>: <what>".
+TEST(GainFile, ErrorsGiveThePosition) {
+  try {
+    ParseGainFile(Replace(kGood, "[0.25]", "[0.25x]"), "g.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "g.yaml:8:6: gain[1][0]: '0.25x' is not a number");
+  }
+}
+
+// `fit-gain --help` says the optimal eta is "also written 0": a file with eta: 0 was rejected.
+TEST(GainFile, EtaZeroIsOptimal) {
+  EXPECT_EQ(ParseGainFile(Replace(kGood, "eta: 0.5", "eta: 0"), "g.yaml").eta, kSbmOptimalEta);
+  EXPECT_EQ(ParseGainFile(Replace(kGood, "eta: 0.5", "eta: 0.999999"), "g.yaml").eta, 0.999999);
+  EXPECT_EQ(ParseGainFile(Replace(kGood, "eta: 0.5", "eta: 1e-320"), "g.yaml").eta, 1e-320);
 }
 
 class ScratchDir : public ::testing::Test {

@@ -10,3 +10,5 @@ bb_add_test(suites_falsification_test
   SOURCES falsification_test.cc unsound_estimators.cc DEPS bb::suites)
 bb_add_test(suites_guarantee_test
   SOURCES runner_guarantee_test.cc unsound_estimators.cc DEPS bb::suites)
+# Every declared parameter range of the built-in estimators, scenarios and noise generators.
+bb_add_test(suites_param_ranges_test SOURCES param_ranges_test.cc DEPS bb::suites)

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <regex>
+
 #include "bb/core/error.h"
 
 namespace bb {
@@ -12,7 +14,7 @@ namespace {
 constexpr const char* kGood = R"(
 name: unit
 description: a unit-test suite
-seed: 18446744073709551615
+seed: 9007199254740991
 trials: 3
 steps: 20
 threads: 2
@@ -35,13 +37,20 @@ estimators:
       confidence: 0.9
 )";
 
-std::string ErrorOf(const std::string& yaml) {
+// The message ParseSuite throws, as is.
+std::string ErrorAt(const std::string& yaml) {
   try {
     ParseSuite(yaml, "suite.yaml");
   } catch (const InputError& e) {
     return e.what();
   }
   return "(no error)";
+}
+
+// The message with its position removed: "suite.yaml:4:7: seed: ..." -> "suite.yaml: seed: ...".
+std::string ErrorOf(const std::string& yaml) {
+  return std::regex_replace(ErrorAt(yaml), std::regex("^suite\\.yaml:[0-9]+:[0-9]+"),
+                            "suite.yaml");
 }
 
 // kGood with the first occurrence of `from` replaced by `to`.
@@ -58,7 +67,7 @@ TEST(ParseSuite, GoodFile) {
   EXPECT_EQ(s.file, "suite.yaml");
   EXPECT_EQ(s.name, "unit");
   EXPECT_EQ(s.description, "a unit-test suite");
-  EXPECT_EQ(s.seed, 18446744073709551615ULL);
+  EXPECT_EQ(s.seed, 9007199254740991ULL);
   EXPECT_EQ(s.trials, 3);
   EXPECT_EQ(s.steps, 20);
   ASSERT_TRUE(s.threads.has_value());
@@ -71,7 +80,7 @@ TEST(ParseSuite, GoodFile) {
   EXPECT_EQ(s.scenarios[0].noise, "uniform");
   EXPECT_TRUE(s.scenarios[0].noise_params.empty());
   EXPECT_DOUBLE_EQ(s.scenarios[0].missing_probability, 0.25);
-  EXPECT_EQ(s.scenarios[0].where, "suite.yaml: scenarios[0]");
+  EXPECT_EQ(s.scenarios[0].where, "suite.yaml:9:5: scenarios[0]");
   EXPECT_EQ(s.scenarios[1].noise, "truncated-gaussian");
   EXPECT_EQ(s.scenarios[1].noise_params, (RawParams{{"sigma", "0.5"}}));
   EXPECT_EQ(s.scenarios[1].missing_probability, 0.0);
@@ -83,7 +92,7 @@ TEST(ParseSuite, GoodFile) {
   EXPECT_TRUE(s.estimators[0].params.empty());
   EXPECT_EQ(s.estimators[1].name, "kf-90");
   EXPECT_EQ(s.estimators[1].params, (RawParams{{"confidence", "0.9"}}));
-  EXPECT_EQ(s.estimators[1].where, "suite.yaml: estimators[1]");
+  EXPECT_EQ(s.estimators[1].where, "suite.yaml:21:5: estimators[1]");
 }
 
 TEST(ParseSuite, ThreadsIsOptional) {
@@ -104,13 +113,13 @@ TEST(ParseSuite, UnknownKeysNameThePathAndTheValidKeys) {
 }
 
 TEST(ParseSuite, MissingKeys) {
-  EXPECT_EQ(ErrorOf(Good("seed: 18446744073709551615\n", "")), "suite.yaml: missing key 'seed'");
+  EXPECT_EQ(ErrorOf(Good("seed: 9007199254740991\n", "")), "suite.yaml: seed: missing (required)");
   EXPECT_EQ(ErrorOf(Good("    noise: uniform\n", "")),
-            "suite.yaml: scenarios[0]: missing key 'noise'");
+            "suite.yaml: scenarios[0].noise: missing (required)");
   EXPECT_EQ(ErrorOf(Good("  - type: sm-ellipsoid", "  - name: sm")),
-            "suite.yaml: estimators[0]: missing key 'type'");
+            "suite.yaml: estimators[0].type: missing (required)");
   EXPECT_EQ(ErrorOf(Good("{type: boundary}", "{params: {}}")),
-            "suite.yaml: scenarios[2].noise: missing key 'type'");
+            "suite.yaml: scenarios[2].noise.type: missing (required)");
 }
 
 TEST(ParseSuite, BadValues) {
@@ -120,24 +129,29 @@ TEST(ParseSuite, BadValues) {
     const char* expected;
   };
   const Case cases[] = {
-      {"trials: 3", "trials: 0",
-       "suite.yaml: trials: expected an integer in [1, 10000000], got '0'"},
-      {"trials: 3", "trials: three", "suite.yaml: trials: expected an integer"},
-      {"trials: 3", "trials: 2.5", "suite.yaml: trials: expected an integer"},
-      {"steps: 20", "steps: [20]", "suite.yaml: steps: expected a value, got a list"},
-      {"steps: 20", "steps:", "suite.yaml: steps: expected a value, got nothing"},
-      {"threads: 2", "threads: 0", "suite.yaml: threads: expected an integer in [1, 1024]"},
-      {"threads: 2", "threads: -3", "suite.yaml: threads: expected an integer in [1, 1024]"},
-      {"seed: 18446744073709551615", "seed: -1", "suite.yaml: seed: expected an integer in [0, "},
-      {"seed: 18446744073709551615", "seed: 18446744073709551616", "suite.yaml: seed: expected"},
+      {"trials: 3", "trials: 0", "suite.yaml: trials: '0' is outside [1, 10000000]"},
+      {"trials: 3", "trials: three", "suite.yaml: trials: 'three' is not a whole number"},
+      {"trials: 3", "trials: 2.5", "suite.yaml: trials: '2.5' is not a whole number"},
+      {"steps: 20", "steps: [20]", "suite.yaml: steps: expected a whole number, got a list"},
+      {"steps: 20", "steps:", "suite.yaml: steps: expected a whole number, got nothing"},
+      {"threads: 2", "threads: 0", "suite.yaml: threads: '0' is outside [1, 1024]"},
+      {"threads: 2", "threads: -3", "suite.yaml: threads: '-3' is outside [1, 1024]"},
+      {"seed: 9007199254740991", "seed: -1",
+       "suite.yaml: seed: '-1' is outside [0, 9007199254740991]"},
+      // The one seed range of the project (kMaxSeed); 2^64 - 1 was accepted here and nowhere else.
+      {"seed: 9007199254740991", "seed: 18446744073709551615",
+       "suite.yaml: seed: '18446744073709551615' is outside [0, 9007199254740991]"},
+      {"seed: 9007199254740991", "seed: 9007199254740992", "suite.yaml: seed: '9007199254740992' "},
       {"name: unit", "name: my suite", "suite.yaml: name: 'my suite' is not a valid name"},
       {"name: unit", "name: ../up", "suite.yaml: name: '../up' is not a valid name"},
       {"missing_probability: 0.25", "missing_probability: 1.5",
-       "suite.yaml: scenarios[0].missing_probability: expected a number in [0, 1], got '1.5'"},
+       "suite.yaml: scenarios[0].missing_probability: '1.5' is outside [0, 1]"},
       {"missing_probability: 0.25", "missing_probability: .nan",
-       "suite.yaml: scenarios[0].missing_probability: expected a number in [0, 1]"},
+       "suite.yaml: scenarios[0].missing_probability: '.nan' is not a finite number"},
+      {"missing_probability: 0.25", "missing_probability: 1e-400",
+       "suite.yaml: scenarios[0].missing_probability: '1e-400' is too close to zero"},
       {"params: {dt: 0.1, accel_bound: 1}", "params: [dt, 0.1]",
-       "suite.yaml: scenarios[0].params: expected a map of parameters, got a list"},
+       "suite.yaml: scenarios[0].params: expected a mapping, got a list"},
       {"params: {dt: 0.1, accel_bound: 1}", "params: {dt: [0.1]}",
        "suite.yaml: scenarios[0].params.dt: expected a value, got a list"},
       {"confidence: 0.9", "confidence:",
@@ -145,7 +159,7 @@ TEST(ParseSuite, BadValues) {
        "a value, got nothing"},
       {"noise: uniform", "noise: [uniform]",
        "suite.yaml: scenarios[0].noise: expected a noise "
-       "generator name or a map"},
+       "generator name or a mapping"},
       {"  - name: cv\n    type: constant-velocity\n    params",
        "  - name: cv\n    type: [constant-velocity]\n    params",
        "suite.yaml: scenarios[0].type: expected a value, got a list"},
@@ -159,7 +173,8 @@ TEST(ParseSuite, BadValues) {
 TEST(ParseSuite, ListsMustBeNonEmptyLists) {
   const std::string no_estimators =
       std::string(kGood).substr(0, std::string(kGood).find("estimators:")) + "estimators: []\n";
-  EXPECT_EQ(ErrorOf(no_estimators), "suite.yaml: estimators: expected a non-empty list");
+  EXPECT_EQ(ErrorOf(no_estimators),
+            "suite.yaml: estimators: expected a non-empty list, got an empty list");
   EXPECT_EQ(ErrorOf(Good("scenarios:\n", "scenarios: 3\nx:\n")).rfind("suite.yaml: x: unknown", 0),
             0u);
 }
@@ -188,8 +203,30 @@ TEST(ParseSuite, SyntaxErrorsGiveLineAndColumn) {
 }
 
 TEST(ParseSuite, NotAMap) {
-  EXPECT_EQ(ErrorOf("").rfind("suite.yaml: expected a map with keys name, description", 0), 0u);
-  EXPECT_EQ(ErrorOf("- 1\n- 2\n").rfind("suite.yaml: expected a map", 0), 0u);
+  EXPECT_EQ(ErrorOf("").rfind("suite.yaml: expected a mapping with keys name, description", 0),
+            0u);
+  EXPECT_EQ(ErrorOf("- 1\n- 2\n").rfind("suite.yaml: expected a mapping", 0), 0u);
+}
+
+// The shape of every YAML reader's messages: "<file>:<line>:<column>: <key>: <what>".
+TEST(ParseSuite, MessagesGiveThePositionOfTheValue) {
+  EXPECT_EQ(ErrorAt(Good("trials: 3", "trials: 0")),
+            "suite.yaml:5:9: trials: '0' is outside [1, 10000000]");
+  EXPECT_EQ(ErrorAt(Good("confidence: 0.9", "confidence: [0.9]")),
+            "suite.yaml:24:19: estimators[1].params.confidence: expected a value, got a list");
+}
+
+TEST(ParseSuite, DeepNestingSaysSo) {
+  const std::string error =
+      ErrorAt("name: x\ndescription: " + std::string(5000, '[') + std::string(5000, ']') + "\n");
+  EXPECT_NE(error.find("not valid YAML: nested too deep"), std::string::npos) << error;
+}
+
+// A 10 MB value is quoted as a short excerpt.
+TEST(ParseSuite, LongValuesAreQuotedShort) {
+  const std::string error = ErrorAt(Good("name: unit", "name: " + std::string(10'000'000, 'u')));
+  EXPECT_LT(error.size(), 150u) << error.substr(0, 300);
+  EXPECT_NE(error.find("(10000000 bytes)"), std::string::npos) << error.substr(0, 300);
 }
 
 }  // namespace

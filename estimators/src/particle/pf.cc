@@ -11,6 +11,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "bb/core/number_text.h"
 #include "bb/core/error.h"
 #include "normals.h"
 
@@ -259,8 +260,6 @@ void RegisterParticleFilter(Registry& registry) {
       "weighted-covariance chi-square ellipsoid or the particles' minimum-volume ellipsoid";
   info.guarantee = Guarantee::kConfidence;
   info.accepts_nonlinear = true;
-  // 2^53 - 1: the largest seed that the parameter ranges (doubles) represent exactly.
-  constexpr long long kMaxSeed = (1LL << 53) - 1;
   info.params = {
       ParamSpec::Int("particles", 1000, 1, 10000000, "number of particles N"),
       ParamSpec::Double("resample_threshold", 0.5, 0.0, 1.0,
@@ -284,7 +283,7 @@ void RegisterParticleFilter(Registry& registry) {
                         "covariance belief: chi-square ellipsoid at this level"),
       ParamSpec::Double("mvee_tolerance", 1e-3, 1e-12, 1.0,
                         "mvee belief: volume within (1 + tol)^(n/2) of the particles' MVEE"),
-      ParamSpec::Int("seed", 0, 0, kMaxSeed,
+      ParamSpec::Int("seed", 0, 0, static_cast<long long>(kMaxSeed),
                      "random stream seed (the runner overrides it per trial with SetSeed)"),
   };
   info.factory = [](const SystemModel& model,

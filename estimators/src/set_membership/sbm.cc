@@ -18,9 +18,6 @@ using sbm_internal::SbmOptions;
 
 constexpr const char* kWhere = "estimator sbm";
 
-// Largest accepted eta. The bound is sound for every eta in (0, 1); 1 - 1e-6 keeps the factor
-// (1 - eta)^-1 at 1e6, beyond which the prior term can only overflow the set, never help it.
-constexpr double kMaxEta = 0.999999;
 
 std::string Field(const char* name) { return fmt::format("{}: {}", kWhere, name); }
 
@@ -102,7 +99,7 @@ void RegisterSbm(Registry& registry) {
       ParamSpec::Choice("gain", "optimal", {"optimal", "fixed", "learned"},
                         "K: per-step minimum-trace, fixed (gain_matrix or gain_file), or learned "
                         "(gain_file from fit-gain, with its eta)"),
-      ParamSpec::Double("eta", kSbmOptimalEta, 0, kMaxEta,
+      ParamSpec::Double("eta", kSbmOptimalEta, 0, kSbmMaxEta,
                         "eta of (1-eta)^-1 (I-KC)P(I-KC)^T + eta^-1 K R K^T; 0 = per-step "
                         "minimum-trace eta"),
       ParamSpec::Text("gain_matrix", "",

@@ -4,16 +4,18 @@
 
 #include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <system_error>
 
 #include "bb/core/error.h"
+#include "bb/core/number_text.h"
+#include "bb/core/quote.h"
 #include "bb/core/text_file.h"
 #include "bb/estimators/set_membership/sbm.h"
 #include "bb/estimators/set_membership/sbm_gain.h"
+#include "bb/yaml/strict_yaml.h"
 
 namespace bb {
 namespace {
@@ -28,137 +30,24 @@ std::string Trim(const std::string& text) {
   return text.substr(begin, end - begin + 1);
 }
 
-// A finite double written in full (from_chars: exact, locale-free). A leading '+' is allowed.
-bool ParseFinite(const std::string& text, double& value) {
-  const std::string digits = !text.empty() && text[0] == '+' ? text.substr(1) : text;
-  if (digits.empty()) return false;
-  const char* end = digits.data() + digits.size();
-  const auto [ptr, ec] = std::from_chars(digits.data(), end, value);
-  return ec == std::errc() && ptr == end && std::isfinite(value);
-}
-
 // Shortest text that reads back to the same double (fmt's default for doubles).
 std::string Exact(double value) { return fmt::format("{}", value); }
 
-std::string Describe(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing";
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Map:
-      return "a mapping";
-    case YAML::NodeType::Scalar:
-      return fmt::format("'{}'", node.Scalar());
-    case YAML::NodeType::Undefined:
-      break;
-  }
-  return "nothing";
-}
+using Reader = yaml::StrictReader;
 
-// Strict field access with errors "<where>: <key>: ...".
-class Reader {
- public:
-  explicit Reader(std::string where) : where_(std::move(where)) {}
-
-  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
-    throw InputError(key.empty() ? where_ : where_ + ": " + key, what);
-  }
-
-  // Checks that `node` is a mapping with keys from `valid` (each once) including all of
-  // `required`.
-  void CheckKeys(const YAML::Node& node, const std::string& prefix,
-                 const std::vector<std::string>& valid,
-                 const std::vector<std::string>& required) const {
-    if (!node.IsMap()) {
-      Fail(prefix, fmt::format("expected a mapping with keys {}, got {}", fmt::join(valid, ", "),
-                               Describe(node)));
-    }
-    std::vector<std::string> seen;
-    for (const auto& entry : node) {
-      if (!entry.first.IsScalar()) Fail(prefix, "a key is not a plain name");
-      const std::string key = entry.first.Scalar();
-      const std::string path = Join(prefix, key);
-      if (std::find(valid.begin(), valid.end(), key) == valid.end()) {
-        Fail(path, fmt::format("unknown key (valid: {})", fmt::join(valid, ", ")));
-      }
-      if (std::find(seen.begin(), seen.end(), key) != seen.end()) Fail(path, "duplicate key");
-      seen.push_back(key);
-    }
-    for (const std::string& key : required) {
-      if (std::find(seen.begin(), seen.end(), key) == seen.end()) {
-        Fail(Join(prefix, key), "missing (required)");
-      }
-    }
-  }
-
-  std::string Text(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) Fail(key, fmt::format("expected a text value, got {}", Describe(node)));
-    return node.Scalar();
-  }
-
-  double Number(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) Fail(key, fmt::format("expected a number, got {}", Describe(node)));
-    double value = 0;
-    if (!ParseFinite(node.Scalar(), value)) {
-      Fail(key, fmt::format("'{}' is not a finite number", node.Scalar()));
-    }
-    return value;
-  }
-
-  long long Integer(const YAML::Node& node, const std::string& key, long long min,
-                    long long max) const {
-    if (!node.IsScalar()) Fail(key, fmt::format("expected a whole number, got {}", Describe(node)));
-    const std::string& text = node.Scalar();
-    long long value = 0;
-    const char* end = text.data() + text.size();
-    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-    if (ec != std::errc() || ptr != end || value < min || value > max) {
-      Fail(key, fmt::format("'{}' is not a whole number in [{}, {}]", text, min, max));
-    }
-    return value;
-  }
-
-  std::uint64_t Unsigned(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) Fail(key, fmt::format("expected a whole number, got {}", Describe(node)));
-    const std::string& text = node.Scalar();
-    std::uint64_t value = 0;
-    const char* end = text.data() + text.size();
-    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-    if (ec != std::errc() || ptr != end) {
-      Fail(key, fmt::format("'{}' is not a whole number in [0, 2^64)", text));
-    }
-    return value;
-  }
-
-  std::map<std::string, std::string> TextMap(const YAML::Node& node, const std::string& key) const {
-    std::map<std::string, std::string> out;
-    if (node.IsNull()) return out;
-    if (!node.IsMap()) Fail(key, fmt::format("expected a mapping, got {}", Describe(node)));
-    for (const auto& entry : node) {
-      if (!entry.first.IsScalar()) Fail(key, "a key is not a plain name");
-      const std::string name = entry.first.Scalar();
-      if (!out.emplace(name, Text(entry.second, Join(key, name))).second) {
-        Fail(Join(key, name), "duplicate key");
-      }
-    }
-    return out;
-  }
-
-  static std::string Join(const std::string& prefix, const std::string& key) {
-    return prefix.empty() ? key : prefix + "." + key;
-  }
-
- private:
-  std::string where_;
-};
-
-// eta: "optimal" or a number in (0, 1).
+// eta: "optimal" or a number in [0, kSbmMaxEta], 0 being the number of optimal
+// (kSbmOptimalEta): the range `--param eta` and `fit-gain --eta` accept.
 double ReadEta(const Reader& reader, const YAML::Node& node) {
   if (node.IsScalar() && node.Scalar() == "optimal") return kSbmOptimalEta;
-  const double eta = reader.Number(node, "eta");
-  if (!(eta > 0 && eta < 1)) {
-    reader.Fail("eta", fmt::format("{} is not in (0, 1) (or write 'optimal')", node.Scalar()));
+  if (!node.IsScalar()) {
+    reader.Fail(node, "eta", fmt::format("expected 'optimal' or a number, got {}",
+                                         yaml::Describe(node)));
+  }
+  const double eta = ParseDouble(node.Scalar(), reader.Where(node, "eta"));
+  if (!(eta >= 0 && eta <= kSbmMaxEta)) {
+    reader.Fail(node, "eta",
+                fmt::format("{} is not 'optimal' (also written 0) or a number in [0, {}]",
+                            QuoteExcerpt(node.Scalar()), kSbmMaxEta));
   }
   return eta;
 }
@@ -179,7 +68,7 @@ GainTraining ReadTraining(const Reader& reader, const YAML::Node& node) {
                                          "initial_objective",
                                          "objective",
                                          "optimal_objective"};
-  reader.CheckKeys(node, "training", keys, keys);
+  reader.Keys(node, "training", keys, keys);
   const auto key = [](const char* name) { return std::string("training.") + name; };
   GainTraining t;
   t.generator = reader.Text(node["generator"], key("generator"));
@@ -191,7 +80,7 @@ GainTraining ReadTraining(const Reader& reader, const YAML::Node& node) {
   constexpr long long kIntMax = std::numeric_limits<int>::max();
   t.trials = static_cast<int>(reader.Integer(node["trials"], key("trials"), 1, kIntMax));
   t.steps = static_cast<int>(reader.Integer(node["steps"], key("steps"), 1, kIntMax));
-  t.seed = reader.Unsigned(node["seed"], key("seed"));
+  t.seed = reader.Seed(node["seed"], key("seed"));
   t.algorithm = reader.Text(node["algorithm"], key("algorithm"));
   t.max_evaluations =
       static_cast<int>(reader.Integer(node["max_evaluations"], key("max_evaluations"), 1, kIntMax));
@@ -204,17 +93,18 @@ GainTraining ReadTraining(const Reader& reader, const YAML::Node& node) {
 }
 
 GainFile ReadGain(const Reader& reader, const YAML::Node& root) {
-  if (root.IsNull()) reader.Fail("", "empty gain file");
-  reader.CheckKeys(root, "",
+  if (root.IsNull()) reader.Fail(root, "", "empty gain file");
+  reader.Keys(root, "",
                    {"format", "version", "state_dim", "obs_dim", "eta", "gain", "training"},
                    {"format", "version", "state_dim", "obs_dim", "eta", "gain"});
   const std::string format = reader.Text(root["format"], "format");
   if (format != kFormatName) {
-    reader.Fail("format", fmt::format("'{}' is not '{}'", format, kFormatName));
+    reader.Fail(root["format"], "format",
+                fmt::format("{} is not '{}'", QuoteExcerpt(format), kFormatName));
   }
   const long long version = reader.Integer(root["version"], "version", 0, 1 << 30);
   if (version != kFormatVersion) {
-    reader.Fail("version", fmt::format("{} is not supported (this build reads version {})", version,
+    reader.Fail(root["version"], "version", fmt::format("{} is not supported (this build reads version {})", version,
                                        kFormatVersion));
   }
   const int n = static_cast<int>(reader.Integer(root["state_dim"], "state_dim", 1, 1 << 20));
@@ -223,21 +113,24 @@ GainFile ReadGain(const Reader& reader, const YAML::Node& root) {
   file.eta = ReadEta(reader, root["eta"]);
   const YAML::Node rows = root["gain"];
   if (!rows.IsSequence()) {
-    reader.Fail("gain", fmt::format("expected {} rows (lists of {} numbers), got {}", n, p,
-                                    Describe(rows)));
+    reader.Fail(rows, "gain", fmt::format("expected {} rows (lists of {} numbers), got {}", n, p,
+                                          yaml::Describe(rows)));
   }
   if (static_cast<int>(rows.size()) != n) {
-    reader.Fail("gain", fmt::format("expected {} rows (state_dim), got {}", n, rows.size()));
+    reader.Fail(rows, "gain",
+                fmt::format("expected {} rows (state_dim), got {}", n, rows.size()));
   }
   file.gain.resize(n, p);
   for (int i = 0; i < n; ++i) {
     const YAML::Node row = rows[static_cast<std::size_t>(i)];
     const std::string row_key = fmt::format("gain[{}]", i);
     if (!row.IsSequence()) {
-      reader.Fail(row_key, fmt::format("expected a row of {} numbers, got {}", p, Describe(row)));
+      reader.Fail(row, row_key,
+                  fmt::format("expected a row of {} numbers, got {}", p, yaml::Describe(row)));
     }
     if (static_cast<int>(row.size()) != p) {
-      reader.Fail(row_key, fmt::format("expected {} entries (obs_dim), got {}", p, row.size()));
+      reader.Fail(row, row_key,
+                  fmt::format("expected {} entries (obs_dim), got {}", p, row.size()));
     }
     for (int j = 0; j < p; ++j) {
       file.gain(i, j) =
@@ -293,10 +186,7 @@ Mat ParseGainMatrix(const std::string& text, int rows, int cols, const std::stri
     }
     for (int j = 0; j < cols; ++j) {
       const std::string& entry = entries[static_cast<std::size_t>(j)];
-      if (!ParseFinite(entry, out(i, j))) {
-        throw InputError(where, fmt::format("row {}, entry {}: '{}' is not a finite number", i + 1,
-                                            j + 1, entry));
-      }
+      out(i, j) = ParseDouble(entry, fmt::format("{}: row {}, entry {}", where, i + 1, j + 1));
     }
   }
   return out;
@@ -356,20 +246,12 @@ std::string FormatGainFile(const GainFile& file) {
 }
 
 GainFile ParseGainFile(const std::string& text, const std::string& where) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(fmt::format("{}:{}:{}", where, e.mark.line + 1, e.mark.column + 1),
-                     "YAML does not parse: " + e.msg);
-  } catch (const YAML::Exception& e) {
-    throw InputError(where, std::string("YAML does not parse: ") + e.what());
-  }
+  const YAML::Node root = yaml::Load(text, where);
   const Reader reader(where);
   try {
     return ReadGain(reader, root);
   } catch (const YAML::Exception& e) {
-    throw InputError(where, e.what());
+    throw InputError(where, OneLineMessage(e.msg, 200));
   }
 }
 

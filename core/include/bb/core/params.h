@@ -36,7 +36,10 @@ struct ParamSpec {
   // handles choices (reports, suites) handles it unchanged; the estimator parses the text itself.
   static ParamSpec Text(std::string name, std::string default_value, std::string help);
 
-  // "confidence  double  0.99  [0.5, 0.999999]  belief set = chi-square ellipsoid at this level"
+  // The columns `beliefbench list` prints: name, type, default, range, help
+  // ("confidence", "double", "0.99", "[0.5, 0.999999]", "belief set = ...").
+  std::vector<std::string> DescribeColumns() const;
+  // The columns on one line, padded to fixed widths and always at least two blanks apart.
   std::string Describe() const;
 };
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "bb/core/linear_model.h"
 #include "bb/core/system_model.h"
@@ -15,9 +16,13 @@ namespace bb {
 // infinity: InputError naming the file and key.
 LinearModel ReadModelFile(const std::string& path);
 
-// Header t,u0..u{m-1},y0..y{p-1}[,x0..x{n-1}] in this order. Row t: y_t (all y cells empty = no
-// observation), u_t. Wrong header, wrong cell count, a non-number, NaN or infinity: InputError
-// naming the file and row (1-based line number).
-Trajectory ReadDataFile(const std::string& path, const SystemModel& model);
+// Header t,u0..u{m-1},y0..y{p-1}[,x0..x{n-1}] in this order (a UTF-8 byte-order mark before it is
+// ignored). Row t: y_t (all y cells empty = no observation), u_t; the t column strictly
+// increasing. Wrong header, wrong cell count, a non-number, NaN or infinity, a t that does not
+// increase, lines that end in CR only: InputError naming the file and row (1-based line number,
+// "d.csv:10"). `file_lines`, when given, receives the file line of each step, so that later
+// messages about step t use the same numbering.
+Trajectory ReadDataFile(const std::string& path, const SystemModel& model,
+                        std::vector<int>* file_lines = nullptr);
 
 }  // namespace bb

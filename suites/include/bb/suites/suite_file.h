@@ -7,7 +7,7 @@
 //
 //   name: default                # required; [A-Za-z0-9._-], at most 64 characters
 //   description: "..."           # optional text
-//   seed: 1                      # required; integer in [0, 2^64 - 1]
+//   seed: 1                      # required; integer in [0, 2^53 - 1] (kMaxSeed)
 //   trials: 100                  # required; integer in [1, kMaxTrials]
 //   steps: 200                   # required; integer in [1, kMaxSteps]
 //   threads: 2                   # optional; integer in [1, kMaxThreads]; --threads overrides

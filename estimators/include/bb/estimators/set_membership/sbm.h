@@ -18,6 +18,10 @@ void RegisterSbm(Registry& registry);
 
 // The eta value that selects the per-step minimum-trace eta (the `eta` parameter's default).
 inline constexpr double kSbmOptimalEta = 0.0;
+// Largest accepted eta (`--param eta`, `fit-gain --eta`, gain files). The bound is sound for every
+// eta in (0, 1); 1 - 1e-6 keeps the factor (1 - eta)^-1 at 1e6, beyond which the prior term can
+// only overflow the set, never help it.
+inline constexpr double kSbmMaxEta = 0.999999;
 
 // The allocation-free kernel of one sbm measurement update (*), shared by the estimator and the
 // gain learning. Sized at construction for n states and p observation rows.
