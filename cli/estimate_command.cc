@@ -7,6 +7,7 @@
 
 #include "args.h"
 #include "bb/core/error.h"
+#include "bb/core/quote.h"
 #include "bb/envs/model_file.h"
 #include "bb/envs/scenario.h"
 #include "bb/estimators/registry.h"
@@ -83,7 +84,8 @@ int EstimateCommand(const std::vector<std::string>& args) {
     return kExitOk;
   }
   if (!parsed.positional.empty()) {
-    throw InputError("estimate", fmt::format("unexpected argument '{}'", parsed.positional[0]));
+    throw InputError("estimate",
+                     fmt::format("unexpected argument {}", QuoteExcerpt(parsed.positional[0])));
   }
   if (parsed.has("model") == parsed.has("scenario")) {
     throw InputError(parsed.has("model") ? "--scenario" : "--model",

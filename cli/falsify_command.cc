@@ -9,6 +9,7 @@
 #include "args.h"
 #include "bb/core/ellipsoid.h"
 #include "bb/core/error.h"
+#include "bb/core/quote.h"
 #include "bb/envs/scenario.h"
 #include "bb/estimators/registry.h"
 #include "bb/reports/atomic_file.h"
@@ -54,7 +55,6 @@ broken (the counterexample is written to --out if given); 2 bad input (one error
 written); 1 internal error.
 )";
 
-
 // " --flag k=v" for every parameter, for the replay command line.
 std::string ParamFlags(const std::string& flag, const RawParams& params) {
   std::string out;
@@ -80,7 +80,8 @@ int FalsifyCommand(const std::vector<std::string>& args) {
     return kExitOk;
   }
   if (!parsed.positional.empty()) {
-    throw InputError("falsify", fmt::format("unexpected argument '{}'", parsed.positional[0]));
+    throw InputError("falsify",
+                     fmt::format("unexpected argument {}", QuoteExcerpt(parsed.positional[0])));
   }
   const std::string& scenario_name = parsed.Required("scenario");
   const std::string& estimator_name = parsed.Required("estimator");

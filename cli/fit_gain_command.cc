@@ -8,6 +8,7 @@
 #include "args.h"
 #include "bb/core/error.h"
 #include "bb/core/number_text.h"
+#include "bb/core/quote.h"
 #include "bb/core/random.h"
 #include "bb/envs/noise.h"
 #include "bb/envs/scenario.h"
@@ -46,7 +47,7 @@ options:
   --steps T            steps per trajectory, 1 to 1000000 (default 100)
   --eta E              eta of the sbm update during training and in the file: `optimal` (the
                        per-step minimum-trace eta, also written 0; default) or a number in
-                       [0, 0.999999]
+                       [1e-06, 0.999999], as sbm's --param eta
   --seed K             seed of the training data and of NLopt, 0 to 9007199254740991 (2^53 - 1;
                        default 1)
   --evaluations N      NLopt budget in objective evaluations (one sbm run over all trajectories
@@ -63,8 +64,14 @@ constexpr std::uint64_t kDefaultSeed = 1;
 
 double ParseEta(const std::string& text) {
   if (text == "optimal") return kSbmOptimalEta;
-  // The range of sbm's `eta` parameter, 0 included (also optimal).
-  return ParseDouble(text, 0, kSbmMaxEta, "--eta");
+  // What sbm's `eta` parameter accepts: 0 (also optimal) or [kSbmMinEta, kSbmMaxEta].
+  const double eta = ParseDouble(text, "--eta");
+  if (!IsAcceptedSbmEta(eta)) {
+    throw InputError("--eta", fmt::format("{} is not `optimal` (also written 0) or a number in "
+                                          "[{}, {}]",
+                                          QuoteExcerpt(text), kSbmMinEta, kSbmMaxEta));
+  }
+  return eta;
 }
 
 // The canonical values (defaults included) of `raw` for the named catalog entry, for the record.
@@ -110,7 +117,8 @@ int FitGainCommand(const std::vector<std::string>& args) {
     return kExitOk;
   }
   if (!parsed.positional.empty()) {
-    throw InputError("fit-gain", fmt::format("unexpected argument '{}'", parsed.positional[0]));
+    throw InputError("fit-gain",
+                     fmt::format("unexpected argument {}", QuoteExcerpt(parsed.positional[0])));
   }
   const std::string& scenario_name = parsed.Required("scenario");
   const std::filesystem::path out = parsed.Required("out");

@@ -8,6 +8,7 @@
 
 #include "args.h"
 #include "bb/core/error.h"
+#include "bb/core/quote.h"
 #include "bb/envs/noise.h"
 #include "bb/envs/scenario.h"
 #include "bb/estimators/registry.h"
@@ -73,7 +74,8 @@ int ListCommand(const std::vector<std::string>& args) {
     return kExitOk;
   }
   if (!parsed.positional.empty()) {
-    throw InputError("list", fmt::format("unexpected argument '{}'", parsed.positional[0]));
+    throw InputError("list",
+                     fmt::format("unexpected argument {}", QuoteExcerpt(parsed.positional[0])));
   }
   const Registry& registry = BuiltinRegistry();
   std::vector<const EstimatorInfo*> estimators;

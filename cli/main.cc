@@ -67,13 +67,13 @@ int Dispatch(const std::vector<std::string>& args) {
   if (command == "falsify") return FalsifyCommand(rest);
   if (command == "fit-gain") return FitGainCommand(rest);
   if (!command.empty() && command[0] == '-') {
-    throw InputError("", fmt::format("unknown option '{}' (valid: --help, --version, or a command: "
+    throw InputError("", fmt::format("unknown option {} (valid: --help, --version, or a command: "
                                      "run, estimate, list, fit-gain, falsify)",
-                                     command));
+                                     bb::QuoteExcerpt(command)));
   }
-  throw InputError(
-      "",
-      fmt::format("unknown command '{}' (valid: run, estimate, list, fit-gain, falsify)", command));
+  throw InputError("",
+                   fmt::format("unknown command {} (valid: run, estimate, list, fit-gain, falsify)",
+                               bb::QuoteExcerpt(command)));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "args.h"
 #include "bb/core/error.h"
+#include "bb/core/quote.h"
 #include "bb/reports/atomic_file.h"
 #include "bb/reports/console_table.h"
 #include "bb/reports/csv_report.h"
@@ -62,8 +63,8 @@ int RunCommand(const std::vector<std::string>& args) {
   }
   if (parsed.positional.empty()) throw InputError("run", "missing the suite file (run SUITE.yaml)");
   if (parsed.positional.size() > 1) {
-    throw InputError("run", fmt::format("unexpected argument '{}' (one suite file per run)",
-                                        parsed.positional[1]));
+    throw InputError("run", fmt::format("unexpected argument {} (one suite file per run)",
+                                        QuoteExcerpt(parsed.positional[1])));
   }
   RunOptions options;
   if (parsed.has("threads")) {

@@ -77,14 +77,13 @@ double ParseDouble(std::string_view text, const std::string& where) {
     throw InputError(where, fmt::format("{} is not a number", QuoteExcerpt(text)));
   }
   if (ec == std::errc::result_out_of_range) {
-    throw InputError(where, MagnitudeTooLarge(digits)
-                                ? fmt::format("{} is too large for a double (above {:.4g})",
-                                              QuoteExcerpt(text),
-                                              std::numeric_limits<double>::max())
-                                : fmt::format("{} is too close to zero for a double (nonzero "
-                                              "but below {:.2g}, the smallest subnormal)",
-                                              QuoteExcerpt(text),
-                                              std::numeric_limits<double>::denorm_min()));
+    throw InputError(
+        where, MagnitudeTooLarge(digits)
+                   ? fmt::format("{} is too large for a double (above {:.4g})", QuoteExcerpt(text),
+                                 std::numeric_limits<double>::max())
+                   : fmt::format("{} is too close to zero for a double (nonzero "
+                                 "but below {:.2g}, the smallest subnormal)",
+                                 QuoteExcerpt(text), std::numeric_limits<double>::denorm_min()));
   }
   // Not reachable after the spelling check (from_chars only makes non-finite values from those
   // spellings); kept so that no future spelling lets one through.

@@ -69,8 +69,8 @@ std::string Canonical(const ParamSpec& spec, const std::string& text, const std:
       for (const auto& choice : spec.choices) {
         if (choice == text) return text;
       }
-      throw InputError(field, fmt::format("{} is not one of: {}", QuoteExcerpt(text),
-                                          Join(spec.choices, ", ")));
+      throw InputError(
+          field, fmt::format("{} is not one of: {}", QuoteExcerpt(text), Join(spec.choices, ", ")));
   }
   return text;
 }

@@ -10,6 +10,7 @@
 
 #include "bb/core/error.h"
 #include "bb/core/params.h"
+#include "bb/core/quote.h"
 
 namespace bb::envs_internal {
 
@@ -34,8 +35,8 @@ auto MakeFromCatalog(const std::vector<Def>& defs, const char* kind, const std::
     }
     names.push_back(def.info.name);
   }
-  throw InputError(where,
-                   fmt::format("unknown {} '{}' (valid: {})", kind, name, fmt::join(names, ", ")));
+  throw InputError(where, fmt::format("unknown {} {} (valid: {})", kind, QuoteExcerpt(name),
+                                      fmt::join(names, ", ")));
 }
 
 }  // namespace bb::envs_internal

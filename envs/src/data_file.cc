@@ -107,8 +107,9 @@ Trajectory ReadDataFile(const std::string& path, const SystemModel& model,
       const std::string_view line = all.substr(start, stop - start);
       const std::size_t cr = line.find('\r');
       if (cr != std::string_view::npos && cr + 1 < line.size()) {
-        reader.Fail(number, "a line break is a bare CR (lines that end in CR only); end lines with "
-                            "LF or CR LF");
+        reader.Fail(number,
+                    "a line break is a bare CR (lines that end in CR only); end lines with "
+                    "LF or CR LF");
       }
       if (!Trim(line).empty()) lines.emplace_back(number, line);
       if (newline == std::string_view::npos) break;
@@ -160,10 +161,10 @@ Trajectory ReadDataFile(const std::string& path, const SystemModel& model,
     std::size_t c = 0;
     const double time = reader.Required(cells[c], line, names[c]);
     if (t > 0 && !(time > out.times[static_cast<std::size_t>(t) - 1])) {
-      reader.Fail(line, fmt::format("t: {} does not follow {} (line {}); t must increase strictly",
-                                    QuoteExcerpt(cells[c]),
-                                    out.times[static_cast<std::size_t>(t) - 1],
-                                    lines[static_cast<std::size_t>(t)].first));
+      reader.Fail(line,
+                  fmt::format("t: {} does not follow {} (line {}); t must increase strictly",
+                              QuoteExcerpt(cells[c]), out.times[static_cast<std::size_t>(t) - 1],
+                              lines[static_cast<std::size_t>(t)].first));
     }
     out.times[static_cast<std::size_t>(t)] = time;
     ++c;

@@ -27,8 +27,9 @@ Vec HalfWidths(const YamlReader& reader, const YAML::Node& node, const std::stri
                const char* dim_name) {
   Vec q = reader.Vector(node, key);
   if (q.size() != dim) {
-    reader.Fail(node, key, fmt::format("expected {} entries (the {} dimension), got {}", dim, dim_name,
-                                 q.size()));
+    reader.Fail(
+        node, key,
+        fmt::format("expected {} entries (the {} dimension), got {}", dim, dim_name, q.size()));
   }
   for (Eigen::Index i = 0; i < q.size(); ++i) {
     if (q(i) < 0) {
@@ -44,18 +45,21 @@ Mat Shape(const YamlReader& reader, const YAML::Node& node, const std::string& k
           const char* dim_name) {
   Mat p = reader.Matrix(node, key);
   if (p.rows() != dim || p.cols() != dim) {
-    reader.Fail(node, key, fmt::format("expected {} x {} (the {} dimension), got {} x {}", dim, dim,
-                                 dim_name, p.rows(), p.cols()));
+    reader.Fail(node, key,
+                fmt::format("expected {} x {} (the {} dimension), got {} x {}", dim, dim, dim_name,
+                            p.rows(), p.cols()));
   }
   if (!IsSymmetric(p)) {
-    reader.Fail(node, key, fmt::format("not symmetric (largest |P - P^T| entry {:.3g})",
-                                 (p - p.transpose()).cwiseAbs().maxCoeff()));
+    reader.Fail(node, key,
+                fmt::format("not symmetric (largest |P - P^T| entry {:.3g})",
+                            (p - p.transpose()).cwiseAbs().maxCoeff()));
   }
   if (!IsSymmetricPsd(p)) {
     const Mat sym = (p + p.transpose()) / 2;
     Eigen::SelfAdjointEigenSolver<Mat> eig(sym, Eigen::EigenvaluesOnly);
-    reader.Fail(node, key, fmt::format("not positive semidefinite (smallest eigenvalue {:.3g})",
-                                 eig.eigenvalues().minCoeff()));
+    reader.Fail(node, key,
+                fmt::format("not positive semidefinite (smallest eigenvalue {:.3g})",
+                            eig.eigenvalues().minCoeff()));
   }
   return p;
 }
@@ -64,8 +68,9 @@ NoiseBound ReadNoise(const YamlReader& reader, const YAML::Node& node, const std
                      int dim, const char* dim_name) {
   const std::vector<std::string> keys = reader.Keys(node, key, {"box", "ellipsoid"});
   if (keys.size() != 1) {
-    reader.Fail(node, key, keys.empty() ? "expected one of box, ellipsoid"
-                                  : "expected exactly one of box, ellipsoid, got both");
+    reader.Fail(node, key,
+                keys.empty() ? "expected one of box, ellipsoid"
+                             : "expected exactly one of box, ellipsoid, got both");
   }
   try {
     if (keys[0] == "box") {
@@ -86,8 +91,9 @@ Ellipsoid ReadInitialSet(const YamlReader& reader, const YAML::Node& node, int n
   const bool has_shape = Has(keys, "shape");
   const bool has_box = Has(keys, "box");
   if (has_shape == has_box) {
-    reader.Fail(node, key, has_shape ? "expected exactly one of shape, box, got both"
-                               : "expected one of shape, box");
+    reader.Fail(
+        node, key,
+        has_shape ? "expected exactly one of shape, box, got both" : "expected one of shape, box");
   }
   const Vec center = reader.Vector(node["center"], key + ".center");
   if (center.size() != n) {
@@ -115,22 +121,25 @@ LinearModel ReadModel(const YamlReader& reader, const YAML::Node& root) {
   model.A = reader.Matrix(root["A"], "A");
   if (model.A.rows() != model.A.cols()) {
     reader.Fail(
-        root["A"], "A", fmt::format("expected a square matrix, got {} x {}", model.A.rows(), model.A.cols()));
+        root["A"], "A",
+        fmt::format("expected a square matrix, got {} x {}", model.A.rows(), model.A.cols()));
   }
   const int n = static_cast<int>(model.A.rows());
   if (Has(keys, "B")) {
     model.B = reader.Matrix(root["B"], "B");
     if (model.B.rows() != n) {
-      reader.Fail(root["B"], "B", fmt::format("expected {} rows (the state dimension, from A), got {}", n,
-                                   model.B.rows()));
+      reader.Fail(
+          root["B"], "B",
+          fmt::format("expected {} rows (the state dimension, from A), got {}", n, model.B.rows()));
     }
   } else {
     model.B = Mat(n, 0);
   }
   model.C = reader.Matrix(root["C"], "C");
   if (model.C.cols() != n) {
-    reader.Fail(root["C"], "C", fmt::format("expected {} columns (the state dimension, from A), got {}", n,
-                                 model.C.cols()));
+    reader.Fail(root["C"], "C",
+                fmt::format("expected {} columns (the state dimension, from A), got {}", n,
+                            model.C.cols()));
   }
   const int p = static_cast<int>(model.C.rows());
   model.process_noise = ReadNoise(reader, root["process_noise"], "process_noise", n, "state");

@@ -7,9 +7,9 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "bb/core/number_text.h"
 #include "bb/core/ellipsoid.h"
 #include "bb/core/noise_bound.h"
+#include "bb/core/number_text.h"
 #include "bb/core/random.h"
 #include "scenario_impl.h"
 

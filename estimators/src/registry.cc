@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "bb/core/error.h"
+#include "bb/core/quote.h"
 #include "bb/estimators/gaussian/ekf.h"
 #include "bb/estimators/gaussian/kf.h"
 #include "bb/estimators/gaussian/ukf.h"
@@ -53,7 +54,7 @@ const EstimatorInfo& Registry::Info(std::string_view name) const {
   for (const auto& entry : entries_) {
     if (entry.name == name) return entry;
   }
-  throw InputError("estimator", fmt::format("unknown estimator '{}' (valid: {})", name,
+  throw InputError("estimator", fmt::format("unknown estimator {} (valid: {})", QuoteExcerpt(name),
                                             fmt::join(names(), ", ")));
 }
 

@@ -26,9 +26,9 @@ std::string Label(const YamlFields& fields, const YAML::Node& node, const std::s
                c == '.' || c == '_' || c == '-' || c == '+';
       });
   if (!ok) {
-    fields.Fail(node, path,
-                fmt::format("{} is not a valid name (1 to 64 of A-Z a-z 0-9 . _ - +)",
-                            QuoteExcerpt(text)));
+    fields.Fail(
+        node, path,
+        fmt::format("{} is not a valid name (1 to 64 of A-Z a-z 0-9 . _ - +)", QuoteExcerpt(text)));
   }
   return text;
 }
@@ -42,8 +42,9 @@ const std::vector<std::string> kEstimatorKeys = {"name", "type", "params"};
 
 YAML::Node List(const YamlFields& fields, const YAML::Node& node, const std::string& path) {
   if (!node.IsSequence() || node.size() == 0) {
-    fields.Fail(node, path, fmt::format("expected a non-empty list, got {}",
-                                        node.IsSequence() ? "an empty list" : yaml::Describe(node)));
+    fields.Fail(node, path,
+                fmt::format("expected a non-empty list, got {}",
+                            node.IsSequence() ? "an empty list" : yaml::Describe(node)));
   }
   return node;
 }
@@ -91,8 +92,7 @@ EstimatorEntry ParseEstimator(const YamlFields& fields, const YAML::Node& node,
 Suite ParseSuite(const std::string& yaml_text, const std::string& file) {
   const YAML::Node root = yaml::Load(yaml_text, file);
   const YamlFields fields(file);
-  fields.Keys(root, "", kTopKeys,
-                  {"name", "seed", "trials", "steps", "scenarios", "estimators"});
+  fields.Keys(root, "", kTopKeys, {"name", "seed", "trials", "steps", "scenarios", "estimators"});
 
   Suite suite;
   suite.file = file;
@@ -111,9 +111,10 @@ Suite ParseSuite(const std::string& yaml_text, const std::string& file) {
     const std::string path = fmt::format("scenarios[{}]", i);
     ScenarioEntry entry = ParseScenario(fields, scenarios[i], path);
     if (!rows.emplace(entry.name, entry.noise).second) {
-      fields.Fail(scenarios[i], path, fmt::format("another scenario entry is also named '{}' with noise '{}'; "
-                                    "give one of them a distinct name",
-                                    entry.name, entry.noise));
+      fields.Fail(scenarios[i], path,
+                  fmt::format("another scenario entry is also named '{}' with noise '{}'; "
+                              "give one of them a distinct name",
+                              entry.name, entry.noise));
     }
     suite.scenarios.push_back(std::move(entry));
   }
@@ -124,9 +125,10 @@ Suite ParseSuite(const std::string& yaml_text, const std::string& file) {
     const std::string path = fmt::format("estimators[{}]", i);
     EstimatorEntry entry = ParseEstimator(fields, estimators[i], path);
     if (!names.insert(entry.name).second) {
-      fields.Fail(estimators[i], path, fmt::format("another estimator entry is also named '{}'; give one of "
-                                    "them a distinct name",
-                                    entry.name));
+      fields.Fail(estimators[i], path,
+                  fmt::format("another estimator entry is also named '{}'; give one of "
+                              "them a distinct name",
+                              entry.name));
     }
     suite.estimators.push_back(std::move(entry));
   }

@@ -187,7 +187,7 @@ TEST_F(CliTest, UsageErrors) {
   Write(dir_ / "small.yaml", kSmallSuite);
   ExpectBadInput({"run", "small.yaml", "--outt", "x"}, "unknown option '--outt'");
   ExpectBadInput({"run", "small.yaml", "--out"}, "--out: needs a value");
-  ExpectBadInput({"run", "small.yaml", "--threads", "0"}, "--threads: '0' is not a whole number");
+  ExpectBadInput({"run", "small.yaml", "--threads", "0"}, "--threads: '0' is outside [1, ");
   ExpectBadInput({"run", "small.yaml", "--threads", "abc"}, "--threads: 'abc'");
   ExpectBadInput({"run", "small.yaml", "--threads=-2"}, "--threads: '-2'");
   ExpectBadInput({"run", "small.yaml", "--threads", "2", "--threads", "3"},
@@ -306,7 +306,8 @@ TEST_F(CliTest, InconsistentObservationIsAWarningNotAnError) {
   ASSERT_EQ(err.size(), 1u) << r.err;
   EXPECT_EQ(err[0].rfind("beliefbench: warning: outlier.csv: 1 inconsistent step", 0), 0u)
       << err[0];
-  EXPECT_NE(err[0].find("t = 12 (data row 13)"), std::string::npos) << err[0];
+  // The step is named by its file line, as errors about the same row are ("outlier.csv:14").
+  EXPECT_NE(err[0].find("outlier.csv:14 (t = 12)"), std::string::npos) << err[0];
   EXPECT_NE(r.out.find("1 inconsistent"), std::string::npos) << r.out;
   const auto csv = Lines(Slurp(dir_ / "out.csv"));
   ASSERT_EQ(csv.size(), 41u);
@@ -498,6 +499,97 @@ TEST_F(CliTest, EstimateScenarioOptions) {
   ExpectBadInput({"estimate", "--scenario", "constant-velocity", "--data", "data.csv",
                   "--estimator", "kf", "--out", "out.csv"},
                  "data.csv:1: expected the header t,u0,u1,y0,y1");
+}
+
+// Subnormal values are numbers like any other: they were "internal error: stod" (exit 1) for an
+// estimator parameter, a pf floor and a scenario parameter.
+TEST_F(CliTest, SubnormalParametersAreNumbers) {
+  std::vector<std::string> args = Estimate("model.yaml", "data.csv", {"--param", "floor=1e-320"});
+  args[6] = "pf";
+  Result r = Run(args);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  r = Run({"falsify", "--scenario", "scalar", "--scenario-param", "q=1e-320", "--estimator",
+           "sm-ellipsoid", "--budget", "20", "--horizon", "2"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  // sbm's eta is 0 or in [1e-6, 1 - 1e-6]; a subnormal eta is refused naming it (it made every
+  // step degenerate), and fit-gain --eta says the same.
+  args = Estimate("model.yaml", "data.csv", {"--param", "eta=1e-320"});
+  args[6] = "sbm";
+  ExpectBadInput(args, "estimator sbm: eta: 1e-320 is neither 0");
+  ExpectBadInput({"fit-gain", "--scenario", "scalar", "--eta", "1e-320", "--out", "g.yaml"},
+                 "--eta: '1e-320' is not `optimal` (also written 0) or a number in [1e-06, ");
+}
+
+// Each message names what is wrong, and the option.
+TEST_F(CliTest, MessagesDoNotMislead) {
+  std::vector<std::string> args =
+      Estimate("model.yaml", "data.csv", {"--param", "confidence=1e-400"});
+  args[6] = "kf";
+  ExpectBadInput(args, "estimator kf: confidence: '1e-400' is too close to zero for a double");
+  args = Estimate("model.yaml", "data.csv", {"--param", "seed=18446744073709551615"});
+  args[6] = "pf";
+  ExpectBadInput(args,
+                 "estimator pf: seed: '18446744073709551615' is outside [0, 9007199254740991]");
+  args = Estimate("model.yaml", "data.csv");
+  args[8] = "";
+  ExpectBadInput(args, "--out: empty value");
+  // One seed range everywhere: falsify and fit-gain took only 2^31 - 1.
+  const Result r = Run({"falsify", "--scenario", "scalar", "--estimator", "kf", "--budget", "10",
+                        "--horizon", "1", "--seed", "9007199254740991"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  ExpectBadInput(
+      {"falsify", "--scenario", "scalar", "--estimator", "kf", "--seed", "9007199254740992"},
+      "--seed: '9007199254740992' is outside [0, 9007199254740991]");
+  ExpectBadInput(
+      {"fit-gain", "--scenario", "scalar", "--seed", "18446744073709551615", "--out", "g.yaml"},
+      "--seed: '18446744073709551615' is outside [0, 9007199254740991]");
+}
+
+// A 10 MB token, control bytes and a NUL-free escape: one short line on stderr.
+TEST_F(CliTest, ErrorsAreOneShortLine) {
+  const std::string token(10'000'000, '7');
+  std::string data = Slurp(dir_ / "data.csv");
+  data.replace(data.find("0.344060"), 8, token + "x");
+  Write(dir_ / "long.csv", data);
+  Result r = Run(Estimate("model.yaml", "long.csv"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_LT(r.err.size(), 200u) << r.err.substr(0, 300);
+  EXPECT_EQ(Lines(r.err).size(), 1u);
+  r = Run({"list", "a\x1b[2Jb"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("unexpected argument 'a\\x1b[2Jb'"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, DataWithAByteOrderMarkReads) {
+  Write(dir_ / "bom.csv", "\xEF\xBB\xBF" + Slurp(dir_ / "data.csv"));
+  const Result r = Run(Estimate("model.yaml", "bom.csv"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EditData("time.csv", 6, "3,0.47,0.33,0.33,0.006");  // t = 3 again, after line 5's t = 3
+  ExpectBadInput(Estimate("model.yaml", "time.csv"), "time.csv:6: t: '3' does not follow 3");
+}
+
+// Columns of `list` line up; a long value no longer runs into the next column.
+TEST_F(CliTest, ListColumnsLineUp) {
+  const Result r = Run({"list"});
+  ASSERT_EQ(r.status, 0);
+  const std::vector<std::string> lines = Lines(r.out);
+  // Every parameter line of the estimators section starts its type column at the same offset.
+  std::size_t type_column = std::string::npos;
+  for (const std::string& line : lines) {
+    if (line.empty()) break;
+    if (line.rfind("      ", 0) != 0 || line.find("(no parameters)") != std::string::npos) {
+      continue;
+    }
+    const std::size_t name_end = line.find(' ', 6);
+    const std::size_t type_at = line.find_first_not_of(' ', name_end);
+    ASSERT_GE(type_at, name_end + 2) << line;
+    if (type_column == std::string::npos) type_column = type_at;
+    EXPECT_EQ(type_at, type_column) << line;
+  }
+  EXPECT_NE(type_column, std::string::npos);
+  // The seed range is written as an integer.
+  EXPECT_NE(r.out.find("[0, 9007199254740991]"), std::string::npos);
 }
 
 }  // namespace

@@ -73,8 +73,8 @@ TEST(ParseDouble, RefusesNonFiniteSpellings) {
 }
 
 TEST(ParseDouble, RefusesWhatIsNotANumber) {
-  for (const char* text : {"x", "1e", "1.2.3", "--1", "+-1", "++1", "0x10", " 1", "1 ", "1,5",
-                           "-", "+", "e5", "1_000"}) {
+  for (const char* text : {"x", "1e", "1.2.3", "--1", "+-1", "++1", "0x10", " 1", "1 ", "1,5", "-",
+                           "+", "e5", "1_000"}) {
     EXPECT_NE(DoubleError(text).find("is not a number"), std::string::npos) << text;
   }
   EXPECT_EQ(DoubleError(""), "--param eta: empty (a number is required)");

@@ -92,8 +92,8 @@ TEST(ParamValues, MessagesSayWhatIsWrong) {
 TEST(ParamSpec, DescribeKeepsColumnsApart) {
   const ParamSpec seed = ParamSpec::Int("seed", 0, 0, (1LL << 53) - 1, "random stream seed");
   EXPECT_EQ(seed.DescribeColumns()[3], "[0, 9007199254740991]");
-  const ParamSpec long_name = ParamSpec::Double("a_parameter_name_longer_than_24", 0.99,
-                                                0.5, 0.999999, "help");
+  const ParamSpec long_name =
+      ParamSpec::Double("a_parameter_name_longer_than_24", 0.99, 0.5, 0.999999, "help");
   const std::string line = long_name.Describe();
   EXPECT_NE(line.find("a_parameter_name_longer_than_24  double"), std::string::npos) << line;
   const ParamSpec long_range =

@@ -81,9 +81,8 @@ TEST_F(DataFileTest, ReadsTruthCrlfBlanksAndNoInputs) {
 // Spreadsheet programs write a UTF-8 byte-order mark before the header; it was rejected with a
 // header that looked identical to the expected one.
 TEST_F(DataFileTest, AcceptsAByteOrderMark) {
-  const Trajectory traj =
-      ReadDataFile(dir_.Write("data.csv", "\xEF\xBB\xBFt,u0,y0,y1\n0,1,2,3\n1,1,2,3\n"),
-                   TwoStateModel());
+  const Trajectory traj = ReadDataFile(
+      dir_.Write("data.csv", "\xEF\xBB\xBFt,u0,y0,y1\n0,1,2,3\n1,1,2,3\n"), TwoStateModel());
   EXPECT_EQ(traj.steps(), 2);
 }
 
@@ -142,7 +141,8 @@ TEST_F(DataFileTest, EveryBadInputNamesTheLine) {
       {header + "0,1,2,1e-999\n",
        ":2: y1: '1e-999' is too close to zero for a double (nonzero but below 4.9e-324, the "
        "smallest subnormal)"},
-      {header + "0,1,2,3\n0,1,2,3\n", ":3: t: '0' does not follow 0 (line 2); t must increase strictly"},
+      {header + "0,1,2,3\n0,1,2,3\n",
+       ":3: t: '0' does not follow 0 (line 2); t must increase strictly"},
       {header + "0,1,2,3\n\n2,1,2,3\n1.5,1,2,3\n",
        ":5: t: '1.5' does not follow 2 (line 4); t must increase strictly"},
       {"t,u0,y0,y1\r0,1,2,3\r1,1,2,3\r",

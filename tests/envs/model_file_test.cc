@@ -171,7 +171,8 @@ TEST_F(ModelFileTest, EveryBadInputNamesTheKey) {
       {WithLine("A", "A: [[1, .nan], [0, 1]]"), "A[0][1]: '.nan' is not a finite number"},
       {WithLine("A", "A: [[1, 0], [.inf, 1]]"), "A[1][0]: '.inf' is not a finite number"},
       {WithLine("C", "C: [[abc, 0]]"), "C[0][0]: 'abc' is not a number"},
-      {WithLine("C", "C: [[1e400, 0]]"), "C[0][0]: '1e400' is too large for a double (above 1.798e+308)"},
+      {WithLine("C", "C: [[1e400, 0]]"),
+       "C[0][0]: '1e400' is too large for a double (above 1.798e+308)"},
       {WithLine("C", "C: [[true, 0]]"), "C[0][0]: 'true' is not a number"},
       {WithLine("C", "C: [[~, 0]]"), "C[0][0]: expected a number, got nothing"},
       // Noise bounds.

@@ -149,7 +149,8 @@ TEST(GainFile, ErrorsNameTheFileAndField) {
       {Replace(kGood, "[0.25]", "[abc]"), "g.yaml: gain[1][0]: 'abc'"},
       {Replace(kGood, "[0.25]", "0.25"), "g.yaml: gain[1]: expected a row"},
       {Replace(kGood, "eta: 0.5", "eta: 1"),
-       "g.yaml: eta: '1' is not 'optimal' (also written 0) or a number in [0, 0.999999]"},
+       "g.yaml: eta: '1' is not 'optimal' (also written 0) or a number in [1e-06, 0.999999]"},
+      {Replace(kGood, "eta: 0.5", "eta: 1e-320"), "g.yaml: eta: '1e-320' is not 'optimal'"},
       {Replace(kGood, "eta: 0.5", "eta: -0.1"), "g.yaml: eta: '-0.1' is not 'optimal'"},
       {Replace(kGood, "eta: 0.5", "eta: best"), "g.yaml: eta: 'best' is not a number"},
       {Replace(kGood, "eta: 0.5", "eta: [0.5]"), "g.yaml: eta: expected 'optimal' or a number"},
@@ -181,7 +182,7 @@ TEST(GainFile, ErrorsGiveThePosition) {
 TEST(GainFile, EtaZeroIsOptimal) {
   EXPECT_EQ(ParseGainFile(Replace(kGood, "eta: 0.5", "eta: 0"), "g.yaml").eta, kSbmOptimalEta);
   EXPECT_EQ(ParseGainFile(Replace(kGood, "eta: 0.5", "eta: 0.999999"), "g.yaml").eta, 0.999999);
-  EXPECT_EQ(ParseGainFile(Replace(kGood, "eta: 0.5", "eta: 1e-320"), "g.yaml").eta, 1e-320);
+  EXPECT_EQ(ParseGainFile(Replace(kGood, "eta: 0.5", "eta: 1e-06"), "g.yaml").eta, 1e-6);
 }
 
 class ScratchDir : public ::testing::Test {

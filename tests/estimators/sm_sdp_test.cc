@@ -31,6 +31,15 @@ const Registry& TestRegistry() {
     Registry r;
     RegisterSmEllipsoid(r);
     RegisterSmSdp(r);
+    // The declared ranges stop where the solver still works; the fallback tests below need values
+    // beyond them (1 iteration, no inflation allowed), so they use sm-sdp's own factory under a
+    // copy of its entry whose lower ends are widened.
+    EstimatorInfo forced = r.Info("sm-sdp");
+    forced.name = "sm-sdp-forced";
+    for (ParamSpec& spec : forced.params) {
+      if (spec.name == "max_iterations" || spec.name == "max_inflation") spec.min = 0;
+    }
+    r.Add(std::move(forced));
     return r;
   }();
   return registry;
@@ -402,7 +411,7 @@ LinearModel RunModel(bool box) {
 TEST(SmSdp, SolverFailureFallsBackToSmEllipsoid) {
   for (bool box : {true, false}) {
     const LinearModel m = RunModel(box);
-    auto sdp = TestRegistry().Create("sm-sdp", m, {{"max_iterations", "1"}});
+    auto sdp = TestRegistry().Create("sm-sdp-forced", m, {{"max_iterations", "1"}});
     auto ell = TestRegistry().Create("sm-ellipsoid", m);
     sdp->Reset(m.initial_set);
     ell->Reset(m.initial_set);
@@ -424,7 +433,7 @@ TEST(SmSdp, SolverFailureFallsBackToSmEllipsoid) {
 // inflation, so with max_inflation = 0 no solver answer is accepted.
 TEST(SmSdp, UnverifiedAnswerFallsBackToSmEllipsoid) {
   const LinearModel m = RunModel(true);
-  auto sdp = TestRegistry().Create("sm-sdp", m, {{"max_inflation", "0"}});
+  auto sdp = TestRegistry().Create("sm-sdp-forced", m, {{"max_inflation", "0"}});
   auto ell = TestRegistry().Create("sm-ellipsoid", m);
   for (Estimator* e : {sdp.get(), ell.get()}) {
     e->Reset(m.initial_set);
@@ -479,6 +488,9 @@ TEST(SmSdp, IsRegisteredWithItsParameters) {
   EXPECT_FALSE(TestRegistry().Create("sm-sdp", m)->allocation_free());
   EXPECT_THROW(TestRegistry().Create("sm-sdp", m, {{"form", "kalman"}}), InputError);
   EXPECT_THROW(TestRegistry().Create("sm-sdp", m, {{"max_iterations", "0"}}), InputError);
+  EXPECT_THROW(TestRegistry().Create("sm-sdp", m, {{"max_iterations", "49"}}), InputError);
+  EXPECT_THROW(TestRegistry().Create("sm-sdp", m, {{"tolerance", "1e-12"}}), InputError);
+  EXPECT_THROW(TestRegistry().Create("sm-sdp", m, {{"max_inflation", "0"}}), InputError);
   EXPECT_THROW(TestRegistry().Create("sm-sdp", m, {{"tolerance", "1"}}), InputError);
 }
 

@@ -79,13 +79,14 @@ void ExpectRuns(const std::string& name, const std::string& param, const std::st
     ADD_FAILURE() << name << " " << param << " = " << value << " rejected: " << e.what();
     return;
   }
-  const std::vector<StepRecord> records = RunTrial(*estimator, data, scenario->model().initial_set(),
-                                                   [&](const StepRecord& r, const Estimator& est) {
-    EXPECT_EQ(r.status, StepStatus::kOk)
-        << name << " " << param << " = " << value << ", step " << r.t;
-    EXPECT_TRUE(est.belief().set.center().allFinite() && est.belief().set.shape().allFinite())
-        << name << " " << param << " = " << value << ", step " << r.t;
-  });
+  const std::vector<StepRecord> records = RunTrial(
+      *estimator, data, scenario->model().initial_set(),
+      [&](const StepRecord& r, const Estimator& est) {
+        EXPECT_EQ(r.status, StepStatus::kOk)
+            << name << " " << param << " = " << value << ", step " << r.t;
+        EXPECT_TRUE(est.belief().set.center().allFinite() && est.belief().set.shape().allFinite())
+            << name << " " << param << " = " << value << ", step " << r.t;
+      });
   EXPECT_EQ(records.size(), static_cast<std::size_t>(kSteps));
 }
 
@@ -130,6 +131,22 @@ TEST(DeclaredRanges, EstimatorEndsWorkAndJustOutsideIsRejected) {
       }
     }
   }
+}
+
+// sbm's eta is 0 (optimal) or a fixed eta in [1e-6, 1 - 1e-6]; one ParamSpec interval cannot say
+// so, the factory refuses the gap between (a subnormal eta made every step degenerate), with the
+// same rule as fit-gain --eta and gain files.
+TEST(DeclaredRanges, SbmEtaGapIsRejected) {
+  const auto scenario = MakeScenario("constant-velocity", {});
+  for (const char* eta : {"1e-320", "1e-9", "9.99999e-07"}) {
+    try {
+      BuiltinRegistry().Create("sbm", scenario->model(), {{"eta", eta}});
+      ADD_FAILURE() << "eta = " << eta << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("estimator sbm: eta: "), std::string::npos) << e.what();
+    }
+  }
+  ExpectRuns("sbm", "eta", "1e-06");
 }
 
 TEST(DeclaredRanges, ScenarioEndsWorkAndJustOutsideIsRejected) {

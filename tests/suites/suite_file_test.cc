@@ -49,8 +49,7 @@ std::string ErrorAt(const std::string& yaml) {
 
 // The message with its position removed: "suite.yaml:4:7: seed: ..." -> "suite.yaml: seed: ...".
 std::string ErrorOf(const std::string& yaml) {
-  return std::regex_replace(ErrorAt(yaml), std::regex("^suite\\.yaml:[0-9]+:[0-9]+"),
-                            "suite.yaml");
+  return std::regex_replace(ErrorAt(yaml), std::regex("^suite\\.yaml:[0-9]+:[0-9]+"), "suite.yaml");
 }
 
 // kGood with the first occurrence of `from` replaced by `to`.
@@ -203,8 +202,7 @@ TEST(ParseSuite, SyntaxErrorsGiveLineAndColumn) {
 }
 
 TEST(ParseSuite, NotAMap) {
-  EXPECT_EQ(ErrorOf("").rfind("suite.yaml: expected a mapping with keys name, description", 0),
-            0u);
+  EXPECT_EQ(ErrorOf("").rfind("suite.yaml: expected a mapping with keys name, description", 0), 0u);
   EXPECT_EQ(ErrorOf("- 1\n- 2\n").rfind("suite.yaml: expected a mapping", 0), 0u);
 }
 

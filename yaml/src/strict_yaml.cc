@@ -1,7 +1,7 @@
 #include "bb/yaml/strict_yaml.h"
 
-#include <yaml-cpp/depthguard.h>
 #include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
 
 #include <algorithm>
 
@@ -21,9 +21,7 @@ std::string Position(const std::string& file, const YAML::Mark& mark) {
 // the schemas), else as a quoted excerpt, so that a key path is always one short line.
 std::string KeyText(const std::string& key) {
   const std::string quoted = QuoteExcerpt(key);
-  return quoted.size() == key.size() + 2 && quoted.find('\\') == std::string::npos
-             ? key
-             : quoted;
+  return quoted.size() == key.size() + 2 && quoted.find('\\') == std::string::npos ? key : quoted;
 }
 
 }  // namespace
@@ -119,8 +117,8 @@ double StrictReader::Number(const YAML::Node& node, const std::string& key, doub
   return ParseDouble(node.Scalar(), min, max, Where(node, key));
 }
 
-std::int64_t StrictReader::Integer(const YAML::Node& node, const std::string& key,
-                                   std::int64_t min, std::int64_t max) const {
+std::int64_t StrictReader::Integer(const YAML::Node& node, const std::string& key, std::int64_t min,
+                                   std::int64_t max) const {
   if (!node.IsScalar()) {
     Fail(node, key, fmt::format("expected a whole number, got {}", Describe(node)));
   }

@@ -260,7 +260,10 @@ void RegisterUnscentedKalmanFilter(Registry& registry) {
       ParamSpec::Double("beta", 2.0, 0.0, 10.0,
                         "prior-distribution weight on the centre point (2 is optimal for a "
                         "Gaussian)"),
-      ParamSpec::Double("kappa", 0.0, -1000.0, 1000.0, "secondary scaling; n + kappa must be > 0"),
+      // kappa >= 0 is accepted for every state dimension (n + kappa > 0) and keeps the
+      // sigma-point covariance positive semidefinite; a negative kappa was declared but refused
+      // for n <= -kappa.
+      ParamSpec::Double("kappa", 0.0, 0.0, 1000.0, "secondary scaling (n + kappa > 0)"),
   };
   info.factory = [](const SystemModel& model,
                     const ParamValues& params) -> std::unique_ptr<Estimator> {

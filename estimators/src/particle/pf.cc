@@ -11,8 +11,8 @@
 #include <memory>
 #include <stdexcept>
 
-#include "bb/core/number_text.h"
 #include "bb/core/error.h"
+#include "bb/core/number_text.h"
 #include "normals.h"
 
 namespace bb {

@@ -18,7 +18,6 @@ using sbm_internal::SbmOptions;
 
 constexpr const char* kWhere = "estimator sbm";
 
-
 std::string Field(const char* name) { return fmt::format("{}: {}", kWhere, name); }
 
 // A gain read from a file must fit the model.
@@ -34,6 +33,13 @@ void CheckGainShape(const GainFile& file, const std::string& path, const SystemM
 SbmOptions MakeOptions(const SystemModel& model, const ParamValues& params) {
   SbmOptions options;
   options.eta = params.GetDouble("eta");
+  // The declared range [0, kSbmMaxEta] holds 0 (optimal) and the fixed etas; a ParamSpec range
+  // is one interval, so the gap (0, kSbmMinEta) is refused here, with the same rule as fit-gain.
+  if (!IsAcceptedSbmEta(options.eta)) {
+    throw InputError(Field("eta"),
+                     fmt::format("{} is neither 0 (the per-step optimal eta) nor in [{}, {}]",
+                                 params.values().at("eta"), kSbmMinEta, kSbmMaxEta));
+  }
   const std::string& gain = params.GetString("gain");
   const std::string& matrix = params.GetString("gain_matrix");
   const std::string& path = params.GetString("gain_file");
@@ -101,7 +107,7 @@ void RegisterSbm(Registry& registry) {
                         "(gain_file from fit-gain, with its eta)"),
       ParamSpec::Double("eta", kSbmOptimalEta, 0, kSbmMaxEta,
                         "eta of (1-eta)^-1 (I-KC)P(I-KC)^T + eta^-1 K R K^T; 0 = per-step "
-                        "minimum-trace eta"),
+                        "minimum-trace eta, else at least 1e-06"),
       ParamSpec::Text("gain_matrix", "",
                       "gain: fixed: K (state_dim x obs_dim) row-major, e.g. \"0.5,0.1;0.2,0.3\""),
       ParamSpec::Text("gain_file", "",

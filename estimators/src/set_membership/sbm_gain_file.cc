@@ -35,19 +35,19 @@ std::string Exact(double value) { return fmt::format("{}", value); }
 
 using Reader = yaml::StrictReader;
 
-// eta: "optimal" or a number in [0, kSbmMaxEta], 0 being the number of optimal
-// (kSbmOptimalEta): the range `--param eta` and `fit-gain --eta` accept.
+// eta: "optimal", or 0 (its number, kSbmOptimalEta), or a fixed eta in [kSbmMinEta, kSbmMaxEta]:
+// what `--param eta` and `fit-gain --eta` accept.
 double ReadEta(const Reader& reader, const YAML::Node& node) {
   if (node.IsScalar() && node.Scalar() == "optimal") return kSbmOptimalEta;
   if (!node.IsScalar()) {
-    reader.Fail(node, "eta", fmt::format("expected 'optimal' or a number, got {}",
-                                         yaml::Describe(node)));
+    reader.Fail(node, "eta",
+                fmt::format("expected 'optimal' or a number, got {}", yaml::Describe(node)));
   }
   const double eta = ParseDouble(node.Scalar(), reader.Where(node, "eta"));
-  if (!(eta >= 0 && eta <= kSbmMaxEta)) {
+  if (!IsAcceptedSbmEta(eta)) {
     reader.Fail(node, "eta",
-                fmt::format("{} is not 'optimal' (also written 0) or a number in [0, {}]",
-                            QuoteExcerpt(node.Scalar()), kSbmMaxEta));
+                fmt::format("{} is not 'optimal' (also written 0) or a number in [{}, {}]",
+                            QuoteExcerpt(node.Scalar()), kSbmMinEta, kSbmMaxEta));
   }
   return eta;
 }
@@ -94,9 +94,8 @@ GainTraining ReadTraining(const Reader& reader, const YAML::Node& node) {
 
 GainFile ReadGain(const Reader& reader, const YAML::Node& root) {
   if (root.IsNull()) reader.Fail(root, "", "empty gain file");
-  reader.Keys(root, "",
-                   {"format", "version", "state_dim", "obs_dim", "eta", "gain", "training"},
-                   {"format", "version", "state_dim", "obs_dim", "eta", "gain"});
+  reader.Keys(root, "", {"format", "version", "state_dim", "obs_dim", "eta", "gain", "training"},
+              {"format", "version", "state_dim", "obs_dim", "eta", "gain"});
   const std::string format = reader.Text(root["format"], "format");
   if (format != kFormatName) {
     reader.Fail(root["format"], "format",
@@ -104,8 +103,9 @@ GainFile ReadGain(const Reader& reader, const YAML::Node& root) {
   }
   const long long version = reader.Integer(root["version"], "version", 0, 1 << 30);
   if (version != kFormatVersion) {
-    reader.Fail(root["version"], "version", fmt::format("{} is not supported (this build reads version {})", version,
-                                       kFormatVersion));
+    reader.Fail(
+        root["version"], "version",
+        fmt::format("{} is not supported (this build reads version {})", version, kFormatVersion));
   }
   const int n = static_cast<int>(reader.Integer(root["state_dim"], "state_dim", 1, 1 << 20));
   const int p = static_cast<int>(reader.Integer(root["obs_dim"], "obs_dim", 1, 1 << 20));
@@ -113,12 +113,12 @@ GainFile ReadGain(const Reader& reader, const YAML::Node& root) {
   file.eta = ReadEta(reader, root["eta"]);
   const YAML::Node rows = root["gain"];
   if (!rows.IsSequence()) {
-    reader.Fail(rows, "gain", fmt::format("expected {} rows (lists of {} numbers), got {}", n, p,
-                                          yaml::Describe(rows)));
+    reader.Fail(
+        rows, "gain",
+        fmt::format("expected {} rows (lists of {} numbers), got {}", n, p, yaml::Describe(rows)));
   }
   if (static_cast<int>(rows.size()) != n) {
-    reader.Fail(rows, "gain",
-                fmt::format("expected {} rows (state_dim), got {}", n, rows.size()));
+    reader.Fail(rows, "gain", fmt::format("expected {} rows (state_dim), got {}", n, rows.size()));
   }
   file.gain.resize(n, p);
   for (int i = 0; i < n; ++i) {

@@ -191,10 +191,13 @@ void RegisterSmSdp(Registry& registry) {
       ParamSpec::Choice("form", "nullspace", {"nullspace", "gain"},
                         "nullspace: tightest (measurement as a constraint); gain: the paper's "
                         "gain form (looser)"),
-      ParamSpec::Int("max_iterations", 100, 1, 10000, "SDPA iteration limit per step"),
-      ParamSpec::Double("tolerance", 1e-7, 1e-12, 1e-3,
+      // The lower ends are what SDPA in double precision reaches: on constant-velocity, 10
+      // iterations, a tolerance of 5e-8 or an inflation of 1e-12 already make most steps fall
+      // back (solver-failed); the declared ends keep a margin (tests/suites/param_ranges_test.cc).
+      ParamSpec::Int("max_iterations", 100, 50, 10000, "SDPA iteration limit per step"),
+      ParamSpec::Double("tolerance", 1e-7, 1e-7, 1e-3,
                         "SDPA relative duality gap and feasibility tolerance"),
-      ParamSpec::Double("max_inflation", 1e-6, 0, 1,
+      ParamSpec::Double("max_inflation", 1e-6, 1e-9, 1,
                         "largest trace the verification may add, relative to the prediction's "
                         "trace scale, before the step falls back to sm-ellipsoid"),
   };

@@ -73,7 +73,6 @@ class StrictReader {
   const std::string& file() const { return file_; }
 
  private:
-
   std::string file_;
 };
 

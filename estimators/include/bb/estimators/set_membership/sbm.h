@@ -22,6 +22,14 @@ inline constexpr double kSbmOptimalEta = 0.0;
 // eta in (0, 1); 1 - 1e-6 keeps the factor (1 - eta)^-1 at 1e6, beyond which the prior term can
 // only overflow the set, never help it.
 inline constexpr double kSbmMaxEta = 0.999999;
+// Smallest fixed eta, the mirror of kSbmMaxEta: it keeps eta^-1 at 1e6 (a subnormal eta made
+// eta^-1 infinite and every set degenerate).
+inline constexpr double kSbmMinEta = 1e-6;
+// What `--param eta`, `fit-gain --eta` and gain files accept: kSbmOptimalEta (0) or a fixed eta
+// in [kSbmMinEta, kSbmMaxEta].
+constexpr bool IsAcceptedSbmEta(double eta) {
+  return eta == kSbmOptimalEta || (eta >= kSbmMinEta && eta <= kSbmMaxEta);
+}
 
 // The allocation-free kernel of one sbm measurement update (*), shared by the estimator and the
 // gain learning. Sized at construction for n states and p observation rows.
