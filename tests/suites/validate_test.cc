@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <regex>
+
 #include "bb/core/error.h"
 #include "bb/suites/suite_file.h"
 
@@ -32,7 +34,8 @@ std::string ErrorOf(const std::string& from, const std::string& to) {
   try {
     ValidateSuite(ParseSuite(text, "suite.yaml"));
   } catch (const InputError& e) {
-    return e.what();
+    // The entry's position ("suite.yaml:9:5: scenarios[0]") is checked by the schema's tests.
+    return std::regex_replace(e.what(), std::regex("^suite\\.yaml:[0-9]+:[0-9]+"), "suite.yaml");
   }
   return "(no error)";
 }
@@ -69,17 +72,31 @@ TEST(ValidateSuite, ParametersAreCheckedAgainstTheirSpecs) {
   EXPECT_TRUE(StartsWith(e, "suite.yaml: scenarios[0].params: unknown parameter 'dtt' (valid: dt"))
       << e;
   e = ErrorOf("{dt: 0.1}", "{dt: -1}");
-  EXPECT_TRUE(StartsWith(e, "suite.yaml: scenarios[0].params: dt: -1 is outside")) << e;
+  EXPECT_TRUE(StartsWith(e, "suite.yaml: scenarios[0].params: dt: '-1' is outside")) << e;
   e = ErrorOf("{sigma: 0.5}", "{sigma: abc}");
-  EXPECT_TRUE(StartsWith(e,
-                         "suite.yaml: scenarios[0].noise.params: sigma: 'abc' is not a finite "
-                         "number"))
+  EXPECT_TRUE(StartsWith(e, "suite.yaml: scenarios[0].noise.params: sigma: 'abc' is not a number"))
       << e;
   e = ErrorOf("{confidence: 0.9}", "{confidence: 2}");
-  EXPECT_TRUE(StartsWith(e, "suite.yaml: estimators[1].params: confidence: 2 is outside")) << e;
+  EXPECT_TRUE(StartsWith(e, "suite.yaml: estimators[1].params: confidence: '2' is outside")) << e;
   e = ErrorOf("{confidence: 0.9}", "{confidance: 0.9}");
   EXPECT_TRUE(StartsWith(e, "suite.yaml: estimators[1].params: unknown parameter 'confidance'"))
       << e;
+}
+
+// A subnormal value validates like any number (it was "stod", with its prefix doubled); a value
+// the estimator refuses is named once.
+TEST(ValidateSuite, SubnormalValuesAreNumbers) {
+  EXPECT_EQ(
+      ErrorOf("{confidence: 0.9}", "{confidence: 0.9}\n  - type: pf\n    params: {floor: 1e-320}"),
+      "(no error)");
+  EXPECT_EQ(ErrorOf("{dt: 0.1}", "{dt: 0.1, accel_bound: 1e-320}"), "(no error)");
+  const std::string e =
+      ErrorOf("{confidence: 0.9}", "{confidence: 0.9}\n  - type: sbm\n    params: {eta: 1e-320}");
+  EXPECT_TRUE(StartsWith(e,
+                         "suite.yaml: estimators[2] on scenarios[0]: estimator sbm: eta: 1e-320 "
+                         "is neither 0"))
+      << e;
+  EXPECT_EQ(e.find("suite.yaml", 1), std::string::npos) << "prefix doubled: " << e;
 }
 
 TEST(ValidateSuite, LinearOnlyEstimatorOnANonlinearScenarioNamesBothEntries) {

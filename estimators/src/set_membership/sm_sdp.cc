@@ -193,11 +193,12 @@ void RegisterSmSdp(Registry& registry) {
                         "gain form (looser)"),
       // The lower ends are what SDPA in double precision reaches: on constant-velocity, 10
       // iterations, a tolerance of 5e-8 or an inflation of 1e-12 already make most steps fall
-      // back (solver-failed); the declared ends keep a margin (tests/suites/param_ranges_test.cc).
+      // back (solver-failed); the declared ends keep a margin (tests/suites/param_ranges_test.cc),
+      // for the inflation above the typical verification additions (up to 3e-9, sm-sdp.md).
       ParamSpec::Int("max_iterations", 100, 50, 10000, "SDPA iteration limit per step"),
       ParamSpec::Double("tolerance", 1e-7, 1e-7, 1e-3,
                         "SDPA relative duality gap and feasibility tolerance"),
-      ParamSpec::Double("max_inflation", 1e-6, 1e-9, 1,
+      ParamSpec::Double("max_inflation", 1e-6, 1e-8, 1,
                         "largest trace the verification may add, relative to the prediction's "
                         "trace scale, before the step falls back to sm-ellipsoid"),
   };
