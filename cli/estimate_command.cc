@@ -7,6 +7,7 @@
 
 #include "args.h"
 #include "bb/core/error.h"
+#include "bb/core/quote.h"
 #include "bb/envs/model_file.h"
 #include "bb/envs/scenario.h"
 #include "bb/estimators/registry.h"
@@ -83,7 +84,8 @@ int EstimateCommand(const std::vector<std::string>& args) {
     return kExitOk;
   }
   if (!parsed.positional.empty()) {
-    throw InputError("estimate", fmt::format("unexpected argument '{}'", parsed.positional[0]));
+    throw InputError("estimate",
+                     fmt::format("unexpected argument {}", QuoteExcerpt(parsed.positional[0])));
   }
   if (parsed.has("model") == parsed.has("scenario")) {
     throw InputError(parsed.has("model") ? "--scenario" : "--model",
@@ -115,7 +117,8 @@ int EstimateCommand(const std::vector<std::string>& args) {
   } else {
     model = ReadModelFile(parsed.Required("model"));
   }
-  const Trajectory data = ReadDataFile(data_path, model);
+  std::vector<int> data_lines;  // the file line of each step, as in ReadDataFile's errors
+  const Trajectory data = ReadDataFile(data_path, model, &data_lines);
   const std::unique_ptr<Estimator> estimator = BuiltinRegistry().Create(name, model, params);
 
   const int n = model.state_dim();
@@ -173,8 +176,9 @@ int EstimateCommand(const std::vector<std::string>& args) {
     std::vector<std::string> listed;
     for (std::size_t i = 0; i < inconsistent.size() && i < kMaxListed; ++i) {
       const int t = inconsistent[i];
-      listed.push_back(fmt::format("t = {} (data row {})",
-                                   FormatNumber(data.times[static_cast<std::size_t>(t)]), t + 1));
+      listed.push_back(fmt::format("{}:{} (t = {})", data_path,
+                                   data_lines[static_cast<std::size_t>(t)],
+                                   FormatNumber(data.times[static_cast<std::size_t>(t)])));
     }
     std::string more;
     if (inconsistent.size() > kMaxListed) {
