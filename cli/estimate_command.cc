@@ -41,7 +41,8 @@ options:
   --estimator NAME     an estimator from `beliefbench list`
   --param name=value   an estimator parameter (repeatable)
   --out F.csv          output: t,status,c0..c{n-1},P0_0,P0_1,...,P{n-1}_{n-1},trace, plus
-                       contained,distance when the data carry ground truth
+                       contained (true, false or unresolved), distance when the data carry
+                       ground truth
   -h, --help           show this help
 
 Observations that contradict the bounds are not an error: those rows get status `inconsistent`,
@@ -125,6 +126,8 @@ int EstimateCommand(const std::vector<std::string>& args) {
   std::int64_t misses = 0;
   std::int64_t degenerate = 0;
   std::int64_t solver_failed = 0;
+  std::int64_t diverged = 0;
+  std::int64_t unresolved = 0;
   double trace_sum = 0;
   std::vector<std::string> row;
   const auto write_row = [&](const StepRecord& record, const Estimator& est) {
@@ -138,7 +141,7 @@ int EstimateCommand(const std::vector<std::string>& args) {
     }
     row.push_back(FormatNumber(record.trace));
     if (truth) {
-      row.emplace_back(record.contained ? "true" : "false");
+      row.emplace_back(record.contained ? "true" : record.unresolved ? "unresolved" : "false");
       row.push_back(FormatNumber(record.distance));
     }
     csv += CsvLine(row);
@@ -154,9 +157,16 @@ int EstimateCommand(const std::vector<std::string>& args) {
       case StepStatus::kSolverFailed:
         ++solver_failed;
         break;
+      case StepStatus::kDiverged:
+        ++diverged;
+        break;
     }
-    if (!record.contained) ++misses;
-    trace_sum += record.trace;
+    if (record.unresolved) ++unresolved;
+    if (!record.contained && !record.unresolved && record.status != StepStatus::kDiverged) {
+      ++misses;
+    }
+    // A diverged belief has no trace: the mean is over the finite ones.
+    if (record.status != StepStatus::kDiverged) trace_sum += record.trace;
   };
   RunTrial(*estimator, data, model.initial_set(), write_row);
   WriteFileAtomically(out_path, csv);
@@ -165,8 +175,14 @@ int EstimateCommand(const std::vector<std::string>& args) {
   std::string summary = fmt::format("{} steps, {} inconsistent", steps, inconsistent.size());
   if (degenerate > 0) summary += fmt::format(", {} degenerate", degenerate);
   if (solver_failed > 0) summary += fmt::format(", {} solver-failed", solver_failed);
+  if (diverged > 0) summary += fmt::format(", {} diverged", diverged);
   if (truth) summary += fmt::format(", {} misses", misses);
-  summary += fmt::format(", mean trace {:.6g}; wrote {}", trace_sum / steps, out_path);
+  if (unresolved > 0) summary += fmt::format(", {} unresolved", unresolved);
+  const std::int64_t finite = steps - diverged;
+  summary += fmt::format(", mean trace {}; wrote {}",
+                         finite > 0 ? fmt::format("{:.6g}", trace_sum / static_cast<double>(finite))
+                                    : std::string("nan"),
+                         out_path);
   std::cout << summary << '\n';
 
   if (!inconsistent.empty()) {

@@ -2,6 +2,7 @@ bb_add_library(core
   SOURCES
     src/belief.cc
     src/box.cc
+    src/containment.cc
     src/ellipsoid.cc
     src/intersection.cc
     src/linalg.cc

@@ -9,4 +9,5 @@ bb_add_library(verify
     src/quantile.cc
     src/step_record.cc
     src/summarize.cc
+    src/timing_histogram.cc
   DEPS bb::core Boost::headers fmt::fmt NLopt::nlopt)

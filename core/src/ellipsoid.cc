@@ -11,11 +11,6 @@
 namespace bb {
 namespace {
 
-// Above this reciprocal condition number (LLT estimate, accurate within a small factor) the shape
-// is comfortably full rank (l_min / l_max >> kRankTol), so the Cholesky path gives the same answer
-// as the eigendecomposition, for O(n^3 / 3) instead of ~9 n^3.
-constexpr double kCholeskyRcond = 1e-8;
-
 void CheckShape(const Vec& center, const Mat& shape) {
   if (shape.rows() != shape.cols() || shape.rows() != center.size()) {
     throw std::invalid_argument(fmt::format("Ellipsoid: shape is {} x {}, center has {} entries",
@@ -74,52 +69,8 @@ double Ellipsoid::Support(const VecRef& direction) const {
   return direction.dot(center_) + std::sqrt(std::max(0.0, spread));
 }
 
-double Ellipsoid::NormalizedDistance(const VecRef& x) const {
-  if (x.size() != center_.size()) {
-    throw std::invalid_argument("Ellipsoid::NormalizedDistance: point has the wrong size");
-  }
-  const int n = dim();
-  if (n == 0) return 0;
-  const Vec offset = x - center_;
-  if (!offset.allFinite()) return std::numeric_limits<double>::infinity();
-  const double resolution = kPositionResolution * std::max(center_.norm(), x.norm());
-  const double resolution_sq = resolution * resolution;
-
-  // Well-conditioned P (all eigenvalues far above the rank threshold): Cholesky of P + D^2 I.
-  Eigen::LLT<Mat> llt(shape_);
-  if (llt.info() == Eigen::Success && llt.rcond() > kCholeskyRcond) {
-    Mat regularized = shape_;
-    regularized.diagonal().array() += resolution_sq;
-    llt.compute(regularized);
-    return llt.matrixL().solve(offset).squaredNorm();
-  }
-
-  // Degenerate (or nearly so): the eigendecomposition separates range(P) from the flat
-  // directions. Eigenvalues below kRankTol l_max are zero: those directions have the resolution
-  // sqrt(kRankTol l_max) (a semi-axis that cannot be told from zero) plus the position resolution.
-  Eigen::SelfAdjointEigenSolver<Mat> eig(shape_);
-  if (eig.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
-  const Vec& l = eig.eigenvalues();
-  const double range_cut = kRankTol * std::max(0.0, l.maxCoeff());
-  Vec z = eig.eigenvectors().transpose() * offset;
-  double distance = 0;
-  for (int i = 0; i < n; ++i) {
-    if (l(i) > range_cut && l(i) > 0) {
-      distance += z(i) * z(i) / (l(i) + resolution_sq);
-      z(i) = 0;  // what is left in z is the off-range component
-    }
-  }
-  const double off_range = z.stableNorm();  // no underflow for tiny offsets
-  const double off_resolution = std::sqrt(range_cut + resolution_sq);
-  if (off_range == 0) return distance;
-  if (!(off_range <= off_resolution)) return std::numeric_limits<double>::infinity();
-  const double ratio = off_range / off_resolution;
-  return distance + ratio * ratio;
-}
-
-bool Ellipsoid::Contains(const VecRef& x, double tol) const {
-  return NormalizedDistance(x) <= 1 + tol;
-}
+// NormalizedDistance and Contains are defined in containment.cc, with the verdict whose scaling
+// they share.
 
 Ellipsoid Ellipsoid::AffineMap(const MatRef& a, const VecRef& b) const {
   if (a.cols() != center_.size() || b.size() != a.rows()) {

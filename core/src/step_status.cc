@@ -7,11 +7,12 @@
 namespace bb {
 namespace {
 
-constexpr std::array<std::pair<StepStatus, std::string_view>, 4> kNames = {{
+constexpr std::array<std::pair<StepStatus, std::string_view>, 5> kNames = {{
     {StepStatus::kOk, "ok"},
     {StepStatus::kInconsistent, "inconsistent"},
     {StepStatus::kDegenerate, "degenerate"},
     {StepStatus::kSolverFailed, "solver-failed"},
+    {StepStatus::kDiverged, "diverged"},
 }};
 
 }  // namespace
@@ -31,7 +32,8 @@ std::optional<StepStatus> StepStatusFromString(std::string_view text) {
 }
 
 StepStatus Worst(StepStatus a, StepStatus b) {
-  // Inconsistent data is the finding users look for first, so it outranks numerical trouble.
+  // A belief that is not finite says nothing at all, so it outranks everything; inconsistent data
+  // is the finding users look for first, so it outranks numerical trouble.
   auto rank = [](StepStatus s) {
     switch (s) {
       case StepStatus::kOk:
@@ -42,6 +44,8 @@ StepStatus Worst(StepStatus a, StepStatus b) {
         return 2;
       case StepStatus::kInconsistent:
         return 3;
+      case StepStatus::kDiverged:
+        return 4;
     }
     return 0;
   };

@@ -1,9 +1,14 @@
 #include "bb/reports/console_table.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
+
+#include "bb/reports/number_format.h"
 
 namespace bb {
 namespace {
@@ -15,13 +20,28 @@ struct Column {
   Align align;
 };
 
-std::string Rate(double value) { return fmt::format("{:.4f}", value); }
+// Non-finite values are spelled out ("nan", "inf", "-inf"): fmt would print a NaN with its sign
+// bit as "-nan".
+std::string Rate(double value) {
+  return std::isfinite(value) ? fmt::format("{:.4f}", value) : FormatNumber(value);
+}
 
 // Rounded for the eye: 4 significant digits is enough to compare rows; the files keep all 17.
-std::string Short(double value) { return fmt::format("{:.4g}", value); }
+std::string Short(double value) {
+  return std::isfinite(value) ? fmt::format("{:.4g}", value) : FormatNumber(value);
+}
 
-std::string Nanoseconds(double value) {
-  return std::isnan(value) ? "nan" : fmt::format("{:.0f}", value);
+// "flags": the counts of the steps that explain a verdict, zero counts left out.
+std::string Flags(const CellSummary& s) {
+  std::vector<std::string> parts;
+  const std::pair<const char*, std::int64_t> counts[] = {
+      {"incons", s.inconsistent_steps}, {"unres", s.unresolved_steps},
+      {"diverged", s.diverged_steps},   {"degen", s.degenerate_steps},
+      {"failed", s.solver_failed_steps}};
+  for (const auto& [name, count] : counts) {
+    if (count > 0) parts.push_back(fmt::format("{} {}", name, count));
+  }
+  return fmt::format("{}", fmt::join(parts, ", "));
 }
 
 std::string GuaranteeText(const CellSummary& s) {
@@ -59,8 +79,8 @@ std::string FormatConsoleTable(const Report& report) {
       {"held", Align::kLeft},          {"contained [95% CI]", Align::kLeft},
       {"misses/steps", Align::kRight}, {"max dist", Align::kRight},
       {"mean trace", Align::kRight},   {"RMSE", Align::kRight},
-      {"incons", Align::kRight},       {"ns med", Align::kRight},
-      {"ns p99", Align::kRight}};
+      {"time med", Align::kRight},     {"time p99", Align::kRight},
+      {"flags", Align::kLeft}};
   constexpr std::size_t kLabelColumns = 3;
 
   std::vector<std::vector<std::string>> rows;
@@ -75,8 +95,7 @@ std::string FormatConsoleTable(const Report& report) {
           {GuaranteeText(s), s.guarantee_held ? "yes" : "NO",
            fmt::format("{} [{}, {}]", Rate(s.containment_rate), Rate(s.ci_low), Rate(s.ci_high)),
            fmt::format("{}/{}", s.misses, s.steps), Short(s.max_distance), Short(s.mean_trace),
-           Short(s.rmse), fmt::format("{}", s.inconsistent_steps), Nanoseconds(s.ns_median),
-           Nanoseconds(s.ns_p99)});
+           Short(s.rmse), FormatDuration(s.ns_median), FormatDuration(s.ns_p99), Flags(s)});
     }
     rows.push_back(std::move(row));
   }
@@ -108,8 +127,13 @@ std::string FormatConsoleTable(const Report& report) {
 std::string FormatTableLegend() {
   return "held: a guaranteed set never misses the truth; a confidence set at level p is not\n"
          "  significantly below p (p <= upper end of the 95 % Clopper-Pearson interval)\n"
+         "  (counting unresolved and diverged steps as misses); a guaranteed set also has no\n"
+         "  incons, unres or diverged step\n"
          "max dist: largest (x - c)^T P^-1 (x - c) of the truth, <= 1 inside the set\n"
-         "incons: steps whose data contradicted the bounds; ns: predict + update time per step\n";
+         "time: predict + update per step (median, 99th percentile)\n"
+         "flags: steps whose data contradicted the bounds (incons), whose containment could not\n"
+         "  be resolved in floating point (unres), whose set was not finite (diverged), was\n"
+         "  degenerate (degen) or came from a failed solver (failed)\n";
 }
 
 }  // namespace bb

@@ -34,7 +34,7 @@ const std::vector<std::string>& SummaryCsvColumns() {
                                                    "guarantee",
                                                    "level",
                                                    "trials",
-                                                   "steps",
+                                                   "total_steps",
                                                    "misses",
                                                    "containment_rate",
                                                    "ci_low",
@@ -46,6 +46,8 @@ const std::vector<std::string>& SummaryCsvColumns() {
                                                    "inconsistent_steps",
                                                    "degenerate_steps",
                                                    "solver_failed_steps",
+                                                   "diverged_steps",
+                                                   "unresolved_steps",
                                                    "ns_median",
                                                    "ns_p99",
                                                    "guarantee_held",
@@ -74,7 +76,7 @@ std::string FormatSummaryCsv(const Report& report) {
             FormatNumber(s.ci_low), FormatNumber(s.ci_high), FormatNumber(s.max_distance),
             FormatNumber(s.mean_trace), FormatNumber(s.max_trace), FormatNumber(s.rmse),
             Int(s.inconsistent_steps), Int(s.degenerate_steps), Int(s.solver_failed_steps),
-            FormatNumber(s.ns_median), FormatNumber(s.ns_p99),
+            Int(s.diverged_steps), Int(s.unresolved_steps), FormatNumber(s.ns_median), FormatNumber(s.ns_p99),
             std::string(s.guarantee_held ? "true" : "false")}) {
         row.push_back(std::move(field));
       }

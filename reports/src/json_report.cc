@@ -1,6 +1,7 @@
 #include "bb/reports/json_report.h"
 
 #include <cmath>
+#include <optional>
 
 #include "bb/reports/number_format.h"
 
@@ -35,6 +36,14 @@ json Params(const std::vector<ReportParam>& params) {
   return out;
 }
 
+json FirstMiss(const std::optional<MissLocation>& miss) {
+  if (!miss) return nullptr;
+  return {{"trial", miss->trial},
+          {"t", miss->t},
+          {"distance", Number(miss->distance)},
+          {"reason", miss->reason}};
+}
+
 json Cell(const ReportCell& cell) {
   const CellSummary& s = cell.summary;
   json out = {
@@ -56,7 +65,7 @@ json Cell(const ReportCell& cell) {
     out[key] = ran ? std::move(value) : json(nullptr);
   };
   stat("trials", s.trials);
-  stat("steps", s.steps);
+  stat("total_steps", s.steps);
   stat("misses", s.misses);
   stat("containment_rate", Number(s.containment_rate));
   stat("ci_low", Number(s.ci_low));
@@ -68,9 +77,12 @@ json Cell(const ReportCell& cell) {
   stat("inconsistent_steps", s.inconsistent_steps);
   stat("degenerate_steps", s.degenerate_steps);
   stat("solver_failed_steps", s.solver_failed_steps);
+  stat("diverged_steps", s.diverged_steps);
+  stat("unresolved_steps", s.unresolved_steps);
   stat("ns_median", Number(s.ns_median));
   stat("ns_p99", Number(s.ns_p99));
   stat("guarantee_held", s.guarantee_held);
+  stat("first_miss", FirstMiss(s.first_miss));
   return out;
 }
 

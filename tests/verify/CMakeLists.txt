@@ -1,5 +1,5 @@
 bb_add_test(verify_statistics_test
-  SOURCES clopper_pearson_test.cc quantile_test.cc summarize_test.cc
+  SOURCES clopper_pearson_test.cc quantile_test.cc summarize_test.cc timing_histogram_test.cc
   DEPS bb::verify)
 bb_add_test(verify_step_record_test SOURCES step_record_test.cc DEPS bb::verify)
 bb_add_test(verify_falsify_test SOURCES falsify_test.cc DEPS bb::verify)

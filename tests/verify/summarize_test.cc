@@ -159,5 +159,118 @@ TEST(CellAccumulator, MergingPerTrialAccumulatorsIsBitIdentical) {
   EXPECT_EQ(a.ns_p99, b.ns_p99);
 }
 
+StepRecord Unresolved(int t) {
+  StepRecord r = Record(t, 3.0, 1, 0, 1);
+  r.contained = false;
+  r.unresolved = true;
+  return r;
+}
+
+StepRecord Diverged(int t) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  StepRecord r = Record(t, kNaN, kNaN, kNaN, 1, StepStatus::kDiverged);
+  r.contained = false;
+  return r;
+}
+
+TEST(Summarize, GuaranteedCellFailsOnEveryBrokenPromiseAndSaysWhereFirst) {
+  const std::vector<StepRecord> clean = {Record(0, 0.5, 1, 0, 1), Record(1, 0.9, 1, 0, 1)};
+  ASSERT_TRUE(Summarize(Guaranteed(), 1, clean).guarantee_held);
+  ASSERT_FALSE(Summarize(Guaranteed(), 1, clean).first_miss.has_value());
+  struct Case {
+    StepRecord bad;
+    const char* reason;
+  };
+  for (const Case& c : {Case{Record(1, 0.5, 1, 0, 1, StepStatus::kInconsistent), "inconsistent"},
+                        Case{Unresolved(1), "unresolved"}, Case{Diverged(1), "diverged"},
+                        Case{Record(1, 2.0, 1, 0, 1), "miss"}}) {
+    SCOPED_TRACE(c.reason);
+    const std::vector<StepRecord> records = {Record(0, 0.5, 1, 0, 1), c.bad,
+                                             Record(2, 0.5, 1, 0, 1)};
+    const CellSummary s = Summarize(Guaranteed(), 1, records);
+    EXPECT_FALSE(s.guarantee_held);
+    ASSERT_TRUE(s.first_miss.has_value());
+    EXPECT_EQ(s.first_miss->reason, c.reason);
+    EXPECT_EQ(s.first_miss->trial, 0);
+    EXPECT_EQ(s.first_miss->t, 1);
+    EXPECT_EQ(s.misses, std::string(c.reason) == "miss" ? 1 : 0);
+    EXPECT_EQ(s.unresolved_steps, std::string(c.reason) == "unresolved" ? 1 : 0);
+    EXPECT_EQ(s.diverged_steps, std::string(c.reason) == "diverged" ? 1 : 0);
+    EXPECT_EQ(s.inconsistent_steps, std::string(c.reason) == "inconsistent" ? 1 : 0);
+    // Inconsistent data leaves the set in place: only the others are not contained.
+    EXPECT_DOUBLE_EQ(s.containment_rate,
+                     std::string(c.reason) == "inconsistent" ? 1.0 : 2.0 / 3.0);
+  }
+}
+
+TEST(Summarize, AMissComesFirstEvenAfterOtherFailures) {
+  const std::vector<StepRecord> records = {Unresolved(0), Diverged(1), Record(2, 1.7, 1, 0, 1)};
+  const CellSummary s = Summarize(Guaranteed(), 1, records);
+  ASSERT_TRUE(s.first_miss.has_value());
+  EXPECT_EQ(s.first_miss->reason, "miss");
+  EXPECT_EQ(s.first_miss->t, 2);
+  EXPECT_DOUBLE_EQ(s.first_miss->distance, 1.7);
+}
+
+TEST(Summarize, ConfidenceSetsCountUnresolvedAndDivergedAsMisses) {
+  // 95 contained and 5 unresolved (or diverged) of 100: held at 0.9, not at 0.99, exactly as if
+  // the 5 were misses; inconsistent steps do not count for a confidence set.
+  for (bool diverged : {false, true}) {
+    std::vector<StepRecord> records;
+    for (int t = 0; t < 100; ++t) {
+      records.push_back(t < 95 ? Record(t, 0.5, 1, 0, 1, StepStatus::kInconsistent)
+                        : diverged ? Diverged(t)
+                                   : Unresolved(t));
+    }
+    const CellSummary held = Summarize({"a", "b", "kf", Guarantee::kConfidence, 0.9}, 1, records);
+    EXPECT_TRUE(held.guarantee_held);
+    EXPECT_EQ(held.misses, 0);
+    EXPECT_DOUBLE_EQ(held.containment_rate, 0.95);
+    ASSERT_TRUE(held.first_miss.has_value());
+    EXPECT_EQ(held.first_miss->reason, diverged ? "diverged" : "unresolved");
+    EXPECT_EQ(held.first_miss->t, 95);
+    EXPECT_FALSE(
+        Summarize({"a", "b", "kf", Guarantee::kConfidence, 0.99}, 1, records).guarantee_held);
+  }
+}
+
+TEST(Summarize, DivergedStepsHaveNoTraceOrError) {
+  const std::vector<StepRecord> records = {Record(0, 0.5, 2.0, 4.0, 1), Diverged(1),
+                                           Record(2, 0.5, 4.0, 0.0, 1)};
+  const CellSummary s = Summarize(Guaranteed(), 1, records);
+  EXPECT_DOUBLE_EQ(s.mean_trace, 3.0);
+  EXPECT_DOUBLE_EQ(s.max_trace, 4.0);
+  EXPECT_DOUBLE_EQ(s.rmse, std::sqrt(2.0));
+  EXPECT_DOUBLE_EQ(s.max_distance, 0.5);
+  EXPECT_EQ(s.diverged_steps, 1);
+  const CellSummary all = Summarize(Guaranteed(), 1, std::vector<StepRecord>{Diverged(0)});
+  EXPECT_TRUE(std::isnan(all.mean_trace));
+  EXPECT_TRUE(std::isnan(all.rmse));
+}
+
+TEST(CellAccumulator, FirstMissTrialIndexFollowsTheMergeOrder) {
+  const std::vector<StepRecord> clean = {Record(0, 0.5, 1, 0, 1), Record(1, 0.5, 1, 0, 1)};
+  const std::vector<StepRecord> bad = {Record(0, 0.5, 1, 0, 1), Record(1, 4.0, 1, 0, 1)};
+  const std::vector<StepRecord> worse = {Record(0, 9.0, 1, 0, 1)};
+  CellAccumulator sequential;
+  for (const auto* trial : {&clean, &clean, &bad, &worse}) sequential.AddTrial(*trial);
+  // Two halves reduced apart and merged: the second half's trials come after the first's.
+  CellAccumulator first_half, second_half;
+  first_half.AddTrial(clean);
+  first_half.AddTrial(clean);
+  second_half.AddTrial(bad);
+  second_half.AddTrial(worse);
+  first_half.Merge(second_half);
+  for (const CellAccumulator* acc : {&sequential, &first_half}) {
+    const CellSummary s = acc->Finish(Guaranteed());
+    ASSERT_TRUE(s.first_miss.has_value());
+    EXPECT_EQ(s.first_miss->trial, 2);
+    EXPECT_EQ(s.first_miss->t, 1);
+    EXPECT_DOUBLE_EQ(s.first_miss->distance, 4.0);
+    EXPECT_EQ(s.first_miss->reason, "miss");
+    EXPECT_EQ(s.misses, 2);
+  }
+}
+
 }  // namespace
 }  // namespace bb

@@ -5,9 +5,13 @@
 #include <limits>
 #include <stdexcept>
 
-#include "bb/core/ellipsoid.h"
+#include "bb/core/containment.h"
 
 namespace bb {
+
+bool IsDiverged(const Belief& belief) {
+  return !belief.set.center().allFinite() || !belief.set.shape().allFinite();
+}
 
 StepRecord MakeRecord(const Belief& belief, const VecRef& truth, StepStatus status,
                       std::int64_t nanoseconds, int t) {
@@ -16,10 +20,11 @@ StepRecord MakeRecord(const Belief& belief, const VecRef& truth, StepStatus stat
                                             truth.size(), belief.set.dim()));
   }
   StepRecord record = MakeRecord(belief, status, nanoseconds, t);
-  record.distance = belief.set.NormalizedDistance(truth);
-  // Written as "distance <= bound" so that a NaN distance (broken numerics) is a miss, never a
-  // silent success.
-  record.contained = record.distance <= 1.0 + kContainmentTol;
+  if (record.status == StepStatus::kDiverged) return record;  // contains nothing, no distance
+  const ContainmentCheck check = CheckContainment(belief.set, truth);
+  record.distance = check.distance;
+  record.contained = check.verdict == Containment::kContained;
+  record.unresolved = check.verdict == Containment::kUnresolved;
   record.squared_error = (belief.set.center() - truth).squaredNorm();
   return record;
 }
@@ -33,6 +38,13 @@ StepRecord MakeRecord(const Belief& belief, StepStatus status, std::int64_t nano
   record.contained = true;
   record.squared_error = std::numeric_limits<double>::quiet_NaN();
   record.nanoseconds = nanoseconds;
+  // The one place every recorded step goes through: a belief that is not finite is diverged,
+  // whatever status the estimator gave it, and contains nothing (its trace is not reported).
+  if (IsDiverged(belief)) {
+    record.status = StepStatus::kDiverged;
+    record.contained = false;
+    record.trace = std::numeric_limits<double>::quiet_NaN();
+  }
   return record;
 }
 

@@ -3,47 +3,101 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "bb/verify/clopper_pearson.h"
-#include "bb/verify/quantile.h"
 
 namespace bb {
+namespace {
+
+// Keeps the first location: `first` if set, else `other` with its trial index offset.
+void KeepFirst(std::optional<MissLocation>& first, const std::optional<MissLocation>& other,
+               std::int64_t trial_offset) {
+  if (first || !other) return;
+  first = other;
+  first->trial += trial_offset;
+}
+
+// The earlier (lower trial, then lower t) of the set locations among `candidates`.
+std::optional<MissLocation> Earliest(
+    std::initializer_list<const std::optional<MissLocation>*> candidates) {
+  std::optional<MissLocation> best;
+  for (const std::optional<MissLocation>* c : candidates) {
+    if (!*c) continue;
+    if (!best || (*c)->trial < best->trial || ((*c)->trial == best->trial && (*c)->t < best->t)) {
+      best = **c;
+    }
+  }
+  return best;
+}
+
+}  // namespace
 
 void CellAccumulator::AddTrial(std::span<const StepRecord> records) {
   CellAccumulator trial;
   trial.trials_ = 1;
-  trial.nanoseconds_.reserve(records.size());
+  std::vector<std::int64_t> nanoseconds;
+  nanoseconds.reserve(records.size());
+  auto note = [](std::optional<MissLocation>& first, const StepRecord& r, const char* reason) {
+    if (!first) first = MissLocation{0, r.t, r.distance, reason};
+  };
   for (const StepRecord& r : records) {
     ++trial.steps_;
-    if (!r.contained) ++trial.misses_;
-    if (r.status == StepStatus::kInconsistent) ++trial.inconsistent_;
+    const bool diverged = r.status == StepStatus::kDiverged;
+    if (!r.contained) ++trial.not_contained_;
+    if (diverged) {
+      ++trial.diverged_;
+      note(trial.first_.diverged, r, "diverged");
+    } else if (r.unresolved) {
+      ++trial.unresolved_;
+      note(trial.first_.unresolved, r, "unresolved");
+    } else if (!r.contained) {
+      ++trial.misses_;
+      note(trial.first_.miss, r, "miss");
+    }
+    if (r.status == StepStatus::kInconsistent) {
+      ++trial.inconsistent_;
+      note(trial.first_.inconsistent, r, "inconsistent");
+    }
     if (r.status == StepStatus::kDegenerate) ++trial.degenerate_;
     if (r.status == StepStatus::kSolverFailed) ++trial.solver_failed_;
     if (!std::isnan(r.distance)) trial.max_distance_ = std::max(trial.max_distance_, r.distance);
-    if (!std::isnan(r.squared_error)) {
-      ++trial.truth_steps_;
-      trial.squared_error_sum_ += r.squared_error;
+    if (!diverged) {
+      ++trial.finite_steps_;
+      trial.trace_sum_ += r.trace;
+      trial.max_trace_ = std::max(trial.max_trace_, r.trace);
+      if (!std::isnan(r.squared_error)) {
+        ++trial.truth_steps_;
+        trial.squared_error_sum_ += r.squared_error;
+      }
     }
-    trial.trace_sum_ += r.trace;
-    trial.max_trace_ = std::max(trial.max_trace_, r.trace);
-    trial.nanoseconds_.push_back(r.nanoseconds);
+    nanoseconds.push_back(r.nanoseconds);
   }
+  trial.nanoseconds_.AddAll(std::move(nanoseconds));
   Merge(trial);
 }
 
 void CellAccumulator::Merge(const CellAccumulator& other) {
+  KeepFirst(first_.miss, other.first_.miss, trials_);
+  KeepFirst(first_.inconsistent, other.first_.inconsistent, trials_);
+  KeepFirst(first_.unresolved, other.first_.unresolved, trials_);
+  KeepFirst(first_.diverged, other.first_.diverged, trials_);
   trials_ += other.trials_;
   steps_ += other.steps_;
   misses_ += other.misses_;
+  not_contained_ += other.not_contained_;
   truth_steps_ += other.truth_steps_;
+  finite_steps_ += other.finite_steps_;
   inconsistent_ += other.inconsistent_;
   degenerate_ += other.degenerate_;
   solver_failed_ += other.solver_failed_;
+  diverged_ += other.diverged_;
+  unresolved_ += other.unresolved_;
   max_distance_ = std::max(max_distance_, other.max_distance_);
   trace_sum_ += other.trace_sum_;
   max_trace_ = std::max(max_trace_, other.max_trace_);
   squared_error_sum_ += other.squared_error_sum_;
-  nanoseconds_.insert(nanoseconds_.end(), other.nanoseconds_.begin(), other.nanoseconds_.end());
+  nanoseconds_.Merge(other.nanoseconds_);
 }
 
 CellSummary CellAccumulator::Finish(const CellLabels& labels) const {
@@ -57,24 +111,35 @@ CellSummary CellAccumulator::Finish(const CellLabels& labels) const {
   s.trials = trials_;
   s.steps = steps_;
   s.misses = misses_;
+  const std::int64_t contained = steps_ - not_contained_;
   s.containment_rate =
-      steps_ == 0 ? 1.0 : static_cast<double>(steps_ - misses_) / static_cast<double>(steps_);
-  const ProportionInterval ci = ClopperPearson(steps_ - misses_, steps_, kContainmentConfidence);
+      steps_ == 0 ? 1.0 : static_cast<double>(contained) / static_cast<double>(steps_);
+  const ProportionInterval ci = ClopperPearson(contained, steps_, kContainmentConfidence);
   s.ci_low = ci.low;
   s.ci_high = ci.high;
   s.max_distance = max_distance_;
-  s.mean_trace = steps_ == 0 ? kNaN : trace_sum_ / static_cast<double>(steps_);
-  s.max_trace = max_trace_;
+  s.mean_trace = finite_steps_ == 0 ? kNaN : trace_sum_ / static_cast<double>(finite_steps_);
+  s.max_trace = finite_steps_ == 0 ? kNaN : max_trace_;
   s.rmse =
       truth_steps_ == 0 ? kNaN : std::sqrt(squared_error_sum_ / static_cast<double>(truth_steps_));
   s.inconsistent_steps = inconsistent_;
   s.degenerate_steps = degenerate_;
   s.solver_failed_steps = solver_failed_;
-  const std::vector<double> ns = Quantiles(nanoseconds_, {0.5, 0.99});
-  s.ns_median = ns[0];
-  s.ns_p99 = ns[1];
-  s.guarantee_held =
-      labels.guarantee == Guarantee::kGuaranteed ? misses_ == 0 : labels.level <= s.ci_high;
+  s.diverged_steps = diverged_;
+  s.unresolved_steps = unresolved_;
+  s.ns_median = nanoseconds_.Quantile(0.5);
+  s.ns_p99 = nanoseconds_.Quantile(0.99);
+  const bool guaranteed = labels.guarantee == Guarantee::kGuaranteed;
+  s.guarantee_held = guaranteed ? misses_ == 0 && inconsistent_ == 0 && unresolved_ == 0 &&
+                                      diverged_ == 0
+                                : labels.level <= s.ci_high;
+  if (first_.miss) {
+    s.first_miss = first_.miss;
+  } else if (guaranteed) {
+    s.first_miss = Earliest({&first_.inconsistent, &first_.unresolved, &first_.diverged});
+  } else {
+    s.first_miss = Earliest({&first_.unresolved, &first_.diverged});
+  }
   return s;
 }
 

@@ -2,7 +2,7 @@
 //
 // For a nonsingular P this is {x : (x - c)^T P^-1 (x - c) <= 1}; a singular P gives a flat
 // (degenerate) ellipsoid inside the affine set c + range(P), which is how segments and boxes enter
-// Minkowski sums (SEED-NOTES item 1).
+// Minkowski sums.
 #pragma once
 
 #include <limits>
@@ -13,25 +13,16 @@ namespace bb {
 
 class Box;
 
-// Containment slack: x is contained when NormalizedDistance(x) <= 1 + kContainmentTol. Set
-// operations are evaluated in double precision with O(n) operations per entry; the distance of a
-// point exactly on the boundary comes out as 1 +- a few hundred ulps for n <= 64, well below 1e-9.
-// Points that a sound bound misses by a real margin are off by far more.
+// Relative shape tolerance of the containment verdict (containment.h): x is contained when it lies
+// in E(c, (1 + kContainmentTol) P) up to the absolute position resolution. Set operations are
+// evaluated in double precision with O(n) operations per entry; the distance of a point exactly on
+// the boundary comes out as 1 +- a few hundred ulps for n <= 64, well below 1e-9. Being relative to
+// the set's own size, it is scale invariant and cannot hide a miss far from the origin.
 inline constexpr double kContainmentTol = 1e-9;
 
 // Relative rank tolerance for degenerate shapes: eigenvalues of P below kRankTol * max eigenvalue
 // are treated as zero (the direction is outside range(P)).
 inline constexpr double kRankTol = 1e-12;
-
-// Position resolution of NormalizedDistance, relative to max(|c|, |x|). Points and centres come
-// out of sums and products with a round-off of up to ~1e-13 |x| (450 ulps). For a set whose
-// semi-axis h is not much larger than that (a tangent intersection, an exact measurement, a
-// point), such an error alone would move the distance of a boundary point by ~2e-13 |x| / h,
-// i.e. far beyond kContainmentTol. NormalizedDistance therefore measures with P + D^2 I,
-// D = kPositionResolution max(|c|, |x|): by Cauchy-Schwarz a point within e of the set then has a
-// distance <= 1 + (e / D)^2, below 1 + 1e-9 for e <= 3e-13 |x|; the distance of a boundary point
-// of a set with semi-axes h changes by a relative (D / h)^2 at most (1e-8 for h = 1e-4 |x|).
-inline constexpr double kPositionResolution = 1e-8;
 
 class Ellipsoid {
  public:
@@ -59,15 +50,17 @@ class Ellipsoid {
   double LogVolume() const;
   // h(d) = max_{x in E} d^T x = d^T c + sqrt(d^T P d).
   double Support(const VecRef& direction) const;
-  // (x - c)^T P^+ (x - c) with the pseudo-inverse on range(P); +infinity when x - c has a
-  // component outside range(P) larger than the rank tolerance allows. 1 on the boundary.
-  // Precisely: with D = kPositionResolution max(|c|, |x|) and the eigenvalues l_i of P, the sum of
-  // z_i^2 / (l_i + D^2) over the range (l_i > kRankTol l_max), plus |z_off|^2 / (kRankTol l_max +
-  // D^2) for the off-range part z_off, which gives +infinity when that term exceeds 1 (the point is
-  // off the flat by more than its resolution sqrt(kRankTol) sqrt(l_max) = 1e-6 sqrt(l_max)).
+  // (x - c)^T P^+ (x - c) with the pseudo-inverse on range(P), computed after dividing the offset
+  // and the shape by a common scale (so nothing overflows or underflows at any magnitude); 1 on
+  // the boundary. Directions whose eigenvalue is below kRankTol l_max count with the resolution
+  // kRankTol l_max (a semi-axis that cannot be told from zero): their part |z_off|^2 /
+  // (kRankTol l_max) is added, and the distance is +infinity when that part exceeds 1 (the point
+  // is off the flat by more than 1e-6 sqrt(l_max); for a point set, any offset at all). NaN when
+  // the centre, the shape or x is not finite. This is the reported distance; the verdict is
+  // CheckContainment's (containment.h), which also accounts for the position resolution.
   double NormalizedDistance(const VecRef& x) const;
-  // NormalizedDistance(x) <= 1 + tol.
-  bool Contains(const VecRef& x, double tol = kContainmentTol) const;
+  // CheckContainment(*this, x).verdict == Containment::kContained (containment.h).
+  bool Contains(const VecRef& x) const;
   // {A x + b : x in E} = E(A c + b, A P A^T). A may be rectangular.
   Ellipsoid AffineMap(const MatRef& a, const VecRef& b) const;
   // The tightest axis-aligned box containing E: c_i +- sqrt(P_ii).

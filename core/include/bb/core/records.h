@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,12 +15,26 @@ namespace bb {
 // One step t of one trial, after the update with y_t.
 struct StepRecord {
   int t = 0;
-  StepStatus status = StepStatus::kOk;  // worst of the predict into t and the update at t
-  double trace = 0;                     // tr P of the belief set
-  double distance = 0;                  // normalised distance of the truth (NaN without truth)
-  bool contained = true;                // distance <= 1 + kContainmentTol (true without truth)
+  // Worst of the predict into t and the update at t; kDiverged when the belief is not finite.
+  StepStatus status = StepStatus::kOk;
+  double trace = 0;       // tr P of the belief set
+  double distance = 0;    // normalised distance of the truth (NaN without truth or when undefined)
+  bool contained = true;  // the verdict is kContained (containment.h); true without truth; false
+                          // for a diverged belief
+  bool unresolved = false;  // the verdict is kUnresolved (contained is then false)
   double squared_error = 0;             // |center - x|^2 (NaN without truth)
   std::int64_t nanoseconds = 0;         // wall time of predict + update for this step
+};
+
+// Where a cell first failed: the first step (lowest trial, then lowest t) that broke its promise.
+struct MissLocation {
+  std::int64_t trial = 0;  // 0-based trial index within the cell, in the accumulator's trial order
+  int t = 0;               // the step
+  double distance = 0;     // the truth's normalised distance there (NaN when undefined)
+  // "miss" (the set did not contain the truth), "inconsistent" (a guaranteed estimator declared
+  // data impossible that respect the bounds), "unresolved" (the check could not decide, see
+  // containment.h) or "diverged" (the belief was not finite).
+  std::string reason;
 };
 
 // A cell: one scenario x noise x estimator, over all its trials.
@@ -31,22 +46,30 @@ struct CellSummary {
   double level = 1.0;
 
   std::int64_t trials = 0;
-  std::int64_t steps = 0;
-  std::int64_t misses = 0;  // steps whose set did not contain the truth
+  std::int64_t steps = 0;   // in total, over all trials (written as total_steps in the files)
+  std::int64_t misses = 0;  // steps whose finite set provably did not contain the truth
+  // contained steps / steps: unresolved and diverged steps count as not contained.
   double containment_rate = 1.0;
   double ci_low = 0.0;  // Clopper-Pearson 95 % interval of the containment rate
   double ci_high = 1.0;
   double max_distance = 0;
   double mean_trace = 0;
   double max_trace = 0;
-  double rmse = 0;  // sqrt(mean |center - x|^2) over all steps
+  double rmse = 0;  // sqrt(mean |center - x|^2) over the steps with a truth and a finite belief
   std::int64_t inconsistent_steps = 0;
   std::int64_t degenerate_steps = 0;
   std::int64_t solver_failed_steps = 0;
-  double ns_median = 0;
+  std::int64_t diverged_steps = 0;    // beliefs that were not finite
+  std::int64_t unresolved_steps = 0;  // steps whose containment the check could not decide
+  double ns_median = 0;  // per-step wall time, from a bounded histogram (relative error < 0.4 %)
   double ns_p99 = 0;
-  // Guaranteed: no miss. Confidence at level p: p is not above the interval's upper end.
+  // Guaranteed: no miss, and no inconsistent, unresolved or diverged step. Confidence at level p:
+  // p is not above the interval's upper end (unresolved and diverged steps count as misses there).
   bool guarantee_held = true;
+  // The first miss; for a cell without one whose verdict still failed (a guaranteed cell with an
+  // inconsistent, unresolved or diverged step; a confidence cell with an unresolved or diverged
+  // step), the first such step. Empty when there is none of these.
+  std::optional<MissLocation> first_miss;
 };
 
 }  // namespace bb

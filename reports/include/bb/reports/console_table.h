@@ -9,7 +9,10 @@ namespace bb {
 
 // Columns: scenario, noise, estimator, guarantee ("guaranteed" or "conf <level>"), held (yes/NO,
 // CellSummary::guarantee_held), contained [95% CI], misses/steps, max dist, mean trace, RMSE,
-// incons (inconsistent steps), ns med and ns p99 (wall time of predict + update per step).
+// time med and time p99 (wall time of predict + update per step, in ns, us, ms or s), flags (the
+// nonzero counts of inconsistent, unresolved, diverged, degenerate and solver-failed steps, e.g.
+// "incons 3, unres 1": why a row is held NO when it has no misses). Non-finite values read
+// "nan", "inf", "-inf".
 // Columns are padded to their widest entry; text left-aligned, numbers right-aligned; rounded for
 // reading (results.json and summary.csv carry the exact values). A failed cell shows
 // "error: <message>" after its labels. Every line ends with "\n".

@@ -10,10 +10,11 @@ namespace bb {
 
 // The header of summary.csv, in order (see docs/file-formats.md):
 //   scenario, scenario_type, scenario_params, noise, noise_params, missing_probability,
-//   estimator, estimator_type, estimator_params, guarantee, level, trials, steps, misses,
+//   estimator, estimator_type, estimator_params, guarantee, level, trials, total_steps, misses,
 //   containment_rate, ci_low, ci_high, max_distance, mean_trace, max_trace, rmse,
-//   inconsistent_steps, degenerate_steps, solver_failed_steps, ns_median, ns_p99,
-//   guarantee_held, error
+//   inconsistent_steps, degenerate_steps, solver_failed_steps, diverged_steps, unresolved_steps,
+//   ns_median, ns_p99, guarantee_held, error
+// total_steps is the total over the cell's trials (the suite's "steps" is per trial).
 // *_params are "name=value" pairs joined by ";" (canonical values, defaults included). Numbers are
 // round-trip exact (FormatNumber: "inf"/"nan" for the non-finite), guarantee_held is true/false,
 // error is empty for a cell that ran; for a cell that failed the statistics columns are empty.

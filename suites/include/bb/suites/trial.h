@@ -16,10 +16,11 @@ namespace bb {
 using StepObserver = std::function<void(const StepRecord& record, const Estimator& estimator)>;
 
 // Reset(initial_set); then for t = 0..T-1: Update(y_t) (UpdateMissing() where !observed[t]),
-// the record of the belief against x_t (verify's MakeRecord; no truth when the trajectory has
-// none), then Predict(u_t) unless t is the last step. A record's status is the worst of the
-// predict into t and the update at t, and its nanoseconds are their steady_clock wall time, so
-// record t describes exactly the work that produced the belief for x_t.
+// the record of the belief against x_t (verify's MakeRecord, which takes the containment verdict
+// and marks a belief that is not finite kDiverged; no truth when the trajectory has none), then
+// Predict(u_t) unless t is the last step. A record's status is the worst of the predict into t and
+// the update at t (kDiverged overriding both), and its nanoseconds are their steady_clock wall
+// time, so record t describes exactly the work that produced the belief for x_t.
 // Throws std::invalid_argument when the trajectory's sizes do not match the estimator.
 std::vector<StepRecord> RunTrial(Estimator& estimator, const Trajectory& trajectory,
                                  const Ellipsoid& initial_set,

@@ -10,16 +10,21 @@
 
 namespace bb {
 
+// True when the belief's centre or shape has a non-finite entry.
+bool IsDiverged(const Belief& belief);
+
 // The record of step t: the belief's trace, the truth's normalised distance
 // (x - c)^T P^+ (x - c) (Ellipsoid::NormalizedDistance; +infinity off a degenerate set's range),
-// contained = distance <= 1 + kContainmentTol (a NaN distance counts as a miss), the squared error
-// |c - x|^2 of the centre, the step's status and its wall time. Throws std::invalid_argument when
-// the truth's dimension differs from the belief's.
+// the containment verdict (CheckContainment, containment.h: contained, or unresolved, or neither
+// for a miss), the squared error |c - x|^2 of the centre, the step's status and its wall time.
+// A belief that is not finite gets status kDiverged (whatever `status` says), contained = false
+// and NaN trace, distance and squared error. Throws std::invalid_argument when the truth's
+// dimension differs from the belief's.
 StepRecord MakeRecord(const Belief& belief, const VecRef& truth, StepStatus status,
                       std::int64_t nanoseconds, int t);
 
 // The record of step t when the truth is unknown (logged data without ground truth): distance and
-// squared error are NaN and the step counts as contained.
+// squared error are NaN and the step counts as contained, unless the belief diverged (as above).
 StepRecord MakeRecord(const Belief& belief, StepStatus status, std::int64_t nanoseconds, int t);
 
 }  // namespace bb

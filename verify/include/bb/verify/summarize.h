@@ -2,12 +2,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
-#include <vector>
 
 #include "bb/core/belief.h"
 #include "bb/core/records.h"
+#include "bb/verify/timing_histogram.h"
 
 namespace bb {
 
@@ -26,44 +27,66 @@ inline constexpr double kContainmentConfidence = 0.95;
 // Accumulates one cell's records trial by trial. Each trial's sums are formed first and then added
 // to the totals, so AddTrial(t0), AddTrial(t1), ... and Merge()-ing accumulators that each hold one
 // of those trials, in the same order, give bit-identical results: a runner can reduce every trial
-// to an accumulator on its worker (keeping 8 bytes per step, the timing, instead of the records)
-// and merge them in trial order, whatever thread ran which trial.
+// to an accumulator on its worker and merge them in trial order, whatever thread ran which trial.
+// The memory it holds is bounded independently of the number of steps (the timings go into a
+// TimingHistogram of at most TimingHistogram::kMaxBuckets buckets).
 class CellAccumulator {
  public:
-  // Adds one trial's records (in step order).
+  // Adds one trial's records (in step order); its trial index is trials() before the call.
   void AddTrial(std::span<const StepRecord> records);
-  // Adds everything `other` accumulated (its trials after this one's).
+  // Adds everything `other` accumulated (its trials after this one's: their indices, in the first
+  // miss, are offset by this accumulator's trials()).
   void Merge(const CellAccumulator& other);
   std::int64_t trials() const { return trials_; }
   std::int64_t steps() const { return steps_; }
 
   // The summary over every trial added so far:
-  //  - steps, misses (records with contained = false), containment_rate = 1 - misses / steps
-  //    (1 with no steps) and its Clopper-Pearson interval at kContainmentConfidence;
-  //  - max_distance: the largest normalised distance (NaN distances, i.e. unknown truth, are
-  //    skipped; +infinity when a truth fell off a degenerate set's range);
-  //  - mean_trace and max_trace over all steps;
-  //  - rmse = sqrt(mean |c - x|^2) over the steps with a known truth (NaN when there are none);
-  //  - counts of inconsistent, degenerate and solver-failed steps;
-  //  - ns_median and ns_p99 of the per-step wall time (Quantile(), NaN without steps);
-  //  - guarantee_held: a guaranteed estimator held its guarantee when it had no miss; a
-  //    confidence set at level p when p <= ci_high (the observed rate is not significantly below
-  //    p at the 95 % level).
+  //  - steps (in total); misses: steps whose finite set provably did not contain the truth
+  //    (verdict kMissed); unresolved_steps (verdict kUnresolved) and diverged_steps (status
+  //    kDiverged) are counted apart. containment_rate = contained steps / steps (1 with no
+  //    steps), so unresolved and diverged steps count as not contained, and its Clopper-Pearson
+  //    interval at kContainmentConfidence;
+  //  - max_distance: the largest normalised distance (NaN distances, i.e. unknown truth or an
+  //    undefined distance, are skipped; +infinity when a truth fell off a degenerate set's range);
+  //  - mean_trace and max_trace over the steps whose belief is finite (diverged steps have no
+  //    trace; NaN when there is no such step);
+  //  - rmse = sqrt(mean |c - x|^2) over the steps with a known truth and a finite belief (NaN
+  //    when there are none);
+  //  - counts of inconsistent, degenerate, solver-failed and diverged steps;
+  //  - ns_median and ns_p99 of the per-step wall time (TimingHistogram::Quantile: Quantile()'s
+  //    definition within a relative 0.4 %; NaN without steps);
+  //  - guarantee_held: a guaranteed estimator held its guarantee when it had no miss and no
+  //    inconsistent, unresolved or diverged step (the suites simulate noise inside the declared
+  //    bounds, so "the data are impossible" is a broken promise, and a step that cannot be
+  //    verified or whose set is not finite is not a kept one); a confidence set at level p when
+  //    p <= ci_high (the observed rate, with unresolved and diverged steps as misses, is not
+  //    significantly below p at the 95 % level);
+  //  - first_miss: see CellSummary.
   CellSummary Finish(const CellLabels& labels) const;
 
  private:
+  // The first step of each kind that can fail a verdict, in (trial, t) order.
+  struct FirstSteps {
+    std::optional<MissLocation> miss, inconsistent, unresolved, diverged;
+  };
+
   std::int64_t trials_ = 0;
   std::int64_t steps_ = 0;
   std::int64_t misses_ = 0;
+  std::int64_t not_contained_ = 0;
   std::int64_t truth_steps_ = 0;
+  std::int64_t finite_steps_ = 0;
   std::int64_t inconsistent_ = 0;
   std::int64_t degenerate_ = 0;
   std::int64_t solver_failed_ = 0;
+  std::int64_t diverged_ = 0;
+  std::int64_t unresolved_ = 0;
   double max_distance_ = 0;
   double trace_sum_ = 0;
   double max_trace_ = 0;
   double squared_error_sum_ = 0;
-  std::vector<std::int64_t> nanoseconds_;
+  TimingHistogram nanoseconds_;
+  FirstSteps first_;
 };
 
 // The summary of one cell whose records, all trials in a fixed order, are `records`; `trials` is

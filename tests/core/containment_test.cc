@@ -1,0 +1,243 @@
+// The containment verdict: analytic cases, tiny and huge scales, far from the origin, degenerate
+// shapes, extreme and random points.
+#include "bb/core/containment.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "core/set_sampling.h"
+
+namespace bb {
+namespace {
+
+using testing::BoundaryPoint;
+using testing::FactoredSet;
+using testing::RandomScale;
+using testing::RandomSet;
+using testing::ShapeKind;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Vec Vec2(double a, double b) { return (Vec(2) << a, b).finished(); }
+
+Ellipsoid Interval(double center, double half_width) {
+  return Ellipsoid(Vec::Constant(1, center), Mat::Constant(1, 1, half_width * half_width));
+}
+
+Containment VerdictAt(const Ellipsoid& set, double x) {
+  return CheckContainment(set, Vec::Constant(1, x)).verdict;
+}
+
+TEST(PositionResolution, IsAFewUlpsOfTheMagnitudes) {
+  EXPECT_EQ(PositionResolution(Vec::Zero(3), Vec::Zero(3)), 0.0);
+  // n = 1: 2 gamma_3 max(|c|, |x|) = 6 u / (1 - 3 u) |x|.
+  const double r = PositionResolution(Vec::Constant(1, 1e6), Vec::Constant(1, -2e6));
+  EXPECT_NEAR(r, 6 * kUnitRoundoff * 2e6, 1e-15 * r);
+  // Componentwise maxima, then the Euclidean norm; no overflow near the largest double.
+  const Vec big = Vec::Constant(2, 1e308);
+  EXPECT_TRUE(std::isfinite(PositionResolution(big, -big)));
+  EXPECT_NEAR(PositionResolution(big, -big), 2 * 4 * kUnitRoundoff * std::sqrt(2.0) * 1e308,
+              1e-12 * 1e300);
+}
+
+TEST(CheckContainment, AnalyticUnitDisk) {
+  const Ellipsoid disk(Vec::Zero(2), Mat::Identity(2, 2));
+  const auto check = [&](double x, double y) { return CheckContainment(disk, Vec2(x, y)); };
+  EXPECT_EQ(check(0.6, 0.8).verdict, Containment::kContained);
+  EXPECT_NEAR(check(0.6, 0.8).distance, 1.0, 1e-15);
+  EXPECT_EQ(check(0.3, 0.4).verdict, Containment::kContained);
+  EXPECT_NEAR(check(0.3, 0.4).distance, 0.25, 1e-15);
+  // Outside by 1e-6: far more than the relative 1e-9 and the ~1e-16 resolution at the origin.
+  EXPECT_EQ(check(1 + 1e-6, 0).verdict, Containment::kMissed);
+  EXPECT_EQ(check(3, 4).verdict, Containment::kMissed);
+  EXPECT_NEAR(check(3, 4).distance, 25, 1e-13);
+  // Within the relative tolerance.
+  EXPECT_EQ(check(1 + 1e-10, 0).verdict, Containment::kContained);
+}
+
+TEST(CheckContainment, SmallSetFarFromTheOriginMissesWhatItMisses) {
+  // Half-width 1e-4 at 1e6: the old fixed 1e-8 relative resolution (1e-2 here) contained all of
+  // [c - 1e-2, c + 1e-2]. The resolution at 1e6 is ~7e-10.
+  const Ellipsoid set = Interval(1e6, 1e-4);
+  EXPECT_EQ(VerdictAt(set, 1e6 + 0.9e-4), Containment::kContained);
+  EXPECT_EQ(VerdictAt(set, 1e6 + 1.5e-4), Containment::kMissed);
+  EXPECT_EQ(VerdictAt(set, 1e6 - 1e-3), Containment::kMissed);
+  EXPECT_NEAR(CheckContainment(set, Vec::Constant(1, 1e6 + 2e-4)).distance, 4.0, 1e-5);
+  // The same set at the origin gives the same verdicts.
+  const Ellipsoid at_zero = Interval(0, 1e-4);
+  EXPECT_EQ(VerdictAt(at_zero, 0.9e-4), Containment::kContained);
+  EXPECT_EQ(VerdictAt(at_zero, 1.5e-4), Containment::kMissed);
+}
+
+TEST(CheckContainment, HugeCentreAndTruthNearZeroIsAMissNotDistanceZero) {
+  // A centre at 5e305 with a small set and the truth at 0.4: the old D^2 term overflowed and
+  // gave distance 0.
+  const Ellipsoid set = Interval(5e305, 0.1);
+  const ContainmentCheck check = CheckContainment(set, Vec::Constant(1, 0.4));
+  EXPECT_EQ(check.verdict, Containment::kMissed);
+  EXPECT_GT(check.distance, 1e300);
+  // x - c overflows for these: the check halves the problem first. The distance itself, ~2e308,
+  // is then beyond the largest double: +infinity, and a miss.
+  const Ellipsoid wide = Interval(-1e308, 1e154);
+  const ContainmentCheck far = CheckContainment(wide, Vec::Constant(1, 1e308));
+  EXPECT_EQ(far.verdict, Containment::kMissed);
+  EXPECT_GT(far.distance, 1e300);
+  EXPECT_EQ(VerdictAt(wide, -1e308), Containment::kContained);
+  // Its neighbouring double, 2e292 away, is far outside a set of half-width 1e154, which is far
+  // below the resolution there (~1e293).
+  EXPECT_EQ(VerdictAt(wide, std::nextafter(-1e308, 0.0)), Containment::kUnresolved);
+}
+
+TEST(CheckContainment, ScaleInvariantFromTinyToHuge) {
+  Rng rng = MakeRng(11, {});
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 1 + trial % 6;
+    const FactoredSet base = RandomSet(rng, n, ShapeKind::kFull, 1.0);
+    const Vec x = base.center + 1.3 * (BoundaryPoint(rng, base) - base.center);
+    const Vec inside = base.center + 0.7 * (BoundaryPoint(rng, base) - base.center);
+    const ContainmentCheck reference = CheckContainment(base.set(), x);
+    ASSERT_EQ(reference.verdict, Containment::kMissed);
+    // Up to where the shape (scale^2) is still a normal double.
+    for (double scale : {1e-140, 1e-70, 1e-20, 1e20, 1e70, 1e140}) {
+      const Ellipsoid scaled = Ellipsoid::Unchecked(scale * base.center, scale * scale *
+                                                                             base.shape());
+      const ContainmentCheck check = CheckContainment(scaled, scale * x);
+      EXPECT_EQ(check.verdict, Containment::kMissed) << "scale " << scale;
+      EXPECT_NEAR(check.distance, reference.distance, 1e-9 * reference.distance)
+          << "scale " << scale;
+      EXPECT_EQ(CheckContainment(scaled, scale * inside).verdict, Containment::kContained);
+    }
+  }
+}
+
+TEST(CheckContainment, ResolutionAdmitsRoundingButNotMisses) {
+  // Semi-axis 1 at 1e8: r = 2 gamma_3 1e8 ~ 6.7e-8. A point 1e-8 beyond the boundary is beyond
+  // the relative tolerance (5e-10 here) but within r: contained. 1e-6 beyond is a miss.
+  const Ellipsoid set = Interval(1e8, 1);
+  EXPECT_EQ(VerdictAt(set, 1e8 + 1 + 1e-8), Containment::kContained);
+  EXPECT_EQ(VerdictAt(set, 1e8 - 1 - 1e-8), Containment::kContained);
+  EXPECT_EQ(VerdictAt(set, 1e8 + 1 + 1e-6), Containment::kMissed);
+}
+
+TEST(CheckContainment, SetBelowTheResolutionIsUnresolved) {
+  // Half-width 1e-4 at 1e20, where one ulp is 16384: the neighbouring double is outside the set
+  // but within the resolution (~7e4), and the set is far below it.
+  const double c = 1e20;
+  const Ellipsoid set = Interval(c, 1e-4);
+  const double next = std::nextafter(c, kInf);
+  const ContainmentCheck check = CheckContainment(set, Vec::Constant(1, next));
+  EXPECT_EQ(check.verdict, Containment::kUnresolved);
+  EXPECT_GT(check.distance, 1e15);
+  // Exactly the centre: contained (computed exactly). Far away: a miss.
+  EXPECT_EQ(VerdictAt(set, c), Containment::kContained);
+  EXPECT_EQ(VerdictAt(set, 1.001 * c), Containment::kMissed);
+  // A set clearly larger than the resolution contains the neighbouring double.
+  EXPECT_EQ(VerdictAt(Interval(c, 1e8), next), Containment::kContained);
+}
+
+TEST(CheckContainment, NonFiniteInputsAreUnresolved) {
+  const Ellipsoid disk(Vec::Zero(2), Mat::Identity(2, 2));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(CheckContainment(disk, Vec2(nan, 0)).verdict, Containment::kUnresolved);
+  EXPECT_TRUE(std::isnan(CheckContainment(disk, Vec2(nan, 0)).distance));
+  EXPECT_EQ(CheckContainment(disk, Vec2(kInf, 0)).verdict, Containment::kUnresolved);
+  const Ellipsoid broken = Ellipsoid::Unchecked(Vec2(nan, 0), Mat::Identity(2, 2));
+  EXPECT_EQ(CheckContainment(broken, Vec2(0, 0)).verdict, Containment::kUnresolved);
+  EXPECT_THROW(CheckContainment(disk, Vec::Zero(3)), std::invalid_argument);
+}
+
+TEST(CheckContainment, PointSets) {
+  for (double scale : {0.0, 1e-300, 1e-6, 1.0, 1e6, 1e300}) {
+    const Vec c = Vec::Constant(3, 0.7 * scale);
+    const Ellipsoid point(c, Mat::Zero(3, 3));
+    EXPECT_EQ(CheckContainment(point, c).verdict, Containment::kContained) << scale;
+    EXPECT_EQ(CheckContainment(point, c).distance, 0.0);
+    Vec x = c;
+    x(1) += scale == 0 ? 1e-300 : 1e-6 * scale;
+    EXPECT_EQ(CheckContainment(point, x).verdict, Containment::kMissed) << scale;
+    EXPECT_EQ(CheckContainment(point, x).distance, kInf);
+    if (scale >= 1e-6) {
+      // One ulp off: within the resolution, but a point set is never resolvable.
+      Vec y = c;
+      y(0) = std::nextafter(c(0), kInf);
+      EXPECT_EQ(CheckContainment(point, y).verdict, Containment::kUnresolved) << scale;
+    }
+  }
+}
+
+TEST(CheckContainment, SegmentsAndFlatSets) {
+  Mat p = Mat::Zero(2, 2);
+  p(0, 0) = 4;  // the segment [-2, 2] x {0}
+  for (double offset : {0.0, 1e6}) {
+    const Ellipsoid segment(Vec2(offset, offset), p);
+    EXPECT_EQ(CheckContainment(segment, Vec2(offset + 1.5, offset)).verdict,
+              Containment::kContained);
+    EXPECT_NEAR(CheckContainment(segment, Vec2(offset + 1.5, offset)).distance, 0.5625, 1e-9);
+    EXPECT_EQ(CheckContainment(segment, Vec2(offset + 2.5, offset)).verdict, Containment::kMissed);
+    EXPECT_EQ(CheckContainment(segment, Vec2(offset, offset + 1e-3)).verdict,
+              Containment::kMissed);
+    EXPECT_EQ(CheckContainment(segment, Vec2(offset, offset + 1e-3)).distance, kInf);
+    // Within the rank tolerance of the flat direction (1e-6 sqrt(l_max) = 2e-6): finite. (At
+    // 1e6 the offset 1e-6 carries the rounding of 1e6 + 1e-6, ~1e-10.)
+    const ContainmentCheck near = CheckContainment(segment, Vec2(offset, offset + 1e-6));
+    EXPECT_EQ(near.verdict, Containment::kContained);
+    EXPECT_NEAR(near.distance, 0.25, 1e-4);
+  }
+}
+
+TEST(CheckContainment, ExactDistanceDecidesNearAThinEllipse) {
+  // Semi-axes 1 and 1e-3 at (2^26, 2^26), where r = 2 gamma_4 |c| ~ 8.4e-8 and one ulp is 1.5e-8.
+  // Points pushed out along the boundary normal by 0.4 r are within r of the set (the radial
+  // bound cannot show it near the minor axis's end: the exact distance does), by 2.5 r are not.
+  const double c0 = 67108864;
+  const Vec c = Vec2(c0, c0);
+  Mat p = Mat::Zero(2, 2);
+  p(0, 0) = 1;
+  p(1, 1) = 1e-6;
+  const Ellipsoid set(c, p);
+  const double r = PositionResolution(c, c);
+  for (int k = 0; k < 40; ++k) {
+    const double theta = 0.05 + 1.5 * k / 40.0;
+    const Vec on = Vec2(std::cos(theta), 1e-3 * std::sin(theta));
+    const Vec normal = Vec2(std::cos(theta), std::sin(theta) / 1e-3).normalized();
+    EXPECT_EQ(CheckContainment(set, c + on + 0.4 * r * normal).verdict, Containment::kContained)
+        << theta;
+    EXPECT_EQ(CheckContainment(set, c + on + 2.5 * r * normal).verdict, Containment::kMissed)
+        << theta;
+  }
+}
+
+TEST(CheckContainment, RandomPointsAgreeWithTheirConstruction) {
+  Rng rng = MakeRng(12, {});
+  for (int trial = 0; trial < 400; ++trial) {
+    const int n = 1 + trial % 10;
+    const double scale = RandomScale(rng);
+    const ShapeKind kind = trial % 2 ? ShapeKind::kFull : ShapeKind::kIllConditioned;
+    FactoredSet s = RandomSet(rng, n, kind, scale);
+    // Far from the origin in one trial out of three (the set stays resolvable there).
+    if (trial % 3 == 0) s.center *= 1e5;
+    const Ellipsoid e = s.set();
+    const Vec u = UniformOnSphere(rng, n);
+    for (double t : {0.0, 0.5, 0.999, 1.0, 1.001, 2.0, 1e10}) {
+      const Vec x = s.center + s.factor * (t * u);
+      const ContainmentCheck check = CheckContainment(e, x);
+      const Containment expected = t <= 1 ? Containment::kContained : Containment::kMissed;
+      EXPECT_EQ(check.verdict, expected) << "n=" << n << " t=" << t << " scale=" << scale;
+      if (t > 0) {
+        EXPECT_NEAR(check.distance, t * t, 1e-6 * t * t) << "n=" << n << " t=" << t;
+      }
+    }
+  }
+}
+
+TEST(CheckContainment, ContainsIsTheVerdict) {
+  const Ellipsoid set = Interval(1e20, 1e-4);
+  EXPECT_TRUE(set.Contains(Vec::Constant(1, 1e20)));
+  EXPECT_FALSE(set.Contains(Vec::Constant(1, std::nextafter(1e20, kInf))));  // unresolved
+  EXPECT_FALSE(set.Contains(Vec::Constant(1, 2e20)));
+}
+
+}  // namespace
+}  // namespace bb

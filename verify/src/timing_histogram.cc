@@ -1,0 +1,107 @@
+#include "bb/verify/timing_histogram.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace bb {
+namespace {
+
+using Buckets = std::vector<std::pair<int, std::int64_t>>;
+
+// The union of two sorted bucket lists, counts of equal buckets added.
+Buckets MergeSorted(const Buckets& a, const Buckets& b) {
+  Buckets out;
+  out.reserve(a.size() + b.size());
+  std::size_t i = 0, j = 0;
+  while (i < a.size() || j < b.size()) {
+    if (j == b.size() || (i < a.size() && a[i].first < b[j].first)) {
+      out.push_back(a[i++]);
+    } else if (i == a.size() || b[j].first < a[i].first) {
+      out.push_back(b[j++]);
+    } else {
+      out.emplace_back(a[i].first, a[i].second + b[j].second);
+      ++i;
+      ++j;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+int TimingHistogram::BucketOf(std::int64_t nanoseconds) {
+  if (nanoseconds < kExactBelow) return static_cast<int>(std::max<std::int64_t>(nanoseconds, 0));
+  const auto v = static_cast<std::uint64_t>(nanoseconds);
+  const int k = static_cast<int>(std::bit_width(v)) - 1;  // 2^k <= v < 2^(k+1), k >= 10
+  const auto m = static_cast<int>(v >> (k - 7)) - kSubBuckets;  // the top 7 bits after the 1
+  return kExactBelow + (k - 10) * kSubBuckets + m;
+}
+
+double TimingHistogram::Representative(int bucket) {
+  if (bucket < kExactBelow) return bucket;
+  const int k = 10 + (bucket - kExactBelow) / kSubBuckets;
+  const int m = kSubBuckets + (bucket - kExactBelow) % kSubBuckets;
+  // The bucket holds the integers [m 2^(k-7), (m + 1) 2^(k-7)); its midpoint is at most half a
+  // width, 2^(k-8) <= lower edge / 256, from any of them.
+  const double width = std::ldexp(1.0, k - 7);
+  return m * width + 0.5 * (width - 1);
+}
+
+void TimingHistogram::Add(std::int64_t nanoseconds) { AddAll({nanoseconds}); }
+
+void TimingHistogram::AddAll(std::vector<std::int64_t> nanoseconds) {
+  if (nanoseconds.empty()) return;
+  Buckets added;
+  added.reserve(nanoseconds.size());
+  for (std::int64_t& v : nanoseconds) v = BucketOf(v);
+  std::sort(nanoseconds.begin(), nanoseconds.end());
+  for (const std::int64_t b : nanoseconds) {
+    if (!added.empty() && added.back().first == b) {
+      ++added.back().second;
+    } else {
+      added.emplace_back(static_cast<int>(b), 1);
+    }
+  }
+  buckets_ = MergeSorted(buckets_, added);
+  count_ += static_cast<std::int64_t>(nanoseconds.size());
+}
+
+void TimingHistogram::Merge(const TimingHistogram& other) {
+  if (other.count_ == 0) return;
+  buckets_ = MergeSorted(buckets_, other.buckets_);
+  count_ += other.count_;
+}
+
+double TimingHistogram::Quantile(double q) const {
+  if (!(q >= 0.0 && q <= 1.0)) {
+    throw std::invalid_argument(fmt::format("TimingHistogram::Quantile: q must be in [0, 1], got {}", q));
+  }
+  if (count_ == 0) return std::numeric_limits<double>::quiet_NaN();
+  const double h = static_cast<double>(count_ - 1) * q;
+  const auto lo = static_cast<std::int64_t>(std::floor(h));
+  const std::int64_t hi = std::min(lo + 1, count_ - 1);
+  const double frac = h - static_cast<double>(lo);
+  // The representatives of the order statistics lo and hi (0-based).
+  double a = 0, b = 0;
+  std::int64_t seen = 0;
+  bool have_a = false;
+  for (const auto& [bucket, n] : buckets_) {
+    seen += n;
+    if (!have_a && lo < seen) {
+      a = Representative(bucket);
+      have_a = true;
+    }
+    if (hi < seen) {
+      b = Representative(bucket);
+      break;
+    }
+  }
+  return a + frac * (b - a);
+}
+
+}  // namespace bb
