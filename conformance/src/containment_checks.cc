@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "bb/conformance/estimator_conformance.h"
+#include "bb/core/containment.h"
 #include "bb/core/random.h"
 #include "bb/envs/noise.h"
 #include "bb/envs/scenario.h"
@@ -139,9 +140,10 @@ void CheckGuarantee(const Registry& registry, std::string_view estimator, const 
         audit.Check(*e, *status, Phase::kPredict, t, where);
         statuses.Add(*status);
         // The predicted set is the claim for x_{t+1}, before y_{t+1} is seen.
-        const double distance = e->belief().set.NormalizedDistance(traj.states.col(t + 1));
+        const ContainmentCheck check = CheckContainment(e->belief().set, traj.states.col(t + 1));
+        const double distance = check.distance;
         max_distance = std::max(max_distance, distance);
-        if (!(distance <= 1 + kContainmentTol)) {
+        if (check.verdict != Containment::kContained) {
           miss("predict", trial, t, distance);
           ++predict_misses;
         }

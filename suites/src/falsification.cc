@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -48,7 +49,9 @@ FalsificationObjective::Outcome FalsificationObjective::Evaluate(
   out.level = estimator->belief().level;
   out.value = -std::numeric_limits<double>::infinity();
   for (const StepRecord& r : records) {
-    const double d = std::isnan(r.distance) ? std::numeric_limits<double>::infinity() : r.distance;
+    double d = std::isnan(r.distance) ? std::numeric_limits<double>::infinity() : r.distance;
+    // A step the containment check admits (within its position resolution) is no counterexample.
+    if (r.contained) d = std::min(d, 1.0 + kContainmentTol);
     if (d > out.value) {
       out.value = d;
       out.step = r.t;

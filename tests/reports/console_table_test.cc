@@ -34,6 +34,20 @@ TEST(ConsoleTable, OneRowPerCellAlignedColumns) {
   EXPECT_NE(lines[2].find("conf 0.99"), std::string::npos);
   EXPECT_NE(lines[2].find("inf"), std::string::npos);
   EXPECT_NE(lines[2].find("4/30"), std::string::npos);
+  EXPECT_EQ(table.find("-nan"), std::string::npos) << table;
+  EXPECT_NE(lines[2].find("nan"), std::string::npos);
+
+  // Timings in a unit that fits; the flags say why a row without many misses is held NO.
+  const std::size_t time_med = lines[0].find("time med");
+  ASSERT_NE(time_med, std::string::npos);
+  EXPECT_NE(lines[1].find("1.50 us"), std::string::npos) << lines[1];
+  EXPECT_NE(lines[1].find("2.75 us"), std::string::npos) << lines[1];
+  EXPECT_NE(lines[2].find("12.3 ms"), std::string::npos) << lines[2];
+  EXPECT_NE(lines[2].find("2.50 s"), std::string::npos) << lines[2];
+  const std::size_t flags = lines[0].find("flags");
+  ASSERT_NE(flags, std::string::npos);
+  EXPECT_EQ(lines[2].substr(flags), "incons 2, unres 1, diverged 3");
+  EXPECT_EQ(lines[1].size(), flags - 2) << "zero counts are blank: " << lines[1];
 
   // A failed cell keeps its labels aligned and shows the message where the guarantee would be.
   const std::size_t guarantee = lines[0].find("guarantee");
@@ -44,6 +58,8 @@ TEST(ConsoleTable, OneRowPerCellAlignedColumns) {
 
 TEST(ConsoleTable, LegendExplainsHeld) {
   EXPECT_NE(FormatTableLegend().find("held"), std::string::npos);
+  EXPECT_NE(FormatTableLegend().find("unres"), std::string::npos);
+  EXPECT_NE(FormatTableLegend().find("diverged"), std::string::npos);
 }
 
 }  // namespace

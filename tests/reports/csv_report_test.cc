@@ -56,9 +56,10 @@ TEST(SummaryCsv, DocumentedHeader) {
   // The header is a file format users parse: spell it out so a change is deliberate.
   const std::string expected =
       "scenario,scenario_type,scenario_params,noise,noise_params,missing_probability,estimator,"
-      "estimator_type,estimator_params,guarantee,level,trials,steps,misses,containment_rate,"
-      "ci_low,ci_high,max_distance,mean_trace,max_trace,rmse,inconsistent_steps,degenerate_steps,"
-      "solver_failed_steps,ns_median,ns_p99,guarantee_held,error\n";
+      "estimator_type,estimator_params,guarantee,level,trials,total_steps,misses,"
+      "containment_rate,ci_low,ci_high,max_distance,mean_trace,max_trace,rmse,inconsistent_steps,"
+      "degenerate_steps,solver_failed_steps,diverged_steps,unresolved_steps,ns_median,ns_p99,"
+      "guarantee_held,error\n";
   const std::string csv = FormatSummaryCsv(testing::SampleReport());
   EXPECT_EQ(csv.substr(0, csv.find('\n') + 1), expected);
 }
@@ -75,7 +76,7 @@ TEST(SummaryCsv, OneRowPerCellWithExactValues) {
   EXPECT_EQ(sm[Column("scenario_params")], "dt=0.1");
   EXPECT_EQ(sm[Column("guarantee")], "guaranteed");
   EXPECT_EQ(sm[Column("guarantee_held")], "true");
-  EXPECT_EQ(sm[Column("steps")], "30");
+  EXPECT_EQ(sm[Column("total_steps")], "30");
   EXPECT_EQ(std::strtod(sm[Column("max_distance")].c_str(), nullptr), 0.1 + 0.2);
   EXPECT_EQ(std::strtod(sm[Column("mean_trace")].c_str(), nullptr), 1.0 / 3.0);
   EXPECT_EQ(std::strtod(sm[Column("ci_low")].c_str(), nullptr), 0.88430123456789012);
@@ -87,11 +88,14 @@ TEST(SummaryCsv, OneRowPerCellWithExactValues) {
   EXPECT_EQ(kf[Column("max_distance")], "inf");
   EXPECT_EQ(kf[Column("rmse")], "nan");
   EXPECT_EQ(kf[Column("guarantee_held")], "false");
+  EXPECT_EQ(kf[Column("unresolved_steps")], "1");
+  EXPECT_EQ(kf[Column("diverged_steps")], "3");
+  EXPECT_EQ(kf[Column("mean_trace")], "nan");
   EXPECT_EQ(kf[Column("estimator_params")], "confidence=0.99;joseph=true;iterations=3");
 
   const auto& failed = rows[3];
   EXPECT_EQ(failed[Column("error")], "trial 2: solver exploded, badly");
-  EXPECT_EQ(failed[Column("steps")], "");
+  EXPECT_EQ(failed[Column("total_steps")], "");
   EXPECT_EQ(failed[Column("guarantee_held")], "");
 }
 

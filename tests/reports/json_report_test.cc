@@ -40,7 +40,9 @@ TEST(ResultsJson, ParsesBackWithEveryField) {
   EXPECT_EQ(sm["estimator_params"]["criterion"], "trace");
   EXPECT_EQ(sm["guarantee"], "guaranteed");
   EXPECT_TRUE(sm["error"].is_null());
-  EXPECT_EQ(sm["steps"], 30);
+  EXPECT_EQ(sm["total_steps"], 30);
+  EXPECT_FALSE(sm.contains("steps"));  // the suite's "steps" is per trial: named apart
+  EXPECT_TRUE(sm["first_miss"].is_null());
   EXPECT_EQ(sm["max_distance"].get<double>(), 0.1 + 0.2);  // round-trip exact
   EXPECT_EQ(sm["mean_trace"].get<double>(), 1.0 / 3.0);
   EXPECT_EQ(sm["ci_low"].get<double>(), 0.88430123456789012);
@@ -48,7 +50,8 @@ TEST(ResultsJson, ParsesBackWithEveryField) {
   EXPECT_EQ(sm["guarantee_held"], true);
   for (const char* key :
        {"trials", "misses", "containment_rate", "ci_high", "max_trace", "rmse",
-        "inconsistent_steps", "degenerate_steps", "solver_failed_steps", "ns_median", "level"}) {
+        "inconsistent_steps", "degenerate_steps", "solver_failed_steps", "diverged_steps",
+        "unresolved_steps", "ns_median", "level"}) {
     EXPECT_TRUE(sm.contains(key)) << key;
   }
 
@@ -58,13 +61,21 @@ TEST(ResultsJson, ParsesBackWithEveryField) {
   EXPECT_EQ(kf["max_distance"], "inf");
   EXPECT_EQ(kf["rmse"], "nan");
   EXPECT_EQ(kf["guarantee_held"], false);
+  EXPECT_EQ(kf["unresolved_steps"], 1);
+  EXPECT_EQ(kf["diverged_steps"], 3);
+  EXPECT_EQ(kf["mean_trace"], "nan");
+  EXPECT_EQ(kf["first_miss"]["trial"], 4);
+  EXPECT_EQ(kf["first_miss"]["t"], 17);
+  EXPECT_EQ(kf["first_miss"]["distance"].get<double>(), 3.25);
+  EXPECT_EQ(kf["first_miss"]["reason"], "miss");
   EXPECT_TRUE(kf["estimator_params"]["confidence"].is_number_float());
   EXPECT_TRUE(kf["estimator_params"]["joseph"].is_boolean());
   EXPECT_EQ(kf["estimator_params"]["iterations"], 3);
 
   const json& failed = doc["cells"][2];
   EXPECT_EQ(failed["error"], "trial 2: solver exploded, badly");
-  EXPECT_TRUE(failed["steps"].is_null());
+  EXPECT_TRUE(failed["total_steps"].is_null());
+  EXPECT_TRUE(failed["first_miss"].is_null());
   EXPECT_TRUE(failed["containment_rate"].is_null());
 }
 

@@ -50,7 +50,13 @@ Report SampleReport() {
   kf.summary.max_distance = std::numeric_limits<double>::infinity();
   kf.summary.rmse = std::numeric_limits<double>::quiet_NaN();
   kf.summary.inconsistent_steps = 2;
+  kf.summary.unresolved_steps = 1;
+  kf.summary.diverged_steps = 3;
+  kf.summary.mean_trace = -std::numeric_limits<double>::quiet_NaN();  // fmt would print "-nan"
+  kf.summary.ns_median = 12345678;
+  kf.summary.ns_p99 = 2.5e9;
   kf.summary.guarantee_held = false;
+  kf.summary.first_miss = MissLocation{4, 17, 3.25, "miss"};
   kf.estimator_type = "kf";
   kf.estimator_params = {{"confidence", "0.99", ParamType::kDouble},
                          {"joseph", "true", ParamType::kBool},

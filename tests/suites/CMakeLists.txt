@@ -1,7 +1,7 @@
 # The schema and the thread pool need no estimator or scenario; they link on their own.
 bb_add_test(suites_schema_test SOURCES suite_file_test.cc parallel_for_test.cc DEPS bb::suites)
 # The trial loop, validation against the registries, and the runner.
-bb_add_test(suites_test SOURCES trial_test.cc validate_test.cc runner_test.cc DEPS bb::suites)
+bb_add_test(suites_test SOURCES trial_test.cc validate_test.cc runner_test.cc verdict_test.cc DEPS bb::suites)
 target_compile_definitions(suites_test PRIVATE BB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Falsification: the decision space, then the search against sound and deliberately unsound
 # filters (registered only in the tests' own registry), and the runner's guarantee verdicts.

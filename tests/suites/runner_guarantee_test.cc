@@ -35,7 +35,10 @@ estimators:
 
 // What CellAccumulator::Finish promises, recomputed from the cell's own counts.
 bool ExpectedHeld(const CellSummary& s) {
-  return s.guarantee == Guarantee::kGuaranteed ? s.misses == 0 : s.level <= s.ci_high;
+  return s.guarantee == Guarantee::kGuaranteed
+             ? s.misses == 0 && s.inconsistent_steps == 0 && s.unresolved_steps == 0 &&
+                   s.diverged_steps == 0
+             : s.level <= s.ci_high;
 }
 
 TEST(RunnerGuarantee, EveryBuiltinCellCarriesItsDeclaredGuaranteeAndVerdict) {

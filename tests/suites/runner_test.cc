@@ -65,7 +65,16 @@ void ExpectSameSummary(const CellSummary& a, const CellSummary& b) {
   EXPECT_EQ(a.inconsistent_steps, b.inconsistent_steps) << cell;
   EXPECT_EQ(a.degenerate_steps, b.degenerate_steps) << cell;
   EXPECT_EQ(a.solver_failed_steps, b.solver_failed_steps) << cell;
+  EXPECT_EQ(a.diverged_steps, b.diverged_steps) << cell;
+  EXPECT_EQ(a.unresolved_steps, b.unresolved_steps) << cell;
   EXPECT_EQ(a.guarantee_held, b.guarantee_held) << cell;
+  EXPECT_EQ(a.first_miss.has_value(), b.first_miss.has_value()) << cell;
+  if (a.first_miss && b.first_miss) {
+    EXPECT_EQ(a.first_miss->trial, b.first_miss->trial) << cell;
+    EXPECT_EQ(a.first_miss->t, b.first_miss->t) << cell;
+    ExpectSame(a.first_miss->distance, b.first_miss->distance, "first_miss.distance", cell);
+    EXPECT_EQ(a.first_miss->reason, b.first_miss->reason) << cell;
+  }
 }
 
 Suite LoadSuite(const std::string& text, const Registry& registry = BuiltinRegistry()) {
