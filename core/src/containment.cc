@@ -160,9 +160,11 @@ bool WithinDistance(const Vec& z, const Vec& w, double r) {
   return distance_sq(0.5 * (lo + hi)) <= r_sq;
 }
 
-// A point within r of the widened set but outside it: contained when the set is resolvable (its
-// largest semi-axis clearly above r), unresolved otherwise.
-Containment WithinResolution(const ScaledProblem& p, const EigenForm* form) {
+// A point inside the widened set or within r of it: contained when the set is resolvable (its
+// largest semi-axis clearly above r), unresolved otherwise. Below the resolution the computed
+// offset is mostly the rounding of where the set and the truth are, so even a point that came out
+// inside proves nothing (a Kalman filter whose 1e-4 set sits at 1e20 has c = y = x exactly).
+Containment Resolvability(const ScaledProblem& p, const EigenForm* form) {
   const double widen = 1 + kContainmentTol;
   const double threshold = kResolvableRatio * p.resolution;
   // max diag P <= l_max: a cheap lower bound first.
@@ -232,8 +234,8 @@ double PositionResolution(const VecRef& center, const VecRef& x) {
 
 ContainmentCheck CheckContainment(const Ellipsoid& set, const VecRef& x) {
   if (x.size() != set.dim()) {
-    throw std::invalid_argument(fmt::format(
-        "CheckContainment: the point has {} entries, the set {}", x.size(), set.dim()));
+    throw std::invalid_argument(
+        fmt::format("CheckContainment: the point has {} entries, the set {}", x.size(), set.dim()));
   }
   ContainmentCheck out;
   if (set.dim() == 0) return out;
@@ -253,18 +255,19 @@ ContainmentCheck CheckContainment(const Ellipsoid& set, const VecRef& x) {
     const Vec w = llt.matrixL().solve(p.offset);
     distance = w.squaredNorm();
     out.distance = distance;
-    if (distance <= widen) return out;
+    if (distance <= widen) return {Resolvability(p, nullptr), distance};
     // Sound bounds on the Euclidean distance D from x to E' = E(c, widen P) (scaled units).
     const double norm = p.offset.norm();
     if (std::isfinite(distance)) {
       // The radial point c + (x - c) / sqrt(distance / widen) lies on E': D <= |x - c| (1 -
       // 1 / sqrt(distance / widen)).
       const double upper = norm * (1 - std::sqrt(widen / distance));
-      if (upper <= p.resolution) return {WithinResolution(p, nullptr), distance};
+      if (upper <= p.resolution) return {Resolvability(p, nullptr), distance};
       // The hyperplane with normal g = P^-1 (x - c) separates x from E': D >= (g^T (x - c) -
       // h_E'(g)) / |g| = sqrt(d) (sqrt(d) - sqrt(widen)) / |g|.
       const Vec g = llt.matrixL().transpose().solve(w);
-      const double lower = std::sqrt(distance) * (std::sqrt(distance) - std::sqrt(widen)) / g.norm();
+      const double lower =
+          std::sqrt(distance) * (std::sqrt(distance) - std::sqrt(widen)) / g.norm();
       if (lower > p.resolution) return {Containment::kMissed, distance};
     }
     // E' lies in the ball of radius sqrt(widen l_max) <= sqrt(widen tr P) around c.
@@ -277,12 +280,12 @@ ContainmentCheck CheckContainment(const Ellipsoid& set, const VecRef& x) {
   if (!cholesky) {
     distance = EigenDistance(*form);
     out.distance = distance;
-    if (distance <= widen) return out;
+    if (distance <= widen) return {Resolvability(p, &*form), distance};
   }
   if (std::isnan(distance)) return {Containment::kUnresolved, distance};
   const Vec widened = widen * form->lambda;
   if (!WithinDistance(form->z, widened, p.resolution)) return {Containment::kMissed, distance};
-  return {WithinResolution(p, &*form), distance};
+  return {Resolvability(p, &*form), distance};
 }
 
 }  // namespace bb

@@ -34,10 +34,11 @@ std::string Short(double value) {
 // "flags": the counts of the steps that explain a verdict, zero counts left out.
 std::string Flags(const CellSummary& s) {
   std::vector<std::string> parts;
-  const std::pair<const char*, std::int64_t> counts[] = {
-      {"incons", s.inconsistent_steps}, {"unres", s.unresolved_steps},
-      {"diverged", s.diverged_steps},   {"degen", s.degenerate_steps},
-      {"failed", s.solver_failed_steps}};
+  const std::pair<const char*, std::int64_t> counts[] = {{"incons", s.inconsistent_steps},
+                                                         {"unres", s.unresolved_steps},
+                                                         {"diverged", s.diverged_steps},
+                                                         {"degen", s.degenerate_steps},
+                                                         {"failed", s.solver_failed_steps}};
   for (const auto& [name, count] : counts) {
     if (count > 0) parts.push_back(fmt::format("{} {}", name, count));
   }

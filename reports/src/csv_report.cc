@@ -76,8 +76,8 @@ std::string FormatSummaryCsv(const Report& report) {
             FormatNumber(s.ci_low), FormatNumber(s.ci_high), FormatNumber(s.max_distance),
             FormatNumber(s.mean_trace), FormatNumber(s.max_trace), FormatNumber(s.rmse),
             Int(s.inconsistent_steps), Int(s.degenerate_steps), Int(s.solver_failed_steps),
-            Int(s.diverged_steps), Int(s.unresolved_steps), FormatNumber(s.ns_median), FormatNumber(s.ns_p99),
-            std::string(s.guarantee_held ? "true" : "false")}) {
+            Int(s.diverged_steps), Int(s.unresolved_steps), FormatNumber(s.ns_median),
+            FormatNumber(s.ns_p99), std::string(s.guarantee_held ? "true" : "false")}) {
         row.push_back(std::move(field));
       }
     } else {

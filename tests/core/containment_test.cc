@@ -84,9 +84,9 @@ TEST(CheckContainment, HugeCentreAndTruthNearZeroIsAMissNotDistanceZero) {
   const ContainmentCheck far = CheckContainment(wide, Vec::Constant(1, 1e308));
   EXPECT_EQ(far.verdict, Containment::kMissed);
   EXPECT_GT(far.distance, 1e300);
-  EXPECT_EQ(VerdictAt(wide, -1e308), Containment::kContained);
-  // Its neighbouring double, 2e292 away, is far outside a set of half-width 1e154, which is far
-  // below the resolution there (~1e293).
+  // A half-width of 1e154 is far below the resolution at 1e308 (~1e293): even the centre itself,
+  // and its neighbouring double 2e292 away, are unresolved.
+  EXPECT_EQ(VerdictAt(wide, -1e308), Containment::kUnresolved);
   EXPECT_EQ(VerdictAt(wide, std::nextafter(-1e308, 0.0)), Containment::kUnresolved);
 }
 
@@ -101,8 +101,8 @@ TEST(CheckContainment, ScaleInvariantFromTinyToHuge) {
     ASSERT_EQ(reference.verdict, Containment::kMissed);
     // Up to where the shape (scale^2) is still a normal double.
     for (double scale : {1e-140, 1e-70, 1e-20, 1e20, 1e70, 1e140}) {
-      const Ellipsoid scaled = Ellipsoid::Unchecked(scale * base.center, scale * scale *
-                                                                             base.shape());
+      const Ellipsoid scaled =
+          Ellipsoid::Unchecked(scale * base.center, scale * scale * base.shape());
       const ContainmentCheck check = CheckContainment(scaled, scale * x);
       EXPECT_EQ(check.verdict, Containment::kMissed) << "scale " << scale;
       EXPECT_NEAR(check.distance, reference.distance, 1e-9 * reference.distance)
@@ -130,8 +130,10 @@ TEST(CheckContainment, SetBelowTheResolutionIsUnresolved) {
   const ContainmentCheck check = CheckContainment(set, Vec::Constant(1, next));
   EXPECT_EQ(check.verdict, Containment::kUnresolved);
   EXPECT_GT(check.distance, 1e15);
-  // Exactly the centre: contained (computed exactly). Far away: a miss.
-  EXPECT_EQ(VerdictAt(set, c), Containment::kContained);
+  // Even exactly the centre: a Kalman filter's 1e-4 set at 1e20 has c = y = x exactly, because
+  // the noise is below one ulp there, and proves nothing. Far away: a miss.
+  EXPECT_EQ(VerdictAt(set, c), Containment::kUnresolved);
+  EXPECT_EQ(VerdictAt(set, c + 0.5e-4), Containment::kUnresolved);
   EXPECT_EQ(VerdictAt(set, 1.001 * c), Containment::kMissed);
   // A set clearly larger than the resolution contains the neighbouring double.
   EXPECT_EQ(VerdictAt(Interval(c, 1e8), next), Containment::kContained);
@@ -176,8 +178,7 @@ TEST(CheckContainment, SegmentsAndFlatSets) {
               Containment::kContained);
     EXPECT_NEAR(CheckContainment(segment, Vec2(offset + 1.5, offset)).distance, 0.5625, 1e-9);
     EXPECT_EQ(CheckContainment(segment, Vec2(offset + 2.5, offset)).verdict, Containment::kMissed);
-    EXPECT_EQ(CheckContainment(segment, Vec2(offset, offset + 1e-3)).verdict,
-              Containment::kMissed);
+    EXPECT_EQ(CheckContainment(segment, Vec2(offset, offset + 1e-3)).verdict, Containment::kMissed);
     EXPECT_EQ(CheckContainment(segment, Vec2(offset, offset + 1e-3)).distance, kInf);
     // Within the rank tolerance of the flat direction (1e-6 sqrt(l_max) = 2e-6): finite. (At
     // 1e6 the offset 1e-6 carries the rounding of 1e6 + 1e-6, ~1e-10.)
@@ -234,8 +235,8 @@ TEST(CheckContainment, RandomPointsAgreeWithTheirConstruction) {
 
 TEST(CheckContainment, ContainsIsTheVerdict) {
   const Ellipsoid set = Interval(1e20, 1e-4);
-  EXPECT_TRUE(set.Contains(Vec::Constant(1, 1e20)));
-  EXPECT_FALSE(set.Contains(Vec::Constant(1, std::nextafter(1e20, kInf))));  // unresolved
+  EXPECT_FALSE(set.Contains(Vec::Constant(1, 1e20)));  // unresolved
+  EXPECT_TRUE(Interval(1e20, 1e8).Contains(Vec::Constant(1, 1e20)));
   EXPECT_FALSE(set.Contains(Vec::Constant(1, 2e20)));
 }
 

@@ -48,10 +48,9 @@ TEST(ResultsJson, ParsesBackWithEveryField) {
   EXPECT_EQ(sm["ci_low"].get<double>(), 0.88430123456789012);
   EXPECT_EQ(sm["ns_p99"].get<double>(), 2750.5);
   EXPECT_EQ(sm["guarantee_held"], true);
-  for (const char* key :
-       {"trials", "misses", "containment_rate", "ci_high", "max_trace", "rmse",
-        "inconsistent_steps", "degenerate_steps", "solver_failed_steps", "diverged_steps",
-        "unresolved_steps", "ns_median", "level"}) {
+  for (const char* key : {"trials", "misses", "containment_rate", "ci_high", "max_trace", "rmse",
+                          "inconsistent_steps", "degenerate_steps", "solver_failed_steps",
+                          "diverged_steps", "unresolved_steps", "ns_median", "level"}) {
     EXPECT_TRUE(sm.contains(key)) << key;
   }
 

@@ -88,8 +88,8 @@ TEST(MakeRecord, TakesTheThreeWayVerdict) {
   // below it.
   Belief b;
   b.set = Ellipsoid(Vec::Constant(1, 1e20), Mat::Constant(1, 1, 1e-8));
-  const StepRecord unresolved = MakeRecord(
-      b, Vec::Constant(1, std::nextafter(1e20, 1e21)), StepStatus::kOk, 0, 0);
+  const StepRecord unresolved =
+      MakeRecord(b, Vec::Constant(1, std::nextafter(1e20, 1e21)), StepStatus::kOk, 0, 0);
   EXPECT_FALSE(unresolved.contained);
   EXPECT_TRUE(unresolved.unresolved);
   const StepRecord miss = MakeRecord(b, Vec::Constant(1, 2e20), StepStatus::kOk, 0, 0);

@@ -198,8 +198,7 @@ TEST(Summarize, GuaranteedCellFailsOnEveryBrokenPromiseAndSaysWhereFirst) {
     EXPECT_EQ(s.diverged_steps, std::string(c.reason) == "diverged" ? 1 : 0);
     EXPECT_EQ(s.inconsistent_steps, std::string(c.reason) == "inconsistent" ? 1 : 0);
     // Inconsistent data leaves the set in place: only the others are not contained.
-    EXPECT_DOUBLE_EQ(s.containment_rate,
-                     std::string(c.reason) == "inconsistent" ? 1.0 : 2.0 / 3.0);
+    EXPECT_DOUBLE_EQ(s.containment_rate, std::string(c.reason) == "inconsistent" ? 1.0 : 2.0 / 3.0);
   }
 }
 
@@ -218,7 +217,7 @@ TEST(Summarize, ConfidenceSetsCountUnresolvedAndDivergedAsMisses) {
   for (bool diverged : {false, true}) {
     std::vector<StepRecord> records;
     for (int t = 0; t < 100; ++t) {
-      records.push_back(t < 95 ? Record(t, 0.5, 1, 0, 1, StepStatus::kInconsistent)
+      records.push_back(t < 95     ? Record(t, 0.5, 1, 0, 1, StepStatus::kInconsistent)
                         : diverged ? Diverged(t)
                                    : Unresolved(t));
     }

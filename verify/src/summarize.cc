@@ -130,9 +130,9 @@ CellSummary CellAccumulator::Finish(const CellLabels& labels) const {
   s.ns_median = nanoseconds_.Quantile(0.5);
   s.ns_p99 = nanoseconds_.Quantile(0.99);
   const bool guaranteed = labels.guarantee == Guarantee::kGuaranteed;
-  s.guarantee_held = guaranteed ? misses_ == 0 && inconsistent_ == 0 && unresolved_ == 0 &&
-                                      diverged_ == 0
-                                : labels.level <= s.ci_high;
+  s.guarantee_held = guaranteed
+                         ? misses_ == 0 && inconsistent_ == 0 && unresolved_ == 0 && diverged_ == 0
+                         : labels.level <= s.ci_high;
   if (first_.miss) {
     s.first_miss = first_.miss;
   } else if (guaranteed) {

@@ -37,7 +37,7 @@ Buckets MergeSorted(const Buckets& a, const Buckets& b) {
 int TimingHistogram::BucketOf(std::int64_t nanoseconds) {
   if (nanoseconds < kExactBelow) return static_cast<int>(std::max<std::int64_t>(nanoseconds, 0));
   const auto v = static_cast<std::uint64_t>(nanoseconds);
-  const int k = static_cast<int>(std::bit_width(v)) - 1;  // 2^k <= v < 2^(k+1), k >= 10
+  const int k = static_cast<int>(std::bit_width(v)) - 1;        // 2^k <= v < 2^(k+1), k >= 10
   const auto m = static_cast<int>(v >> (k - 7)) - kSubBuckets;  // the top 7 bits after the 1
   return kExactBelow + (k - 10) * kSubBuckets + m;
 }
@@ -79,7 +79,8 @@ void TimingHistogram::Merge(const TimingHistogram& other) {
 
 double TimingHistogram::Quantile(double q) const {
   if (!(q >= 0.0 && q <= 1.0)) {
-    throw std::invalid_argument(fmt::format("TimingHistogram::Quantile: q must be in [0, 1], got {}", q));
+    throw std::invalid_argument(
+        fmt::format("TimingHistogram::Quantile: q must be in [0, 1], got {}", q));
   }
   if (count_ == 0) return std::numeric_limits<double>::quiet_NaN();
   const double h = static_cast<double>(count_ - 1) * q;

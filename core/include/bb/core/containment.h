@@ -1,15 +1,17 @@
 // The containment verdict: does a belief set E(c, P), computed in floating point, contain the true
 // state x? (docs/containment.md derives the tolerances.)
 //
-// x is contained iff it lies in E(c, (1 + kContainmentTol) P) (+) B(r): the relative
-// kContainmentTol covers the round-off of the set computation relative to the set's own size, and
-// r = PositionResolution(c, x) is the absolute floating-point error of forming x and c themselves.
-// A miss is a point farther than r from the widened set. Neither tolerance grows with the distance
-// from the origin beyond the rounding that the magnitudes there really carry, so a small set far
-// from the origin is judged as finely as its arithmetic allows. When the set is not clearly larger
-// than r (its largest semi-axis at most kResolvableRatio r), a point that the resolution alone
-// would admit cannot be told from a miss: the verdict is then kUnresolved, as it is when the
-// distance cannot be computed (a non-finite point, centre or shape).
+// x is contained iff it lies in E(c, (1 + kContainmentTol) P) (+) B(r) and the set is resolvable
+// there: the relative kContainmentTol covers the round-off of the set computation relative to the
+// set's own size, and r = PositionResolution(c, x) is the absolute floating-point error of forming
+// x and c themselves. A miss is a point farther than r from the widened set. Neither tolerance
+// grows with the distance from the origin beyond the rounding that the magnitudes there really
+// carry, so a small set far from the origin is judged as finely as its arithmetic allows. A set is
+// resolvable when its largest semi-axis exceeds kResolvableRatio r; a set that is not cannot be
+// told from the rounding of where it and the truth are, so a point that is not a miss is then
+// kUnresolved, as it is when the distance cannot be computed (a non-finite point, centre or
+// shape). The one exception is exact: x == c with P == 0 (a point set at its own point) is
+// contained.
 #pragma once
 
 #include <string_view>
@@ -23,17 +25,17 @@ namespace bb {
 inline constexpr double kUnitRoundoff = 0x1p-53;
 
 // A set is resolvable at its location when its largest semi-axis exceeds kResolvableRatio times
-// the position resolution r: r is then at most 1 % of the set's extent, so a truth admitted by
-// the resolution alone lies within 1 % of the set's size of it, which is rounding of where the set
-// and the truth are rather than a property of the estimator. Below that, such a point is
-// kUnresolved.
+// the position resolution r: r is then at most 1 % of the set's extent, so the rounding of where
+// the set and the truth are moves the truth by at most 1 % of the set's size, and a truth admitted
+// by the resolution lies within 1 % of the set's size of it. Below that, the verdict would be the
+// rounding's, not the estimator's: kUnresolved unless the point is a miss by more than r.
 inline constexpr double kResolvableRatio = 100;
 
 enum class Containment {
-  kContained,   // x in E(c, (1 + kContainmentTol) P) (+) B(r)
+  kContained,   // x in E(c, (1 + kContainmentTol) P) (+) B(r), the set resolvable
   kMissed,      // farther than r from E(c, (1 + kContainmentTol) P)
-  kUnresolved,  // within r of the widened set but outside it while the set is not resolvable,
-                // or the distance cannot be computed
+  kUnresolved,  // not a miss, but the set is not resolvable at its location; or the distance
+                // cannot be computed
 };
 
 // "contained", "missed", "unresolved".
@@ -55,12 +57,14 @@ double PositionResolution(const VecRef& center, const VecRef& x);
 // The verdict and the distance for the point x (x.size() == set.dim(), else
 // std::invalid_argument). Works on the offset and shape divided by a common scale, so it neither
 // overflows nor underflows for finite inputs. Fast path: one Cholesky factorisation of the scaled
-// shape decides every point with distance <= 1 + kContainmentTol; for the others sound bounds on
+// shape, and its diagonal for resolvability, decide every point with distance <= 1 +
+// kContainmentTol; for the others sound bounds on
 // the Euclidean distance to the widened set (the radial point c + (x - c) / sqrt(d'), and a
 // supporting hyperplane) settle most cases, and the exact distance (eigendecomposition and the
 // monotone secular equation, bracketed by bisection) the rest. Degenerate shapes use the rank
 // tolerance of Ellipsoid::NormalizedDistance: flat directions count with the semi-axis
-// sqrt(kRankTol l_max), so a point set contains only points within r of it.
+// sqrt(kRankTol l_max); a point set contains its own point, misses what is farther than r and
+// leaves the rest unresolved.
 ContainmentCheck CheckContainment(const Ellipsoid& set, const VecRef& x);
 
 }  // namespace bb

@@ -21,9 +21,9 @@ struct StepRecord {
   double distance = 0;    // normalised distance of the truth (NaN without truth or when undefined)
   bool contained = true;  // the verdict is kContained (containment.h); true without truth; false
                           // for a diverged belief
-  bool unresolved = false;  // the verdict is kUnresolved (contained is then false)
-  double squared_error = 0;             // |center - x|^2 (NaN without truth)
-  std::int64_t nanoseconds = 0;         // wall time of predict + update for this step
+  bool unresolved = false;       // the verdict is kUnresolved (contained is then false)
+  double squared_error = 0;      // |center - x|^2 (NaN without truth)
+  std::int64_t nanoseconds = 0;  // wall time of predict + update for this step
 };
 
 // Where a cell first failed: the first step (lowest trial, then lowest t) that broke its promise.
