@@ -14,6 +14,7 @@
 #include "bb/reports/csv.h"
 #include "bb/reports/number_format.h"
 #include "bb/suites/trial.h"
+#include "bb/verify/noise_check.h"
 #include "commands.h"
 #include "exit_codes.h"
 #include "param_option.h"
@@ -185,6 +186,27 @@ int EstimateCommand(const std::vector<std::string>& args) {
         "bounds; see the estimator's docs for how it recovers): {}{}\n",
         data_path, inconsistent.size(), inconsistent.size() == 1 ? "" : "s",
         fmt::join(listed, ", "), more);
+  }
+  if (truth) {
+    const std::vector<NoiseViolation> violations = CheckNoiseAgainstBounds(model, data);
+    if (!violations.empty()) {
+      std::vector<std::string> listed;
+      for (std::size_t i = 0; i < violations.size() && i < kMaxListed; ++i) {
+        const NoiseViolation& v = violations[i];
+        listed.push_back(fmt::format("{} at t = {} (data row {}, gauge {:.6g})", ToString(v.term),
+                                     FormatNumber(data.times[static_cast<std::size_t>(v.t)]),
+                                     v.t + 1, v.gauge));
+      }
+      std::string more;
+      if (violations.size() > kMaxListed) {
+        more = fmt::format(" and {} more", violations.size() - kMaxListed);
+      }
+      std::cerr << fmt::format(
+          "beliefbench: warning: {}: the ground truth violates the declared bounds {} time{} "
+          "(no estimator is promised to contain it after that): {}{}\n",
+          data_path, violations.size(), violations.size() == 1 ? "" : "s",
+          fmt::join(listed, ", "), more);
+    }
   }
   return kExitOk;
 }

@@ -1,5 +1,5 @@
 // beliefbench falsify --scenario S [--scenario-param k=v ...] --estimator NAME [--param k=v ...]
-//                     [--horizon T] [--budget N] [--seed K] [--out counterexample.csv]
+//                     [--horizon T] [--budget N] [--starts N] [--seed K] [--out F.csv]
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -24,7 +24,7 @@ namespace {
 constexpr const char* kHelp =
     R"(usage: beliefbench falsify --scenario S [--scenario-param name=value ...] --estimator NAME
                            [--param name=value ...] [--horizon T] [--budget N]
-                           [--seed K] [--out counterexample.csv]
+                           [--starts N] [--seed K] [--out counterexample.csv]
 
 Searches the admissible trajectories of a scenario (every noise sequence inside its bounds, every
 initial state inside the initial set) for the one that puts the true state farthest outside the
@@ -39,6 +39,9 @@ options:
   --param name=value            an estimator parameter (repeatable), as in `estimate`
   --horizon T                   steps of each candidate trajectory, 1 to 100000 (default 20)
   --budget N                    trajectories to evaluate, 1 to 100000000 (default 20000)
+  --starts N                    trajectories of the `boundary` and `vertex` generators (in turn)
+                                to start from, 0 to the budget (default 100, at most a tenth of
+                                the budget); they count against the budget
   --seed K                      seed of the search, 0 to 2147483647 (default 0)
   --out F.csv                   write the worst trajectory found as a data file with the true
                                 state (docs/file-formats.md); `beliefbench estimate --scenario S
@@ -73,6 +76,7 @@ int FalsifyCommand(const std::vector<std::string>& args) {
                                        {"param", /*repeatable=*/true},
                                        {"horizon"},
                                        {"budget"},
+                                       {"starts"},
                                        {"seed"},
                                        {"out"}},
                                       "falsify");
@@ -93,6 +97,10 @@ int FalsifyCommand(const std::vector<std::string>& args) {
   }
   if (parsed.has("budget")) {
     options.budget = ParseIntOption("budget", parsed.Required("budget"), 1, kMaxFalsifyBudget);
+  }
+  if (parsed.has("starts")) {
+    options.generator_starts =
+        ParseIntOption("starts", parsed.Required("starts"), 0, options.budget);
   }
   if (parsed.has("seed")) {
     options.seed =
@@ -127,6 +135,11 @@ int FalsifyCommand(const std::vector<std::string>& args) {
       "largest normalised distance {:.12g} at step {} after {} evaluations in {:.3g} s "
       "(boundary and vertex generators alone: {})\n",
       r.value, r.step, r.evaluations, r.seconds, generators);
+  if (r.nan_evaluations > 0) {
+    std::cout << fmt::format(
+        "{} of the {} trajectories overflowed (not finite): no information there\n",
+        r.nan_evaluations, r.evaluations);
+  }
   if (r.guarantee == Guarantee::kGuaranteed) {
     if (r.guarantee_broken) {
       std::cout << fmt::format(

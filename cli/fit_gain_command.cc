@@ -147,6 +147,18 @@ int FitGainCommand(const std::vector<std::string>& args) {
   for (int trial = 0; trial < trials; ++trial) {
     Rng rng = MakeRng(options.seed, {stream, static_cast<std::uint64_t>(trial)});
     training.push_back(Simulate(*scenario, *noise, {.steps = steps}, rng));
+    // A scenario that diverges (in-range parameters can make it explode) gives no data to learn
+    // from: say where, rather than failing inside the estimator.
+    const Trajectory& simulated = training.back();
+    for (int t = 0; t < steps; ++t) {
+      if (!simulated.states.col(t).allFinite() || !simulated.observations.col(t).allFinite()) {
+        throw InputError("--scenario " + scenario_name,
+                         fmt::format("trial {} overflowed at step {} (the state is not finite): "
+                                     "the scenario diverges with these parameters; use fewer "
+                                     "--steps or other --scenario-param values",
+                                     trial, t));
+      }
+    }
   }
   const GainFitResult fit = FitGain(scenario->model(), training, options);
 

@@ -14,6 +14,7 @@ bb_add_library(estimators
     src/set_membership/sbm_estimator.cc
     src/set_membership/sbm_fit.cc
     src/set_membership/sbm_gain_file.cc
+    src/set_membership/observation_consistency.cc
     src/set_membership/sbm_update.cc
     src/set_membership/joint_ellipsoid_sdp.cc
     src/set_membership/sdp_problem.cc

@@ -6,6 +6,7 @@ bb_add_library(verify
   SOURCES
     src/clopper_pearson.cc
     src/falsify.cc
+    src/noise_check.cc
     src/quantile.cc
     src/step_record.cc
     src/summarize.cc

@@ -3,10 +3,13 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 
 #include "bb/core/ellipsoid.h"
+#include "bb/core/error.h"
 #include "bb/core/random.h"
 #include "bb/envs/noise.h"
 #include "bb/envs/simulate.h"
@@ -18,6 +21,9 @@ namespace {
 
 // The worst-case generators whose trajectories seed the search.
 constexpr const char* kStartGenerators[] = {"boundary", "vertex"};
+// kAutoStarts: at most one evaluation in this many goes to the generator starts, so a small
+// budget (a slow estimator) is still mostly search.
+constexpr int kAutoStartsBudgetShare = 10;
 
 }  // namespace
 
@@ -39,6 +45,7 @@ FalsificationObjective::Outcome FalsificationObjective::Evaluate(
   Outcome out;
   if (!trajectory.states.allFinite() || !trajectory.observations.allFinite()) {
     out.value = std::numeric_limits<double>::quiet_NaN();
+    out.search_value = out.value;
     return out;
   }
   // A fresh instance per trajectory: exactly what `estimate` replays (no state carried over from
@@ -47,11 +54,16 @@ FalsificationObjective::Outcome FalsificationObjective::Evaluate(
   const std::vector<StepRecord> records = RunTrial(*estimator, trajectory, model_.initial_set());
   out.level = estimator->belief().level;
   out.value = -std::numeric_limits<double>::infinity();
+  out.search_value = -std::numeric_limits<double>::infinity();
+  const bool one_step = records.size() == 1;
   for (const StepRecord& r : records) {
     const double d = std::isnan(r.distance) ? std::numeric_limits<double>::infinity() : r.distance;
     if (d > out.value) {
       out.value = d;
       out.step = r.t;
+    }
+    if (r.t > 0 || one_step || d > 1 + kContainmentTol) {
+      out.search_value = std::max(out.search_value, d);
     }
   }
   return out;
@@ -68,40 +80,67 @@ FalsificationResult Falsify(const Scenario& scenario, const Registry& registry,
     throw std::invalid_argument(
         fmt::format("Falsify: budget {} outside [1, {}]", options.budget, kMaxFalsifyBudget));
   }
-  if (options.generator_starts < 0) {
-    throw std::invalid_argument("Falsify: generator_starts must be >= 0");
+  if (options.generator_starts < 0 && options.generator_starts != kAutoStarts) {
+    throw std::invalid_argument("Falsify: generator_starts must be >= 0 or kAutoStarts");
   }
+  const int starts = options.generator_starts == kAutoStarts
+                         ? std::min(kDefaultStarts, options.budget / kAutoStartsBudgetShare)
+                         : options.generator_starts;
   const auto start = std::chrono::steady_clock::now();
   const FalsificationObjective objective(scenario, registry, estimator, params, options.horizon);
   const FalsificationSpace& space = objective.space();
 
-  CubeSearchOptions search;
-  search.budget = options.budget;
-  search.seed = options.seed;
-  search.stop_above = options.stop_above;
-  for (const char* name : kStartGenerators) {
-    const std::unique_ptr<NoiseGenerator> generator = MakeNoiseGenerator(name, {});
-    for (int k = 0; k < options.generator_starts; ++k) {
-      Rng rng = MakeRng(options.seed, {StableHash(fmt::format("falsify/{}", name)),
-                                       static_cast<std::uint64_t>(k)});
-      const Trajectory trajectory = Simulate(scenario, *generator, {.steps = options.horizon}, rng);
-      search.starts.push_back(space.Encode(trajectory));
-    }
-  }
-
   FalsificationResult result;
   result.dim = space.dim();
   result.guarantee = objective.guarantee();
+
+  CubeSearchOptions search;
+  search.seed = options.seed;
+  search.stop_above = options.stop_above;
+  search.blocks = space.Blocks();
+  // The generators in turn, each with its own stream: start k of `boundary` is the same
+  // trajectory whatever the number of starts.
+  constexpr int kGenerators = std::size(kStartGenerators);
+  std::unique_ptr<NoiseGenerator> generators[kGenerators];
+  for (int g = 0; g < kGenerators; ++g) generators[g] = MakeNoiseGenerator(kStartGenerators[g], {});
+  for (int k = 0; k < starts && k < options.budget; ++k) {
+    const int g = k % kGenerators;
+    Rng rng = MakeRng(options.seed, {StableHash(fmt::format("falsify/{}", kStartGenerators[g])),
+                                     static_cast<std::uint64_t>(k / kGenerators)});
+    const Trajectory trajectory =
+        Simulate(scenario, *generators[g], {.steps = options.horizon}, rng);
+    ++result.starts;
+    if (!trajectory.states.allFinite() || !trajectory.observations.allFinite()) {
+      // The scenario overflowed on this start: no information, counted like a NaN evaluation.
+      ++result.evaluations;
+      ++result.nan_evaluations;
+      continue;
+    }
+    search.starts.push_back(space.Encode(trajectory));
+  }
+  search.budget = options.budget - result.evaluations;
   if (space.dim() == 0) {
     // A point initial set and zero noise: one trajectory, nothing to search.
     result.point = Vec(0);
     result.evaluations = 1;
-  } else {
+  } else if (search.budget > 0) {
     const CubeSearchResult found = MaximizeOnCube(
-        space.dim(), [&](const VecRef& z) { return objective.Evaluate(z).value; }, search);
+        space.dim(), [&](const VecRef& z) { return objective.Evaluate(z).search_value; }, search);
     result.point = found.point.size() == space.dim() ? found.point : Vec(Vec::Zero(space.dim()));
-    result.evaluations = found.evaluations;
+    result.evaluations += found.evaluations;
+    result.nan_evaluations += found.nan_evaluations;
     result.generator_value = found.start_value;
+  } else {
+    result.point = Vec::Zero(space.dim());
+  }
+  if (result.evaluations > 0 && result.nan_evaluations == result.evaluations) {
+    // Nothing to report: every trajectory overflowed before the estimator could be judged.
+    throw InputError(
+        "falsify",
+        fmt::format("all {} trajectories of horizon {} overflowed (not finite): the scenario "
+                    "diverges with these parameters; try a shorter --horizon or other "
+                    "--scenario-param values",
+                    result.evaluations, options.horizon));
   }
   // One more run at the best point for its step and trajectory (deterministic: the same value).
   result.trajectory = space.Decode(result.point);

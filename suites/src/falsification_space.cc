@@ -112,6 +112,14 @@ Vec FalsificationSpace::ObservationNoise(const VecRef& z, int t) const {
   return FromCube(obs_, z.segment(offset, obs_dim_));
 }
 
+std::vector<int> FalsificationSpace::Blocks() const {
+  std::vector<int> out;
+  if (initial_dim_ > 0) out.push_back(initial_dim_);
+  for (int t = 0; t + 1 < horizon_ && process_dim_ > 0; ++t) out.push_back(process_dim_);
+  for (int t = 0; t < horizon_ && obs_dim_ > 0; ++t) out.push_back(obs_dim_);
+  return out;
+}
+
 Trajectory FalsificationSpace::Decode(const VecRef& z) const {
   if (z.size() != dim()) {
     throw std::invalid_argument(

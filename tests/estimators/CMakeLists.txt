@@ -23,3 +23,6 @@ bb_add_test(estimators_sbm_update_test SOURCES sbm_update_test.cc DEPS bb::estim
 bb_add_test(estimators_sbm_test SOURCES sbm_test.cc DEPS bb::estimators bb::envs bb_test_alloc)
 bb_add_test(estimators_sbm_gain_test SOURCES sbm_gain_test.cc DEPS bb::estimators bb::envs)
 bb_add_test(estimators_pf_test SOURCES pf_test.cc DEPS bb::estimators bb::envs bb_test_alloc)
+# Every guaranteed estimator flags observations its predicted set and the bound rule out.
+bb_add_test(estimators_guaranteed_inconsistency_test
+  SOURCES guaranteed_inconsistency_test.cc DEPS bb::estimators bb::envs)

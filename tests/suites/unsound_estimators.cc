@@ -1,7 +1,10 @@
 #include "unsound_estimators.h"
 
 #include <cmath>
+#include <functional>
 #include <memory>
+#include <string>
+#include <utility>
 
 #include "bb/core/intersection.h"
 #include "bb/core/minkowski.h"
@@ -92,29 +95,112 @@ class UnsoundStripFilter final : public Estimator {
   EllipsoidalIntersector ellipsoidal_;
 };
 
-class ShrunkFilter final : public Estimator {
+// A built-in estimator on a (possibly altered) model, with the reported belief altered: the shape
+// scaled by `shrink`, the guarantee relabelled, the input replaced by 0.
+struct Alteration {
+  double shrink = 1;
+  bool relabel_guaranteed = false;
+  bool ignore_input = false;
+};
+
+class AlteredFilter final : public Estimator {
  public:
-  explicit ShrunkFilter(const SystemModel& model)
+  AlteredFilter(const SystemModel& model, const std::string& inner, const SystemModel& inner_model,
+                Alteration alteration)
       : Estimator(model.state_dim(), model.input_dim(), model.obs_dim()),
-        inner_(BuiltinRegistry().Create("sm-ellipsoid", model)) {}
+        inner_(BuiltinRegistry().Create(inner, inner_model)),
+        alteration_(alteration),
+        zero_input_(Vec::Zero(model.input_dim())) {}
 
  private:
   void DoReset(const Ellipsoid& initial_set) override {
     inner_->Reset(initial_set);
     Report();
   }
-  StepStatus DoPredict(const VecRef& u) override { return Report(inner_->Predict(u)); }
+  StepStatus DoPredict(const VecRef& u) override {
+    return Report(inner_->Predict(alteration_.ignore_input ? VecRef(zero_input_) : u));
+  }
   StepStatus DoUpdate(const VecRef& y) override { return Report(inner_->Update(y)); }
   StepStatus DoUpdateMissing() override { return Report(inner_->UpdateMissing()); }
 
   StepStatus Report(StepStatus status = StepStatus::kOk) {
     belief_ = inner_->belief();
-    belief_.set.mutable_shape() *= kUnsoundShrink;
+    belief_.set.mutable_shape() *= alteration_.shrink;
+    if (alteration_.relabel_guaranteed) {
+      belief_.guarantee = Guarantee::kGuaranteed;
+      belief_.level = 1;
+    }
     return status;
   }
 
   std::unique_ptr<Estimator> inner_;
+  Alteration alteration_;
+  Vec zero_input_;
 };
+
+// g with a Hessian bound of 0: the linearisation remainder is dropped.
+class NoRemainderMap final : public SmoothMap {
+ public:
+  explicit NoRemainderMap(std::shared_ptr<const SmoothMap> map)
+      : SmoothMap(map->state_dim(), map->input_dim(), map->out_dim()), map_(std::move(map)) {}
+  void Evaluate(const VecRef& x, const VecRef& u, Eigen::Ref<Vec> out) const override {
+    map_->Evaluate(x, u, out);
+  }
+  void Jacobian(const VecRef& x, const VecRef& u, Eigen::Ref<Mat> jac) const override {
+    map_->Jacobian(x, u, jac);
+  }
+  void HessianBound(const VecRef&, const VecRef&, const VecRef&,
+                    Eigen::Ref<Mat> bound) const override {
+    bound.setZero();
+  }
+
+ private:
+  std::shared_ptr<const SmoothMap> map_;
+};
+
+NoiseBound Scaled(const NoiseBound& bound, double factor) {
+  if (bound.is_box()) return NoiseBound::MakeBox(factor * bound.half_widths());
+  return NoiseBound::MakeEllipsoid(factor * factor * bound.ellipsoid_shape());
+}
+
+NoiseBound WithoutAxis0(const NoiseBound& bound) {
+  if (bound.is_box()) {
+    Vec widths = bound.half_widths();
+    widths(0) = 0;
+    return NoiseBound::MakeBox(widths);
+  }
+  Mat shape = bound.ellipsoid_shape();
+  shape.row(0).setZero();
+  shape.col(0).setZero();
+  return NoiseBound::MakeEllipsoid(shape);
+}
+
+// A box |w_i| <= q_i as the ellipsoid through its vertices, E(0, d diag(q_i^2)), shrunk by
+// kUnsoundVertexEllipsoidShrink: the vertices are just outside. An ellipsoidal bound is kept.
+NoiseBound VertexEllipsoid(const NoiseBound& bound) {
+  if (!bound.is_box()) return bound;
+  const Vec q2 = bound.half_widths().array().square();
+  return NoiseBound::MakeEllipsoid(Mat((kUnsoundVertexEllipsoidShrink * bound.dim() * q2).asDiagonal()));
+}
+
+using ModelChange = std::function<SystemModel(SystemModel)>;
+
+void AddAltered(Registry& registry, const std::string& name, const std::string& description,
+                const std::string& inner, Alteration alteration, ModelChange change = {}) {
+  EstimatorInfo info;
+  info.name = name;
+  info.description = "TEST ONLY: " + description;
+  info.guarantee = Guarantee::kGuaranteed;
+  info.accepts_nonlinear = true;
+  info.factory = [inner, alteration, change](const SystemModel& model,
+                                             const ParamValues&) -> std::unique_ptr<Estimator> {
+    // The Kalman filter's extension takes the nonlinear models.
+    const std::string used = inner == "kf" && !model.is_linear() ? "ekf" : inner;
+    return std::make_unique<AlteredFilter>(model, used, change ? change(model) : model,
+                                           alteration);
+  };
+  registry.Add(std::move(info));
+}
 
 }  // namespace
 
@@ -137,14 +223,48 @@ void RegisterUnsoundEstimators(Registry& registry) {
   };
   registry.Add(std::move(box));
 
-  EstimatorInfo shrunk;
-  shrunk.name = "unsound-shrunk";
-  shrunk.description = "TEST ONLY: sm-ellipsoid with its shape shrunk by 5 %";
-  shrunk.guarantee = Guarantee::kGuaranteed;
-  shrunk.factory = [](const SystemModel& model, const ParamValues&) -> std::unique_ptr<Estimator> {
-    return std::make_unique<ShrunkFilter>(model);
-  };
-  registry.Add(std::move(shrunk));
+  AddAltered(registry, "unsound-shrunk", "sm-ellipsoid with its shape shrunk by 5 %", "sm-ellipsoid",
+             {.shrink = kUnsoundShrink});
+  AddAltered(registry, "unsound-shrunk-1pct", "sm-ellipsoid with its shape shrunk by 1 %",
+             "sm-ellipsoid", {.shrink = 0.99});
+  AddAltered(registry, "unsound-shrunk-0.2pct", "sm-ellipsoid with its shape shrunk by 0.2 %",
+             "sm-ellipsoid", {.shrink = 0.998});
+  AddAltered(registry, "unsound-no-process-noise-axis0",
+             "sm-ellipsoid without the process noise on the first state", "sm-ellipsoid", {},
+             [](SystemModel m) {
+               m.linear.process_noise = WithoutAxis0(m.linear.process_noise);
+               return m;
+             });
+  AddAltered(registry, "unsound-half-observation-bound",
+             "sm-ellipsoid with the observation bound halved", "sm-ellipsoid", {},
+             [](SystemModel m) {
+               m.linear.observation_noise = Scaled(m.linear.observation_noise, 0.5);
+               return m;
+             });
+  AddAltered(registry, "unsound-no-dynamics-remainder",
+             "sm-ellipsoid without the Lagrange remainder of f", "sm-ellipsoid", {},
+             [](SystemModel m) {
+               if (m.dynamics) m.dynamics = std::make_shared<NoRemainderMap>(m.dynamics);
+               return m;
+             });
+  AddAltered(registry, "unsound-no-observation-remainder",
+             "sm-ellipsoid without the Lagrange remainder of h", "sm-ellipsoid", {},
+             [](SystemModel m) {
+               if (m.observation) m.observation = std::make_shared<NoRemainderMap>(m.observation);
+               return m;
+             });
+  AddAltered(registry, "unsound-ignores-input", "sm-ellipsoid predicting with u = 0",
+             "sm-ellipsoid", {.ignore_input = true});
+  AddAltered(registry, "unsound-kf-as-guaranteed",
+             "the Kalman filter's (ekf's) ellipsoid declared guaranteed", "kf",
+             {.relabel_guaranteed = true});
+  AddAltered(registry, "unsound-box-as-vertex-ellipsoids",
+             "box bounds as slightly shrunk ellipsoids through their vertices", "sm-ellipsoid", {},
+             [](SystemModel m) {
+               m.linear.process_noise = VertexEllipsoid(m.linear.process_noise);
+               m.linear.observation_noise = VertexEllipsoid(m.linear.observation_noise);
+               return m;
+             });
 }
 
 }  // namespace bb

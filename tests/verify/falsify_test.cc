@@ -170,6 +170,46 @@ TEST(MaximizeOnCube, AThrowingObjectiveStopsAndRethrows) {
   EXPECT_EQ(calls, 40);
 }
 
+// 1 where block 0 (the first `size` coordinates) is exactly the end of one semi-axis (one
+// coordinate +-1, the others 0), else 0: a needle no vertex and no continuous search reaches.
+double SemiAxisEndNeedle(const VecRef& z, int size) {
+  int at_one = 0;
+  for (int i = 0; i < size; ++i) {
+    if (std::abs(z(i)) == 1) {
+      ++at_one;
+    } else if (z(i) != 0) {
+      return 0;
+    }
+  }
+  return at_one == 1 ? 1 : 0;
+}
+
+TEST(MaximizeOnCube, ExtremePointsReachTheEndsOfSemiAxesOfEachBlock) {
+  // An initial state at the end of one semi-axis, with noise blocks anywhere: the extreme-point
+  // phase draws the patterns per block, so it is hit within its 100 points.
+  const std::vector<int> blocks = {4, 10, 10, 10};
+  const CubeSearchResult r = MaximizeOnCube(
+      34, [&](const VecRef& z) { return SemiAxisEndNeedle(z, 4); },
+      {.budget = 2000, .blocks = blocks, .stop_above = 0.5});
+  EXPECT_EQ(r.value, 1);
+  EXPECT_LT(r.evaluations, 101);
+  // The faces and edges of each block are drawn too: some points have zero coordinates in block
+  // 1 and +-1 in others, and every point of the phase lies on the boundary of some block.
+  int mixed = 0, points = 0;
+  MaximizeOnCube(
+      34,
+      [&](const VecRef& z) {
+        if (points++ >= 100) return 0.0;
+        const auto block = z.segment(4, 10);
+        const bool has_zero = (block.array() == 0).any();
+        const bool has_one = (block.array().abs() == 1).any();
+        mixed += has_zero && has_one ? 1 : 0;
+        return 0.0;
+      },
+      {.budget = 2000, .blocks = blocks});
+  EXPECT_GT(mixed, 10);
+}
+
 TEST(MaximizeOnCube, InvalidOptions) {
   const CubeObjective f = [](const VecRef& z) { return z.sum(); };
   EXPECT_THROW(MaximizeOnCube(0, f), std::invalid_argument);
@@ -179,6 +219,8 @@ TEST(MaximizeOnCube, InvalidOptions) {
   EXPECT_THROW(MaximizeOnCube(2, f, {.starts = {Vec::Zero(3)}}), std::invalid_argument);
   EXPECT_THROW(MaximizeOnCube(2, f, {.starts = {Vec::Constant(2, NAN)}}), std::invalid_argument);
   EXPECT_THROW(MaximizeOnCube(2, nullptr), std::invalid_argument);
+  EXPECT_THROW(MaximizeOnCube(3, f, {.blocks = {1, 1}}), std::invalid_argument);
+  EXPECT_THROW(MaximizeOnCube(2, f, {.blocks = {2, 0}}), std::invalid_argument);
   EXPECT_EQ(ValidateCubeSearchOptions({}, 2), "");
 }
 

@@ -122,6 +122,42 @@ void RunNlopt(nlopt::opt& opt, Tracker& tracker, const Vec& x0, int evaluations,
 
 Vec Clamped(const Vec& z) { return z.cwiseMax(-1.0).cwiseMin(1.0); }
 
+double RandomSign(Rng& rng) { return Uniform(rng, 0.0, 1.0) < 0.5 ? -1.0 : 1.0; }
+
+// One extreme point of the cube (CubeSearchOptions::vertex_fraction) into z.
+void DrawExtremePoint(Rng& rng, const std::vector<int>& blocks, Vec& z) {
+  if (Uniform(rng, 0.0, 1.0) < 0.5) {
+    for (Eigen::Index i = 0; i < z.size(); ++i) z(i) = RandomSign(rng);
+    return;
+  }
+  Eigen::Index first = 0;
+  for (const int size : blocks) {
+    auto block = z.segment(first, size);
+    first += size;
+    const int pattern = std::min(3, static_cast<int>(Uniform(rng, 0.0, 4.0)));
+    switch (pattern) {
+      case 0:  // a vertex of the block
+        for (int i = 0; i < size; ++i) block(i) = RandomSign(rng);
+        break;
+      case 1: {  // the end of one semi-axis
+        block.setZero();
+        const int axis = std::min(size - 1, static_cast<int>(Uniform(rng, 0.0, size)));
+        block(axis) = RandomSign(rng);
+        break;
+      }
+      default:  // a face or edge: a random subset at +-1, the rest 0 (centre) or uniform (point)
+        for (int i = 0; i < size; ++i) {
+          if (Uniform(rng, 0.0, 1.0) < 0.5) {
+            block(i) = RandomSign(rng);
+          } else {
+            block(i) = pattern == 2 ? 0.0 : Uniform(rng, -1.0, 1.0);
+          }
+        }
+        break;
+    }
+  }
+}
+
 }  // namespace
 
 std::string ValidateCubeSearchOptions(const CubeSearchOptions& options, int dim) {
@@ -134,6 +170,14 @@ std::string ValidateCubeSearchOptions(const CubeSearchOptions& options, int dim)
     return fmt::format("global_fraction {} (must be in [0, 1])", options.global_fraction);
   }
   if (std::isnan(options.stop_above)) return "stop_above is NaN";
+  if (!options.blocks.empty()) {
+    long total = 0;
+    for (const int size : options.blocks) {
+      if (size < 1) return fmt::format("a block of size {} (must be >= 1)", size);
+      total += size;
+    }
+    if (total != dim) return fmt::format("blocks sum to {}, the cube has {}", total, dim);
+  }
   for (std::size_t i = 0; i < options.starts.size(); ++i) {
     const Vec& s = options.starts[i];
     if (s.size() != dim) {
@@ -175,11 +219,12 @@ CubeSearchResult MaximizeOnCube(int dim, const CubeObjective& f, const CubeSearc
   };
 
   {
-    Rng rng = MakeRng(options.seed, {StableHash("cube-search/vertices")});
-    const int vertices = static_cast<int>(options.vertex_fraction * tracker.remaining());
+    Rng rng = MakeRng(options.seed, {StableHash("cube-search/extreme-points")});
+    const std::vector<int> blocks = options.blocks.empty() ? std::vector<int>{dim} : options.blocks;
+    const int points = static_cast<int>(options.vertex_fraction * tracker.remaining());
     Vec z(dim);
-    for (int k = 0; k < vertices && !tracker.done(); ++k) {
-      for (int i = 0; i < dim; ++i) z(i) = Uniform(rng, 0.0, 1.0) < 0.5 ? -1.0 : 1.0;
+    for (int k = 0; k < points && !tracker.done(); ++k) {
+      DrawExtremePoint(rng, blocks, z);
       tracker.Evaluate(z);
     }
     tracker.RethrowIfFailed();

@@ -11,6 +11,8 @@ SbmEstimator::SbmEstimator(const SystemModel& model, SbmOptions options)
       predictor_(model, SetCriterion::kMinTrace, MinkowskiSumBuilder::kDefaultMaxIterations),
       linearizer_(model),
       update_(model.state_dim(), model.obs_dim()),
+      consistency_(model.state_dim(), model.obs_dim()),
+      obs_noise_(model.observation_noise()),
       obs_box_(model.observation_noise().is_box()),
       obs_widths_(model.observation_noise().half_widths()),
       obs_shape_(model.observation_noise().ellipsoid_shape()),
@@ -57,6 +59,13 @@ StepStatus SbmEstimator::DoUpdate(const VecRef& y) {
     r_builder_.Finish(SetCriterion::kMinTrace, r_);
   }
   Ellipsoid& set = belief_.set;
+  // The gain update does not intersect with the prior set, so it cannot see contradicting data
+  // itself: test it first, and keep the predicted set (sound whenever the model holds) when the
+  // predicted set and the bound prove the observation impossible.
+  if (consistency_.ProvesInconsistent(set, linearizer_.jacobian(), linearizer_.linear_observation(),
+                                      obs_noise_, linearizer_.remainder(), r_)) {
+    return StepStatus::kInconsistent;
+  }
   const bool ok = update_.Apply(set.mutable_center(), set.mutable_shape(), linearizer_.jacobian(),
                                 linearizer_.linear_observation(), r_,
                                 options_.fixed_gain ? &options_.gain : nullptr, options_.eta);

@@ -8,6 +8,7 @@
 #include "bb/estimators/estimator.h"
 #include "bb/estimators/set_membership/linearization.h"
 #include "bb/estimators/set_membership/sbm.h"
+#include "observation_consistency.h"
 
 namespace bb::sbm_internal {
 
@@ -20,8 +21,9 @@ struct SbmOptions {
 // Belief: guaranteed (level 1) for any gain and eta: it contains x_t whenever x_0 is in the
 // initial set and the noise respects its bounds (SEED-NOTES item 3; nonlinear h through the
 // linearisation remainder, item 5).
-// Statuses: the update never reports kInconsistent (it does not intersect with the prior set, so
-// it cannot detect contradicting data); kDegenerate when the set lost every direction (tr P = 0)
+// Statuses: kInconsistent when the predicted set, the observation bound and the linearisation
+// remainder prove the observation impossible (ObservationConsistency: a direction separates y from
+// H E (+) V (+) box(rho)); the predicted set is then kept for that step. kDegenerate when the set lost every direction (tr P = 0)
 // or a step is not finite: an update that overflows (a huge gain, an eta near 0 or 1) or whose
 // linearisation remainder is not finite keeps the predicted set (sound); a prediction that
 // overflows leaves a non-finite set, which contains nothing and so never passes for a bound.
@@ -48,6 +50,8 @@ class SbmEstimator final : public Estimator {
   SetPredictor predictor_;
   ObservationLinearizer linearizer_;
   SbmUpdate update_;
+  ObservationConsistency consistency_;
+  NoiseBound obs_noise_;
   bool obs_box_;
   Vec obs_widths_;
   Mat obs_shape_;

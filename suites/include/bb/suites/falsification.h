@@ -21,16 +21,20 @@ namespace bb {
 inline constexpr int kMaxFalsifyHorizon = 100'000;
 inline constexpr int kMaxFalsifyBudget = 100'000'000;
 
+inline constexpr int kAutoStarts = -1;
+inline constexpr int kDefaultStarts = 100;
+
 struct FalsificationOptions {
   int horizon = 20;  // steps T of each candidate trajectory
   // Trajectories evaluated (objective calls), starts included. 20 000 takes ~1 s for sm-ellipsoid
   // on constant-velocity at T = 20 on one core of the reference machine (docs/falsification.md).
   int budget = 20000;
   std::uint64_t seed = 0;  // of the search and of the generator starts
-  // Starting points: this many trajectories of each worst-case noise generator (`boundary`,
-  // `vertex`: x_0 on the boundary of the initial set, noise on its bound), encoded as decision
-  // vectors, so the result is never below what those generators reach. 0: a pure search.
-  int generator_starts = 4;
+  // Starting points: this many trajectories of the worst-case noise generators (`boundary` and
+  // `vertex` in turn: x_0 on the boundary of the initial set, noise on its bound), encoded as
+  // decision vectors, so the result is never below what those generators reach. 0: a pure
+  // search. kAutoStarts: kDefaultStarts, but at most a tenth of the budget.
+  int generator_starts = kAutoStarts;
   // Stop as soon as a value above this is found (+infinity: spend the whole budget).
   double stop_above = std::numeric_limits<double>::infinity();
 };
@@ -46,7 +50,13 @@ class FalsificationObjective {
     // trajectory itself is not finite (the scenario overflowed: no information about the
     // estimator).
     double value = 0;
-    int step = -1;     // the first step with that value; -1 for NaN
+    int step = -1;  // the first step with that value; -1 for NaN
+    // What the search maximises: the largest distance over the steps after the first, with step 0
+    // counted only where it is a miss (> 1 + kContainmentTol) or the only step. A sound set is
+    // tight at step 0 (every boundary start scores exactly 1 there), so `value` is flat at 1 over
+    // a whole region of the cube and hides how close later steps come to a miss; this score is
+    // not, and it exceeds 1 + kContainmentTol exactly where `value` does. NaN as `value`.
+    double search_value = 0;
     double level = 1;  // the belief's coverage level after the trial (1 for guaranteed sets)
   };
 
@@ -76,8 +86,11 @@ struct FalsificationResult {
   Trajectory trajectory;  // the counterexample (or the worst case found): truth included
   Vec point;              // its decision vector
   int evaluations = 0;    // trajectories evaluated by the search (<= budget)
+  int nan_evaluations = 0;  // of which not finite (no information: the scenario overflowed)
+  int starts = 0;           // generator trajectories the search started from
   int dim = 0;            // decision-space dimension
-  // Best value of the generator starts alone (-infinity without starts).
+  // Best search score (Outcome::search_value) of the generator starts alone (-infinity without
+  // starts, or when none of them is finite).
   double generator_value = -std::numeric_limits<double>::infinity();
   Guarantee guarantee = Guarantee::kGuaranteed;  // declared by the estimator
   double level = 1;  // the belief's coverage level (a confidence set's; 1 for guaranteed sets)
@@ -88,8 +101,10 @@ struct FalsificationResult {
 
 // Maximises FalsificationObjective over FalsificationSpace with verify's MaximizeOnCube, seeded
 // with the generator starts. Deterministic for (scenario, estimator, params, options). Throws
-// InputError for a bad estimator name or parameter and std::invalid_argument for invalid options
-// (horizon or budget outside [1, kMax...]).
+// InputError for a bad estimator name or parameter, or when every trajectory evaluated overflowed
+// (a scenario that diverges with its parameters: nothing can be judged), and std::invalid_argument
+// for invalid options (horizon or budget outside [1, kMax...]). A trajectory that is not finite is
+// a counted "no information" point (nan_evaluations), never an error by itself.
 FalsificationResult Falsify(const Scenario& scenario, const Registry& registry,
                             const std::string& estimator, const RawParams& params,
                             const FalsificationOptions& options = {});

@@ -3,6 +3,8 @@
 // scenario (docs/falsification.md).
 #pragma once
 
+#include <vector>
+
 #include "bb/core/linalg.h"
 #include "bb/core/trajectory.h"
 #include "bb/envs/scenario.h"
@@ -39,6 +41,10 @@ class FalsificationSpace {
   int process_dim() const { return process_dim_; }
   int observation_dim() const { return obs_dim_; }
   const Scenario& scenario() const { return scenario_; }
+  // The sizes of the blocks above in order (x_0, w_0..w_{T-2}, v_0..v_{T-1}), empty blocks left
+  // out: the groups whose patterns the search's extreme points draw together
+  // (CubeSearchOptions::blocks).
+  std::vector<int> Blocks() const;
 
   // The pieces of the decoding (z has dim() entries and lies in the cube; entries outside are
   // clamped). t in [0, T - 2] for the process noise, [0, T - 1] for the observation noise.

@@ -26,11 +26,18 @@ struct CubeSearchOptions {
   // Points evaluated first, in order (clamped into the cube; each must have d entries), e.g. the
   // decision vectors of known worst-case inputs: the result is never worse than the best of them.
   std::vector<Vec> starts = {};
-  // Share of the budget left after the starts spent on random vertices of the cube (every
-  // coordinate +-1, independent fair signs): extreme points, where worst cases of bounded inputs
-  // often sit (bang-bang noise) and where uniform sampling in high dimension never comes close.
-  // In [0, 1].
+  // Share of the budget left after the starts spent on random extreme points of the cube: worst
+  // cases of bounded inputs often sit there (bang-bang noise, a state at the end of a semi-axis),
+  // and uniform sampling in high dimension never comes close. Half of them are vertices of the
+  // whole cube (every coordinate +-1, independent fair signs); in the other half each block (see
+  // `blocks`) independently takes one of four patterns with equal probability: a vertex of the
+  // block, the end of one semi-axis (one coordinate +-1, the others 0), the centre of a face or
+  // edge (a random subset of coordinates at +-1, the others 0), or a point of such a face (the
+  // others uniform in [-1, 1]). In [0, 1].
   double vertex_fraction = 0.05;
+  // Sizes of consecutive groups of coordinates that belong together (e.g. the coordinates of one
+  // noise vector), in order; they must sum to the dimension. Empty: the whole cube is one block.
+  std::vector<int> blocks = {};
   // Share of the budget left after the starts and vertices that goes to the global phase; the rest
   // polishes locally. In [0, 1].
   double global_fraction = 0.5;
@@ -55,7 +62,8 @@ struct CubeSearchResult {
 
 // Maximises f over [-1, 1]^dim (dim >= 1):
 //  1. the starts, in order;
-//  2. vertex_fraction of the remaining budget on random vertices of the cube;
+//  2. vertex_fraction of the remaining budget on random extreme points of the cube (vertices, and
+//     per block semi-axis ends, face and edge centres and face points; see vertex_fraction);
 //  3. global: NLopt's GN_CRS2_LM (controlled random search with local mutation, Kaelo and Ali
 //     2006) on the cube, from the best point so far, with global_fraction of the remaining budget;
 //  4. local: NLopt's LN_SBPLX (Rowan's subplex) from the best point so far with the rest, restarted
