@@ -63,11 +63,17 @@ std::vector<ScenarioCase> ScenarioCases() {
   std::vector<ScenarioCase> out;
   for (const ScenarioInfo& info : Scenarios()) {
     std::vector<std::string> shapes;
+    std::vector<std::string> measurements;  // the non-default ones
     for (const ParamSpec& spec : info.params) {
-      if (spec.name == "noise_shape" && spec.type == ParamType::kChoice) {
+      if (spec.type != ParamType::kChoice) continue;
+      if (spec.name == "noise_shape") {
         shapes.push_back(spec.default_value);
         for (const std::string& choice : spec.choices) {
           if (choice != spec.default_value) shapes.push_back(choice);
+        }
+      } else if (spec.name == "measurement") {
+        for (const std::string& choice : spec.choices) {
+          if (choice != spec.default_value) measurements.push_back(choice);
         }
       }
     }
@@ -81,6 +87,9 @@ std::vector<ScenarioCase> ScenarioCases() {
       for (const std::string& shape : shapes) {
         add(fmt::format("{}/{}", info.name, shape), {{"noise_shape", shape}});
       }
+    }
+    for (const std::string& measurement : measurements) {
+      add(fmt::format("{}/{}", info.name, measurement), {{"measurement", measurement}});
     }
   }
   return out;

@@ -103,7 +103,7 @@ FalsificationResult Falsify(const Scenario& scenario, const Registry& registry,
   constexpr int kGenerators = std::size(kStartGenerators);
   std::unique_ptr<NoiseGenerator> generators[kGenerators];
   for (int g = 0; g < kGenerators; ++g) generators[g] = MakeNoiseGenerator(kStartGenerators[g], {});
-  for (int k = 0; k < starts && k < options.budget; ++k) {
+  for (int k = 0; k < starts && k < options.budget && space.dim() > 0; ++k) {
     const int g = k % kGenerators;
     Rng rng = MakeRng(options.seed, {StableHash(fmt::format("falsify/{}", kStartGenerators[g])),
                                      static_cast<std::uint64_t>(k / kGenerators)});

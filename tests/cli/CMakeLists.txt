@@ -19,3 +19,12 @@ target_compile_definitions(cli_fit_gain_test PRIVATE
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(cli_fit_gain_test PRIVATE -Wno-restrict)  # GCC bug 105329, as above
 endif()
+
+# Inconsistent data, the ground-truth check, falsify's starts and diverging scenarios end to end.
+bb_add_test(cli_guarantees_test SOURCES guarantees_cli_test.cc)
+add_dependencies(cli_guarantees_test beliefbench)
+target_compile_definitions(cli_guarantees_test PRIVATE
+  BB_CLI_PATH="$<TARGET_FILE:beliefbench>" BB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(cli_guarantees_test PRIVATE -Wno-restrict)  # GCC bug 105329, as above
+endif()

@@ -10,3 +10,7 @@ bb_add_test(suites_falsification_test
   SOURCES falsification_test.cc unsound_estimators.cc DEPS bb::suites)
 bb_add_test(suites_guarantee_test
   SOURCES runner_guarantee_test.cc unsound_estimators.cc DEPS bb::suites)
+# The held-out style list: unsound variants the falsifier and Monte Carlo must catch on every
+# catalog scenario where they are unsound, and the controls that must pass.
+bb_add_test(suites_unsound_variants_test
+  SOURCES unsound_variants_test.cc unsound_estimators.cc DEPS bb::suites)

@@ -117,10 +117,12 @@ struct ConformanceOptions {
   std::uint64_t seed = 20230723;
   // Estimator parameters for Registry::Create (defaults when empty).
   RawParams params;
-  // Steps per trial, for every check except ANEES.
-  int steps = 60;
+  // Steps per trial, for every check except ANEES. 200 steps x 500 trials caught every unsound
+  // variant of the held-out list (tests/suites/unsound_variants_test.cc) that Monte Carlo
+  // catches at all; the time box below keeps a slow estimator (or a sanitizer build) bounded.
+  int steps = 200;
   // Trials per scenario case and noise generator (guarantee) or per case (containment rate).
-  int trials = 24;
+  int trials = 500;
   // Probability that an observation is missing in simulated trials (exercises UpdateMissing).
   double missing_probability = 0.1;
   // Time box per test for the trial loops: no new trial starts once this many seconds are spent
@@ -157,7 +159,10 @@ struct ScenarioCase {
 
 // Every scenario of envs' Scenarios() with its default parameters; a scenario that declares a
 // `noise_shape` choice gets one case per choice (its default first, labelled name/choice), so both
-// kinds of bound are covered. Built-ins added to the catalog are picked up automatically.
+// kinds of bound are covered, and one that declares a `measurement` choice gets one more case per
+// other measurement (default noise shape, labelled name/measurement: e.g. pendulum/horizontal and
+// pendulum/position, nonlinear observations whose linearisation remainder must be covered).
+// Built-ins added to the catalog are picked up automatically.
 std::vector<ScenarioCase> ScenarioCases();
 
 // One test's parameter.
