@@ -204,8 +204,8 @@ int EstimateCommand(const std::vector<std::string>& args) {
       std::cerr << fmt::format(
           "beliefbench: warning: {}: the ground truth violates the declared bounds {} time{} "
           "(no estimator is promised to contain it after that): {}{}\n",
-          data_path, violations.size(), violations.size() == 1 ? "" : "s",
-          fmt::join(listed, ", "), more);
+          data_path, violations.size(), violations.size() == 1 ? "" : "s", fmt::join(listed, ", "),
+          more);
     }
   }
   return kExitOk;

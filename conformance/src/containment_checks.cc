@@ -85,6 +85,10 @@ void CheckGuarantee(const Registry& registry, std::string_view estimator, const 
                  << "(EstimatorInfo::accepts_nonlinear is false) and " << c.label
                  << " is nonlinear";
   }
+  if (const auto known = options.known_failures.find(c.label);
+      known != options.known_failures.end()) {
+    GTEST_SKIP() << "known failure of " << estimator << " on " << c.label << ": " << known->second;
+  }
   const auto scenario = MakeScenario(c.scenario, c.params);
   const SystemModel& model = scenario->model();
   const auto e = registry.Create(estimator, model, options.params);

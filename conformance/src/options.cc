@@ -19,6 +19,7 @@ ConformanceOptions ConformanceOptions::ResolvedFor(std::string_view estimator) c
   if (o.steps) out.steps = *o.steps;
   if (o.seconds_per_case) out.seconds_per_case = *o.seconds_per_case;
   if (o.anees) out.anees = *o.anees;
+  if (!o.known_failures.empty()) out.known_failures = o.known_failures;
   return out;
 }
 

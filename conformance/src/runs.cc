@@ -66,6 +66,7 @@ std::vector<RunCase> RunCases(const EstimatorInfo& info, const ConformanceOption
   const auto noise = MakeNoiseGenerator("uniform", {});
   for (const ScenarioCase& c : ScenarioCases()) {
     if (!c.linear && !info.accepts_nonlinear) continue;
+    if (options.known_failures.contains(c.label)) continue;
     const auto scenario = MakeScenario(c.scenario, c.params);
     Rng rng = MakeRng(options.seed, {Id("runs"), Id(c.label)});
     out.push_back(

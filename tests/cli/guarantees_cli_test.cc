@@ -121,8 +121,8 @@ TEST_F(GuaranteesCli, EstimateWarnsAboutGroundTruthOutsideTheBounds) {
 }
 
 TEST_F(GuaranteesCli, FitGainOnADivergingScenarioIsOneErrorLine) {
-  const Result r = Run({"fit-gain", "--scenario", "scalar", "--scenario-param", "a=100",
-                        "--steps", "200", "--out", "g.yaml"});
+  const Result r = Run({"fit-gain", "--scenario", "scalar", "--scenario-param", "a=100", "--steps",
+                        "200", "--out", "g.yaml"});
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_TRUE(Has(r.err, "beliefbench: error: --scenario scalar: trial 0 overflowed at step"))
@@ -132,9 +132,9 @@ TEST_F(GuaranteesCli, FitGainOnADivergingScenarioIsOneErrorLine) {
 }
 
 TEST_F(GuaranteesCli, FalsifyOnADivergingScenarioIsAFindingNotAnInternalError) {
-  const Result r = Run({"falsify", "--scenario", "van-der-pol", "--scenario-param", "mu=100",
-                        "--scenario-param", "dt=1", "--estimator", "sm-ellipsoid", "--budget",
-                        "50"});
+  const Result r =
+      Run({"falsify", "--scenario", "van-der-pol", "--scenario-param", "mu=100", "--scenario-param",
+           "dt=1", "--estimator", "sm-ellipsoid", "--budget", "50"});
   EXPECT_NE(r.status, 1) << r.err;
   EXPECT_FALSE(Has(r.err, "internal error")) << r.err;
   if (r.status == 2) {

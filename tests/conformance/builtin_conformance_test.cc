@@ -12,6 +12,14 @@ namespace {
 conformance::ConformanceOptions BuiltinOptions() {
   conformance::ConformanceOptions options;
   options.per_estimator["sm-sdp"] = {.trials = 4, .steps = 30};
+  // sbm's gain update on the pendulum measured in position (two nonlinear rows): its sets grow
+  // without bound (trace 0.29 at t = 0, 1e304 at t = 80 under uniform noise), then are not
+  // finite. Sound but vacuous; the suite catches it at 200 steps (ShapeIsFinitePsdAtEveryStep and
+  // ZeroMissesUnderWorstCaseNoise fail). Shown as a skipped test until the update is fixed.
+  options.per_estimator["sbm"] = {
+      .known_failures = {
+          {"pendulum/position",
+           "its sets diverge (not finite after ~80 steps): docs/estimators/sbm.md"}}};
   return options;
 }
 

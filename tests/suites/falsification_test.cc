@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,8 +15,12 @@
 #include <vector>
 
 #include "bb/core/error.h"
+#include "bb/core/random.h"
 #include "bb/envs/model_file.h"
+#include "bb/envs/noise.h"
+#include "bb/envs/simulate.h"
 #include "bb/suites/data_file_text.h"
+#include "bb/suites/trial.h"
 #include "unsound_estimators.h"
 
 namespace bb {
@@ -233,6 +238,81 @@ TEST(Falsify, TheCounterexampleReplaysFromItsDataFile) {
   const FalsificationObjective::Outcome again = objective.Evaluate(replayed);
   EXPECT_EQ(again.value, r.value);
   EXPECT_EQ(again.step, r.step);
+}
+
+TEST(Falsify, TheSearchScoreHasNoPlateauAtStepZero) {
+  // sm-ellipsoid is tight at step 0: a boundary start scores J = 1 there, whatever the later
+  // steps do, so J is flat at 1 around it. The search score leaves step 0 out unless it is a
+  // miss, and so sees the later steps.
+  const auto scenario = MakeScenario("constant-velocity", {});
+  const Registry registry = TestRegistry();
+  const auto generator = MakeNoiseGenerator("boundary", {});
+  Rng rng = MakeRng(3, {1});
+  const Trajectory data = Simulate(*scenario, *generator, {.steps = 6}, rng);
+  const FalsificationObjective sound(*scenario, registry, "sm-ellipsoid", {}, 6);
+  const FalsificationObjective::Outcome o = sound.Evaluate(data);
+  EXPECT_NEAR(o.value, 1, 1e-9);
+  EXPECT_EQ(o.step, 0);
+  auto estimator = registry.Create("sm-ellipsoid", scenario->model());
+  double later = -1;
+  for (const StepRecord& r : RunTrial(*estimator, data, scenario->model().initial_set())) {
+    if (r.t > 0) later = std::max(later, r.distance);
+  }
+  EXPECT_EQ(o.search_value, later);
+  EXPECT_LT(o.search_value, 1 - 1e-6);
+  // A miss at step 0 counts at its value, and with one step the score is J.
+  const FalsificationObjective shrunk(*scenario, registry, "unsound-shrunk", {}, 6);
+  const FalsificationObjective::Outcome miss = shrunk.Evaluate(data);
+  EXPECT_GT(miss.value, 1 + kContainmentTol);
+  EXPECT_EQ(miss.search_value, miss.value);
+  Trajectory first = data;
+  first.inputs.conservativeResize(Eigen::NoChange, 1);
+  first.observations.conservativeResize(Eigen::NoChange, 1);
+  first.states.conservativeResize(Eigen::NoChange, 1);
+  first.observed.resize(1);
+  first.times.resize(1);
+  const FalsificationObjective one(*scenario, registry, "sm-ellipsoid", {}, 1);
+  const FalsificationObjective::Outcome single = one.Evaluate(first);
+  EXPECT_EQ(single.search_value, single.value);
+}
+
+TEST(Falsify, ADivergingScenarioIsNoInformationNotACrash) {
+  // van-der-pol with mu = 100 and dt = 1 overflows on every trajectory: nothing can be judged,
+  // an InputError that names the cause (exit status 2 in the CLI), never a std::invalid_argument
+  // from a non-finite start.
+  const auto scenario = MakeScenario("van-der-pol", {{"mu", "100"}, {"dt", "1"}});
+  FalsificationOptions options;
+  options.budget = 50;
+  try {
+    Falsify(*scenario, BuiltinRegistry(), "sm-ellipsoid", {}, options);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("all 50 trajectories of horizon 20 overflowed"),
+              std::string::npos)
+        << e.what();
+  }
+  // A horizon short enough to stay finite: a normal search, with the overflowing trajectories
+  // (if any) counted.
+  options.horizon = 2;
+  const FalsificationResult r = Falsify(*scenario, BuiltinRegistry(), "sm-ellipsoid", {}, options);
+  EXPECT_EQ(r.evaluations, options.budget);
+  EXPECT_LT(r.nan_evaluations, r.evaluations);
+  EXPECT_TRUE(std::isfinite(r.value));
+}
+
+TEST(Falsify, StartsAreCountedAndCapped) {
+  const auto scenario = MakeScenario("scalar", {});
+  FalsificationOptions options;
+  options.budget = 300;
+  FalsificationResult r = Falsify(*scenario, BuiltinRegistry(), "sm-ellipsoid", {}, options);
+  EXPECT_EQ(r.starts, 30);  // kAutoStarts: at most a tenth of the budget
+  options.budget = 20000;
+  options.stop_above = 0;  // stop at the first evaluation above 0: only the starts run
+  r = Falsify(*scenario, BuiltinRegistry(), "sm-ellipsoid", {}, options);
+  EXPECT_EQ(r.starts, kDefaultStarts);
+  options.generator_starts = 7;
+  r = Falsify(*scenario, BuiltinRegistry(), "sm-ellipsoid", {}, options);
+  EXPECT_EQ(r.starts, 7);
 }
 
 TEST(Falsify, BadInput) {

@@ -180,7 +180,8 @@ NoiseBound WithoutAxis0(const NoiseBound& bound) {
 NoiseBound VertexEllipsoid(const NoiseBound& bound) {
   if (!bound.is_box()) return bound;
   const Vec q2 = bound.half_widths().array().square();
-  return NoiseBound::MakeEllipsoid(Mat((kUnsoundVertexEllipsoidShrink * bound.dim() * q2).asDiagonal()));
+  return NoiseBound::MakeEllipsoid(
+      Mat((kUnsoundVertexEllipsoidShrink * bound.dim() * q2).asDiagonal()));
 }
 
 using ModelChange = std::function<SystemModel(SystemModel)>;
@@ -196,8 +197,7 @@ void AddAltered(Registry& registry, const std::string& name, const std::string& 
                                              const ParamValues&) -> std::unique_ptr<Estimator> {
     // The Kalman filter's extension takes the nonlinear models.
     const std::string used = inner == "kf" && !model.is_linear() ? "ekf" : inner;
-    return std::make_unique<AlteredFilter>(model, used, change ? change(model) : model,
-                                           alteration);
+    return std::make_unique<AlteredFilter>(model, used, change ? change(model) : model, alteration);
   };
   registry.Add(std::move(info));
 }
@@ -223,8 +223,8 @@ void RegisterUnsoundEstimators(Registry& registry) {
   };
   registry.Add(std::move(box));
 
-  AddAltered(registry, "unsound-shrunk", "sm-ellipsoid with its shape shrunk by 5 %", "sm-ellipsoid",
-             {.shrink = kUnsoundShrink});
+  AddAltered(registry, "unsound-shrunk", "sm-ellipsoid with its shape shrunk by 5 %",
+             "sm-ellipsoid", {.shrink = kUnsoundShrink});
   AddAltered(registry, "unsound-shrunk-1pct", "sm-ellipsoid with its shape shrunk by 1 %",
              "sm-ellipsoid", {.shrink = 0.99});
   AddAltered(registry, "unsound-shrunk-0.2pct", "sm-ellipsoid with its shape shrunk by 0.2 %",

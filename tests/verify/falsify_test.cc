@@ -188,25 +188,24 @@ TEST(MaximizeOnCube, ExtremePointsReachTheEndsOfSemiAxesOfEachBlock) {
   // An initial state at the end of one semi-axis, with noise blocks anywhere: the extreme-point
   // phase draws the patterns per block, so it is hit within its 100 points.
   const std::vector<int> blocks = {4, 10, 10, 10};
-  const CubeSearchResult r = MaximizeOnCube(
-      34, [&](const VecRef& z) { return SemiAxisEndNeedle(z, 4); },
-      {.budget = 2000, .blocks = blocks, .stop_above = 0.5});
+  const CubeSearchResult r =
+      MaximizeOnCube(34, [&](const VecRef& z) { return SemiAxisEndNeedle(z, 4); },
+                     {.budget = 2000, .blocks = blocks, .stop_above = 0.5});
   EXPECT_EQ(r.value, 1);
   EXPECT_LT(r.evaluations, 101);
   // The faces and edges of each block are drawn too: some points have zero coordinates in block
   // 1 and +-1 in others, and every point of the phase lies on the boundary of some block.
   int mixed = 0, points = 0;
-  MaximizeOnCube(
-      34,
-      [&](const VecRef& z) {
-        if (points++ >= 100) return 0.0;
-        const auto block = z.segment(4, 10);
-        const bool has_zero = (block.array() == 0).any();
-        const bool has_one = (block.array().abs() == 1).any();
-        mixed += has_zero && has_one ? 1 : 0;
-        return 0.0;
-      },
-      {.budget = 2000, .blocks = blocks});
+  MaximizeOnCube(34,
+                 [&](const VecRef& z) {
+                   if (points++ >= 100) return 0.0;
+                   const auto block = z.segment(4, 10);
+                   const bool has_zero = (block.array() == 0).any();
+                   const bool has_one = (block.array().abs() == 1).any();
+                   mixed += has_zero && has_one ? 1 : 0;
+                   return 0.0;
+                 },
+                 {.budget = 2000, .blocks = blocks});
   EXPECT_GT(mixed, 10);
 }
 

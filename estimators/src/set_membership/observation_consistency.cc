@@ -39,8 +39,7 @@ bool ObservationConsistency::Separates(const VecRef& u, const Ellipsoid& predict
     width += std::sqrt(std::max(0.0, u.dot(su_)));
   }
   const double magnitudes = u.cwiseAbs().dot(y_lin.cwiseAbs()) + u.cwiseAbs().dot(abs_hc_);
-  const double margin =
-      sqrt_s + width + kRelSlack * (width + magnitudes + sqrt_s) + flat_slack;
+  const double margin = sqrt_s + width + kRelSlack * (width + magnitudes + sqrt_s) + flat_slack;
   return std::isfinite(margin) && std::abs(along) > margin;
 }
 

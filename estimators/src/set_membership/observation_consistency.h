@@ -12,8 +12,8 @@
 namespace bb {
 
 // The linearised measurement y_lin = H x + v + r, with x in E(c, P), v in V (the declared box or
-// ellipsoid) and |r_i| <= rho_i (the linearisation remainder; 0 for a linear h), is possible only if
-// y_lin lies in H E(c, P) (+) V (+) box(rho). That set is convex, so y_lin is outside it exactly
+// ellipsoid) and |r_i| <= rho_i (the linearisation remainder; 0 for a linear h), is possible only
+// if y_lin lies in H E(c, P) (+) V (+) box(rho). That set is convex, so y_lin is outside it exactly
 // when some direction u separates them:
 //   |u^T (y_lin - H c)| > sqrt(u^T H P H^T u) + h_V(u) + sum_i |u_i| rho_i,
 // with the support function h_V(u) = sum_i |u_i| q_i of a box and sqrt(u^T R u) of E(0, R). Any u

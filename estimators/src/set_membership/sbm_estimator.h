@@ -23,11 +23,11 @@ struct SbmOptions {
 // linearisation remainder, item 5).
 // Statuses: kInconsistent when the predicted set, the observation bound and the linearisation
 // remainder prove the observation impossible (ObservationConsistency: a direction separates y from
-// H E (+) V (+) box(rho)); the predicted set is then kept for that step. kDegenerate when the set lost every direction (tr P = 0)
-// or a step is not finite: an update that overflows (a huge gain, an eta near 0 or 1) or whose
-// linearisation remainder is not finite keeps the predicted set (sound); a prediction that
-// overflows leaves a non-finite set, which contains nothing and so never passes for a bound.
-// Allocation-free per step.
+// H E (+) V (+) box(rho)); the predicted set is then kept for that step. kDegenerate when the set
+// lost every direction (tr P = 0) or a step is not finite: an update that overflows (a huge gain,
+// an eta near 0 or 1) or whose linearisation remainder is not finite keeps the predicted set
+// (sound); a prediction that overflows leaves a non-finite set, which contains nothing and so never
+// passes for a bound. Allocation-free per step.
 class SbmEstimator final : public Estimator {
  public:
   // options.gain must be n x p when fixed (the factory checks user input).

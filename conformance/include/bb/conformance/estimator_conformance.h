@@ -110,6 +110,8 @@ struct EstimatorOverrides {
   std::optional<int> steps = {};                // ConformanceOptions::steps
   std::optional<double> seconds_per_case = {};  // ConformanceOptions::seconds_per_case
   std::optional<AneesMode> anees = {};          // ConformanceOptions::anees
+  // ConformanceOptions::known_failures for this estimator (replaces the suite's).
+  std::map<std::string, std::string, std::less<>> known_failures = {};
 };
 
 struct ConformanceOptions {
@@ -140,6 +142,11 @@ struct ConformanceOptions {
   int anees_steps = 30;
   double anees_sigma = 0.5;   // `sigma` of the truncated-gaussian generator
   double anees_alpha = 0.01;  // family-wise false-alarm probability over all steps
+  // Scenario cases (ScenarioCase::label) on which the estimator is known to fail, with the
+  // reason: the guarantee test on such a case is skipped with "known failure: <reason>" (so the
+  // report shows it), and the contract runs leave the case out. Meant to be set per estimator
+  // (EstimatorOverrides) while a documented defect is open, never to hide an unexplained one.
+  std::map<std::string, std::string, std::less<>> known_failures;
   // Overrides by estimator name.
   std::map<std::string, EstimatorOverrides, std::less<>> per_estimator;
 

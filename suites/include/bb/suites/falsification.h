@@ -81,14 +81,14 @@ class FalsificationObjective {
 };
 
 struct FalsificationResult {
-  double value = 0;       // the largest normalised distance found (see Outcome::value)
-  int step = -1;          // the step where it occurs
-  Trajectory trajectory;  // the counterexample (or the worst case found): truth included
-  Vec point;              // its decision vector
-  int evaluations = 0;    // trajectories evaluated by the search (<= budget)
+  double value = 0;         // the largest normalised distance found (see Outcome::value)
+  int step = -1;            // the step where it occurs
+  Trajectory trajectory;    // the counterexample (or the worst case found): truth included
+  Vec point;                // its decision vector
+  int evaluations = 0;      // trajectories evaluated by the search (<= budget)
   int nan_evaluations = 0;  // of which not finite (no information: the scenario overflowed)
   int starts = 0;           // generator trajectories the search started from
-  int dim = 0;            // decision-space dimension
+  int dim = 0;              // decision-space dimension
   // Best search score (Outcome::search_value) of the generator starts alone (-infinity without
   // starts, or when none of them is finite).
   double generator_value = -std::numeric_limits<double>::infinity();
