@@ -303,10 +303,12 @@ TEST_F(CliTest, InconsistentObservationIsAWarningNotAnError) {
   const Result r = Run(Estimate("model.yaml", "outlier.csv"));
   ASSERT_EQ(r.status, 0) << r.err;
   const auto err = Lines(r.err);
-  ASSERT_EQ(err.size(), 1u) << r.err;
+  // The estimator's warning, then the ground-truth check's: v_12 is outside its bound.
+  ASSERT_EQ(err.size(), 2u) << r.err;
   EXPECT_EQ(err[0].rfind("beliefbench: warning: outlier.csv: 1 inconsistent step", 0), 0u)
       << err[0];
   EXPECT_NE(err[0].find("t = 12 (data row 13)"), std::string::npos) << err[0];
+  EXPECT_NE(err[1].find("observation noise at t = 12 (data row 13"), std::string::npos) << err[1];
   EXPECT_NE(r.out.find("1 inconsistent"), std::string::npos) << r.out;
   const auto csv = Lines(Slurp(dir_ / "out.csv"));
   ASSERT_EQ(csv.size(), 41u);
