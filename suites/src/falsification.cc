@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <iterator>
+#include <limits>
 #include <stdexcept>
 
 #include "bb/core/ellipsoid.h"
@@ -124,12 +125,29 @@ FalsificationResult Falsify(const Scenario& scenario, const Registry& registry,
     result.point = Vec(0);
     result.evaluations = 1;
   } else if (search.budget > 0) {
+    // The search is steered by the plateau-free score; the result is the largest distance J seen
+    // at any evaluation (at least J at the best-scored point, and above 1 + kContainmentTol
+    // exactly where the score is).
+    const int start_count = static_cast<int>(search.starts.size());
+    int calls = 0;
+    double best_value = -std::numeric_limits<double>::infinity();
+    Vec best_point;
     const CubeSearchResult found = MaximizeOnCube(
-        space.dim(), [&](const VecRef& z) { return objective.Evaluate(z).search_value; }, search);
-    result.point = found.point.size() == space.dim() ? found.point : Vec(Vec::Zero(space.dim()));
+        space.dim(),
+        [&](const VecRef& z) {
+          const FalsificationObjective::Outcome o = objective.Evaluate(z);
+          if (o.value > best_value) {
+            best_value = o.value;
+            best_point = z;
+          }
+          if (++calls == start_count) result.generator_value = best_value;
+          return o.search_value;
+        },
+        search);
+    if (calls < start_count) result.generator_value = best_value;  // stopped among the starts
+    result.point = best_point.size() == space.dim() ? best_point : Vec(Vec::Zero(space.dim()));
     result.evaluations += found.evaluations;
     result.nan_evaluations += found.nan_evaluations;
-    result.generator_value = found.start_value;
   } else {
     result.point = Vec::Zero(space.dim());
   }

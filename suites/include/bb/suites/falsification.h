@@ -81,7 +81,9 @@ class FalsificationObjective {
 };
 
 struct FalsificationResult {
-  double value = 0;         // the largest normalised distance found (see Outcome::value)
+  // The largest normalised distance J seen at any evaluation (Outcome::value; the search itself
+  // maximises Outcome::search_value, which is above 1 + kContainmentTol exactly where J is).
+  double value = 0;
   int step = -1;            // the step where it occurs
   Trajectory trajectory;    // the counterexample (or the worst case found): truth included
   Vec point;                // its decision vector
@@ -89,8 +91,8 @@ struct FalsificationResult {
   int nan_evaluations = 0;  // of which not finite (no information: the scenario overflowed)
   int starts = 0;           // generator trajectories the search started from
   int dim = 0;              // decision-space dimension
-  // Best search score (Outcome::search_value) of the generator starts alone (-infinity without
-  // starts, or when none of them is finite).
+  // Largest distance (Outcome::value) of the generator starts alone (-infinity without starts,
+  // or when none of them is finite).
   double generator_value = -std::numeric_limits<double>::infinity();
   Guarantee guarantee = Guarantee::kGuaranteed;  // declared by the estimator
   double level = 1;  // the belief's coverage level (a confidence set's; 1 for guaranteed sets)
