@@ -19,6 +19,7 @@ ConformanceOptions ConformanceOptions::ResolvedFor(std::string_view estimator) c
   if (o.steps) out.steps = *o.steps;
   if (o.seconds_per_case) out.seconds_per_case = *o.seconds_per_case;
   if (o.anees) out.anees = *o.anees;
+  if (!o.known_failures.empty()) out.known_failures = o.known_failures;
   return out;
 }
 
@@ -63,11 +64,17 @@ std::vector<ScenarioCase> ScenarioCases() {
   std::vector<ScenarioCase> out;
   for (const ScenarioInfo& info : Scenarios()) {
     std::vector<std::string> shapes;
+    std::vector<std::string> measurements;  // the non-default ones
     for (const ParamSpec& spec : info.params) {
-      if (spec.name == "noise_shape" && spec.type == ParamType::kChoice) {
+      if (spec.type != ParamType::kChoice) continue;
+      if (spec.name == "noise_shape") {
         shapes.push_back(spec.default_value);
         for (const std::string& choice : spec.choices) {
           if (choice != spec.default_value) shapes.push_back(choice);
+        }
+      } else if (spec.name == "measurement") {
+        for (const std::string& choice : spec.choices) {
+          if (choice != spec.default_value) measurements.push_back(choice);
         }
       }
     }
@@ -81,6 +88,9 @@ std::vector<ScenarioCase> ScenarioCases() {
       for (const std::string& shape : shapes) {
         add(fmt::format("{}/{}", info.name, shape), {{"noise_shape", shape}});
       }
+    }
+    for (const std::string& measurement : measurements) {
+      add(fmt::format("{}/{}", info.name, measurement), {{"measurement", measurement}});
     }
   }
   return out;

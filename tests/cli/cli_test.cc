@@ -303,11 +303,13 @@ TEST_F(CliTest, InconsistentObservationIsAWarningNotAnError) {
   const Result r = Run(Estimate("model.yaml", "outlier.csv"));
   ASSERT_EQ(r.status, 0) << r.err;
   const auto err = Lines(r.err);
-  ASSERT_EQ(err.size(), 1u) << r.err;
+  // The estimator's warning, then the ground-truth check's: v_12 is outside its bound.
+  ASSERT_EQ(err.size(), 2u) << r.err;
   EXPECT_EQ(err[0].rfind("beliefbench: warning: outlier.csv: 1 inconsistent step", 0), 0u)
       << err[0];
   // The step is named by its file line, as errors about the same row are ("outlier.csv:14").
   EXPECT_NE(err[0].find("outlier.csv:14 (t = 12)"), std::string::npos) << err[0];
+  EXPECT_NE(err[1].find("observation noise at outlier.csv:14 (t = 12"), std::string::npos) << err[1];
   EXPECT_NE(r.out.find("1 inconsistent"), std::string::npos) << r.out;
   const auto csv = Lines(Slurp(dir_ / "out.csv"));
   ASSERT_EQ(csv.size(), 41u);
