@@ -9,4 +9,8 @@ bb_add_library(reports
     src/host_info.cc
     src/json_report.cc
     src/number_format.cc
+    src/output_path.cc
+    src/progress.cc
+    src/result_folder.cc
+    src/shell_quote.cc
   DEPS bb::core fmt::fmt nlohmann_json::nlohmann_json)

@@ -7,11 +7,13 @@ bb_add_library(suites
     src/data_file_text.cc
     src/falsification.cc
     src/falsification_space.cc
+    src/memory_estimate.cc
     src/parallel_for.cc
     src/read_suite_file.cc
     src/runner.cc
     src/suite_file.cc
     src/suite_report.cc
+    src/suite_trial.cc
     src/trial.cc
     src/validate.cc
     src/version.cc

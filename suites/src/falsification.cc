@@ -98,7 +98,13 @@ FalsificationResult Falsify(const Scenario& scenario, const Registry& registry,
     result.evaluations = 1;
   } else {
     const CubeSearchResult found = MaximizeOnCube(
-        space.dim(), [&](const VecRef& z) { return objective.Evaluate(z).value; }, search);
+        space.dim(),
+        [&](const VecRef& z) {
+          const double value = objective.Evaluate(z).value;
+          if (options.on_evaluation) options.on_evaluation(z, value);
+          return value;
+        },
+        search);
     result.point = found.point.size() == space.dim() ? found.point : Vec(Vec::Zero(space.dim()));
     result.evaluations = found.evaluations;
     result.generator_value = found.start_value;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <stdexcept>
@@ -14,7 +15,9 @@
 #include "bb/envs/simulate.h"
 #include "bb/estimators/registry.h"
 #include "bb/reports/host_info.h"
+#include "bb/suites/interrupted.h"
 #include "bb/suites/parallel_for.h"
+#include "bb/suites/suite_trial.h"
 #include "bb/suites/trial.h"
 #include "bb/verify/summarize.h"
 
@@ -24,10 +27,29 @@ namespace {
 // What one estimator did in one trial, reduced on the worker (see CellAccumulator).
 struct TrialOutcome {
   CellAccumulator stats;
+  std::optional<TrialMiss> first_miss;
   Guarantee guarantee = Guarantee::kGuaranteed;
   double level = 1.0;
   std::string error;  // empty: ran
 };
+
+// A cell while the blocks are merged: its trials so far, in order.
+struct CellState {
+  CellAccumulator stats;
+  std::optional<TrialMiss> first_miss;
+  Guarantee guarantee = Guarantee::kGuaranteed;  // of trial 0
+  double level = 1.0;
+  std::string error;  // of the lowest failing trial
+};
+
+std::optional<TrialMiss> FirstMiss(const std::vector<StepRecord>& records, std::int64_t trial) {
+  for (const StepRecord& record : records) {
+    if (!record.contained) {
+      return TrialMiss{trial, record.t, record.distance, std::string(ToString(record.status))};
+    }
+  }
+  return std::nullopt;
+}
 
 // A worker's scenarios and noise generators, built on first use and reused across its trials.
 // Each worker builds its own so that nothing mutable is shared between threads.
@@ -65,6 +87,12 @@ int ResolveThreads(const Suite& suite, const RunOptions& options) {
                                                   std::max<std::size_t>(items, 1)));
 }
 
+std::size_t RunBlockItems(int threads) {
+  // Four items per worker: at the block's barrier a worker waits at most for the slowest item of
+  // the others, a quarter of its share.
+  return 4 * static_cast<std::size_t>(std::max(threads, 1));
+}
+
 SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
   if (suite.trials < 1 || suite.steps < 1 || suite.scenarios.empty() || suite.estimators.empty()) {
     throw std::invalid_argument(
@@ -80,17 +108,31 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
   const std::size_t scenario_count = suite.scenarios.size();
   const std::size_t estimator_count = suite.estimators.size();
   const auto trials = static_cast<std::size_t>(suite.trials);
-  // outcomes[(s * E + e) * trials + k]: written by exactly one work item, read after the join.
-  std::vector<TrialOutcome> outcomes(scenario_count * estimator_count * trials);
-  std::vector<WorkerCache> caches(static_cast<std::size_t>(run.threads));
-
   const std::size_t items = scenario_count * trials;
-  ParallelFor(items, run.threads, [&](std::size_t item, int worker) {
+  const std::size_t block_items = std::min(items, RunBlockItems(run.threads));
+  // The cells in ExpandCells() order, filled block by block; cell (s, e) at s * E + e.
+  std::vector<CellState> cells(scenario_count * estimator_count);
+  // block_outcomes[(item - block_start) * E + e]: written by exactly one work item of the block,
+  // read after the block's join.
+  std::vector<TrialOutcome> block_outcomes(block_items * estimator_count);
+  std::vector<WorkerCache> caches(static_cast<std::size_t>(run.threads));
+  std::atomic<std::int64_t> done{0};
+  const auto stop = [&] { return options.stop_requested && options.stop_requested(); };
+  // Inside a long trial the stop callback is polled every kStopPollSteps steps.
+  StepObserver poll;
+  if (options.stop_requested) {
+    poll = [&](const StepRecord& record, const Estimator&) {
+      if ((record.t + 1) % kStopPollSteps == 0 && stop()) throw Interrupted();
+    };
+  }
+
+  const auto run_item = [&](std::size_t item, std::size_t slot, int worker) {
+    if (stop()) throw Interrupted();
     const std::size_t s = item / trials;
-    const std::size_t k = item % trials;
+    const auto k = static_cast<std::int64_t>(item % trials);
     const ScenarioEntry& entry = suite.scenarios[s];
     auto outcome = [&](std::size_t e) -> TrialOutcome& {
-      return outcomes[(s * estimator_count + e) * trials + k];
+      return block_outcomes[slot * estimator_count + e];
     };
     WorkerCache& cache = caches[static_cast<std::size_t>(worker)];
     Trajectory trajectory;
@@ -105,11 +147,7 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
         cache.noises[s] = MakeNoiseGenerator(entry.noise, entry.noise_params, entry.where);
       }
       scenario = cache.scenarios[s].get();
-      Rng rng = MakeRng(suite.seed, {StableHash(fmt::format("{}/{}", entry.name, entry.noise)),
-                                     static_cast<std::uint64_t>(k)});
-      trajectory =
-          Simulate(*scenario, *cache.noises[s],
-                   {.steps = suite.steps, .missing_probability = entry.missing_probability}, rng);
+      trajectory = SimulateSuiteTrial(suite, s, k, *scenario, *cache.noises[s]);
     } catch (...) {
       const std::string message = "simulating the scenario: " + What(std::current_exception());
       for (std::size_t e = 0; e < estimator_count; ++e) outcome(e).error = message;
@@ -123,43 +161,67 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
             registry.Create(est_entry.type, scenario->model(), est_entry.params);
         // The estimator's own stream (pf) is keyed like the trajectory's, plus the entry's name:
         // the same for any thread count, and independent of the other entries.
-        estimator->SetSeed(MakeRng(suite.seed, {StableHash(fmt::format("{}/{}/{}", entry.name,
-                                                                      entry.noise, est_entry.name)),
-                                                static_cast<std::uint64_t>(k)})());
-        out.stats.AddTrial(RunTrial(*estimator, trajectory, scenario->model().initial_set()));
+        estimator->SetSeed(SuiteEstimatorSeed(suite, entry, est_entry, k));
+        const std::vector<StepRecord> records =
+            RunTrial(*estimator, trajectory, scenario->model().initial_set(), poll);
+        out.stats.AddTrial(records);
+        out.first_miss = FirstMiss(records, k);
         // The verdict is on the guarantee the estimator declares in the registry (what it
         // promises), not on what its belief says about itself; the level is the belief's (a
         // confidence estimator's parameter), 1 for a guarantee.
         out.guarantee = registry.Info(est_entry.type).guarantee;
         out.level = out.guarantee == Guarantee::kGuaranteed ? 1.0 : estimator->belief().level;
+      } catch (const Interrupted&) {
+        throw;
       } catch (...) {
         out.stats = CellAccumulator();
         out.error = What(std::current_exception());
       }
     }
-  });
+  };
 
-  for (const CellSpec& cell : ExpandCells(suite)) {
-    const ScenarioEntry& scenario = suite.scenarios[static_cast<std::size_t>(cell.scenario)];
-    const EstimatorEntry& estimator = suite.estimators[static_cast<std::size_t>(cell.estimator)];
-    const std::size_t base = (static_cast<std::size_t>(cell.scenario) * estimator_count +
-                              static_cast<std::size_t>(cell.estimator)) *
-                             trials;
-    CellResult result;
-    result.cell = cell;
-    CellAccumulator acc;
-    for (std::size_t k = 0; k < trials; ++k) {
-      TrialOutcome& out = outcomes[base + k];
-      if (!out.error.empty()) {
-        result.error = fmt::format("trial {}: {}", k, out.error);
-        break;
+  for (std::size_t block_start = 0; block_start < items; block_start += block_items) {
+    const std::size_t count = std::min(block_items, items - block_start);
+    for (TrialOutcome& out : block_outcomes) out = TrialOutcome();
+    ParallelFor(count, run.threads, [&](std::size_t slot, int worker) {
+      run_item(block_start + slot, slot, worker);
+      const std::int64_t finished = done.fetch_add(1) + 1;
+      if (options.on_progress) options.on_progress(finished, static_cast<std::int64_t>(items));
+    });
+    // Merge in item order: (scenario, trial) ascending, so each cell sees its trials in order.
+    for (std::size_t slot = 0; slot < count; ++slot) {
+      const std::size_t item = block_start + slot;
+      const std::size_t s = item / trials;
+      const std::size_t k = item % trials;
+      for (std::size_t e = 0; e < estimator_count; ++e) {
+        TrialOutcome& out = block_outcomes[slot * estimator_count + e];
+        CellState& cell = cells[s * estimator_count + e];
+        if (k == 0) {
+          cell.guarantee = out.guarantee;
+          cell.level = out.level;
+        }
+        if (!cell.error.empty()) continue;  // the lowest failing trial is the one reported
+        if (!out.error.empty()) {
+          cell.error = fmt::format("trial {}: {}", k, out.error);
+          continue;
+        }
+        cell.stats.Merge(out.stats);
+        if (!cell.first_miss) cell.first_miss = std::move(out.first_miss);
       }
-      acc.Merge(out.stats);
-      out.stats = CellAccumulator();  // free the timings early
     }
-    const TrialOutcome& first = outcomes[base];
-    result.summary =
-        acc.Finish({scenario.name, scenario.noise, estimator.name, first.guarantee, first.level});
+  }
+
+  for (const CellSpec& spec : ExpandCells(suite)) {
+    const ScenarioEntry& scenario = suite.scenarios[static_cast<std::size_t>(spec.scenario)];
+    const EstimatorEntry& estimator = suite.estimators[static_cast<std::size_t>(spec.estimator)];
+    CellState& cell = cells[static_cast<std::size_t>(spec.scenario) * estimator_count +
+                            static_cast<std::size_t>(spec.estimator)];
+    CellResult result;
+    result.cell = spec;
+    result.error = std::move(cell.error);
+    result.first_miss = std::move(cell.first_miss);
+    result.summary = cell.stats.Finish(
+        {scenario.name, scenario.noise, estimator.name, cell.guarantee, cell.level});
     run.cells.push_back(std::move(result));
   }
   run.wall_seconds =

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -33,6 +34,9 @@ struct FalsificationOptions {
   int generator_starts = 4;
   // Stop as soon as a value above this is found (+infinity: spend the whole budget).
   double stop_above = std::numeric_limits<double>::infinity();
+  // Called after every evaluation with its decision vector and value (progress, the best point so
+  // far). An exception it throws stops the search and leaves Falsify (e.g. Interrupted).
+  std::function<void(const VecRef& z, double value)> on_evaluation;
 };
 
 // The objective: one trial of a fresh estimator instance over a trajectory (what `estimate`

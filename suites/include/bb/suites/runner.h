@@ -1,6 +1,8 @@
 // Running a suite: every cell (scenario entry x estimator entry) over its trials, on a thread pool.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +27,23 @@ struct RunOptions {
   std::optional<int> threads;
   // Where estimator types are looked up; nullptr: BuiltinRegistry().
   const Registry* registry = nullptr;
+  // Called after each work item (scenario entry x trial) with the number of items done and their
+  // total, from the worker threads, concurrently; empty: none.
+  std::function<void(std::int64_t done, std::int64_t total)> on_progress;
+  // Polled before each work item and every kStopPollSteps steps of a trial; once it returns true
+  // the workers stop and RunSuite throws Interrupted (interrupted.h). Empty: never stops early.
+  std::function<bool()> stop_requested;
+};
+
+inline constexpr int kStopPollSteps = 256;
+
+// Where a cell's truth first fell outside its set: the lowest trial with a miss, and its first
+// step. Kept by the runner so a failed cell can be replayed (SimulateSuiteTrial, suite_trial.h).
+struct TrialMiss {
+  std::int64_t trial = 0;
+  int t = 0;
+  double distance = 0;
+  std::string reason;  // the step's status ("ok": the truth is outside a valid set)
 };
 
 struct CellResult {
@@ -32,6 +51,7 @@ struct CellResult {
   CellSummary summary;  // statistics meaningless when error is set
   // Empty when every trial ran; otherwise "trial K: <what()>" for the lowest failing trial K.
   std::string error;
+  std::optional<TrialMiss> first_miss;  // none when no step missed
 };
 
 struct SuiteRun {
@@ -45,20 +65,25 @@ struct SuiteRun {
 // hardware threads; at most one per work item (scenario entry x trial); at least 1.
 int ResolveThreads(const Suite& suite, const RunOptions& options);
 
-// Work items are (scenario entry, trial). Each simulates its trajectory once, from
-// MakeRng(seed, {StableHash("<scenario name>/<noise>"), trial}), and runs every estimator (a fresh
-// instance per trial) on that same trajectory: common random numbers, so estimators are compared
-// on identical data, and a row's numbers do not change when other entries are added, removed or
-// reordered. Each (cell, trial) is reduced to a CellAccumulator on its worker (the step records
-// are dropped after the trial; 8 bytes per step, the timing, are kept for the quantiles) and the
-// accumulators are merged in trial order, so every summary field except the timings (ns_median,
-// ns_p99) is bit-identical for any thread count. A cell's guarantee is the one its estimator
-// declares in the registry (EstimatorInfo::guarantee; the level, for a confidence set, is the
-// belief's), and guarantee_held is CellAccumulator::Finish's verdict on it.
+// Work items are (scenario entry, trial). Each simulates its trajectory once
+// (SimulateSuiteTrial, suite_trial.h) and runs every estimator (a fresh instance per trial) on that
+// same trajectory: common random numbers, so estimators are compared on identical data, and a
+// row's numbers do not change when other entries are added, removed or reordered. Each (cell,
+// trial) is reduced to a CellAccumulator on its worker (the step records are dropped after the
+// trial). Items run in consecutive blocks of RunBlockItems(threads); after each block its
+// accumulators are merged into the cells' in trial order and dropped, so memory does not grow
+// with the number of trials, and every summary field except the timings (ns_median, ns_p99) is
+// bit-identical for any thread count (the merge order never depends on it). A cell's guarantee is
+// the one its estimator declares in the registry (EstimatorInfo::guarantee; the level, for a
+// confidence set, is the belief's), and guarantee_held is CellAccumulator::Finish's verdict on it.
 //
 // A failure inside a cell (an exception from the simulation or the estimator) does not stop the
 // run: the cell carries the error and the other cells complete. The suite must have passed
 // ValidateSuite (ReadSuiteFile does that).
 SuiteRun RunSuite(const Suite& suite, const RunOptions& options = {});
+
+// Work items per block for `threads` workers: enough that the barrier at the end of a block costs
+// little, few enough that the block's accumulators stay small.
+std::size_t RunBlockItems(int threads);
 
 }  // namespace bb

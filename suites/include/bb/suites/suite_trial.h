@@ -1,0 +1,48 @@
+// One trial of a suite's scenario entry, simulated exactly as the runner simulates it, and the
+// command line that replays an estimator on it (`beliefbench estimate --scenario ... --data ...`).
+// RunSuite uses SimulateSuiteTrial itself, so a replay and the run it came from cannot drift.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "bb/core/params.h"
+#include "bb/core/random.h"
+#include "bb/core/trajectory.h"
+#include "bb/envs/noise.h"
+#include "bb/envs/scenario.h"
+#include "bb/suites/suite.h"
+
+namespace bb {
+
+// The random stream of trial `trial` of `entry`: MakeRng(seed, {StableHash("<name>/<noise>"),
+// trial}), so a trial's data do not change when other entries are added, removed or reordered.
+Rng SuiteTrialRng(const Suite& suite, const ScenarioEntry& entry, std::int64_t trial);
+
+// The seed RunSuite gives to estimator `estimator_entry`'s own stream (Estimator::SetSeed) in
+// that trial: keyed like the trajectory, plus the estimator entry's name.
+std::uint64_t SuiteEstimatorSeed(const Suite& suite, const ScenarioEntry& entry,
+                                 const EstimatorEntry& estimator_entry, std::int64_t trial);
+
+// Trial `trial` of suite.scenarios[scenario_index] with the given scenario and noise generator
+// (built from that entry): suite.steps steps, the entry's missing_probability.
+Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, std::int64_t trial,
+                              const Scenario& scenario, const NoiseGenerator& noise);
+// The same, building the scenario and the noise generator from the entry.
+Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, std::int64_t trial);
+
+// What a replay command runs.
+struct ReplaySpec {
+  std::string scenario;  // a scenario type
+  RawParams scenario_params;
+  std::string data;       // the data file
+  std::string estimator;  // an estimator type
+  RawParams estimator_params;
+  std::string out = "out.csv";
+};
+
+// "beliefbench estimate --scenario S [--scenario-param k=v ...] --data D --estimator E
+// [--param k=v ...] --out F", every word quoted for the POSIX shell (ShellQuote) where needed.
+std::string ReplayCommand(const ReplaySpec& spec);
+
+}  // namespace bb

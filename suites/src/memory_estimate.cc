@@ -1,0 +1,131 @@
+#include "bb/suites/memory_estimate.h"
+
+#include <fmt/format.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "bb/core/records.h"
+#include "bb/envs/scenario.h"
+#include "bb/suites/runner.h"
+#include "bb/verify/summarize.h"
+
+namespace bb {
+namespace {
+
+constexpr std::uint64_t kDouble = sizeof(double);
+
+// The `particles` parameter of an estimator entry, 0 when it has none.
+std::uint64_t Particles(const EstimatorEntry& entry, const Registry& registry) {
+  const EstimatorInfo& info = registry.Info(entry.type);
+  for (const ParamSpec& spec : info.params) {
+    if (spec.name != "particles") continue;
+    const ParamValues values = ParamValues::Parse(info.params, entry.params, entry.where);
+    return static_cast<std::uint64_t>(std::max<long long>(values.GetInt("particles"), 0));
+  }
+  return 0;
+}
+
+std::optional<std::uint64_t> ReadNumber(const std::string& path) {
+  std::ifstream in(path);
+  std::uint64_t value = 0;
+  if (in >> value) return value;
+  return std::nullopt;
+}
+
+std::optional<std::uint64_t> MemAvailable() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  std::uint64_t kilobytes = 0;
+  std::string unit;
+  while (in >> key >> kilobytes >> unit) {
+    if (key == "MemAvailable:") return kilobytes * 1024;
+  }
+  return std::nullopt;
+}
+
+// The address space this process already uses (VmSize), for RLIMIT_AS.
+std::uint64_t AddressSpaceUsed() {
+  std::ifstream in("/proc/self/statm");
+  std::uint64_t pages = 0;
+  in >> pages;
+  return pages * static_cast<std::uint64_t>(::sysconf(_SC_PAGESIZE));
+}
+
+}  // namespace
+
+std::string FormatBytes(std::uint64_t bytes) {
+  const char* units[] = {"B", "KB", "MB", "GB", "TB", "PB"};
+  auto value = static_cast<double>(bytes);
+  std::size_t unit = 0;
+  while (value >= 1024 && unit + 1 < std::size(units)) {
+    value /= 1024;
+    ++unit;
+  }
+  return unit == 0 ? fmt::format("{} B", bytes) : fmt::format("{:.3g} {}", value, units[unit]);
+}
+
+MemoryEstimate EstimateRunMemory(const Suite& suite, int threads, const Registry& registry) {
+  const auto steps = static_cast<std::uint64_t>(suite.steps);
+  const auto workers = static_cast<std::uint64_t>(std::max(threads, 1));
+  std::uint64_t particles = 0;
+  for (const EstimatorEntry& entry : suite.estimators) {
+    particles = std::max(particles, Particles(entry, registry));
+  }
+  const auto estimators = static_cast<std::uint64_t>(suite.estimators.size());
+  std::uint64_t worst_item = 0;  // one work item of the largest scenario
+  std::uint64_t models = 0;      // every scenario model, as one worker's cache holds them
+  std::string worst;
+  for (const ScenarioEntry& entry : suite.scenarios) {
+    const std::unique_ptr<Scenario> scenario = MakeScenario(entry.type, entry.params, entry.where);
+    const SystemModel& model = scenario->model();
+    const auto n = static_cast<std::uint64_t>(model.state_dim());
+    const auto p = static_cast<std::uint64_t>(model.obs_dim());
+    const auto m = static_cast<std::uint64_t>(model.input_dim());
+    // x, y, u and the times, as doubles, plus one observed flag per step.
+    const std::uint64_t trajectory = (n + p + m + 1) * steps * kDouble + steps;
+    const std::uint64_t records = steps * sizeof(StepRecord);
+    const std::uint64_t workspace =
+        estimators * (kWorkspaceMatrices * (n + p) * (n + p) + 4 * n * particles) * kDouble;
+    // A, B, C, the two noise bounds and the initial set.
+    models += (3 * n * n + n * m + p * n + p * p) * kDouble;
+    if (trajectory + records + workspace > worst_item) {
+      worst_item = trajectory + records + workspace;
+      worst = fmt::format("trajectory {}, step records {}, estimators {}", FormatBytes(trajectory),
+                          FormatBytes(records), FormatBytes(workspace));
+    }
+  }
+  // Each outcome of a block keeps its trial's per-step timings until the block is merged.
+  const std::uint64_t block = RunBlockItems(threads) * estimators *
+                              (sizeof(CellAccumulator) + steps * sizeof(std::int64_t));
+  MemoryEstimate estimate;
+  estimate.bytes = kBaseBytes + workers * (worst_item + models) + block;
+  estimate.breakdown =
+      fmt::format("{} threads x ({}), block of results {}", workers, worst, FormatBytes(block));
+  return estimate;
+}
+
+std::optional<std::uint64_t> AvailableMemory() {
+  std::optional<std::uint64_t> available = MemAvailable();
+  const auto take = [&](std::uint64_t limit) {
+    available = available ? std::min(*available, limit) : limit;
+  };
+  rlimit limit{};
+  if (::getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
+    const std::uint64_t used = AddressSpaceUsed();
+    take(limit.rlim_cur > used ? limit.rlim_cur - used : 0);
+  }
+  // cgroup v2: memory.max is "max" (no limit, not a number) or a byte count.
+  const std::optional<std::uint64_t> cgroup_max = ReadNumber("/sys/fs/cgroup/memory.max");
+  if (cgroup_max) {
+    const std::uint64_t used = ReadNumber("/sys/fs/cgroup/memory.current").value_or(0);
+    take(*cgroup_max > used ? *cgroup_max - used : 0);
+  }
+  return available;
+}
+
+}  // namespace bb
