@@ -5,10 +5,13 @@ add_executable(beliefbench
   estimate_command.cc
   falsify_command.cc
   fit_gain_command.cc
+  input_files.cc
   list_command.cc
   main.cc
   param_option.cc
-  run_command.cc)
+  progress_option.cc
+  run_command.cc
+  signals.cc)
 target_link_libraries(beliefbench PRIVATE bb::suites bb::reports bb::envs bb::estimators bb::core
                                           fmt::fmt yaml-cpp)
 target_compile_options(beliefbench PRIVATE ${BB_WARNINGS})

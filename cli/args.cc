@@ -49,7 +49,9 @@ ParsedArgs ParseArgs(const std::vector<std::string>& args, const std::vector<Opt
           command, fmt::format("unknown option '--{}' (valid: {})", name, fmt::join(valid, ", ")));
     }
     std::string value;
-    if (eq != std::string::npos) {
+    if (spec->flag) {
+      if (eq != std::string::npos) throw InputError("--" + name, "takes no value");
+    } else if (eq != std::string::npos) {
       value = arg.substr(eq + 1);
     } else if (i + 1 < args.size()) {
       value = args[++i];

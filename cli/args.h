@@ -11,6 +11,7 @@ namespace bb::cli {
 struct OptionSpec {
   std::string name;  // without the leading "--"
   bool repeatable = false;
+  bool flag = false;  // takes no value ("--quiet"); has() tells whether it was given
 };
 
 struct ParsedArgs {
@@ -23,9 +24,9 @@ struct ParsedArgs {
   const std::string& Required(const std::string& name) const;
 };
 
-// All options take a value. "--" ends the options. `command` prefixes messages ("run").
-// Errors: an unknown option (listing the valid ones), a missing value, a repeated non-repeatable
-// option, a stray "-x".
+// Options take a value unless they are flags. "--" ends the options. `command` prefixes messages
+// ("run"). Errors: an unknown option (listing the valid ones), a missing value, a repeated
+// non-repeatable option, a stray "-x".
 ParsedArgs ParseArgs(const std::vector<std::string>& args, const std::vector<OptionSpec>& specs,
                      const std::string& command);
 

@@ -13,10 +13,15 @@
 #include "bb/reports/atomic_file.h"
 #include "bb/reports/csv.h"
 #include "bb/reports/number_format.h"
+#include "bb/reports/output_path.h"
+#include "bb/suites/interrupted.h"
 #include "bb/suites/trial.h"
 #include "commands.h"
 #include "exit_codes.h"
+#include "input_files.h"
 #include "param_option.h"
+#include "progress_option.h"
+#include "signals.h"
 
 namespace bb::cli {
 namespace {
@@ -41,7 +46,9 @@ options:
   --estimator NAME     an estimator from `beliefbench list`
   --param name=value   an estimator parameter (repeatable)
   --out F.csv          output: t,status,c0..c{n-1},P0_0,P0_1,...,P{n-1}_{n-1},trace, plus
-                       contained,distance when the data carry ground truth
+                       contained,distance when the data carry ground truth; never one of the
+                       input files; a symbolic link is written through
+  --quiet              no progress line on stderr
   -h, --help           show this help
 
 Observations that contradict the bounds are not an error: those rows get status `inconsistent`,
@@ -76,7 +83,8 @@ int EstimateCommand(const std::vector<std::string>& args) {
                                        {"data"},
                                        {"estimator"},
                                        {"param", /*repeatable=*/true},
-                                       {"out"}},
+                                       {"out"},
+                                       kQuietOption},
                                       "estimate");
   if (parsed.help) {
     std::cout << kHelp;
@@ -97,14 +105,12 @@ int EstimateCommand(const std::vector<std::string>& args) {
   const std::string& name = parsed.Required("estimator");
   const std::string& out_path = parsed.Required("out");
   const RawParams params = ParseParamOption(parsed, "param");
-  std::vector<std::string> inputs = {data_path};
-  if (parsed.has("model")) inputs.push_back(parsed.Required("model"));
-  for (const std::string& input : inputs) {
-    std::error_code ec;
-    if (std::filesystem::equivalent(out_path, input, ec)) {
-      throw InputError("--out " + out_path, "is also an input file; choose another name");
-    }
-  }
+  // Every file this command reads is protected, and the output is checked before any work.
+  std::vector<std::filesystem::path> inputs = {data_path};
+  if (parsed.has("model")) inputs.emplace_back(parsed.Required("model"));
+  AddInputFiles(params, inputs);
+  AddInputFiles(ParseParamOption(parsed, "scenario-param"), inputs);
+  const std::filesystem::path out_file = CheckOutputFile(out_path, "--out", inputs);
 
   SystemModel model;
   if (parsed.has("scenario")) {
@@ -158,8 +164,16 @@ int EstimateCommand(const std::vector<std::string>& args) {
     if (!record.contained) ++misses;
     trace_sum += record.trace;
   };
-  RunTrial(*estimator, data, model.initial_set(), write_row);
-  WriteFileAtomically(out_path, csv);
+  const std::unique_ptr<ProgressReporter> progress =
+      MakeProgress(parsed, "estimate", "rows", data.steps());
+  RunTrial(*estimator, data, model.initial_set(),
+           [&](const StepRecord& record, const Estimator& est) {
+             if (StopRequested()) throw Interrupted();
+             write_row(record, est);
+             progress->Update(record.t + 1);
+           });
+  progress->Finish();
+  WriteFileAtomically(out_file, csv);
 
   const int steps = data.steps();
   std::string summary = fmt::format("{} steps, {} inconsistent", steps, inconsistent.size());

@@ -12,11 +12,17 @@
 #include "bb/envs/scenario.h"
 #include "bb/estimators/registry.h"
 #include "bb/reports/atomic_file.h"
+#include "bb/reports/output_path.h"
 #include "bb/suites/data_file_text.h"
 #include "bb/suites/falsification.h"
+#include "bb/suites/interrupted.h"
+#include "bb/suites/suite_trial.h"
 #include "commands.h"
 #include "exit_codes.h"
+#include "input_files.h"
 #include "param_option.h"
+#include "progress_option.h"
+#include "signals.h"
 
 namespace bb::cli {
 namespace {
@@ -42,8 +48,13 @@ options:
   --seed K                      seed of the search, 0 to 2147483647 (default 0)
   --out F.csv                   write the worst trajectory found as a data file with the true
                                 state (docs/file-formats.md); `beliefbench estimate --scenario S
-                                --data F.csv --estimator NAME --out out.csv` replays it
+                                --data F.csv --estimator NAME --out out.csv` replays it (the
+                                printed replay command is quoted for the shell)
+  --quiet                       no progress line on stderr
   -h, --help                    show this help
+
+SIGINT (Ctrl-C) or SIGTERM stops the search: the largest distance so far is printed and its
+trajectory written to --out if given (exit status 130 or 143).
 
 A guaranteed estimator whose set misses the truth by more than the containment tolerance
 (distance > 1 + 1e-9) has a counterexample: its guarantee is broken. Finding none is evidence, not
@@ -56,11 +67,28 @@ written); 1 internal error.
 
 constexpr int kMaxSeed = 2147483647;
 
-// " --flag k=v" for every parameter, for the replay command line.
-std::string ParamFlags(const std::string& flag, const RawParams& params) {
-  std::string out;
-  for (const auto& [name, value] : params) out += fmt::format(" {} {}={}", flag, name, value);
-  return out;
+// After SIGINT or SIGTERM: the best point so far, printed and written to --out (if given).
+int ReportInterruptedSearch(const Scenario& scenario, int horizon, std::int64_t evaluations,
+                            double best_value, const Vec& best_point,
+                            const std::filesystem::path& out_file) {
+  if (best_point.size() == 0) {
+    std::cerr << fmt::format(
+        "beliefbench: interrupted by {} after {} evaluations; no point "
+        "evaluated yet, nothing written\n",
+        SignalName(StopSignal()), evaluations);
+    return ExitStatusForSignal(StopSignal());
+  }
+  std::string wrote;
+  if (!out_file.empty()) {
+    WriteFileAtomically(out_file,
+                        DataFileText(FalsificationSpace(scenario, horizon).Decode(best_point)));
+    wrote = "; wrote it to " + out_file.string();
+  }
+  std::cerr << fmt::format(
+      "beliefbench: interrupted by {} after {} evaluations; largest normalised distance so far "
+      "{:.12g}{}\n",
+      SignalName(StopSignal()), evaluations, best_value, wrote);
+  return ExitStatusForSignal(StopSignal());
 }
 
 }  // namespace
@@ -74,7 +102,8 @@ int FalsifyCommand(const std::vector<std::string>& args) {
                                        {"horizon"},
                                        {"budget"},
                                        {"seed"},
-                                       {"out"}},
+                                       {"out"},
+                                       kQuietOption},
                                       "falsify");
   if (parsed.help) {
     std::cout << kHelp;
@@ -99,22 +128,43 @@ int FalsifyCommand(const std::vector<std::string>& args) {
         static_cast<std::uint64_t>(ParseIntOption("seed", parsed.Required("seed"), 0, kMaxSeed));
   }
   std::string out_path;
+  std::filesystem::path out_file;
   if (parsed.has("out")) {
+    // Checked before the search, which may take a while.
     out_path = parsed.Required("out");
-    // Checked before the search, which may take a while: the file goes into an existing folder.
-    const std::filesystem::path parent = std::filesystem::path(out_path).parent_path();
-    std::error_code ec;
-    if (out_path.empty() || std::filesystem::is_directory(out_path, ec) ||
-        (!parent.empty() && !std::filesystem::is_directory(parent, ec))) {
-      throw InputError("--out " + out_path, "is not a file path in an existing folder");
-    }
+    std::vector<std::filesystem::path> inputs;
+    AddInputFiles(scenario_params, inputs);
+    AddInputFiles(estimator_params, inputs);
+    out_file = CheckOutputFile(out_path, "--out", inputs);
   }
 
   const std::unique_ptr<Scenario> scenario =
       MakeScenario(scenario_name, scenario_params, "--scenario");
-  const FalsificationResult r =
-      Falsify(*scenario, BuiltinRegistry(), estimator_name, estimator_params, options);
-  if (!out_path.empty()) WriteFileAtomically(out_path, DataFileText(r.trajectory));
+  // The best point so far, for a search stopped by SIGINT or SIGTERM.
+  std::int64_t evaluations = 0;
+  double best_value = -std::numeric_limits<double>::infinity();
+  Vec best_point;
+  const std::unique_ptr<ProgressReporter> progress =
+      MakeProgress(parsed, "falsify", "evaluations", options.budget);
+  options.on_evaluation = [&](const VecRef& z, double value) {
+    ++evaluations;
+    if (value > best_value) {  // NaN (no information) never counts
+      best_value = value;
+      best_point = z;
+    }
+    progress->Update(evaluations);
+    if (StopRequested()) throw Interrupted();
+  };
+  FalsificationResult r;
+  try {
+    r = Falsify(*scenario, BuiltinRegistry(), estimator_name, estimator_params, options);
+  } catch (const Interrupted&) {
+    progress->Finish();
+    return ReportInterruptedSearch(*scenario, options.horizon, evaluations, best_value, best_point,
+                                   out_file);
+  }
+  progress->Finish();
+  if (!out_path.empty()) WriteFileAtomically(out_file, DataFileText(r.trajectory));
 
   std::cout << fmt::format(
       "falsify {} on {}: horizon {}, budget {}, seed {}, {} decision variables\n", estimator_name,
@@ -145,11 +195,12 @@ int FalsifyCommand(const std::vector<std::string>& args) {
         r.level, r.value > 1 + kContainmentTol ? " (the truth falls outside the set)" : "");
   }
   if (!out_path.empty()) {
-    std::cout << fmt::format(
-        "wrote {}; replay: beliefbench estimate --scenario {}{} --data {} --estimator {}{} --out "
-        "out.csv\n",
-        out_path, scenario_name, ParamFlags("--scenario-param", scenario_params), out_path,
-        estimator_name, ParamFlags("--param", estimator_params));
+    std::cout << fmt::format("wrote {}; replay: {}\n", out_path,
+                             ReplayCommand({.scenario = scenario_name,
+                                            .scenario_params = scenario_params,
+                                            .data = out_path,
+                                            .estimator = estimator_name,
+                                            .estimator_params = estimator_params}));
   }
   return r.guarantee_broken ? kExitGuaranteeBroken : kExitOk;
 }

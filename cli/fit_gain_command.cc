@@ -1,6 +1,7 @@
 // beliefbench fit-gain --scenario S [--scenario-param k=v ...] [--noise N] [--trials T] [--steps T]
 //                      [--eta E] [--seed K] [--evaluations N] --out gain.yaml
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <charconv>
 #include <filesystem>
@@ -15,10 +16,15 @@
 #include "bb/estimators/set_membership/sbm.h"
 #include "bb/estimators/set_membership/sbm_gain.h"
 #include "bb/reports/atomic_file.h"
+#include "bb/reports/output_path.h"
+#include "bb/suites/interrupted.h"
 #include "bb/suites/version.h"
 #include "commands.h"
 #include "exit_codes.h"
+#include "input_files.h"
 #include "param_option.h"
+#include "progress_option.h"
+#include "signals.h"
 
 namespace bb::cli {
 namespace {
@@ -49,7 +55,8 @@ options:
   --seed K             seed of the training data and of NLopt, 0 to 2147483647 (default 1)
   --evaluations N      NLopt budget in objective evaluations (one sbm run over all trajectories
                        each), 1 to 1000000 (default 400)
-  --out F.yaml         the gain file to write
+  --out F.yaml         the gain file to write (a symbolic link is written through)
+  --quiet              no progress on stderr
   -h, --help           show this help
 
 Exit status: 0 ok, 2 bad input (one error line, nothing written), 1 internal error.
@@ -83,17 +90,6 @@ std::map<std::string, std::string> Canonical(const std::vector<Info>& infos,
   return out;
 }
 
-void CheckOutputFile(const std::filesystem::path& out) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(out, ec)) {
-    throw InputError("--out " + out.string(), "is a folder; give a file name");
-  }
-  const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : ".";
-  if (!std::filesystem::is_directory(dir, ec)) {
-    throw InputError("--out " + out.string(), "its folder does not exist");
-  }
-}
-
 }  // namespace
 
 int FitGainCommand(const std::vector<std::string>& args) {
@@ -106,7 +102,8 @@ int FitGainCommand(const std::vector<std::string>& args) {
                                        {"eta"},
                                        {"seed"},
                                        {"evaluations"},
-                                       {"out"}},
+                                       {"out"},
+                                       kQuietOption},
                                       "fit-gain");
   if (parsed.help) {
     std::cout << kHelp;
@@ -116,7 +113,7 @@ int FitGainCommand(const std::vector<std::string>& args) {
     throw InputError("fit-gain", fmt::format("unexpected argument '{}'", parsed.positional[0]));
   }
   const std::string& scenario_name = parsed.Required("scenario");
-  const std::filesystem::path out = parsed.Required("out");
+  const std::string& out_text = parsed.Required("out");
   const std::string noise_name = parsed.has("noise") ? parsed.Required("noise") : "uniform";
   const int trials = parsed.has("trials")
                          ? ParseIntOption("trials", parsed.Required("trials"), 1, 100000)
@@ -139,16 +136,35 @@ int FitGainCommand(const std::vector<std::string>& args) {
   // Everything the user typed is checked before the (long) fit starts.
   const auto scenario = MakeScenario(scenario_name, scenario_params, "--scenario " + scenario_name);
   const auto noise = MakeNoiseGenerator(noise_name, {}, "--noise " + noise_name);
-  CheckOutputFile(out);
+  std::vector<std::filesystem::path> inputs;
+  AddInputFiles(scenario_params, inputs);
+  const std::filesystem::path out = CheckOutputFile(out_text, "--out", inputs);
 
   std::vector<Trajectory> training;
   training.reserve(static_cast<std::size_t>(trials));
   const std::uint64_t stream = StableHash("fit-gain/" + scenario_name + "/" + noise_name);
-  for (int trial = 0; trial < trials; ++trial) {
-    Rng rng = MakeRng(options.seed, {stream, static_cast<std::uint64_t>(trial)});
-    training.push_back(Simulate(*scenario, *noise, {.steps = steps}, rng));
+  {
+    const std::unique_ptr<ProgressReporter> progress =
+        MakeProgress(parsed, "fit-gain: simulating", "trajectories", trials);
+    for (int trial = 0; trial < trials; ++trial) {
+      if (StopRequested()) throw Interrupted();
+      Rng rng = MakeRng(options.seed, {stream, static_cast<std::uint64_t>(trial)});
+      training.push_back(Simulate(*scenario, *noise, {.steps = steps}, rng));
+      progress->Update(trial + 1);
+    }
   }
-  const GainFitResult fit = FitGain(scenario->model(), training, options);
+  GainFitResult fit;
+  {
+    // NLopt's search offers no hook to poll; nothing is staged yet, so a stop ends it at once.
+    const ExitAtOnceOnStop exit_at_once;
+    // On a terminal, say what the silence is; a log gets nothing (short fits stay quiet).
+    if (!parsed.has("quiet") && ::isatty(STDERR_FILENO) == 1) {
+      std::cerr << fmt::format("fit-gain: fitting the gain (at most {} evaluations)...\n",
+                               options.max_evaluations);
+    }
+    fit = FitGain(scenario->model(), training, options);
+  }
+  if (StopRequested()) throw Interrupted();
 
   GainFile file;
   file.gain = fit.gain;

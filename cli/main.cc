@@ -7,9 +7,11 @@
 #include <vector>
 
 #include "bb/core/error.h"
+#include "bb/suites/interrupted.h"
 #include "bb/suites/version.h"
 #include "commands.h"
 #include "exit_codes.h"
+#include "signals.h"
 
 namespace bb::cli {
 namespace {
@@ -39,6 +41,8 @@ exit status:
   2  bad input or usage: one line on stderr names the file, key, row or option; nothing written
   3  `run` finished and wrote its results, but at least one cell failed; `falsify` found a
      counterexample: a guaranteed estimator's set missed the true state
+  130, 143  stopped by SIGINT (Ctrl-C) or SIGTERM: nothing written (`falsify` writes its best point
+     so far to --out)
 )";
 
 // Messages quote user input; keep the promise of one line per error.
@@ -84,8 +88,14 @@ int Dispatch(const std::vector<std::string>& args) {
 
 int main(int argc, char** argv) {
   namespace cli = bb::cli;
+  cli::InstallStopHandlers();
   try {
     return cli::Dispatch(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const bb::Interrupted&) {
+    // Everything staged was removed while the exception unwound.
+    std::cerr << "beliefbench: interrupted by " << cli::SignalName(cli::StopSignal())
+              << "; nothing written\n";
+    return cli::ExitStatusForSignal(cli::StopSignal());
   } catch (const bb::InputError& e) {
     std::cerr << "beliefbench: error: " << cli::OneLine(e.what()) << '\n';
     return cli::kExitBadInput;

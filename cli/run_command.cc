@@ -6,56 +6,96 @@
 
 #include "args.h"
 #include "bb/core/error.h"
-#include "bb/reports/atomic_file.h"
 #include "bb/reports/console_table.h"
 #include "bb/reports/csv_report.h"
 #include "bb/reports/json_report.h"
+#include "bb/reports/result_folder.h"
+#include "bb/suites/data_file_text.h"
+#include "bb/suites/interrupted.h"
+#include "bb/suites/memory_estimate.h"
 #include "bb/suites/runner.h"
 #include "bb/suites/suite_file.h"
 #include "bb/suites/suite_report.h"
+#include "bb/suites/suite_trial.h"
 #include "bb/suites/version.h"
 #include "commands.h"
 #include "exit_codes.h"
+#include "input_files.h"
+#include "progress_option.h"
+#include "signals.h"
 
 namespace bb::cli {
 namespace {
 
-constexpr const char* kHelp = R"(usage: beliefbench run SUITE.yaml [--out DIR] [--threads N]
+constexpr const char* kHelp =
+    R"(usage: beliefbench run SUITE.yaml [--out DIR] [--threads N] [--quiet]
 
 Runs every cell of a suite (each scenario entry x each estimator entry) for the suite's trials and
 steps, prints one table row per scenario x noise x estimator, and writes results.json and
 summary.csv under DIR. Every estimator of a trial sees the same simulated data, and the results
-(timings aside) do not depend on the number of threads.
+(timings aside) do not depend on the number of threads. For each cell whose verdict is "held NO"
+it prints the first miss and a command that replays that trial, whose data it writes to
+DIR/replays/.
 
 options:
-  --out DIR      output folder, created if missing (default: results/<suite name>)
+  --out DIR      output folder (default: results/<suite name>): a new or empty folder, or one an
+                 earlier run wrote, which is replaced as a whole once every file is ready; a
+                 symbolic link to a folder is written through. A second run into the same folder
+                 is refused while the first one runs.
   --threads N    worker threads, 1 to 1024 (default: the suite's `threads`, else one per
                  hardware thread)
+  --quiet        no progress line on stderr
   -h, --help     show this help
+
+A run that would not fit in memory is refused before it starts. SIGINT (Ctrl-C) or SIGTERM stops
+the workers and leaves DIR as it was (exit status 130 or 143).
 
 Suite format: suites/default.yaml and docs/file-formats.md. Exit status: 0 ok, 2 bad input
 (nothing written), 3 some cells failed (results written, errors in the table), 1 internal error.
 )";
 
-void CheckOutputFolder(const std::filesystem::path& out) {
-  std::error_code ec;
-  if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec)) {
-    throw InputError("--out " + out.string(), "exists and is not a folder");
+// The top-level entries of a result folder: what a run writes, and all it may find there.
+const std::vector<ResultFolder::Entry> kResultEntries = {
+    {"results.json", false}, {"summary.csv", false}, {"replays", true}};
+
+// Refuses, before anything runs, a problem that will not fit in memory.
+void CheckMemory(const Suite& suite, int threads) {
+  const MemoryEstimate needed = EstimateRunMemory(suite, threads, BuiltinRegistry());
+  const std::optional<std::uint64_t> available = AvailableMemory();
+  if (available && needed.bytes > *available) {
+    throw InputError(
+        "run", fmt::format("needs about {} of memory ({}), but {} is available; use "
+                           "fewer --threads, fewer steps or smaller models",
+                           FormatBytes(needed.bytes), needed.breakdown, FormatBytes(*available)));
   }
 }
 
-// Returns whether the folder itself was created (so a failed write can remove it again).
-bool CreateOutputFolder(const std::filesystem::path& out) {
-  std::error_code ec;
-  const bool created = std::filesystem::create_directories(out, ec);
-  if (ec) throw InputError("--out " + out.string(), "cannot create the folder: " + ec.message());
-  return created;
+// The line that locates a failed cell's first miss and replays it; writes the trial's data into
+// the result folder. `out` is the folder as the user named it.
+std::string ReplayLine(const Suite& suite, const CellResult& cell, const TrialMiss& miss,
+                       std::size_t cell_index, const std::filesystem::path& out,
+                       ResultFolder& folder) {
+  const ScenarioEntry& scenario = suite.scenarios[static_cast<std::size_t>(cell.cell.scenario)];
+  const EstimatorEntry& estimator = suite.estimators[static_cast<std::size_t>(cell.cell.estimator)];
+  const std::filesystem::path file = std::filesystem::path("replays") /
+                                     fmt::format("cell-{}-trial-{}.csv", cell_index, miss.trial);
+  folder.Write(file, DataFileText(SimulateSuiteTrial(
+                         suite, static_cast<std::size_t>(cell.cell.scenario), miss.trial)));
+  const std::string command = ReplayCommand({.scenario = scenario.type,
+                                             .scenario_params = scenario.params,
+                                             .data = (out / file).string(),
+                                             .estimator = estimator.type,
+                                             .estimator_params = estimator.params});
+  return fmt::format("{} / {} / {}: first miss: trial {}, t = {}, distance {:.6g}{}; replay: {}",
+                     scenario.name, scenario.noise, estimator.name, miss.trial, miss.t,
+                     miss.distance, miss.reason == "ok" ? "" : " (status " + miss.reason + ")",
+                     command);
 }
 
 }  // namespace
 
 int RunCommand(const std::vector<std::string>& args) {
-  const ParsedArgs parsed = ParseArgs(args, {{"out"}, {"threads"}}, "run");
+  const ParsedArgs parsed = ParseArgs(args, {{"out"}, {"threads"}, kQuietOption}, "run");
   if (parsed.help) {
     std::cout << kHelp;
     return kExitOk;
@@ -70,37 +110,50 @@ int RunCommand(const std::vector<std::string>& args) {
     options.threads = ParseIntOption("threads", parsed.Required("threads"), 1, kMaxThreads);
   }
 
-  // Everything that can be wrong with the input is checked before anything runs or is written.
+  // Everything that can be wrong with the input or the output folder is checked, and the folder
+  // locked, before anything runs.
   const Suite suite = ReadSuiteFile(parsed.positional[0]);
   const std::filesystem::path out = parsed.has("out")
                                         ? std::filesystem::path(parsed.Required("out"))
                                         : std::filesystem::path("results") / suite.name;
-  CheckOutputFolder(out);
+  const int threads = ResolveThreads(suite, options);
+  CheckMemory(suite, threads);
+  ResultFolder folder(out, kResultEntries, SuiteInputFiles(suite), "--out");
 
   const std::size_t cell_count = suite.scenarios.size() * suite.estimators.size();
   std::cout << fmt::format(
       "beliefbench {}: suite '{}' ({}): {} scenario entries x {} estimators = {} cells, {} trials "
       "x {} steps, seed {}, {} threads\n\n",
       Version(), suite.name, suite.file, suite.scenarios.size(), suite.estimators.size(),
-      cell_count, suite.trials, suite.steps, suite.seed, ResolveThreads(suite, options));
+      cell_count, suite.trials, suite.steps, suite.seed, threads);
   std::cout.flush();
 
+  const std::unique_ptr<ProgressReporter> progress = MakeProgress(
+      parsed, "run", "trials",
+      static_cast<std::int64_t>(suite.scenarios.size()) * static_cast<std::int64_t>(suite.trials));
+  options.on_progress = [&](std::int64_t done, std::int64_t) { progress->Update(done); };
+  options.stop_requested = StopRequested;
   const SuiteRun run = RunSuite(suite, options);
+  progress->Finish();
   const Report report = MakeSuiteReport(suite, run);
   std::cout << FormatConsoleTable(report) << '\n' << FormatTableLegend() << '\n';
 
-  const bool created = CreateOutputFolder(out);
-  const std::filesystem::path json = out / "results.json";
-  const std::filesystem::path csv = out / "summary.csv";
-  try {
-    WriteFilesAtomically({{json, FormatResultsJson(report)}, {csv, FormatSummaryCsv(report)}});
-  } catch (const InputError&) {
-    std::error_code ignored;
-    if (created) std::filesystem::remove(out, ignored);  // only removes an empty folder
-    throw;
+  std::vector<std::string> replays;
+  for (std::size_t i = 0; i < run.cells.size(); ++i) {
+    const CellResult& cell = run.cells[i];
+    if (cell.error.empty() && !cell.summary.guarantee_held && cell.first_miss) {
+      replays.push_back(ReplayLine(suite, cell, *cell.first_miss, i, out, folder));
+    }
   }
+  folder.Write("results.json", FormatResultsJson(report));
+  folder.Write("summary.csv", FormatSummaryCsv(report));
+  // A stop that arrives after this point does not interrupt the move into place.
+  if (StopRequested()) throw Interrupted();
+  folder.Commit();
   std::cout << fmt::format("{:.2f} s on {} threads; wrote {} and {}\n", run.wall_seconds,
-                           run.threads, json.string(), csv.string());
+                           run.threads, (out / "results.json").string(),
+                           (out / "summary.csv").string());
+  for (const std::string& line : replays) std::cout << line << '\n';
 
   std::size_t failed = 0;
   for (const CellResult& cell : run.cells) failed += cell.error.empty() ? 0 : 1;

@@ -19,3 +19,12 @@ target_compile_definitions(cli_fit_gain_test PRIVATE
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(cli_fit_gain_test PRIVATE -Wno-restrict)  # GCC bug 105329, as above
 endif()
+
+# Outputs under faults: interrupts, concurrent runs, unwritable or protected paths, replays.
+bb_add_test(cli_outputs_test SOURCES outputs_test.cc DEPS nlohmann_json::nlohmann_json)
+add_dependencies(cli_outputs_test beliefbench)
+target_compile_definitions(cli_outputs_test PRIVATE
+  BB_CLI_PATH="$<TARGET_FILE:beliefbench>" BB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(cli_outputs_test PRIVATE -Wno-restrict)  # GCC bug 105329, as above
+endif()

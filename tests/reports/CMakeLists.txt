@@ -6,5 +6,9 @@ bb_add_test(reports_test
     csv_test.cc
     json_report_test.cc
     number_format_test.cc
+    output_path_test.cc
+    progress_test.cc
+    result_folder_test.cc
     sample_report.cc
+    shell_quote_test.cc
   DEPS bb::reports)

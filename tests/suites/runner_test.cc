@@ -1,14 +1,25 @@
-// The runner: determinism across thread counts, common random numbers, stream independence of
-// other entries, and a failing cell that does not stop the run.
+// The runner: determinism across thread counts and block sizes, common random numbers, stream
+// independence of other entries, a failing cell that does not stop the run, progress, stopping,
+// bounded memory, the first miss and its replay, and the memory estimate.
 #include "bb/suites/runner.h"
 
 #include <gtest/gtest.h>
+#include <malloc.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <mutex>
+#include <numeric>
 #include <stdexcept>
 
+#include "bb/envs/scenario.h"
+#include "bb/suites/interrupted.h"
+#include "bb/suites/memory_estimate.h"
 #include "bb/suites/suite_file.h"
 #include "bb/suites/suite_report.h"
+#include "bb/suites/suite_trial.h"
+#include "bb/suites/trial.h"
 #include "bb/suites/validate.h"
 
 namespace bb {
@@ -223,6 +234,165 @@ TEST(MakeSuiteReport, EveryParameterWithItsDefault) {
     found_confidence = found_confidence || (p.name == "confidence" && p.value == "0.99");
   }
   EXPECT_TRUE(found_confidence);
+}
+
+
+// The blocks of work items: a trial count that is no multiple of any block size, and thread
+// counts whose blocks differ, give the same summaries bit for bit.
+TEST(RunSuite, IdenticalAcrossBlockSizes) {
+  std::string text = kSuite;
+  text.replace(text.find("trials: 6"), 9, "trials: 23");
+  const Suite suite = LoadSuite(text);
+  const SuiteRun one = RunSuite(suite, {.threads = 1});  // blocks of 4 items
+  for (const int threads : {2, 5}) {                     // blocks of 8 and 20 items
+    const SuiteRun other = RunSuite(suite, {.threads = threads});
+    ASSERT_EQ(other.cells.size(), one.cells.size());
+    for (std::size_t i = 0; i < one.cells.size(); ++i) {
+      ExpectSameSummary(one.cells[i].summary, other.cells[i].summary);
+      EXPECT_EQ(one.cells[i].summary.trials, 23);
+      ASSERT_EQ(one.cells[i].first_miss.has_value(), other.cells[i].first_miss.has_value());
+      if (one.cells[i].first_miss) {
+        EXPECT_EQ(one.cells[i].first_miss->trial, other.cells[i].first_miss->trial);
+        EXPECT_EQ(one.cells[i].first_miss->t, other.cells[i].first_miss->t);
+      }
+    }
+  }
+}
+
+TEST(RunSuite, ReportsProgressForEveryWorkItem) {
+  const Suite suite = LoadSuite(kSuite);  // 3 scenario entries x 6 trials
+  std::mutex mutex;
+  std::vector<std::int64_t> seen;
+  const SuiteRun run =
+      RunSuite(suite, {.threads = 3, .on_progress = [&](std::int64_t done, std::int64_t total) {
+                         const std::lock_guard<std::mutex> lock(mutex);
+                         EXPECT_EQ(total, 18);
+                         seen.push_back(done);
+                       }});
+  std::sort(seen.begin(), seen.end());
+  std::vector<std::int64_t> expected(18);
+  std::iota(expected.begin(), expected.end(), 1);
+  EXPECT_EQ(seen, expected);
+}
+
+TEST(RunSuite, StopsWhenAsked) {
+  const Suite suite = LoadSuite(kSuite);
+  std::atomic<int> polls{0};
+  for (const int threads : {1, 3}) {
+    polls = 0;
+    // Stop after a few polls: inside a block, so workers are busy when it comes.
+    EXPECT_THROW(
+        RunSuite(suite, {.threads = threads, .stop_requested = [&] { return ++polls > 5; }}),
+        Interrupted);
+  }
+  // Inside a long trial, too: one item of 3000 steps is polled every kStopPollSteps steps.
+  std::string text = kSuite;
+  text.replace(text.find("trials: 6"), 9, "trials: 1");
+  text.replace(text.find("steps: 30"), 9, "steps: 3000");
+  polls = 0;
+  EXPECT_THROW(
+      RunSuite(LoadSuite(text), {.threads = 1, .stop_requested = [&] { return ++polls > 2; }}),
+      Interrupted);
+  EXPECT_LE(polls.load(), 3);
+}
+
+// Memory does not grow with the number of trials: before the blocks, every (cell, trial) kept
+// its outcome until the end (for 40 000 trials, 40 000 outcomes of > 150 bytes each, over 6 MB at
+// once); now the heap in use while the run goes on stays within 1 MB of its size before the run.
+// mallinfo2 sees only glibc's heap, which a sanitizer replaces: skipped there.
+TEST(RunSuite, MemoryDoesNotGrowWithTrials) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "mallinfo2 does not see the sanitizer's allocator";
+#else
+  const Suite suite = LoadSuite(R"(
+name: many-trials
+seed: 1
+trials: 40000
+steps: 1
+scenarios:
+  - type: scalar
+    noise: uniform
+estimators:
+  - type: kf
+)");
+  const std::size_t before = mallinfo2().uordblks;
+  std::size_t peak = before;
+  RunSuite(suite, {.threads = 1, .on_progress = [&](std::int64_t, std::int64_t) {
+                     peak = std::max(peak, mallinfo2().uordblks);
+                   }});
+  EXPECT_LT(peak, before + (1u << 20)) << "before " << before << ", peak " << peak;
+#endif
+}
+
+// A failed cell's first miss can be replayed: SimulateSuiteTrial gives the trial's data exactly
+// as the run simulated them, and the estimator misses there at the step the run reported.
+TEST(RunSuite, FirstMissReplaysExactly) {
+  const Suite suite = LoadSuite(kSuite);
+  const SuiteRun run = RunSuite(suite, {.threads = 2});
+  const CellResult& cell = run.cells[3 + 1];  // cv / boundary / kf-a: misses under boundary noise
+  ASSERT_GT(cell.summary.misses, 0);
+  ASSERT_TRUE(cell.first_miss.has_value());
+  const TrialMiss& miss = *cell.first_miss;
+  const ScenarioEntry& entry = suite.scenarios[1];
+  const EstimatorEntry& est_entry = suite.estimators[1];
+  for (std::int64_t k = 0; k <= miss.trial; ++k) {
+    const Trajectory data = SimulateSuiteTrial(suite, 1, k);
+    const auto scenario = MakeScenario(entry.type, entry.params);
+    const auto estimator = BuiltinRegistry().Create(est_entry.type, scenario->model(), {});
+    estimator->SetSeed(SuiteEstimatorSeed(suite, entry, est_entry, k));
+    const std::vector<StepRecord> records =
+        RunTrial(*estimator, data, scenario->model().initial_set());
+    int first = -1;
+    for (const StepRecord& r : records) {
+      if (!r.contained) {
+        first = r.t;
+        break;
+      }
+    }
+    if (k < miss.trial) {
+      EXPECT_EQ(first, -1) << "trial " << k << " misses before the reported first miss";
+    } else {
+      EXPECT_EQ(first, miss.t);
+      EXPECT_EQ(records[static_cast<std::size_t>(miss.t)].distance, miss.distance);
+    }
+  }
+  // The guaranteed estimator never misses, so it has no first miss.
+  EXPECT_FALSE(run.cells[3].first_miss.has_value());
+}
+
+TEST(ReplayCommand, QuotesEveryWordThatNeedsIt) {
+  const std::string command =
+      ReplayCommand({.scenario = "scalar",
+                     .scenario_params = {{"a", "0.5"}},
+                     .data = "my results/replays/cell-1-trial-2.csv",
+                     .estimator = "sbm",
+                     .estimator_params = {{"gain", "fixed"}, {"gain_matrix", "0.5;0.1"}}});
+  EXPECT_EQ(command,
+            "beliefbench estimate --scenario scalar --scenario-param a=0.5 --data 'my "
+            "results/replays/cell-1-trial-2.csv' --estimator sbm --param gain=fixed --param "
+            "'gain_matrix=0.5;0.1' --out out.csv");
+}
+
+TEST(EstimateRunMemory, GrowsWithThreadsAndStepsNotTrials) {
+  const Suite suite = LoadSuite(kSuite);
+  const std::uint64_t base = EstimateRunMemory(suite, 2, BuiltinRegistry()).bytes;
+  Suite more_trials = suite;
+  more_trials.trials *= 1000;
+  EXPECT_EQ(EstimateRunMemory(more_trials, 2, BuiltinRegistry()).bytes, base);
+  Suite more_steps = suite;
+  more_steps.steps *= 1000;
+  EXPECT_GT(EstimateRunMemory(more_steps, 2, BuiltinRegistry()).bytes, base + 30000ull * 8 * 5);
+  EXPECT_GT(EstimateRunMemory(suite, 8, BuiltinRegistry()).bytes, base);
+  EXPECT_GT(base, kBaseBytes);
+  EXPECT_EQ(FormatBytes(512), "512 B");
+  EXPECT_EQ(FormatBytes(3ull << 30), "3 GB");
+  EXPECT_EQ(FormatBytes(1536ull << 20), "1.5 GB");
+}
+
+TEST(AvailableMemory, ReadsTheSystem) {
+  const std::optional<std::uint64_t> available = AvailableMemory();
+  ASSERT_TRUE(available.has_value());  // Linux: /proc/meminfo
+  EXPECT_GT(*available, 0u);
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ struct ProgressOptions {
   double terminal_interval = 0.2;
   double plain_interval = 10.0;
   // Seconds since an arbitrary fixed origin; steady_clock when empty (tests pass their own).
-  std::function<double()> clock;
+  std::function<double()> clock = nullptr;
 };
 
 // Thread-safe: workers may call Update concurrently.

@@ -36,7 +36,7 @@ struct FalsificationOptions {
   double stop_above = std::numeric_limits<double>::infinity();
   // Called after every evaluation with its decision vector and value (progress, the best point so
   // far). An exception it throws stops the search and leaves Falsify (e.g. Interrupted).
-  std::function<void(const VecRef& z, double value)> on_evaluation;
+  std::function<void(const VecRef& z, double value)> on_evaluation = nullptr;
 };
 
 // The objective: one trial of a fresh estimator instance over a trajectory (what `estimate`

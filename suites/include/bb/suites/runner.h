@@ -29,10 +29,10 @@ struct RunOptions {
   const Registry* registry = nullptr;
   // Called after each work item (scenario entry x trial) with the number of items done and their
   // total, from the worker threads, concurrently; empty: none.
-  std::function<void(std::int64_t done, std::int64_t total)> on_progress;
+  std::function<void(std::int64_t done, std::int64_t total)> on_progress = nullptr;
   // Polled before each work item and every kStopPollSteps steps of a trial; once it returns true
   // the workers stop and RunSuite throws Interrupted (interrupted.h). Empty: never stops early.
-  std::function<bool()> stop_requested;
+  std::function<bool()> stop_requested = nullptr;
 };
 
 inline constexpr int kStopPollSteps = 256;

@@ -1,0 +1,527 @@
+// The outputs of the beliefbench executable under faults: interrupts (SIGINT, SIGTERM) at random
+// moments, two runs into one folder, folders and files that cannot or must not be written, inputs
+// that --out must not replace, symbolic links, "-", runs that cannot fit in memory, and the replay
+// commands printed for a failed cell and by falsify (quoted for the shell).
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void Write(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// The fields of one CSV line (RFC 4180 quoting).
+std::vector<std::string> CsvFields(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        fields.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
+struct Result {
+  int status = -1;  // exit status; -1 when ended by a signal
+  int signal = 0;   // the signal that ended it, if one did
+  std::string out;
+  std::string err;
+};
+
+// Two suites that differ in their trial count, so a results.json and a summary.csv from different
+// runs are told apart by the trials they report.
+std::string SmallSuite(int trials) {
+  return "name: small\nseed: 3\ntrials: " + std::to_string(trials) + R"(
+steps: 20
+scenarios:
+  - type: scalar
+    noise: boundary
+  - type: constant-velocity
+    noise: uniform
+    missing_probability: 0.2
+estimators:
+  - type: sm-ellipsoid
+  - type: kf
+)";
+}
+
+// Long enough (seconds) that a signal or a second run always comes while it works.
+constexpr const char* kLongSuite = R"(name: long
+seed: 1
+trials: 100000
+steps: 200
+scenarios:
+  - type: constant-velocity
+    noise: uniform
+estimators:
+  - type: sm-ellipsoid
+  - type: kf
+)";
+
+class OutputsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string name = (fs::temp_directory_path() / "bb-outputs-XXXXXX").string();
+    ASSERT_NE(::mkdtemp(name.data()), nullptr);
+    dir_ = name;
+    io_ = fs::path(name + "-io");
+    fs::create_directories(io_);
+    Write(dir_ / "small3.yaml", SmallSuite(3));
+    Write(dir_ / "small4.yaml", SmallSuite(4));
+    Write(dir_ / "long.yaml", kLongSuite);
+  }
+  void TearDown() override {
+    fs::remove_all(dir_);
+    fs::remove_all(io_);
+  }
+
+  // Starts beliefbench in dir_ with stdout and stderr to io_/<tag>.out and .err.
+  pid_t Start(const std::vector<std::string>& args, const std::string& tag) const {
+    const std::string out = (io_ / (tag + ".out")).string();
+    const std::string err = (io_ / (tag + ".err")).string();
+    std::vector<std::string> argv_storage = {BB_CLI_PATH};
+    argv_storage.insert(argv_storage.end(), args.begin(), args.end());
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      if (::chdir(dir_.c_str()) != 0) ::_exit(120);
+      const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (o < 0 || e < 0) ::_exit(121);
+      ::dup2(o, STDOUT_FILENO);
+      ::dup2(e, STDERR_FILENO);
+      std::vector<char*> argv;
+      for (std::string& a : argv_storage) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(argv[0], argv.data());
+      ::_exit(122);
+    }
+    return pid;
+  }
+
+  Result Wait(pid_t pid, const std::string& tag) const {
+    int raw = 0;
+    ::waitpid(pid, &raw, 0);
+    Result r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.signal = WIFSIGNALED(raw) ? WTERMSIG(raw) : 0;
+    r.out = Slurp(io_ / (tag + ".out"));
+    r.err = Slurp(io_ / (tag + ".err"));
+    return r;
+  }
+
+  Result Run(const std::vector<std::string>& args) const { return Wait(Start(args, "run"), "run"); }
+
+  // Runs a shell command line in dir_ (a printed replay), with `beliefbench` the built executable.
+  int Shell(const std::string& line) const {
+    const std::string command = "cd '" + dir_.string() + "' && beliefbench() { '" +
+                                std::string(BB_CLI_PATH) + "' \"$@\"; } && " + line +
+                                " >/dev/null 2>&1";
+    const int raw = std::system(command.c_str());
+    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  }
+
+  // Every entry under dir_, hidden ones included, relative and sorted.
+  std::vector<std::string> Entries() const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::recursive_directory_iterator(dir_)) {
+      out.push_back(fs::relative(e.path(), dir_).string());
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+  // Temporary folders or files, and lock files, left beside or inside the results.
+  std::vector<std::string> Leftovers() const {
+    std::vector<std::string> out;
+    for (const std::string& e : Entries()) {
+      const std::string name = fs::path(e).filename().string();
+      if (name.find(".tmp-") != std::string::npos || name.find(".old-") != std::string::npos ||
+          name.find(".lock") != std::string::npos) {
+        out.push_back(e);
+      }
+    }
+    return out;
+  }
+
+  // Checks that `folder` holds a complete set from one run, or does not exist; returns the
+  // trials of that run (0 for none).
+  int CheckOneRun(const fs::path& folder) const {
+    if (!fs::exists(folder)) return 0;
+    const nlohmann::json doc = nlohmann::json::parse(Slurp(folder / "results.json"));
+    const auto csv = Lines(Slurp(folder / "summary.csv"));
+    EXPECT_EQ(csv.size(), 5u);
+    if (csv.size() != 5u) return -1;
+    const auto header = CsvFields(csv[0]);
+    const auto column = std::find(header.begin(), header.end(), "trials") - header.begin();
+    const int trials = doc["cells"][0]["trials"].get<int>();
+    for (std::size_t i = 1; i < csv.size(); ++i) {
+      EXPECT_EQ(CsvFields(csv[i]).at(static_cast<std::size_t>(column)), std::to_string(trials))
+          << "results.json and summary.csv come from different runs";
+    }
+    return trials;
+  }
+
+  // Bad input: exit status 2, one stderr line naming `names`, dir_ exactly as before.
+  void ExpectBadInput(const std::vector<std::string>& args, const std::string& names) {
+    const std::vector<std::string> before = Entries();
+    const auto start = Clock::now();
+    const Result r = Run(args);
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    std::string joined;
+    for (const auto& a : args) joined += a + " ";
+    EXPECT_EQ(r.status, 2) << joined << "\nstderr: " << r.err;
+    const auto lines = Lines(r.err);
+    ASSERT_EQ(lines.size(), 1u) << joined << "\nstderr: " << r.err;
+    EXPECT_EQ(lines[0].rfind("beliefbench: error: ", 0), 0u) << lines[0];
+    EXPECT_NE(lines[0].find(names), std::string::npos)
+        << "expected '" << names << "' in " << lines[0];
+    EXPECT_EQ(Entries(), before) << joined;
+    // Refused before the work: every command here would run for minutes.
+    EXPECT_LT(seconds, 20) << joined;
+  }
+
+  fs::path dir_;
+  fs::path io_;
+};
+
+// SIGINT at a random moment of a small run, many times: the run either completes or leaves the
+// folder as it was; never a temporary file, never a results.json of one run beside a summary.csv
+// of another. Before the result folder, 47 of 195 such runs left temporaries and 41 mixed pairs.
+TEST_F(OutputsTest, InterruptAtRandomMomentsNeverLeavesAMix) {
+  std::mt19937 rng(20240501);
+  std::uniform_int_distribution<int> delay_us(0, 60000);
+  int completed = 0;
+  int interrupted = 0;
+  const auto start = Clock::now();
+  for (int i = 0; i < 60 && Clock::now() - start < std::chrono::seconds(60); ++i) {
+    const std::string suite = i % 2 == 0 ? "small3.yaml" : "small4.yaml";
+    const pid_t pid = Start({"run", suite, "--out", "res", "--threads", "2", "--quiet"}, "sig");
+    std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
+    ::kill(pid, SIGINT);
+    const Result r = Wait(pid, "sig");
+    if (r.status == 0) {
+      ++completed;
+    } else if (r.signal == SIGINT) {
+      // Before main() installed its handler (while exec loads the program): ended by default.
+    } else {
+      ASSERT_EQ(r.status, 130) << r.err;
+      ++interrupted;
+    }
+    EXPECT_EQ(Leftovers(), std::vector<std::string>{}) << "after try " << i;
+    const int trials = CheckOneRun(dir_ / "res");
+    if (r.status == 0) {
+      EXPECT_EQ(trials, i % 2 == 0 ? 3 : 4);
+    }
+  }
+  EXPECT_GT(completed + interrupted, 10);
+  RecordProperty("completed", completed);
+  RecordProperty("interrupted", interrupted);
+}
+
+TEST_F(OutputsTest, SigintAndSigtermStopALongRunCleanly) {
+  ASSERT_EQ(Run({"run", "small3.yaml", "--out", "res", "--quiet"}).status, 0);
+  const std::string before = Slurp(dir_ / "res" / "results.json");
+  for (const int signal : {SIGINT, SIGTERM}) {
+    const pid_t pid = Start({"run", "long.yaml", "--out", "res", "--threads", "2"}, "long");
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    const auto sent = Clock::now();
+    ::kill(pid, signal);
+    const Result r = Wait(pid, "long");
+    const double seconds = std::chrono::duration<double>(Clock::now() - sent).count();
+    EXPECT_EQ(r.status, 128 + signal) << r.err;
+    EXPECT_LT(seconds, 5) << "the workers did not stop";
+    EXPECT_NE(r.err.find(signal == SIGINT ? "interrupted by SIGINT; nothing written"
+                                          : "interrupted by SIGTERM; nothing written"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(Slurp(dir_ / "res" / "results.json"), before);  // the earlier run's, untouched
+    EXPECT_EQ(Leftovers(), std::vector<std::string>{});
+  }
+}
+
+// Two runs into one folder at once: the second is refused at once, the first completes.
+TEST_F(OutputsTest, ASecondRunIntoAFolderInUseIsRefused) {
+  const pid_t first = Start({"run", "long.yaml", "--out", "res", "--threads", "1"}, "first");
+  // Wait until the first run holds the folder (its staging folder exists).
+  const auto start = Clock::now();
+  bool held = false;
+  while (!held && Clock::now() - start < std::chrono::seconds(20)) {
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      held = held || e.path().filename().string().rfind(".res.tmp-", 0) == 0;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(held);
+  const Result second = Run({"run", "small3.yaml", "--out", "res"});
+  EXPECT_EQ(second.status, 2) << second.err;
+  EXPECT_NE(second.err.find("--out res: is in use by another beliefbench run"), std::string::npos)
+      << second.err;
+  EXPECT_EQ(Lines(second.err).size(), 1u) << second.err;
+  // The first one is stopped here to keep the test short; it was unaffected until then.
+  ::kill(first, SIGINT);
+  EXPECT_EQ(Wait(first, "first").status, 130);
+  EXPECT_FALSE(fs::exists(dir_ / "res"));
+  EXPECT_EQ(Leftovers(), std::vector<std::string>{});
+}
+
+// Small runs started together, many times: each ends with a complete set of one of them, and a
+// refused run exits 2 with the lock message. Before the lock, 14 of 200 tries mixed the pair.
+TEST_F(OutputsTest, ConcurrentSmallRunsNeverMix) {
+  for (int i = 0; i < 20; ++i) {
+    const pid_t a = Start({"run", "small3.yaml", "--out", "res", "--quiet"}, "a");
+    const pid_t b = Start({"run", "small4.yaml", "--out", "res", "--quiet"}, "b");
+    const Result ra = Wait(a, "a");
+    const Result rb = Wait(b, "b");
+    for (const Result* r : {&ra, &rb}) {
+      EXPECT_TRUE(r->status == 0 || r->status == 2) << r->err;
+      if (r->status == 2) {
+        EXPECT_NE(r->err.find("is in use by another"), std::string::npos);
+      }
+    }
+    EXPECT_TRUE(ra.status == 0 || rb.status == 0);
+    const int trials = CheckOneRun(dir_ / "res");
+    EXPECT_TRUE(trials == 3 || trials == 4);
+    EXPECT_EQ(Leftovers(), std::vector<std::string>{});
+  }
+}
+
+// A result folder holding something a run did not write is refused before the work, with nothing
+// replaced (before: results.json was replaced, then the second rename failed).
+TEST_F(OutputsTest, AFolderWhereAResultFileShouldBeReplacesNothing) {
+  fs::create_directories(dir_ / "D" / "summary.csv" / "x");
+  Write(dir_ / "D" / "results.json", "precious");
+  ExpectBadInput({"run", "long.yaml", "--out", "D"},
+                 "--out D: holds 'summary.csv', which is not a result file of a run");
+  EXPECT_EQ(Slurp(dir_ / "D" / "results.json"), "precious");
+}
+
+// Output paths are checked before any work (each of these would otherwise compute for minutes).
+TEST_F(OutputsTest, UnwritableOutputsFailAtOnce) {
+  ExpectBadInput({"run", "long.yaml", "--out", "/proc/x"}, "--out /proc/x");
+  ExpectBadInput({"falsify", "--scenario", "constant-velocity", "--estimator", "sm-ellipsoid",
+                  "--budget", "10000000", "--out", "/proc/ce.csv"},
+                 "--out /proc/ce.csv: cannot create a file there");
+  ExpectBadInput({"fit-gain", "--scenario", "constant-velocity", "--trials", "100000", "--steps",
+                  "100000", "--out", "/proc/g.yaml"},
+                 "--out /proc/g.yaml: cannot create a file there");
+  fs::copy_file(fs::path(BB_SOURCE_DIR) / "examples" / "constant_velocity" / "model.yaml",
+                dir_ / "model.yaml");
+  fs::copy_file(fs::path(BB_SOURCE_DIR) / "examples" / "constant_velocity" / "data.csv",
+                dir_ / "data.csv");
+  ExpectBadInput({"estimate", "--model", "model.yaml", "--data", "data.csv", "--estimator", "kf",
+                  "--out", "/proc/e.csv"},
+                 "--out /proc/e.csv: cannot create a file there");
+}
+
+// --out never replaces a file the command reads, wherever it was named.
+TEST_F(OutputsTest, OutNeverOverwritesAnInput) {
+  fs::copy_file(fs::path(BB_SOURCE_DIR) / "examples" / "constant_velocity" / "model.yaml",
+                dir_ / "model.yaml");
+  fs::copy_file(fs::path(BB_SOURCE_DIR) / "examples" / "constant_velocity" / "data.csv",
+                dir_ / "data.csv");
+  Write(dir_ / "G.yaml", "gain: [[0.5], [0.1]]\neta: optimal\n");
+  const std::vector<std::string> sbm = {"--estimator", "sbm",     "--param",
+                                        "gain=fixed",  "--param", "gain_file=G.yaml"};
+  std::vector<std::string> estimate = {"estimate", "--model", "model.yaml", "--data", "data.csv"};
+  estimate.insert(estimate.end(), sbm.begin(), sbm.end());
+  estimate.insert(estimate.end(), {"--out", "G.yaml"});
+  ExpectBadInput(estimate, "--out G.yaml: is also an input file (G.yaml)");
+  std::vector<std::string> falsify = {"falsify", "--scenario", "scalar"};
+  falsify.insert(falsify.end(), sbm.begin(), sbm.end());
+  falsify.insert(falsify.end(), {"--out", "./G.yaml"});
+  ExpectBadInput(falsify, "--out ./G.yaml: is also an input file (G.yaml)");
+  // A symbolic link to the model is the model.
+  fs::create_symlink("model.yaml", dir_ / "link.yaml");
+  ExpectBadInput({"estimate", "--model", "model.yaml", "--data", "data.csv", "--estimator", "kf",
+                  "--out", "link.yaml"},
+                 "is also an input file (model.yaml)");
+  // The suite file inside --out, named like a result file.
+  fs::create_directories(dir_ / "res");
+  Write(dir_ / "res" / "results.json", SmallSuite(3));
+  ExpectBadInput({"run", "res/results.json", "--out", "res"},
+                 "--out res: holds the input res/results.json");
+  EXPECT_EQ(Slurp(dir_ / "res" / "results.json"), SmallSuite(3));
+}
+
+TEST_F(OutputsTest, DashIsNotAnOutput) {
+  fs::copy_file(fs::path(BB_SOURCE_DIR) / "examples" / "constant_velocity" / "model.yaml",
+                dir_ / "model.yaml");
+  fs::copy_file(fs::path(BB_SOURCE_DIR) / "examples" / "constant_velocity" / "data.csv",
+                dir_ / "data.csv");
+  ExpectBadInput({"run", "small3.yaml", "--out", "-"}, "--out -: is not a folder name");
+  ExpectBadInput({"estimate", "--model", "model.yaml", "--data", "data.csv", "--estimator", "kf",
+                  "--out", "-"},
+                 "--out -: standard output is not supported here");
+  ExpectBadInput({"falsify", "--scenario", "scalar", "--estimator", "kf", "--out", "-"},
+                 "--out -: standard output is not supported here");
+  ExpectBadInput({"fit-gain", "--scenario", "scalar", "--out", "-"},
+                 "--out -: standard output is not supported here");
+}
+
+// --out onto a symbolic link writes through it: the link stays, its target gets the output.
+TEST_F(OutputsTest, SymbolicLinksAreWrittenThrough) {
+  fs::copy_file(fs::path(BB_SOURCE_DIR) / "examples" / "constant_velocity" / "model.yaml",
+                dir_ / "model.yaml");
+  fs::copy_file(fs::path(BB_SOURCE_DIR) / "examples" / "constant_velocity" / "data.csv",
+                dir_ / "data.csv");
+  fs::create_directories(dir_ / "kept");
+  Write(dir_ / "kept" / "est.csv", "old\n");
+  fs::create_symlink("kept/est.csv", dir_ / "est-link.csv");
+  const Result r = Run({"estimate", "--model", "model.yaml", "--data", "data.csv", "--estimator",
+                        "kf", "--out", "est-link.csv"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(dir_ / "est-link.csv"));
+  EXPECT_EQ(Slurp(dir_ / "kept" / "est.csv").rfind("t,status,", 0), 0u);
+
+  fs::create_directories(dir_ / "real-res");
+  fs::create_directory_symlink("real-res", dir_ / "res-link");
+  ASSERT_EQ(Run({"run", "small3.yaml", "--out", "res-link", "--quiet"}).status, 0);
+  EXPECT_TRUE(fs::is_symlink(dir_ / "res-link"));
+  EXPECT_EQ(CheckOneRun(dir_ / "real-res"), 3);
+  EXPECT_EQ(Leftovers(), std::vector<std::string>{});
+}
+
+// A run that cannot fit in memory is refused up front with what it needs and what there is.
+TEST_F(OutputsTest, ARunThatCannotFitIsRefusedUpFront) {
+  Write(dir_ / "huge.yaml", R"(name: huge
+seed: 1
+trials: 10000000
+steps: 10000000
+scenarios:
+  - type: constant-velocity
+    noise: uniform
+estimators:
+  - type: sm-ellipsoid
+  - type: kf
+)");
+  ExpectBadInput({"run", "huge.yaml", "--threads", "1024"}, "run: needs about ");
+  const Result r = Run({"run", "huge.yaml", "--threads", "1024"});
+  EXPECT_NE(r.err.find(" is available; use fewer --threads"), std::string::npos) << r.err;
+}
+
+// A failed cell prints its first miss and a replay command; the command, run as printed, replays
+// the trial the run wrote into the folder, and the miss is there at the step it names.
+TEST_F(OutputsTest, AFailedCellPrintsAReplayThatReproducesTheMiss) {
+  const Result r = Run({"run", "small3.yaml", "--out", "my res", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::string line;
+  for (const std::string& l : Lines(r.out)) {
+    if (l.rfind("scalar / boundary / kf: first miss: trial ", 0) == 0) line = l;
+  }
+  ASSERT_FALSE(line.empty()) << r.out;
+  EXPECT_EQ(r.out.find("sm-ellipsoid: first miss"), std::string::npos) << r.out;
+  int trial = -1;
+  int t = -1;
+  double distance = 0;
+  ASSERT_EQ(std::sscanf(line.c_str(),
+                        "scalar / boundary / kf: first miss: trial %d, t = %d, distance %lf",
+                        &trial, &t, &distance),
+            3)
+      << line;
+  const std::string replay = line.substr(line.find("; replay: ") + 10);
+  const std::string data = "'my res/replays/cell-1-trial-" + std::to_string(trial) + ".csv'";
+  EXPECT_NE(replay.find("--data " + data), std::string::npos) << replay;
+  ASSERT_EQ(Shell(replay), 0) << replay;
+  const auto rows = Lines(Slurp(dir_ / "out.csv"));
+  ASSERT_GT(rows.size(), static_cast<std::size_t>(t) + 1);
+  const auto header = CsvFields(rows[0]);
+  const auto contained = std::find(header.begin(), header.end(), "contained") - header.begin();
+  const auto dist = std::find(header.begin(), header.end(), "distance") - header.begin();
+  for (int k = 0; k <= t; ++k) {
+    const auto fields = CsvFields(rows[static_cast<std::size_t>(k) + 1]);
+    EXPECT_EQ(fields.at(static_cast<std::size_t>(contained)), k < t ? "true" : "false") << k;
+  }
+  const double replayed = std::stod(
+      CsvFields(rows[static_cast<std::size_t>(t) + 1]).at(static_cast<std::size_t>(dist)));
+  EXPECT_NEAR(replayed, distance, 1e-5 * distance);  // printed with 6 significant digits
+}
+
+// falsify's replay command is quoted: a data path with a space and a gain matrix with ';' run as
+// printed (before, the shell split the path and ran the rest of the matrix as a command).
+TEST_F(OutputsTest, FalsifyReplayCommandIsShellSafe) {
+  const Result r = Run({"falsify", "--scenario", "constant-velocity", "--estimator", "sbm",
+                        "--param", "gain=fixed", "--param", "gain_matrix=0.5,0;0,0.5;0.1,0;0,0.1",
+                        "--horizon", "5", "--budget", "50", "--out", "my ce.csv", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string marker = "; replay: ";
+  const std::size_t at = r.out.find(marker);
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const std::string replay =
+      r.out.substr(at + marker.size(), r.out.find('\n', at) - at - marker.size());
+  EXPECT_NE(replay.find("--data 'my ce.csv'"), std::string::npos) << replay;
+  EXPECT_NE(replay.find("'gain_matrix=0.5,0;0,0.5;0.1,0;0,0.1'"), std::string::npos) << replay;
+  ASSERT_EQ(Shell(replay), 0) << replay;
+  EXPECT_EQ(Lines(Slurp(dir_ / "out.csv")).size(), 6u);  // header + 5 steps
+}
+
+// SIGINT during a long search prints the best point so far and writes it to --out.
+TEST_F(OutputsTest, InterruptedFalsifyWritesItsBestPointSoFar) {
+  const pid_t pid = Start({"falsify", "--scenario", "constant-velocity", "--estimator", "kf",
+                           "--budget", "10000000", "--out", "ce.csv"},
+                          "falsify");
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  ::kill(pid, SIGINT);
+  const Result r = Wait(pid, "falsify");
+  EXPECT_EQ(r.status, 130) << r.err;
+  EXPECT_NE(r.err.find("beliefbench: interrupted by SIGINT after "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("largest normalised distance so far "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("wrote it to ce.csv"), std::string::npos) << r.err;
+  EXPECT_EQ(Lines(Slurp(dir_ / "ce.csv")).size(), 21u);  // header + the default 20 steps
+  EXPECT_EQ(Leftovers(), std::vector<std::string>{});
+}
+
+TEST_F(OutputsTest, QuietAndShortCommandsKeepStderrEmpty) {
+  const Result r = Run({"run", "small3.yaml", "--out", "res", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const Result plain = Run({"run", "small3.yaml", "--out", "res2"});
+  EXPECT_EQ(plain.err, "");  // not a terminal, and done before the first line is due
+  ExpectBadInput({"run", "small3.yaml", "--quiet=yes"}, "--quiet: takes no value");
+}
+
+}  // namespace
