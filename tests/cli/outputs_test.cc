@@ -66,6 +66,17 @@ std::vector<std::string> CsvFields(const std::string& line) {
   return fields;
 }
 
+// Kills a started process that a failed assertion left running.
+struct KillOnExit {
+  pid_t pid;
+  ~KillOnExit() {
+    if (::kill(pid, 0) == 0 && ::waitpid(pid, nullptr, WNOHANG) == 0) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+    }
+  }
+};
+
 struct Result {
   int status = -1;  // exit status; -1 when ended by a signal
   int signal = 0;   // the signal that ended it, if one did
@@ -234,13 +245,14 @@ class OutputsTest : public ::testing::Test {
 // of another. Before the result folder, 47 of 195 such runs left temporaries and 41 mixed pairs.
 TEST_F(OutputsTest, InterruptAtRandomMomentsNeverLeavesAMix) {
   std::mt19937 rng(20240501);
-  std::uniform_int_distribution<int> delay_us(0, 60000);
+  // From before the handlers exist (exec) to after a small run has ended.
+  std::uniform_int_distribution<int> delay_us(0, 100000);
   int completed = 0;
   int interrupted = 0;
   const auto start = Clock::now();
   for (int i = 0; i < 60 && Clock::now() - start < std::chrono::seconds(60); ++i) {
     const std::string suite = i % 2 == 0 ? "small3.yaml" : "small4.yaml";
-    const pid_t pid = Start({"run", suite, "--out", "res", "--threads", "2", "--quiet"}, "sig");
+    const pid_t pid = Start({"run", suite, "--out", "res", "--threads", "2"}, "sig");
     std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
     ::kill(pid, SIGINT);
     const Result r = Wait(pid, "sig");
@@ -268,6 +280,7 @@ TEST_F(OutputsTest, SigintAndSigtermStopALongRunCleanly) {
   const std::string before = Slurp(dir_ / "res" / "results.json");
   for (const int signal : {SIGINT, SIGTERM}) {
     const pid_t pid = Start({"run", "long.yaml", "--out", "res", "--threads", "2"}, "long");
+    const KillOnExit guard{pid};
     std::this_thread::sleep_for(std::chrono::milliseconds(400));
     const auto sent = Clock::now();
     ::kill(pid, signal);
@@ -287,6 +300,7 @@ TEST_F(OutputsTest, SigintAndSigtermStopALongRunCleanly) {
 // Two runs into one folder at once: the second is refused at once, the first completes.
 TEST_F(OutputsTest, ASecondRunIntoAFolderInUseIsRefused) {
   const pid_t first = Start({"run", "long.yaml", "--out", "res", "--threads", "1"}, "first");
+  const KillOnExit guard{first};
   // Wait until the first run holds the folder (its staging folder exists).
   const auto start = Clock::now();
   bool held = false;
@@ -313,8 +327,8 @@ TEST_F(OutputsTest, ASecondRunIntoAFolderInUseIsRefused) {
 // refused run exits 2 with the lock message. Before the lock, 14 of 200 tries mixed the pair.
 TEST_F(OutputsTest, ConcurrentSmallRunsNeverMix) {
   for (int i = 0; i < 20; ++i) {
-    const pid_t a = Start({"run", "small3.yaml", "--out", "res", "--quiet"}, "a");
-    const pid_t b = Start({"run", "small4.yaml", "--out", "res", "--quiet"}, "b");
+    const pid_t a = Start({"run", "small3.yaml", "--out", "res"}, "a");
+    const pid_t b = Start({"run", "small4.yaml", "--out", "res"}, "b");
     const Result ra = Wait(a, "a");
     const Result rb = Wait(b, "b");
     for (const Result* r : {&ra, &rb}) {
@@ -504,6 +518,7 @@ TEST_F(OutputsTest, InterruptedFalsifyWritesItsBestPointSoFar) {
   const pid_t pid = Start({"falsify", "--scenario", "constant-velocity", "--estimator", "kf",
                            "--budget", "10000000", "--out", "ce.csv"},
                           "falsify");
+  const KillOnExit guard{pid};
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
   ::kill(pid, SIGINT);
   const Result r = Wait(pid, "falsify");
