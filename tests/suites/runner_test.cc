@@ -236,7 +236,6 @@ TEST(MakeSuiteReport, EveryParameterWithItsDefault) {
   EXPECT_TRUE(found_confidence);
 }
 
-
 // The blocks of work items: a trial count that is no multiple of any block size, and thread
 // counts whose blocks differ, give the same summaries bit for bit.
 TEST(RunSuite, IdenticalAcrossBlockSizes) {
@@ -297,7 +296,7 @@ TEST(RunSuite, StopsWhenAsked) {
 }
 
 // Memory does not grow with the number of trials: before the blocks, every (cell, trial) kept
-// its outcome until the end (for 40 000 trials, 40 000 outcomes of > 150 bytes each, over 6 MB at
+// its outcome until the end (for 40 000 trials, 40 000 outcomes and their timings, about 10 MB at
 // once); now the heap in use while the run goes on stays within 1 MB of its size before the run.
 // mallinfo2 sees only glibc's heap, which a sanitizer replaces: skipped there.
 TEST(RunSuite, MemoryDoesNotGrowWithTrials) {
@@ -315,10 +314,15 @@ scenarios:
 estimators:
   - type: kf
 )");
-  const std::size_t before = mallinfo2().uordblks;
+  // Small blocks come from the arenas (uordblks), large ones are mapped on their own (hblkhd).
+  const auto in_use = [] {
+    const struct mallinfo2 info = mallinfo2();
+    return info.uordblks + info.hblkhd;
+  };
+  const std::size_t before = in_use();
   std::size_t peak = before;
   RunSuite(suite, {.threads = 1, .on_progress = [&](std::int64_t, std::int64_t) {
-                     peak = std::max(peak, mallinfo2().uordblks);
+                     peak = std::max(peak, in_use());
                    }});
   EXPECT_LT(peak, before + (1u << 20)) << "before " << before << ", peak " << peak;
 #endif
