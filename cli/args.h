@@ -12,6 +12,7 @@ namespace bb::cli {
 struct OptionSpec {
   std::string name;  // without the leading "--"
   bool repeatable = false;
+  bool flag = false;  // takes no value ("--quiet"); has() tells whether it was given
 };
 
 struct ParsedArgs {
@@ -24,8 +25,8 @@ struct ParsedArgs {
   const std::string& Required(const std::string& name) const;
 };
 
-// All options take a value. "--" ends the options. `command` prefixes messages ("run").
-// Errors: an unknown option (listing the valid ones), a missing or empty value, a repeated
+// Options take a value unless they are flags. "--" ends the options. `command` prefixes messages
+// ("run"). Errors: an unknown option (listing the valid ones), a missing or empty value, a repeated
 // non-repeatable option, a stray "-x".
 ParsedArgs ParseArgs(const std::vector<std::string>& args, const std::vector<OptionSpec>& specs,
                      const std::string& command);

@@ -138,6 +138,7 @@ FalsificationResult Falsify(const Scenario& scenario, const Registry& registry,
         space.dim(),
         [&](const VecRef& z) {
           const FalsificationObjective::Outcome o = objective.Evaluate(z);
+          if (options.on_evaluation) options.on_evaluation(z, o.value);
           if (o.value > best_value) {
             best_value = o.value;
             best_point = z;
