@@ -15,10 +15,7 @@
 #include <vector>
 
 #include "bb/core/error.h"
-#include "bb/core/random.h"
 #include "bb/envs/model_file.h"
-#include "bb/envs/noise.h"
-#include "bb/envs/simulate.h"
 #include "bb/suites/data_file_text.h"
 #include "bb/suites/trial.h"
 #include "unsound_estimators.h"
@@ -241,15 +238,18 @@ TEST(Falsify, TheCounterexampleReplaysFromItsDataFile) {
 }
 
 TEST(Falsify, TheSearchScoreHasNoPlateauAtStepZero) {
-  // sm-ellipsoid is tight at step 0: a boundary start scores J = 1 there, whatever the later
-  // steps do, so J is flat at 1 around it. The search score leaves step 0 out unless it is a
-  // miss, and so sees the later steps.
-  const auto scenario = MakeScenario("constant-velocity", {});
+  // scalar: x_0 at the upper end of the initial interval and v_0 = -r put the truth on the end of
+  // the updated interval, J = 1 at step 0, whatever the later steps do (here zero noise), so J is
+  // flat at 1 around such points. The search score leaves step 0 out unless it is a miss, and so
+  // sees the later steps.
+  const auto scenario = MakeScenario("scalar", {});
   const Registry registry = TestRegistry();
-  const auto generator = MakeNoiseGenerator("boundary", {});
-  Rng rng = MakeRng(3, {1});
-  const Trajectory data = Simulate(*scenario, *generator, {.steps = 6}, rng);
-  const FalsificationObjective sound(*scenario, registry, "sm-ellipsoid", {}, 6);
+  constexpr int kHorizon = 6;
+  const FalsificationObjective sound(*scenario, registry, "sm-ellipsoid", {}, kHorizon);
+  Vec z = Vec::Zero(sound.space().dim());
+  z(0) = 1;  // x_0 = c_0 + h_0
+  z(sound.space().initial_dim() + (kHorizon - 1) * sound.space().process_dim()) = -1;  // v_0 = -r
+  const Trajectory data = sound.space().Decode(z);
   const FalsificationObjective::Outcome o = sound.Evaluate(data);
   EXPECT_NEAR(o.value, 1, 1e-9);
   EXPECT_EQ(o.step, 0);
@@ -261,18 +261,12 @@ TEST(Falsify, TheSearchScoreHasNoPlateauAtStepZero) {
   EXPECT_EQ(o.search_value, later);
   EXPECT_LT(o.search_value, 1 - 1e-6);
   // A miss at step 0 counts at its value, and with one step the score is J.
-  const FalsificationObjective shrunk(*scenario, registry, "unsound-shrunk", {}, 6);
+  const FalsificationObjective shrunk(*scenario, registry, "unsound-shrunk", {}, kHorizon);
   const FalsificationObjective::Outcome miss = shrunk.Evaluate(data);
   EXPECT_GT(miss.value, 1 + kContainmentTol);
   EXPECT_EQ(miss.search_value, miss.value);
-  Trajectory first = data;
-  first.inputs.conservativeResize(Eigen::NoChange, 1);
-  first.observations.conservativeResize(Eigen::NoChange, 1);
-  first.states.conservativeResize(Eigen::NoChange, 1);
-  first.observed.resize(1);
-  first.times.resize(1);
   const FalsificationObjective one(*scenario, registry, "sm-ellipsoid", {}, 1);
-  const FalsificationObjective::Outcome single = one.Evaluate(first);
+  const FalsificationObjective::Outcome single = one.Evaluate(Vec(Vec::Ones(one.space().dim())));
   EXPECT_EQ(single.search_value, single.value);
 }
 
