@@ -143,9 +143,11 @@ TEST_F(GuaranteesCli, FalsifyOnADivergingScenarioIsAFindingNotAnInternalError) {
   } else {
     EXPECT_TRUE(Has(r.out, "overflowed (not finite): no information there")) << r.out;
   }
-  // Every trajectory overflows at this horizon: nothing to judge, one line, exit 2.
+  // Every trajectory overflows at this horizon (x_0 in [4, 6], x_t ~ 100^t x_0): nothing to
+  // judge, one line, exit 2.
   const Result all = Run({"falsify", "--scenario", "scalar", "--scenario-param", "a=100",
-                          "--horizon", "400", "--estimator", "sm-ellipsoid", "--budget", "30"});
+                          "--scenario-param", "initial_center=5", "--horizon", "400", "--estimator",
+                          "sm-ellipsoid", "--budget", "30"});
   EXPECT_EQ(all.status, 2) << all.err << all.out;
   EXPECT_EQ(std::count(all.err.begin(), all.err.end(), '\n'), 1) << all.err;
   EXPECT_TRUE(Has(all.err, "all 30 trajectories of horizon 400 overflowed")) << all.err;
