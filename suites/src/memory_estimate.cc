@@ -99,13 +99,19 @@ MemoryEstimate EstimateRunMemory(const Suite& suite, int threads, const Registry
                           FormatBytes(records), FormatBytes(workspace));
     }
   }
-  // Each outcome of a block keeps its trial's per-step timings until the block is merged.
+  // Each outcome of a block keeps its trial's accumulator until the block is merged; each cell
+  // keeps what its trials accumulated (twice: a growing vector reallocates).
   const std::uint64_t block = RunBlockItems(threads) * estimators *
-                              (sizeof(CellAccumulator) + steps * sizeof(std::int64_t));
+                              (sizeof(CellAccumulator) + steps * kAccumulatedBytesPerStep);
+  const std::uint64_t cells =
+      suite.scenarios.size() * estimators *
+      (sizeof(CellAccumulator) +
+       2 * static_cast<std::uint64_t>(suite.trials) * steps * kAccumulatedBytesPerStep);
   MemoryEstimate estimate;
-  estimate.bytes = kBaseBytes + workers * (worst_item + models) + block;
+  estimate.bytes = kBaseBytes + workers * (worst_item + models) + block + cells;
   estimate.breakdown =
-      fmt::format("{} threads x ({}), block of results {}", workers, worst, FormatBytes(block));
+      fmt::format("{} threads x ({}), accumulators {} per block and {} for the cells", workers,
+                  worst, FormatBytes(block), FormatBytes(cells));
   return estimate;
 }
 

@@ -41,11 +41,11 @@ Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, st
 std::string ReplayCommand(const ReplaySpec& spec) {
   std::vector<std::string> words = {"beliefbench", "estimate", "--scenario", spec.scenario};
   for (const auto& [name, value] : spec.scenario_params) {
-    words.insert(words.end(), {"--scenario-param", name + "=" + value});
+    words.insert(words.end(), {"--scenario-param", fmt::format("{}={}", name, value)});
   }
   words.insert(words.end(), {"--data", spec.data, "--estimator", spec.estimator});
   for (const auto& [name, value] : spec.estimator_params) {
-    words.insert(words.end(), {"--param", name + "=" + value});
+    words.insert(words.end(), {"--param", fmt::format("{}={}", name, value)});
   }
   words.insert(words.end(), {"--out", spec.out});
   return ShellCommand(words);

@@ -238,8 +238,10 @@ TEST_F(CliTest, RunWritesTableJsonAndCsv) {
   EXPECT_EQ(doc["cells"][0]["estimator"], "sm-ellipsoid");
   EXPECT_EQ(doc["cells"][0]["steps"], 60);
   EXPECT_EQ(doc["cells"][0]["misses"], 0);
+  // kf does not hold its level on scalar / boundary (cell 1): its first miss is replayable.
   EXPECT_EQ(Entries(),
-            (std::vector<std::string>{"data.csv", "model.yaml", "res", "res/results.json",
+            (std::vector<std::string>{"data.csv", "model.yaml", "res", "res/replays",
+                                      "res/replays/cell-1-trial-0.csv", "res/results.json",
                                       "res/summary.csv", "small.yaml"}));
 }
 

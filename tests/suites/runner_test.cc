@@ -378,11 +378,13 @@ TEST(ReplayCommand, QuotesEveryWordThatNeedsIt) {
 }
 
 TEST(EstimateRunMemory, GrowsWithThreadsAndStepsNotTrials) {
-  const Suite suite = LoadSuite(kSuite);
+  const Suite suite = LoadSuite(kSuite);  // 3 scenario entries x 3 estimators, 6 trials x 30 steps
   const std::uint64_t base = EstimateRunMemory(suite, 2, BuiltinRegistry()).bytes;
+  // More trials add only what the cells' accumulators keep per step (nothing once it is bounded).
   Suite more_trials = suite;
   more_trials.trials *= 1000;
-  EXPECT_EQ(EstimateRunMemory(more_trials, 2, BuiltinRegistry()).bytes, base);
+  EXPECT_EQ(EstimateRunMemory(more_trials, 2, BuiltinRegistry()).bytes,
+            base + 9ull * 2 * (6000 - 6) * 30 * kAccumulatedBytesPerStep);
   Suite more_steps = suite;
   more_steps.steps *= 1000;
   EXPECT_GT(EstimateRunMemory(more_steps, 2, BuiltinRegistry()).bytes, base + 30000ull * 8 * 5);

@@ -22,10 +22,15 @@ struct MemoryEstimate {
 // doubles), its step records, a fresh instance of every estimator (a generous allowance of
 // kWorkspaceMatrices (n + p) x (n + p) doubles each, plus 4 n doubles per particle for a
 // `particles` parameter), and every scenario model its cache holds; plus the accumulators of one
-// block (8 bytes per step each, the per-step timings, until the summary's quantiles are bounded);
-// plus kBaseBytes for the program itself. Builds each scenario once to learn n, p and m.
+// block and of every cell (kAccumulatedBytesPerStep per step of each trial they hold, twice for
+// the cells' vectors as they grow); plus kBaseBytes for the program itself. Builds each scenario
+// once to learn n, p and m.
 MemoryEstimate EstimateRunMemory(const Suite& suite, int threads, const Registry& registry);
 
+// What a CellAccumulator keeps per step of each trial added to it: the per-step timings behind
+// its quantiles (verify/summarize.h). The only term of the estimate that grows with the number of
+// trials; 0 once the accumulator's quantiles use bounded memory.
+inline constexpr std::uint64_t kAccumulatedBytesPerStep = sizeof(std::int64_t);
 inline constexpr std::uint64_t kWorkspaceMatrices = 24;
 inline constexpr std::uint64_t kBaseBytes = 64ull << 20;
 
