@@ -244,9 +244,15 @@ class OutputsTest : public ::testing::Test {
 // folder as it was; never a temporary file, never a results.json of one run beside a summary.csv
 // of another. Before the result folder, 47 of 195 such runs left temporaries and 41 mixed pairs.
 TEST_F(OutputsTest, InterruptAtRandomMomentsNeverLeavesAMix) {
+  // Delays from 0 (before main() installs its handlers) to a whole run, measured here
+  // so that the spread holds on a loaded machine too.
+  const auto reference = Clock::now();
+  ASSERT_EQ(Run({"run", "small3.yaml", "--out", "ref", "--threads", "2"}).status, 0);
+  const auto run_us =
+      std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - reference);
+  fs::remove_all(dir_ / "ref");
   std::mt19937 rng(20240501);
-  // From before the handlers exist (exec) to after a small run has ended.
-  std::uniform_int_distribution<int> delay_us(0, 100000);
+  std::uniform_int_distribution<std::int64_t> delay_us(0, run_us.count());
   int completed = 0;
   int interrupted = 0;
   const auto start = Clock::now();
