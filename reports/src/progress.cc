@@ -12,8 +12,11 @@ double SteadySeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// "35.2", "1.23e+04": three significant digits are what a reader takes in at a glance.
-std::string Rate(double per_second) { return fmt::format("{:.3g}", per_second); }
+// Three significant digits below 100 ("35.2", "0.0985"), whole numbers above ("2117"): what a
+// reader takes in at a glance, never in exponent notation.
+std::string Rate(double per_second) {
+  return per_second >= 100 ? fmt::format("{:.0f}", per_second) : fmt::format("{:.3g}", per_second);
+}
 
 }  // namespace
 

@@ -14,7 +14,7 @@ TEST(ProgressReporter, LineFormat) {
   EXPECT_EQ(ProgressReporter::FormatLine("run", "trials", 0, 500, 4.0),
             "run: 0 / 500 trials (0 %), ETA ?");
   EXPECT_EQ(ProgressReporter::FormatLine("estimate", "rows", 999, 1000, 0.5),
-            "estimate: 999 / 1000 rows (99 %), 2e+03 rows/s, ETA 0.0 s");
+            "estimate: 999 / 1000 rows (99 %), 1998 rows/s, ETA 0.0 s");
   EXPECT_EQ(ProgressReporter::FormatLine("falsify", "evaluations", 5, 0, 1.0),
             "falsify: 5 / 0 evaluations (100 %), 5 evaluations/s, ETA ?");
 }
