@@ -73,7 +73,7 @@ void CheckMemory(const Suite& suite, int threads) {
 
 // The line that locates a failed cell's first miss and replays it; writes the trial's data into
 // the result folder. `out` is the folder as the user named it.
-std::string ReplayLine(const Suite& suite, const CellResult& cell, const TrialMiss& miss,
+std::string ReplayLine(const Suite& suite, const CellResult& cell, const MissLocation& miss,
                        std::size_t cell_index, const std::filesystem::path& out,
                        ResultFolder& folder) {
   const ScenarioEntry& scenario = suite.scenarios[static_cast<std::size_t>(cell.cell.scenario)];
@@ -87,10 +87,13 @@ std::string ReplayLine(const Suite& suite, const CellResult& cell, const TrialMi
                                              .data = (out / file).string(),
                                              .estimator = estimator.type,
                                              .estimator_params = estimator.params});
-  return fmt::format("{} / {} / {}: first miss: trial {}, t = {}, distance {:.6g}{}; replay: {}",
-                     scenario.name, scenario.noise, estimator.name, miss.trial, miss.t,
-                     miss.distance, miss.reason == "ok" ? "" : " (status " + miss.reason + ")",
-                     command);
+  // A cell can fail without a miss (a guaranteed estimator's inconsistent, unresolved or diverged
+  // step): the line then names that step's kind.
+  const std::string what =
+      miss.reason == "miss" ? "first miss" : fmt::format("first {} step", miss.reason);
+  return fmt::format("{} / {} / {}: {}: trial {}, t = {}, distance {:.6g}; replay: {}",
+                     scenario.name, scenario.noise, estimator.name, what, miss.trial, miss.t,
+                     miss.distance, command);
 }
 
 }  // namespace
@@ -142,8 +145,8 @@ int RunCommand(const std::vector<std::string>& args) {
   std::vector<std::string> replays;
   for (std::size_t i = 0; i < run.cells.size(); ++i) {
     const CellResult& cell = run.cells[i];
-    if (cell.error.empty() && !cell.summary.guarantee_held && cell.first_miss) {
-      replays.push_back(ReplayLine(suite, cell, *cell.first_miss, i, out, folder));
+    if (cell.error.empty() && !cell.summary.guarantee_held && cell.summary.first_miss) {
+      replays.push_back(ReplayLine(suite, cell, *cell.summary.first_miss, i, out, folder));
     }
   }
   folder.Write("results.json", FormatResultsJson(report));

@@ -88,25 +88,20 @@ MemoryEstimate EstimateRunMemory(const Suite& suite, int threads, const Registry
     const auto m = static_cast<std::uint64_t>(model.input_dim());
     // x, y, u and the times, as doubles, plus one observed flag per step.
     const std::uint64_t trajectory = (n + p + m + 1) * steps * kDouble + steps;
-    const std::uint64_t records = steps * sizeof(StepRecord);
     const std::uint64_t workspace =
         estimators * (kWorkspaceMatrices * (n + p) * (n + p) + 4 * n * particles) * kDouble;
     // A, B, C, the two noise bounds and the initial set.
     models += (3 * n * n + n * m + p * n + p * p) * kDouble;
-    if (trajectory + records + workspace > worst_item) {
-      worst_item = trajectory + records + workspace;
-      worst = fmt::format("trajectory {}, step records {}, estimators {}", FormatBytes(trajectory),
-                          FormatBytes(records), FormatBytes(workspace));
+    if (trajectory + workspace > worst_item) {
+      worst_item = trajectory + workspace;
+      worst = fmt::format("trajectory {}, estimators {}", FormatBytes(trajectory),
+                          FormatBytes(workspace));
     }
   }
   // Each outcome of a block keeps its trial's accumulator until the block is merged; each cell
-  // keeps what its trials accumulated (twice: a growing vector reallocates).
-  const std::uint64_t block = RunBlockItems(threads) * estimators *
-                              (sizeof(CellAccumulator) + steps * kAccumulatedBytesPerStep);
-  const std::uint64_t cells =
-      suite.scenarios.size() * estimators *
-      (sizeof(CellAccumulator) +
-       2 * static_cast<std::uint64_t>(suite.trials) * steps * kAccumulatedBytesPerStep);
+  // keeps one accumulator.
+  const std::uint64_t block = RunBlockItems(threads) * estimators * kAccumulatorBytes;
+  const std::uint64_t cells = suite.scenarios.size() * estimators * kAccumulatorBytes;
   MemoryEstimate estimate;
   estimate.bytes = kBaseBytes + workers * (worst_item + models) + block + cells;
   estimate.breakdown =

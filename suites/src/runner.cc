@@ -27,7 +27,6 @@ namespace {
 // What one estimator did in one trial, reduced on the worker (see CellAccumulator).
 struct TrialOutcome {
   CellAccumulator stats;
-  std::optional<TrialMiss> first_miss;
   Guarantee guarantee = Guarantee::kGuaranteed;
   double level = 1.0;
   std::string error;  // empty: ran
@@ -36,20 +35,10 @@ struct TrialOutcome {
 // A cell while the blocks are merged: its trials so far, in order.
 struct CellState {
   CellAccumulator stats;
-  std::optional<TrialMiss> first_miss;
   Guarantee guarantee = Guarantee::kGuaranteed;  // of trial 0
   double level = 1.0;
   std::string error;  // of the lowest failing trial
 };
-
-std::optional<TrialMiss> FirstMiss(const std::vector<StepRecord>& records, std::int64_t trial) {
-  for (const StepRecord& record : records) {
-    if (!record.contained) {
-      return TrialMiss{trial, record.t, record.distance, std::string(ToString(record.status))};
-    }
-  }
-  return std::nullopt;
-}
 
 // A worker's scenarios and noise generators, built on first use and reused across its trials.
 // Each worker builds its own so that nothing mutable is shared between threads.
@@ -118,13 +107,6 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
   std::vector<WorkerCache> caches(static_cast<std::size_t>(run.threads));
   std::atomic<std::int64_t> done{0};
   const auto stop = [&] { return options.stop_requested && options.stop_requested(); };
-  // Inside a long trial the stop callback is polled every kStopPollSteps steps.
-  StepObserver poll;
-  if (options.stop_requested) {
-    poll = [&](const StepRecord& record, const Estimator&) {
-      if ((record.t + 1) % kStopPollSteps == 0 && stop()) throw Interrupted();
-    };
-  }
 
   const auto run_item = [&](std::size_t item, std::size_t slot, int worker) {
     if (stop()) throw Interrupted();
@@ -162,10 +144,13 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
         // The estimator's own stream (pf) is keyed like the trajectory's, plus the entry's name:
         // the same for any thread count, and independent of the other entries.
         estimator->SetSeed(SuiteEstimatorSeed(suite, entry, est_entry, k));
-        const std::vector<StepRecord> records =
-            RunTrial(*estimator, trajectory, scenario->model().initial_set(), poll);
-        out.stats.AddTrial(records);
-        out.first_miss = FirstMiss(records, k);
+        // Each record goes straight into the trial's accumulator: memory independent of the
+        // number of steps. Inside a long trial the stop callback is polled every kStopPollSteps.
+        ForEachStep(*estimator, trajectory, scenario->model().initial_set(),
+                    [&](const StepRecord& record, const Estimator&) {
+                      out.stats.AddStep(record);
+                      if ((record.t + 1) % kStopPollSteps == 0 && stop()) throw Interrupted();
+                    });
         // The verdict is on the guarantee the estimator declares in the registry (what it
         // promises), not on what its belief says about itself; the level is the belief's (a
         // confidence estimator's parameter), 1 for a guarantee.
@@ -206,7 +191,6 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
           continue;
         }
         cell.stats.Merge(out.stats);
-        if (!cell.first_miss) cell.first_miss = std::move(out.first_miss);
       }
     }
   }
@@ -219,7 +203,6 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
     CellResult result;
     result.cell = spec;
     result.error = std::move(cell.error);
-    result.first_miss = std::move(cell.first_miss);
     result.summary = cell.stats.Finish(
         {scenario.name, scenario.noise, estimator.name, cell.guarantee, cell.level});
     run.cells.push_back(std::move(result));

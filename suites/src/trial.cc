@@ -25,8 +25,8 @@ void CheckShape(const char* what, const Mat& m, int rows, int cols) {
 
 }  // namespace
 
-std::vector<StepRecord> RunTrial(Estimator& estimator, const Trajectory& trajectory,
-                                 const Ellipsoid& initial_set, const StepObserver& observer) {
+void ForEachStep(Estimator& estimator, const Trajectory& trajectory, const Ellipsoid& initial_set,
+                 const StepObserver& observer) {
   const int steps = trajectory.steps();
   CheckShape("inputs", trajectory.inputs, estimator.input_dim(), steps);
   CheckShape("observations", trajectory.observations, estimator.obs_dim(), steps);
@@ -34,8 +34,6 @@ std::vector<StepRecord> RunTrial(Estimator& estimator, const Trajectory& traject
     CheckShape("states", trajectory.states, estimator.state_dim(), steps);
   }
 
-  std::vector<StepRecord> records;
-  records.reserve(static_cast<std::size_t>(steps));
   estimator.Reset(initial_set);
   StepStatus predict_status = StepStatus::kOk;
   std::int64_t predict_ns = 0;
@@ -46,16 +44,28 @@ std::vector<StepRecord> RunTrial(Estimator& estimator, const Trajectory& traject
                                          : estimator.UpdateMissing();
     const std::int64_t ns = predict_ns + Nanoseconds(start, Clock::now());
     const StepStatus status = Worst(predict_status, update_status);
-    records.push_back(trajectory.has_truth()
-                          ? MakeRecord(estimator.belief(), trajectory.states.col(t), status, ns, t)
-                          : MakeRecord(estimator.belief(), status, ns, t));
-    if (observer) observer(records.back(), estimator);
+    const StepRecord record =
+        trajectory.has_truth()
+            ? MakeRecord(estimator.belief(), trajectory.states.col(t), status, ns, t)
+            : MakeRecord(estimator.belief(), status, ns, t);
+    if (observer) observer(record, estimator);
     if (t + 1 < steps) {
       const Clock::time_point predict_start = Clock::now();
       predict_status = estimator.Predict(trajectory.inputs.col(t));
       predict_ns = Nanoseconds(predict_start, Clock::now());
     }
   }
+}
+
+std::vector<StepRecord> RunTrial(Estimator& estimator, const Trajectory& trajectory,
+                                 const Ellipsoid& initial_set, const StepObserver& observer) {
+  std::vector<StepRecord> records;
+  records.reserve(static_cast<std::size_t>(trajectory.steps()));
+  ForEachStep(estimator, trajectory, initial_set,
+              [&](const StepRecord& record, const Estimator& e) {
+                records.push_back(record);
+                if (observer) observer(record, e);
+              });
   return records;
 }
 

@@ -258,11 +258,6 @@ TEST(RunSuite, IdenticalAcrossBlockSizes) {
     for (std::size_t i = 0; i < one.cells.size(); ++i) {
       ExpectSameSummary(one.cells[i].summary, other.cells[i].summary);
       EXPECT_EQ(one.cells[i].summary.trials, 23);
-      ASSERT_EQ(one.cells[i].first_miss.has_value(), other.cells[i].first_miss.has_value());
-      if (one.cells[i].first_miss) {
-        EXPECT_EQ(one.cells[i].first_miss->trial, other.cells[i].first_miss->trial);
-        EXPECT_EQ(one.cells[i].first_miss->t, other.cells[i].first_miss->t);
-      }
     }
   }
 }
@@ -344,8 +339,9 @@ TEST(RunSuite, FirstMissReplaysExactly) {
   const SuiteRun run = RunSuite(suite, {.threads = 2});
   const CellResult& cell = run.cells[3 + 1];  // cv / boundary / kf-a: misses under boundary noise
   ASSERT_GT(cell.summary.misses, 0);
-  ASSERT_TRUE(cell.first_miss.has_value());
-  const TrialMiss& miss = *cell.first_miss;
+  ASSERT_TRUE(cell.summary.first_miss.has_value());
+  const MissLocation& miss = *cell.summary.first_miss;
+  EXPECT_EQ(miss.reason, "miss");
   const ScenarioEntry& entry = suite.scenarios[1];
   const EstimatorEntry& est_entry = suite.estimators[1];
   for (std::int64_t k = 0; k <= miss.trial; ++k) {
@@ -370,7 +366,7 @@ TEST(RunSuite, FirstMissReplaysExactly) {
     }
   }
   // The guaranteed estimator never misses, so it has no first miss.
-  EXPECT_FALSE(run.cells[3].first_miss.has_value());
+  EXPECT_FALSE(run.cells[3].summary.first_miss.has_value());
 }
 
 TEST(ReplayCommand, QuotesEveryWordThatNeedsIt) {
@@ -389,11 +385,10 @@ TEST(ReplayCommand, QuotesEveryWordThatNeedsIt) {
 TEST(EstimateRunMemory, GrowsWithThreadsAndStepsNotTrials) {
   const Suite suite = LoadSuite(kSuite);  // 3 scenario entries x 3 estimators, 6 trials x 30 steps
   const std::uint64_t base = EstimateRunMemory(suite, 2, BuiltinRegistry()).bytes;
-  // More trials add only what the cells' accumulators keep per step (nothing once it is bounded).
+  // More trials add nothing: the records stream into bounded accumulators.
   Suite more_trials = suite;
   more_trials.trials *= 1000;
-  EXPECT_EQ(EstimateRunMemory(more_trials, 2, BuiltinRegistry()).bytes,
-            base + 9ull * 2 * (6000 - 6) * 30 * kAccumulatedBytesPerStep);
+  EXPECT_EQ(EstimateRunMemory(more_trials, 2, BuiltinRegistry()).bytes, base);
   Suite more_steps = suite;
   more_steps.steps *= 1000;
   EXPECT_GT(EstimateRunMemory(more_steps, 2, BuiltinRegistry()).bytes, base + 30000ull * 8 * 5);

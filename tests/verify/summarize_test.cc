@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "bb/verify/clopper_pearson.h"
@@ -157,6 +158,27 @@ TEST(CellAccumulator, MergingPerTrialAccumulatorsIsBitIdentical) {
   EXPECT_EQ(a.max_distance, b.max_distance);
   EXPECT_EQ(a.ns_median, b.ns_median);
   EXPECT_EQ(a.ns_p99, b.ns_p99);
+}
+
+TEST(CellAccumulator, StreamingStepsEqualsAddTrialAndRefusesAMixedAccumulator) {
+  std::vector<StepRecord> trial;
+  for (int t = 0; t < 12; ++t) trial.push_back(Record(t, 0.11 * t, 0.5 + t, 0.02 * t, 40 + t));
+  CellAccumulator whole, streamed;
+  whole.AddTrial(trial);
+  for (const StepRecord& r : trial) streamed.AddStep(r);
+  const CellSummary a = whole.Finish(Guaranteed());
+  const CellSummary b = streamed.Finish(Guaranteed());
+  EXPECT_EQ(b.trials, 1);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.misses, b.misses);
+  EXPECT_EQ(a.mean_trace, b.mean_trace);
+  EXPECT_EQ(a.rmse, b.rmse);
+  EXPECT_EQ(a.ns_median, b.ns_median);
+  EXPECT_EQ(a.first_miss.has_value(), b.first_miss.has_value());
+  CellAccumulator two;
+  two.AddTrial(trial);
+  two.AddTrial(trial);
+  EXPECT_THROW(two.AddStep(trial[0]), std::logic_error);
 }
 
 StepRecord Unresolved(int t) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "bb/verify/clopper_pearson.h"
@@ -35,46 +36,49 @@ std::optional<MissLocation> Earliest(
 
 void CellAccumulator::AddTrial(std::span<const StepRecord> records) {
   CellAccumulator trial;
-  trial.trials_ = 1;
-  std::vector<std::int64_t> nanoseconds;
-  nanoseconds.reserve(records.size());
-  auto note = [](std::optional<MissLocation>& first, const StepRecord& r, const char* reason) {
+  for (const StepRecord& r : records) trial.AddStep(r);
+  if (records.empty()) trial.trials_ = 1;
+  Merge(trial);
+}
+
+void CellAccumulator::AddStep(const StepRecord& r) {
+  if (trials_ > 1 || (trials_ == 1 && steps_ == 0)) {
+    throw std::logic_error("CellAccumulator::AddStep: the accumulator holds other trials");
+  }
+  trials_ = 1;
+  auto note = [&](std::optional<MissLocation>& first, const char* reason) {
     if (!first) first = MissLocation{0, r.t, r.distance, reason};
   };
-  for (const StepRecord& r : records) {
-    ++trial.steps_;
-    const bool diverged = r.status == StepStatus::kDiverged;
-    if (!r.contained) ++trial.not_contained_;
-    if (diverged) {
-      ++trial.diverged_;
-      note(trial.first_.diverged, r, "diverged");
-    } else if (r.unresolved) {
-      ++trial.unresolved_;
-      note(trial.first_.unresolved, r, "unresolved");
-    } else if (!r.contained) {
-      ++trial.misses_;
-      note(trial.first_.miss, r, "miss");
-    }
-    if (r.status == StepStatus::kInconsistent) {
-      ++trial.inconsistent_;
-      note(trial.first_.inconsistent, r, "inconsistent");
-    }
-    if (r.status == StepStatus::kDegenerate) ++trial.degenerate_;
-    if (r.status == StepStatus::kSolverFailed) ++trial.solver_failed_;
-    if (!std::isnan(r.distance)) trial.max_distance_ = std::max(trial.max_distance_, r.distance);
-    if (!diverged) {
-      ++trial.finite_steps_;
-      trial.trace_sum_ += r.trace;
-      trial.max_trace_ = std::max(trial.max_trace_, r.trace);
-      if (!std::isnan(r.squared_error)) {
-        ++trial.truth_steps_;
-        trial.squared_error_sum_ += r.squared_error;
-      }
-    }
-    nanoseconds.push_back(r.nanoseconds);
+  ++steps_;
+  const bool diverged = r.status == StepStatus::kDiverged;
+  if (!r.contained) ++not_contained_;
+  if (diverged) {
+    ++diverged_;
+    note(first_.diverged, "diverged");
+  } else if (r.unresolved) {
+    ++unresolved_;
+    note(first_.unresolved, "unresolved");
+  } else if (!r.contained) {
+    ++misses_;
+    note(first_.miss, "miss");
   }
-  trial.nanoseconds_.AddAll(std::move(nanoseconds));
-  Merge(trial);
+  if (r.status == StepStatus::kInconsistent) {
+    ++inconsistent_;
+    note(first_.inconsistent, "inconsistent");
+  }
+  if (r.status == StepStatus::kDegenerate) ++degenerate_;
+  if (r.status == StepStatus::kSolverFailed) ++solver_failed_;
+  if (!std::isnan(r.distance)) max_distance_ = std::max(max_distance_, r.distance);
+  if (!diverged) {
+    ++finite_steps_;
+    trace_sum_ += r.trace;
+    max_trace_ = std::max(max_trace_, r.trace);
+    if (!std::isnan(r.squared_error)) {
+      ++truth_steps_;
+      squared_error_sum_ += r.squared_error;
+    }
+  }
+  nanoseconds_.Add(r.nanoseconds);
 }
 
 void CellAccumulator::Merge(const CellAccumulator& other) {

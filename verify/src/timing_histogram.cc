@@ -52,7 +52,20 @@ double TimingHistogram::Representative(int bucket) {
   return m * width + 0.5 * (width - 1);
 }
 
-void TimingHistogram::Add(std::int64_t nanoseconds) { AddAll({nanoseconds}); }
+void TimingHistogram::Add(std::int64_t nanoseconds) {
+  // One binary search; a new bucket (rare once the typical times have been seen) is inserted in
+  // place, so the buckets stay sorted without a merge per value.
+  const int bucket = BucketOf(nanoseconds);
+  const auto it = std::lower_bound(
+      buckets_.begin(), buckets_.end(), bucket,
+      [](const std::pair<int, std::int64_t>& entry, int b) { return entry.first < b; });
+  if (it != buckets_.end() && it->first == bucket) {
+    ++it->second;
+  } else {
+    buckets_.insert(it, {bucket, 1});
+  }
+  ++count_;
+}
 
 void TimingHistogram::AddAll(std::vector<std::int64_t> nanoseconds) {
   if (nanoseconds.empty()) return;

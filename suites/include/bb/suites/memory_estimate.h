@@ -2,6 +2,8 @@
 // so that a problem that cannot fit is refused up front instead of ending in std::bad_alloc.
 #pragma once
 
+#include "bb/verify/summarize.h"
+
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -19,18 +21,18 @@ struct MemoryEstimate {
 
 // An upper-side estimate of the peak memory of RunSuite(suite) on `threads` workers (the block
 // scheme of runner.h): per worker, the largest scenario's trajectory ((n + p + m + 1) x steps
-// doubles), its step records, a fresh instance of every estimator (a generous allowance of
-// kWorkspaceMatrices (n + p) x (n + p) doubles each, plus 4 n doubles per particle for a
-// `particles` parameter), and every scenario model its cache holds; plus the accumulators of one
-// block and of every cell (kAccumulatedBytesPerStep per step of each trial they hold, twice for
-// the cells' vectors as they grow); plus kBaseBytes for the program itself. Builds each scenario
-// once to learn n, p and m.
+// doubles), a fresh instance of every estimator (a generous allowance of kWorkspaceMatrices
+// (n + p) x (n + p) doubles each, plus 4 n doubles per particle for a `particles` parameter), and
+// every scenario model its cache holds; plus the accumulators of one block and of every cell
+// (kAccumulatorBytes each: bounded, whatever the number of trials and steps; the records stream
+// into them); plus kBaseBytes for the program itself. Builds each scenario once to learn n, p, m.
 MemoryEstimate EstimateRunMemory(const Suite& suite, int threads, const Registry& registry);
 
-// What a CellAccumulator keeps per step of each trial added to it: the per-step timings behind
-// its quantiles (verify/summarize.h). The only term of the estimate that grows with the number of
-// trials; 0 once the accumulator's quantiles use bounded memory.
-inline constexpr std::uint64_t kAccumulatedBytesPerStep = sizeof(std::int64_t);
+// The most one CellAccumulator holds: its fields and a full timing histogram (verify/summarize.h,
+// timing_histogram.h), independent of the number of trials and steps it has seen.
+inline constexpr std::uint64_t kAccumulatorBytes =
+    sizeof(CellAccumulator) +
+    TimingHistogram::kMaxBuckets * sizeof(std::pair<int, std::int64_t>);
 inline constexpr std::uint64_t kWorkspaceMatrices = 24;
 inline constexpr std::uint64_t kBaseBytes = 64ull << 20;
 

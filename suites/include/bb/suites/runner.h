@@ -37,21 +37,11 @@ struct RunOptions {
 
 inline constexpr int kStopPollSteps = 256;
 
-// Where a cell's truth first fell outside its set: the lowest trial with a miss, and its first
-// step. Kept by the runner so a failed cell can be replayed (SimulateSuiteTrial, suite_trial.h).
-struct TrialMiss {
-  std::int64_t trial = 0;
-  int t = 0;
-  double distance = 0;
-  std::string reason;  // the step's status ("ok": the truth is outside a valid set)
-};
-
 struct CellResult {
   CellSpec cell;
   CellSummary summary;  // statistics meaningless when error is set
   // Empty when every trial ran; otherwise "trial K: <what()>" for the lowest failing trial K.
   std::string error;
-  std::optional<TrialMiss> first_miss;  // none when no step missed
 };
 
 struct SuiteRun {

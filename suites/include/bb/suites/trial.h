@@ -22,6 +22,10 @@ using StepObserver = std::function<void(const StepRecord& record, const Estimato
 // the update at t (kDiverged overriding both), and its nanoseconds are their steady_clock wall
 // time, so record t describes exactly the work that produced the belief for x_t.
 // Throws std::invalid_argument when the trajectory's sizes do not match the estimator.
+// ForEachStep hands each record to `observer` and keeps none (memory independent of the number of
+// steps); RunTrial also returns them all.
+void ForEachStep(Estimator& estimator, const Trajectory& trajectory, const Ellipsoid& initial_set,
+                 const StepObserver& observer);
 std::vector<StepRecord> RunTrial(Estimator& estimator, const Trajectory& trajectory,
                                  const Ellipsoid& initial_set,
                                  const StepObserver& observer = nullptr);

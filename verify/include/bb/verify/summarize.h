@@ -34,6 +34,11 @@ class CellAccumulator {
  public:
   // Adds one trial's records (in step order); its trial index is trials() before the call.
   void AddTrial(std::span<const StepRecord> records);
+  // The streaming form of AddTrial for an accumulator of one trial: on an empty accumulator, or
+  // one that so far holds only AddStep()s, adds the next record of that trial (in step order).
+  // AddStep over a trial's records equals AddTrial of them, with O(1) memory per step. Throws
+  // std::logic_error on an accumulator that holds other trials.
+  void AddStep(const StepRecord& record);
   // Adds everything `other` accumulated (its trials after this one's: their indices, in the first
   // miss, are offset by this accumulator's trials()).
   void Merge(const CellAccumulator& other);
