@@ -85,25 +85,26 @@ ScenarioDef VanDerPolScenario() {
        "Van der Pol oscillator, x = [position, velocity], explicit Euler: x0+ = x0 + dt x1 + w0, "
        "x1+ = x1 + dt (mu (1 - x0^2) x1 - x0 + u) + w1; y = x0 + v; bounded w, v; "
        "u = amplitude sin(2 pi t / period)",
+       // The state ranges stay near the limit cycle (amplitude about 2): the explicit Euler step
+       // of the cubic term diverges within a few steps from states of magnitude about
+       // (mu dt)^-1/2, 4.5 at the defaults (the 1e3 and 1e6 ends declared before did).
        {
            ParamSpec::Double("mu", 1.0, 0, 100, "nonlinearity (damping) parameter mu"),
            ParamSpec::Double("dt", 0.05, 1e-6, 1.0, "time step"),
-           ParamSpec::Double("position_noise", 0.005, 0, 1e6,
+           ParamSpec::Double("position_noise", 0.005, 0, 1,
                              "process noise half-width on the position (box; ellipsoid: the "
                              "inscribed semi-axis)"),
-           ParamSpec::Double("velocity_noise", 0.02, 0, 1e6,
+           ParamSpec::Double("velocity_noise", 0.02, 0, 1,
                              "process noise half-width on the velocity (as position_noise)"),
            ParamSpec::Double("obs_bound", 0.05, 0, 1e6,
                              "half-width of the position measurement error"),
            ParamSpec::Choice("noise_shape", "box", {"box", "ellipsoid"},
                              "kind of the process and observation bounds"),
-           ParamSpec::Double("initial_position", 2.0, -1e3, 1e3,
-                             "centre of the initial set: position"),
-           ParamSpec::Double("initial_velocity", 0.0, -1e3, 1e3,
-                             "centre of the initial set: velocity"),
-           ParamSpec::Double("initial_radius", 0.2, 0, 1e3,
+           ParamSpec::Double("initial_position", 2.0, -4, 4, "centre of the initial set: position"),
+           ParamSpec::Double("initial_velocity", 0.0, -4, 4, "centre of the initial set: velocity"),
+           ParamSpec::Double("initial_radius", 0.2, 0, 1,
                              "initial set: the ball of this radius around the centre"),
-           ParamSpec::Double("input_amplitude", 0.0, 0, 1e6,
+           ParamSpec::Double("input_amplitude", 0.0, 0, 10,
                              "amplitude of the known forcing input (0: unforced)"),
            ParamSpec::Double("input_period", 100, 1e-3, 1e9, "period of the input, in steps"),
        }},

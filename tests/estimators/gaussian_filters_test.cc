@@ -158,9 +158,12 @@ TEST(GaussianFiltersTest, NonlinearModelsAreAcceptedAndParametersChecked) {
     }
     return "";
   };
-  EXPECT_NE(message({{"kappa", "-2"}}).find("kappa"), std::string::npos);
-  EXPECT_NE(message({{"kappa", "-2"}}).find("n + kappa must be > 0"), std::string::npos);
-  EXPECT_EQ(message({{"kappa", "-1.5"}}), "");
+  // kappa starts at 0, where n + kappa > 0 for every state dimension (the declared range was
+  // [-1000, 1000], most of it refused).
+  EXPECT_NE(message({{"kappa", "-2"}}).find("estimator ukf: kappa: '-2' is outside [0, 1000]"),
+            std::string::npos);
+  EXPECT_NE(message({{"kappa", "-1.5"}}).find("kappa"), std::string::npos);
+  EXPECT_EQ(message({{"kappa", "0"}}), "");
   EXPECT_NE(message({{"alpha", "0"}}).find("alpha"), std::string::npos);
   EXPECT_NE(message({{"beta", "-1"}}).find("beta"), std::string::npos);
 }

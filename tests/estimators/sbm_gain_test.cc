@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "bb/core/error.h"
+#include "bb/core/number_text.h"
 #include "bb/core/random.h"
 #include "bb/envs/noise.h"
 #include "bb/envs/scenario.h"
@@ -45,7 +46,7 @@ GainFile SampleFile(bool with_training) {
     t.missing_probability = 0.1;
     t.trials = 20;
     t.steps = 100;
-    t.seed = std::numeric_limits<std::uint64_t>::max();
+    t.seed = kMaxSeed;  // the largest seed a gain file holds
     t.algorithm = "LN_BOBYQA";
     t.max_evaluations = 400;
     t.evaluations = 123;
@@ -211,7 +212,7 @@ TEST_F(GainFileOnDisk, ReadNamesThePath) {
     ReadGainFile(path.string());
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind(path.string() + ": gain[1][0]", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind(path.string() + ":8:6: gain[1][0]", 0), 0u) << e.what();
   }
   std::ofstream(path) << kGood;
   EXPECT_EQ(ReadGainFile(path.string()).gain(1, 0), 0.25);

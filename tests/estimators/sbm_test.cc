@@ -262,7 +262,8 @@ TEST(Sbm, ParameterErrorsNameTheParameter) {
             std::string::npos);
   EXPECT_NE(message({{"gain", "fixed"}, {"gain_matrix", "1;nan"}}).find("row 2, entry 1: 'nan'"),
             std::string::npos);
-  EXPECT_NE(message({{"gain", "fixed"}, {"gain_matrix", "1;x"}}).find("not a finite number"),
+  EXPECT_NE(message({{"gain", "fixed"}, {"gain_matrix", "1;x"}})
+                .find("row 2, entry 1: 'x' is not a number"),
             std::string::npos);
   EXPECT_NE(message({{"gain", "fixed"}, {"gain_matrix", "1;2\n"}}).find("single line"),
             std::string::npos);

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "bb/core/error.h"
 #include "bb/envs/noise.h"
 #include "bb/envs/scenario.h"
 #include "bb/envs/simulate.h"
@@ -386,6 +387,22 @@ TEST(UnscentedKalmanFilterTest, SingularInnovationCovarianceKeepsThePrediction) 
 // alpha = 1, beta = 0, kappa = -0.5 (Wc_0 = -1), f = x + c x^2 at m = -1 / (2 c) (no linear part)
 // the UT variance is c^2 s^4 (alpha^2 kappa + beta) = -0.5 c^2 s^4 < 0, plus a tiny Qc. The step
 // must be skipped (kDegenerate) with the belief kept; with the default parameters it is fine.
+// ukf's factory under a copy of its registry entry whose kappa may be negative: the declared range
+// starts at 0, where n + kappa > 0 for every n; the test below needs kappa = -0.5 to make the
+// transformed covariance indefinite.
+const Registry& NegativeKappaRegistry() {
+  static const Registry registry = [] {
+    Registry r;
+    EstimatorInfo info = BuiltinRegistry().Info("ukf");
+    for (ParamSpec& spec : info.params) {
+      if (spec.name == "kappa") spec.min = -1000;
+    }
+    r.Add(std::move(info));
+    return r;
+  }();
+  return registry;
+}
+
 TEST(UnscentedKalmanFilterTest, IndefiniteTransformedCovarianceKeepsTheBelief) {
   const double c = 1.0;
   LinearModel linear = testing::Bounds(1, 1, 1, true);
@@ -393,7 +410,8 @@ TEST(UnscentedKalmanFilterTest, IndefiniteTransformedCovarianceKeepsTheBelief) {
   linear.initial_set = Ellipsoid(Vec::Constant(1, -0.5 / c), Mat::Constant(1, 1, 0.03));
   SystemModel model(linear);
   model.dynamics = std::make_shared<testing::QuadraticDynamics1D>(c);
-  auto bad = BuiltinRegistry().Create("ukf", model, UtParams{1, 0, -0.5}.Raw());
+  EXPECT_THROW(BuiltinRegistry().Create("ukf", model, UtParams{1, 0, -0.5}.Raw()), InputError);
+  auto bad = NegativeKappaRegistry().Create("ukf", model, UtParams{1, 0, -0.5}.Raw());
   const Belief before = bad->belief();
   EXPECT_EQ(bad->Predict(Vec::Zero(1)), StepStatus::kDegenerate);
   EXPECT_EQ(bad->belief().set.center(), before.set.center());

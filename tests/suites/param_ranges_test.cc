@@ -163,12 +163,16 @@ TEST(DeclaredRanges, ScenarioEndsWorkAndJustOutsideIsRejected) {
           continue;
         }
         const Trajectory data = ShortTrajectory(*scenario);
-        EXPECT_TRUE(Finite(data));
-        // The default set-membership filter and the Kalman filter run on it.
+        if (!Finite(data)) {
+          ADD_FAILURE() << "the simulated trajectory is not finite";
+          continue;
+        }
+        // The default set-membership filter and the unscented Kalman filter run on it.
         for (const char* estimator : {"sm-ellipsoid", "ukf"}) {
           const auto est = BuiltinRegistry().Create(estimator, scenario->model(), {});
           EXPECT_EQ(RunTrial(*est, data, scenario->model().initial_set()).size(),
-                    static_cast<std::size_t>(kSteps));
+                    static_cast<std::size_t>(kSteps))
+              << estimator;
         }
       }
       for (const std::string& outside : JustOutside(spec)) {
