@@ -203,17 +203,19 @@ TEST_F(CliTest, RunBadSuites) {
   Write(dir_ / "typo.yaml",
         text.replace(text.find("    noise: uniform"), 18, "    nosie: uniform"));
   ExpectBadInput({"run", "typo.yaml"},
-                 "typo.yaml: scenarios[1].nosie: unknown key (valid: name, "
+                 "typo.yaml:9:5: scenarios[1].nosie: unknown key (valid: name, "
                  "type, params, noise, missing_probability)");
   text = kSmallSuite;
   Write(dir_ / "est.yaml", text.replace(text.find("type: kf"), 8, "type: kff"));
-  ExpectBadInput({"run", "est.yaml"}, "est.yaml: estimators[1].type: unknown estimator 'kff'");
+  ExpectBadInput({"run", "est.yaml"}, "est.yaml:13:5: estimators[1].type: unknown estimator 'kff'");
   text = kSmallSuite;
   Write(dir_ / "param.yaml",
         text.replace(text.find("type: kf"), 8, "type: kf\n    params: {confidence: 7}"));
-  ExpectBadInput({"run", "param.yaml"}, "param.yaml: estimators[1].params: confidence");
+  ExpectBadInput(
+      {"run", "param.yaml"},
+      "param.yaml:13:5: estimators[1].params: confidence: '7' is outside [0.5, 0.999999]");
   Write(dir_ / "a-file", "x");
-  ExpectBadInput({"run", "param.yaml", "--out", "a-file"}, "param.yaml: estimators[1]");
+  ExpectBadInput({"run", "param.yaml", "--out", "a-file"}, "param.yaml:13:5: estimators[1]");
   Write(dir_ / "small.yaml", kSmallSuite);
   ExpectBadInput({"run", "small.yaml", "--out", "a-file"},
                  "--out a-file: exists and is not a folder");
@@ -323,19 +325,24 @@ TEST_F(CliTest, EstimateBadModels) {
   EditModel("key.yaml", "process_noise:", "proces_noise:");
   ExpectBadInput(Estimate("key.yaml", "data.csv"), "proces_noise");
   EditModel("nokey.yaml", "C: [[1, 0]]\n", "");
-  ExpectBadInput(Estimate("nokey.yaml", "data.csv"), "nokey.yaml: C");
+  ExpectBadInput(Estimate("nokey.yaml", "data.csv"), "nokey.yaml:7:1: C: missing (required)");
   EditModel("size.yaml", "C: [[1, 0]]", "C: [[1, 0, 0]]");
-  ExpectBadInput(Estimate("size.yaml", "data.csv"), "size.yaml: C");
+  ExpectBadInput(Estimate("size.yaml", "data.csv"), "size.yaml:11:4: C: expected 2 columns");
   EditModel("neg.yaml", "{box: [0.05]}", "{box: [-0.05]}");
-  ExpectBadInput(Estimate("neg.yaml", "data.csv"), "neg.yaml: observation_noise");
+  ExpectBadInput(Estimate("neg.yaml", "data.csv"),
+                 "neg.yaml:13:27: observation_noise.box[0]: negative half-width");
   EditModel("psd.yaml", "{box: [0.0005, 0.01]}", "{ellipsoid: [[1, 2], [2, 1]]}");
-  ExpectBadInput(Estimate("psd.yaml", "data.csv"), "psd.yaml: process_noise");
+  ExpectBadInput(Estimate("psd.yaml", "data.csv"),
+                 "psd.yaml:12:28: process_noise.ellipsoid: not positive semidefinite");
   EditModel("sym.yaml", "{box: [0.0005, 0.01]}", "{ellipsoid: [[1, 0.5], [0, 1]]}");
-  ExpectBadInput(Estimate("sym.yaml", "data.csv"), "sym.yaml: process_noise");
+  ExpectBadInput(Estimate("sym.yaml", "data.csv"),
+                 "sym.yaml:12:28: process_noise.ellipsoid: not symmetric");
   EditModel("nan.yaml", "[0, 1]]", "[0, .nan]]");
-  ExpectBadInput(Estimate("nan.yaml", "data.csv"), "nan.yaml: A");
+  ExpectBadInput(Estimate("nan.yaml", "data.csv"),
+                 "nan.yaml:8:9: A[1][1]: '.nan' is not a finite number");
   EditModel("inf.yaml", "[0.1]]", "[.inf]]");
-  ExpectBadInput(Estimate("inf.yaml", "data.csv"), "inf.yaml: B");
+  ExpectBadInput(Estimate("inf.yaml", "data.csv"),
+                 "inf.yaml:10:6: B[1][0]: '.inf' is not a finite number");
 }
 
 TEST_F(CliTest, EstimateBadData) {

@@ -207,7 +207,7 @@ TEST_F(FitGainCli, EstimateNamesTheBadGainFileAndField) {
                                       "obs_dim: 1\neta: optimal\ngain: [[oops], [0.1]]\n";
   ExpectBadInput({"estimate", "--model", "model.yaml", "--data", "data.csv", "--estimator", "sbm",
                   "--param", "gain=fixed", "--param", "gain_file=bad.yaml", "--out", "o.csv"},
-                 "bad.yaml: gain[0][0]: 'oops' is not a finite number");
+                 "bad.yaml:6:9: gain[0][0]: 'oops' is not a number");
 }
 
 }  // namespace

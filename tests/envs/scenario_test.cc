@@ -68,14 +68,16 @@ TEST(ScenariosTest, UnknownParameterListsTheValidOnes) {
 }
 
 TEST(ScenariosTest, BadParameterValuesNameTheParameter) {
-  EXPECT_NE(ErrorOf("scalar", {{"q", "-1"}}).find("scalar: q: -1 is outside"), std::string::npos);
+  EXPECT_NE(ErrorOf("scalar", {{"q", "-1"}}).find("scalar: q: '-1' is outside"), std::string::npos);
   EXPECT_NE(ErrorOf("scalar", {{"q", "abc"}}).find("scalar: q: 'abc'"), std::string::npos);
-  EXPECT_NE(ErrorOf("random-stable", {{"state_dim", "0"}}).find("random-stable: state_dim: 0"),
+  EXPECT_NE(ErrorOf("random-stable", {{"state_dim", "0"}})
+                .find("random-stable: state_dim: '0' is outside [1, 256]"),
             std::string::npos);
   EXPECT_NE(ErrorOf("random-stable", {{"noise_shape", "ball"}}).find("box, ellipsoid"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("constant-velocity", {{"dt", "0"}}).find("constant-velocity: dt: 0"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf("constant-velocity", {{"dt", "0"}}).find("constant-velocity: dt: '0' is outside"),
+      std::string::npos);
 }
 
 TEST(ConstantVelocityTest, ModelMatchesTheKinematics) {
