@@ -19,12 +19,12 @@ using testing::ShapeKind;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The direct matrix formulas of SEED-NOTES item 2, independent of the implementation:
+// The direct matrix formulas of derivations.md §2, independent of the implementation:
 // W = S / (1 - l) + R / l, K = P C^T W^-1 / (1 - l), c+ = c + K d, sigma2 = 1 - d^T W^-1 d,
 // P+ = sigma2 (I - K C) P / (1 - l). In 1-D the shape is evaluated in the equivalent information
 // form P+ = sigma2 / ((1 - l) / P + l C^2 / R), which has no cancellation and stays exact as
 // l -> 1 (where 1-D optima live). `buggy` scales by (1 - l) instead of 1 / (1 - l), the slip of
-// the toolbox strip intersection that SEED-NOTES warns about: (1 - l)^2 times the correct shape.
+// the toolbox strip intersection that derivations.md §2 warns about: (1 - l)^2 times the correct shape.
 // Scalar = long double gives a reference with three more digits (for checking the O(p) formulas,
 // whose own error is below that of the double-precision direct formulas).
 template <typename Scalar>

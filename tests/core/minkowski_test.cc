@@ -203,7 +203,7 @@ TEST(MinkowskiSum, MinTraceAndMinDeterminantBeatEveryOtherWeight) {
 }
 
 TEST(MinkowskiSum, TwoTermMinDeterminantSolvesThePEquation) {
-  // SEED-NOTES item 1: p solves sum_i 1 / (l_i + p) = n / (p (p + 1)), l_i = eig(P1 P2^-1).
+  // derivations.md §1: p solves sum_i 1 / (l_i + p) = n / (p (p + 1)), l_i = eig(P1 P2^-1).
   Rng rng = MakeRng(34, {});
   for (int trial = 0; trial < 40; ++trial) {
     const int n = 1 + trial % 7;

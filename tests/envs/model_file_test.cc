@@ -84,7 +84,7 @@ TEST_F(ModelFileTest, BoxInitialSetBecomesItsMinimumTraceEnclosingEllipsoid) {
           .MinTraceEnclosingEllipsoid();
   EXPECT_TRUE(model.initial_set.center() == expected.center());
   EXPECT_TRUE(model.initial_set.shape().isApprox(expected.shape(), 1e-15));
-  // SEED-NOTES item 1: P = (sum_i q_i) diag(q_i) = 2.5 diag(0.5, 2).
+  // derivations.md §1: P = (sum_i q_i) diag(q_i) = 2.5 diag(0.5, 2).
   EXPECT_NEAR(model.initial_set.shape()(0, 0), 1.25, 1e-15);
   EXPECT_NEAR(model.initial_set.shape()(1, 1), 5.0, 1e-15);
 }

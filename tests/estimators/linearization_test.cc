@@ -131,7 +131,7 @@ TEST(SetPredictor, NonlinearPathOnALinearMapEqualsTheFastPath) {
 }
 
 // The fused min-trace closed form on the nonlinear path equals MinkowskiSumBuilder on the terms
-// J P J^T, the remainder axis segments and W (SEED-NOTES items 1 and 5).
+// J P J^T, the remainder axis segments and W (derivations.md §1 and §5).
 TEST(SetPredictor, NonlinearMinTraceEqualsTheBuilderOnTheSameTerms) {
   for (const char* shape : {"box", "ellipsoid"}) {
     const auto scenario = MakeScenario("pendulum", {{"noise_shape", shape}});

@@ -1,5 +1,5 @@
-// The sbm update kernel (SbmUpdate, SEED-NOTES item 3): sound for ANY gain and eta, the optimal
-// gain and eta are minimisers, it is never tighter than the intersection of item 2, and it does
+// The sbm update kernel (SbmUpdate, derivations.md §3): sound for ANY gain and eta, the optimal
+// gain and eta are minimisers, it is never tighter than the intersection of §2, and it does
 // not allocate.
 #include <gtest/gtest.h>
 
@@ -184,8 +184,8 @@ TEST(SbmUpdate, OptimalGainAndEtaAreMinimisers) {
   }
 }
 
-// For a fixed gain the closed-form eta gives tr P+ = (sqrt(tr A1) + sqrt(tr A2))^2 (SEED-NOTES item
-// 1), the minimum over eta.
+// For a fixed gain the closed-form eta gives tr P+ = (sqrt(tr A1) + sqrt(tr A2))^2 (derivations.md
+// §1), the minimum over eta.
 TEST(SbmUpdate, ClosedFormEtaForAFixedGain) {
   Rng rng = MakeRng(33, {});
   for (int trial = 0; trial < 40; ++trial) {
@@ -208,8 +208,8 @@ TEST(SbmUpdate, ClosedFormEtaForAFixedGain) {
   }
 }
 
-// SEED-NOTES item 3: sbm is item 2 with sigma2 = 1. For every lambda, the optimal-gain sbm set at
-// eta = lambda is item 2's set at lambda divided by sigma2(lambda) <= 1, and so at its own optimum
+// derivations.md §3: sbm is §2 with sigma2 = 1. For every lambda, the optimal-gain sbm set at
+// eta = lambda is §2's set at lambda divided by sigma2(lambda) <= 1, and so at its own optimum
 // sbm is never tighter than the optimal ellipsoidal intersection (what sm-ellipsoid's ellipsoidal
 // update computes). Tolerance: the intersector adds its round-off cover and slack (relative
 // ~1e-13) and finds its lambda to ~1e-12; 1e-9 relative is far above both. The optima are

@@ -1,4 +1,4 @@
-// sm-ellipsoid on nonlinear models (SEED-NOTES item 5): zero containment misses on pendulum (all
+// sm-ellipsoid on nonlinear models (derivations.md §5): zero containment misses on pendulum (all
 // three measurements) and van-der-pol under boundary, vertex and uniform noise with box and
 // ellipsoid bounds, and a pure linearisation (the same filter with the Lagrange remainder dropped)
 // that misses on the same data, so the remainder is what makes the filter sound.

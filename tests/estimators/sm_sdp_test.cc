@@ -183,7 +183,7 @@ struct StepSweep {
 
 class SmSdpSingleStep : public ::testing::TestWithParam<StepSweep> {};
 
-// The properties of SEED-NOTES item 4 on random steps: null-space form <= sm-ellipsoid (the
+// The properties of derivations.md §4 on random steps: null-space form <= sm-ellipsoid (the
 // sm-ellipsoid set is a feasible point of the same SDP), gain form >= null-space form (a gain
 // certificate restricted to null(Gamma) is a null-space one), both sound.
 TEST_P(SmSdpSingleStep, TighterThanSmEllipsoidAndSound) {

@@ -12,7 +12,7 @@
 namespace bb {
 namespace {
 
-// The set-membership filter of SEED-NOTES items 1 and 2 built from core's sound parts (the
+// The set-membership filter of derivations.md §1 and §2 built from core's sound parts (the
 // minimum-trace Minkowski sum; the strip and ellipsoidal intersections), with one bug.
 enum class Bug {
   // The update's shape scaled by (1 - lambda) instead of 1 / (1 - lambda): the sound result at

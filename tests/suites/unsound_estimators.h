@@ -8,13 +8,13 @@ namespace bb {
 
 // All three declare Guarantee::kGuaranteed, which they do not deserve (each is built from core's
 // sound parts plus one bug):
-//  - "unsound-strip": the set-membership filter (the minimum-trace prediction of SEED-NOTES item 1,
-//    the strip or ellipsoidal update of item 2 at core's lambda) with the updated shape scaled by
+//  - "unsound-strip": the set-membership filter (the minimum-trace prediction of derivations.md §1,
+//    the strip or ellipsoidal update of §2 at core's lambda) with the updated shape scaled by
 //    (1 - lambda) where 1 / (1 - lambda) is right, i.e. times (1 - lambda)^2: the CORA
-//    intersectStrip bug (Liu 2016 branch) of item 2. An exact rank-one update (lambda = 0, always
+//    intersectStrip bug (Liu 2016 branch) of §2. An exact rank-one update (lambda = 0, always
 //    in 1-D) is left alone, so it is unsound only for n >= 2.
 //  - "unsound-box-as-ellipsoid": the same filter, sound update, but a box process bound
-//    |w_i| <= q_i entered as its inscribed ellipsoid E(0, diag(q_i^2)) (item 1: never replace the
+//    |w_i| <= q_i entered as its inscribed ellipsoid E(0, diag(q_i^2)) (§1: never replace the
 //    box). The same set in 1-D, so unsound only for n >= 2.
 //  - "unsound-shrunk": sm-ellipsoid whose reported shape is multiplied by kUnsoundShrink at every
 //    step (the filter itself runs on the sound sets); "unsound-shrunk-1pct" and

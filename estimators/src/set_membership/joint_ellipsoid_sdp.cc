@@ -1,4 +1,4 @@
-// SolveJointStep (joint_ellipsoid_sdp.h): assemble the SDP of SEED-NOTES item 4 in either form,
+// SolveJointStep (joint_ellipsoid_sdp.h): assemble the SDP of derivations.md §4 in either form,
 // solve it with SDPA, and verify the answer in double precision before anyone may use it.
 #include "joint_ellipsoid_sdp.h"
 
@@ -144,7 +144,7 @@ double SmallestEigenvalue(const Mat& m) {
 // Phi N_perp zeta, a vector of length <= |Phi N_perp|_F zeta_max =: e, to x+ - c+. Hence
 //   x+ in E(c+, (1 + sigma) (P + eps I)) (+) Ball(e),
 //   sigma = sum_g max(0, -tau_g) + eps B + 2 |Pi| sqrt(B) zeta_max + |Pi| zeta_max^2,
-// and the minimum-trace bound of that sum (SEED-NOTES item 1) is the verified shape.
+// and the minimum-trace bound of that sum (derivations.md §1) is the verified shape.
 Mat VerifiedShape(const Mat& lmi, const Mat& shape, const Vec& tau, const Vec& pi, int num_groups,
                   double zeta_max, double offset_norm) {
   const int n = static_cast<int>(shape.rows());

@@ -1,4 +1,4 @@
-// The optimal joint prediction-and-update ellipsoid of SEED-NOTES item 4 (the SBRL paper's
+// The optimal joint prediction-and-update ellipsoid of derivations.md §4 (the SBRL paper's
 // Theorem 3.1, corrected) as an SDP, solved by sdp::SolveSdp and verified afterwards.
 //
 // One step: the state before the step is x = c + E z (|z| <= 1, E E^T = P), the prediction is

@@ -1,4 +1,4 @@
-// SetPredictor and ObservationLinearizer (SEED-NOTES items 1 and 5; Scholte and Campbell 2003).
+// SetPredictor and ObservationLinearizer (derivations.md §1 and §5; Scholte and Campbell 2003).
 #include "bb/estimators/set_membership/linearization.h"
 
 #include <algorithm>
@@ -28,7 +28,7 @@ void BoxHullHalfWidths(const Mat& p, Vec& delta) {
 }
 
 // The minimum-trace bound of core (+) W (+) the remainder's axis segments (kWithRemainder), the
-// closed form that MinkowskiSumBuilder::Finish computes for these terms (SEED-NOTES item 1), fused
+// closed form that MinkowskiSumBuilder::Finish computes for these terms (derivations.md §1), fused
 // into one symmetric pass for the common case: P = s (core / s_0 + sum_i W_i / s_i),
 // s_i = sqrt(tr W_i), s = sum_i s_i, with a box as its n axis segments (s_i = q_i,
 // W_i / s_i = q_i e_i e_i^T) or Q as one term. Terms of zero trace are skipped (their weight is
@@ -122,7 +122,7 @@ StepStatus SetPredictor::Predict(Ellipsoid& set, const VecRef& u) {
       for (int i = 0; i < n; ++i) builder_.AddAxisSegment(i, remainder_(i));
     }
     if (process_box_) {
-      // A box is the sum of its axis segments, never a ball (SEED-NOTES item 1).
+      // A box is the sum of its axis segments, never a ball (derivations.md §1).
       for (int i = 0; i < n; ++i) builder_.AddAxisSegment(i, process_widths_(i));
     } else {
       builder_.AddShape(process_shape_);

@@ -19,8 +19,8 @@ struct SbmOptions {
 };
 
 // Belief: guaranteed (level 1) for any gain and eta: it contains x_t whenever x_0 is in the
-// initial set and the noise respects its bounds (SEED-NOTES item 3; nonlinear h through the
-// linearisation remainder, item 5).
+// initial set and the noise respects its bounds (derivations.md §3; nonlinear h through the
+// linearisation remainder, §5).
 // Statuses: kInconsistent when the predicted set, the observation bound and the linearisation
 // remainder prove the observation impossible (ObservationConsistency: a direction separates y from
 // H E (+) V (+) box(rho)); the predicted set is then kept for that step. kDegenerate when the set

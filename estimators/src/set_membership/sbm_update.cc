@@ -1,4 +1,4 @@
-// The sbm measurement update (SEED-NOTES item 3): see SbmUpdate in sbm.h for the math.
+// The sbm measurement update (derivations.md §3): see SbmUpdate in sbm.h for the math.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -185,7 +185,7 @@ void SbmUpdate::GainAt(double eta) {
 double SbmUpdate::OptimalLogit() const {
   // With q = eta / (1 - eta), at the optimal gain tr(K H P) = sum_i g_i q / (1 + q mu_i), so
   //   phi(q) = (1 + q) (tr P - sum_i g_i q / (1 + q mu_i)),
-  // O(p) per evaluation (SEED-NOTES item 2's formula with sigma2 = 1).
+  // O(p) per evaluation (derivations.md §2's formula with sigma2 = 1).
   const auto phi = [this](double log_q) {
     const double q = std::exp(log_q);
     double sum = 0;
@@ -270,7 +270,7 @@ bool SbmUpdate::Apply(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRe
   const double t2 = std::max(0.0, a2_.trace()) + g_.sum();
   double w1 = 0, w2 = 0;
   if (optimal_eta) {
-    // Minimum-trace member of the two-term family (SEED-NOTES item 1): alpha_i ∝ sqrt(tr A_i);
+    // Minimum-trace member of the two-term family (derivations.md §1): alpha_i ∝ sqrt(tr A_i);
     // a term of zero trace (and zero cover) is zero (PSD) and drops out exactly.
     const double s1 = std::sqrt(t1), s2 = std::sqrt(t2);
     const double total = s1 + s2;

@@ -1,9 +1,9 @@
 // sm-ellipsoid: the ellipsoidal set-membership filter for UBB models (docs/estimators/
-// sm-ellipsoid.md). Predict: outer bound of f(E) (+) W by SetPredictor (SEED-NOTES item 1; item 5
-// for a nonlinear f). Update: outer bound of the intersection with the measurement set (item 2),
+// sm-ellipsoid.md). Predict: outer bound of f(E) (+) W by SetPredictor (derivations.md §1; §5
+// for a nonlinear f). Update: outer bound of the intersection with the measurement set (§2),
 // one strip per row for box noise, the lambda-optimal ellipsoidal update for ellipsoidal noise; a
 // nonlinear h is linearised at the predicted centre by ObservationLinearizer and its remainder
-// widens the measurement set (item 5 applied to h).
+// widens the measurement set (§5 applied to h).
 #include "bb/estimators/set_membership/sm_ellipsoid.h"
 
 #include <fmt/format.h>

@@ -1,4 +1,4 @@
-// sm-sdp: the optimal joint prediction-and-update ellipsoid (SEED-NOTES item 4), minimum trace,
+// sm-sdp: the optimal joint prediction-and-update ellipsoid (derivations.md §4), minimum trace,
 // solved per step by SDPA (joint_ellipsoid_sdp.h) and verified; the sm-ellipsoid result of the
 // same step is the fallback (docs/estimators/sm-sdp.md).
 #include "bb/estimators/set_membership/sm_sdp.h"

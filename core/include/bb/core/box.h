@@ -26,7 +26,7 @@ class Box {
   bool Contains(const VecRef& x, double tol = 1e-9) const;
 
   // The minimum-trace ellipsoid containing the box: the box is the Minkowski sum of its n axis
-  // segments, and the k-term minimum-trace formula (SEED-NOTES item 1) gives
+  // segments, and the k-term minimum-trace formula (derivations.md §1) gives
   // P = (sum_i q_i) diag(q_i). Degenerate (zero-width) axes stay degenerate.
   Ellipsoid MinTraceEnclosingEllipsoid() const;
   // The minimum-volume ellipsoid containing the box: P = n diag(q_i^2) (by symmetry the optimum

@@ -1,6 +1,6 @@
 // Outer ellipsoidal bounds of the intersection of an ellipsoid E(c, P) with a measurement set:
 // a strip {x : |a^T x - y| <= r} (one row of box observation noise) or an ellipsoidal set
-// {x : (y - C x)^T R^-1 (y - C x) <= 1} (SEED-NOTES item 2, the corrected form; NOT eq. 10 of the
+// {x : (y - C x)^T R^-1 (y - C x) <= 1} (derivations.md §2, the corrected form; NOT eq. 10 of the
 // SBRL paper).
 //
 // The family: for every lambda in [0, 1), every x in both sets satisfies
@@ -99,7 +99,7 @@ IntersectionResult IntersectStrip(const Ellipsoid& set, const VecRef& a, double 
 //   sigma2 / (1 - lambda) = N(q) = 1 + q - sum_i e_i^2 phi_i,
 //   tr P+ = N(q) (tr P - sum_i g_i phi_i),
 //   log det P+ - log det P = n log N(q) - sum_i log(1 + q mu_i)
-// cost O(p) per lambda (SEED-NOTES item 2). Emptiness: the sets are disjoint iff sigma2 < 0 for
+// cost O(p) per lambda (derivations.md §2). Emptiness: the sets are disjoint iff sigma2 < 0 for
 // some lambda (Gilitschenski and Hanebeck 2012); by a minimax argument min sigma2 = 1 - min_x
 // max(prior form, measurement form), whose minimiser is the family centre where both forms are
 // equal: a monotone O(p) root (SaddleValue; skipped when the prior centre or the chosen member's

@@ -1,5 +1,5 @@
-// Outer ellipsoidal bounds of Minkowski sums E(c_1, P_1) (+) ... (+) E(c_k, P_k) (SEED-NOTES item
-// 1; SBRL Lemma A.2; Kurzhanski and Valyi 1997), degenerate terms included: a segment {s g : |s| <=
+// Outer ellipsoidal bounds of Minkowski sums E(c_1, P_1) (+) ... (+) E(c_k, P_k) (derivations.md
+// §1; SBRL Lemma A.2; Kurzhanski and Valyi 1997), degenerate terms included: a segment {s g : |s| <=
 // 1} is E(0, g g^T), and a box |w_i| <= q_i is the sum of its n axis segments E(0, q_i^2 e_i
 // e_i^T).
 //
@@ -70,11 +70,11 @@ class MinkowskiSumBuilder {
   // was actually applied.
   //  - kMinTrace: P = (sum_i sqrt(tr P_i)) (sum_i P_i / sqrt(tr P_i)), i.e.
   //    alpha_i = sqrt(tr P_i) / sum_j sqrt(tr P_j), the exact minimiser of tr P over the family
-  //    (SEED-NOTES item 1). Zero-trace terms (points) are skipped; no terms give P = 0.
+  //    (derivations.md §1). Zero-trace terms (points) are skipped; no terms give P = 0.
   //  - kMinDeterminant: minimises log det sum_i P_i / alpha_i over the simplex by the fixed point
   //    alpha_i ∝ sqrt(tr(P(alpha)^-1 P_i)) (the stationarity condition), started from the
   //    min-trace alpha, keeping the best iterate; for two terms its limit is the root p of
-  //    sum_i 1 / (l_i + p) = n / (p (p + 1)), l_i = eig(P_1 P_2^-1) (SEED-NOTES item 1). If the sum
+  //    sum_i 1 / (l_i + p) = n / (p (p + 1)), l_i = eig(P_1 P_2^-1) (derivations.md §1). If the sum
   //    is singular (e.g. fewer segments than dimensions: det = 0 for every alpha) or numerically
   //    close to singular (Cholesky pivot ratio below kRankTol), it falls back to min-trace and
   //    returns kMinTrace.

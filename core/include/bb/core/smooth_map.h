@@ -1,6 +1,6 @@
 // A twice-differentiable map g(x, u): R^n x R^m -> R^k with its Jacobian in x and a sound bound on
 // its second derivatives over a box: what the extended set-membership filter needs to enclose the
-// linearisation error (SEED-NOTES item 5; Scholte and Campbell 2003), and what EKF/UKF/PF need to
+// linearisation error (derivations.md §5; Scholte and Campbell 2003), and what EKF/UKF/PF need to
 // propagate a state.
 #pragma once
 

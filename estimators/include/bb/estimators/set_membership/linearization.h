@@ -1,5 +1,5 @@
 // The guaranteed building blocks the set-membership family shares on linear and nonlinear models:
-// the prediction f(E) (+) W (SEED-NOTES items 1 and 5) and the linearised measurement (item 5
+// the prediction f(E) (+) W (derivations.md §1 and §5) and the linearised measurement (§5
 // applied to h). sm-ellipsoid and sbm both use them, so their sets agree wherever the paper's
 // methods agree.
 #pragma once
@@ -14,7 +14,7 @@
 namespace bb {
 
 // Outer bound of {f(x, u) + w : x in E(c, P), w in W}.
-// Linear f: A E(c, P) A^T (+) W by the Minkowski sum of item 1 (a box W as its axis segments).
+// Linear f: A E(c, P) A^T (+) W by the Minkowski sum of §1 (a box W as its axis segments).
 // Nonlinear f (extended set-membership filter, Scholte and Campbell 2003): f(c, u) + J E(0, P) J^T
 // (+) remainder box (+) W, with J = df/dx(c, u) and the remainder box from LinearizationRemainder
 // over the box hull of E(c, P) (half-widths sqrt(diag P)), added as axis segments.
@@ -22,8 +22,8 @@ namespace bb {
 //
 // Why it is sound: for x in E(c, P), f(x, u) = f(c, u) + J (x - c) + r with |r_i| <= rho_i
 // (Taylor with the Lagrange remainder over the box hull, which contains E(c, P)); J (x - c) lies
-// in E(0, J P J^T), r in the box, w in W, and the Minkowski-sum bound of item 1 holds for every
-// weight vector (minkowski.h). With the min-trace criterion the closed form of item 1 is computed
+// in E(0, J P J^T), r in the box, w in W, and the Minkowski-sum bound of §1 holds for every
+// weight vector (minkowski.h). With the min-trace criterion the closed form of §1 is computed
 // in one fused pass over the terms (the same formula as MinkowskiSumBuilder::Finish); the
 // min-determinant criterion goes through MinkowskiSumBuilder.
 class SetPredictor {

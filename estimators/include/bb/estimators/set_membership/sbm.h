@@ -1,9 +1,9 @@
 // sbm: the SBRL paper's gain-and-eta parameterised set-membership update (Wei et al. 2023, eq. 5
-// and 11), in the corrected form of SEED-NOTES item 3 (see docs/estimators/sbm.md).
+// and 11), in the corrected form of derivations.md §3 (see docs/estimators/sbm.md).
 //
 // With the linear measurement y = H x + v, x in E(c, P), v in E(0, R) and ANY gain K (n x p):
 //   c+ = c + K (y - H c),  x - c+ = (I - K H)(x - c) - K v,
-// so by the two-term Minkowski bound (SEED-NOTES item 1, SBRL Lemma A.2) for every eta in (0, 1)
+// so by the two-term Minkowski bound (derivations.md §1, SBRL Lemma A.2) for every eta in (0, 1)
 //   x in E(c+, P+),  P+ = (1 - eta)^-1 (I - K H) P (I - K H)^T + eta^-1 K R K^T.        (*)
 // Soundness needs nothing of K or eta: that is why a learned gain keeps the guarantee.
 #pragma once
@@ -47,14 +47,14 @@ constexpr bool IsAcceptedSbmEta(double eta) {
 //    dropped (their exact contribution is 0). Only the gain depends on these choices: any K is
 //    sound.
 //  - eta: fixed in (0, 1), or kSbmOptimalEta for the minimum-trace eta. For a given K, (*) is the
-//    two-term family of item 1 and its minimum-trace member is the closed form
+//    two-term family of §1 and its minimum-trace member is the closed form
 //      eta = sqrt(tr A2) / (sqrt(tr A1) + sqrt(tr A2)),  tr P+ = (sqrt(tr A1) + sqrt(tr A2))^2
 //    with A1 = (I - K H) P (I - K H)^T, A2 = K R K^T (the limits eta -> 0 or 1 when a term
 //    vanishes, which is then exact).
 //  - both optimal: tr P+(K, eta) is jointly convex in (K, eta) (each term is a squared Frobenius
 //    norm of an affine map of K over a linear function of eta), so phi(eta) = min_K tr P+ is
 //    convex in eta. With q = eta / (1 - eta), phi(q) = (1 + q)(tr P - sum_i g_i q / (1 + q mu_i)),
-//    g_i = |P H^T u_i|^2 (the sigma2 = 1 case of SEED-NOTES item 2's O(p) formula), O(p) per
+//    g_i = |P H^T u_i|^2 (the sigma2 = 1 case of derivations.md §2's O(p) formula), O(p) per
 //    evaluation. It is minimised by Brent's method over log q = logit(eta) in [-kLogitRange,
 //    kLogitRange]; then K = K(eta*), and eta is re-optimised in closed form for that K (which can
 //    only lower the trace). This solves the joint problem rather than alternating (alternation

@@ -1,4 +1,4 @@
-// sm-sdp: the optimal joint prediction-and-update ellipsoid of SEED-NOTES item 4 (the SBRL paper's
+// sm-sdp: the optimal joint prediction-and-update ellipsoid of derivations.md §4 (the SBRL paper's
 // Theorem 3.1, corrected), minimum trace, solved per step with SDPA and verified; falls back to
 // the sm-ellipsoid result when the solver fails (see docs/estimators/sm-sdp.md).
 #pragma once
