@@ -1,4 +1,4 @@
-// The exit statuses of beliefbench (documented in `beliefbench --help` and docs/cli.md).
+// The exit statuses of beliefbench (documented in `beliefbench --help` and the README).
 #pragma once
 
 namespace bb::cli {

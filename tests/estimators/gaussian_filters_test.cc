@@ -1,4 +1,4 @@
-// kf, ekf and ukf on linear models: the same filter to round-off (the "agree to 1e-9"),
+// kf, ekf and ukf on linear models: the same filter to round-off (relative 1e-9),
 // and the consistency (ANEES) of ekf and ukf under truncated-Gaussian noise.
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // What the Gaussian family (kf, ekf, ukf) shares: the moment-matched initial moments, the
 // chi-square confidence ellipsoid that is their belief, the `confidence` and `update` parameters,
 // and the Kalman measurement update. One implementation, so the three filters agree to round-off
-// on linear models (tests/estimators/gaussian_agreement_test.cc) and cannot drift apart.
+// on linear models (tests/estimators/gaussian_filters_test.cc) and cannot drift apart.
 // Internal to the estimators library (see docs/estimators/kf.md, ekf.md, ukf.md).
 #pragma once
 

@@ -51,7 +51,8 @@ class Registry {
   std::vector<EstimatorInfo> entries_;
 };
 
-// Registers sm-ellipsoid and kf (and every later built-in family) explicitly.
+// Registers every built-in estimator (set-membership, Gaussian and particle families) explicitly:
+// a new built-in is one more line in registry.cc.
 void RegisterBuiltinEstimators(Registry& registry);
 
 // A registry with the built-ins registered, for the executables.

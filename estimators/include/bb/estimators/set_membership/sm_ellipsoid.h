@@ -1,4 +1,4 @@
-// sm-ellipsoid: the ellipsoidal set-membership filter for linear UBB models (see
+// sm-ellipsoid: the ellipsoidal set-membership filter for linear and nonlinear UBB models (see
 // docs/estimators/sm-ellipsoid.md for the math and the corrections to the SBRL paper).
 #pragma once
 
