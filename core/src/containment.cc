@@ -229,7 +229,7 @@ double PositionResolution(const VecRef& center, const VecRef& x) {
   const double terms = static_cast<double>(x.size()) + 2;
   const double gamma = terms * kUnitRoundoff / (1 - terms * kUnitRoundoff);
   // stableNorm: the magnitudes may be near the largest double, whose squares overflow.
-  return 2 * gamma * center.cwiseAbs().cwiseMax(x.cwiseAbs()).stableNorm();
+  return 4 * gamma * center.cwiseAbs().cwiseMax(x.cwiseAbs()).stableNorm();
 }
 
 ContainmentCheck CheckContainment(const Ellipsoid& set, const VecRef& x) {

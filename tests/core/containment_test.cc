@@ -32,13 +32,13 @@ Containment VerdictAt(const Ellipsoid& set, double x) {
 
 TEST(PositionResolution, IsAFewUlpsOfTheMagnitudes) {
   EXPECT_EQ(PositionResolution(Vec::Zero(3), Vec::Zero(3)), 0.0);
-  // n = 1: 2 gamma_3 max(|c|, |x|) = 6 u / (1 - 3 u) |x|.
+  // n = 1: 4 gamma_3 max(|c|, |x|) = 12 u / (1 - 3 u) |x|.
   const double r = PositionResolution(Vec::Constant(1, 1e6), Vec::Constant(1, -2e6));
-  EXPECT_NEAR(r, 6 * kUnitRoundoff * 2e6, 1e-15 * r);
+  EXPECT_NEAR(r, 12 * kUnitRoundoff * 2e6, 1e-15 * r);
   // Componentwise maxima, then the Euclidean norm; no overflow near the largest double.
   const Vec big = Vec::Constant(2, 1e308);
   EXPECT_TRUE(std::isfinite(PositionResolution(big, -big)));
-  EXPECT_NEAR(PositionResolution(big, -big), 2 * 4 * kUnitRoundoff * std::sqrt(2.0) * 1e308,
+  EXPECT_NEAR(PositionResolution(big, -big), 4 * 4 * kUnitRoundoff * std::sqrt(2.0) * 1e308,
               1e-12 * 1e300);
 }
 
@@ -113,7 +113,7 @@ TEST(CheckContainment, ScaleInvariantFromTinyToHuge) {
 }
 
 TEST(CheckContainment, ResolutionAdmitsRoundingButNotMisses) {
-  // Semi-axis 1 at 1e8: r = 2 gamma_3 1e8 ~ 6.7e-8. A point 1e-8 beyond the boundary is beyond
+  // Semi-axis 1 at 1e8: r = 4 gamma_3 1e8 ~ 1.3e-7. A point 1e-8 beyond the boundary is beyond
   // the relative tolerance (5e-10 here) but within r: contained. 1e-6 beyond is a miss.
   const Ellipsoid set = Interval(1e8, 1);
   EXPECT_EQ(VerdictAt(set, 1e8 + 1 + 1e-8), Containment::kContained);
@@ -123,7 +123,7 @@ TEST(CheckContainment, ResolutionAdmitsRoundingButNotMisses) {
 
 TEST(CheckContainment, SetBelowTheResolutionIsUnresolved) {
   // Half-width 1e-4 at 1e20, where one ulp is 16384: the neighbouring double is outside the set
-  // but within the resolution (~7e4), and the set is far below it.
+  // but within the resolution (~1.3e5), and the set is far below it.
   const double c = 1e20;
   const Ellipsoid set = Interval(c, 1e-4);
   const double next = std::nextafter(c, kInf);
@@ -189,7 +189,7 @@ TEST(CheckContainment, SegmentsAndFlatSets) {
 }
 
 TEST(CheckContainment, ExactDistanceDecidesNearAThinEllipse) {
-  // Semi-axes 1 and 1e-3 at (2^26, 2^26), where r = 2 gamma_4 |c| ~ 8.4e-8 and one ulp is 1.5e-8.
+  // Semi-axes 1 and 1e-3 at (2^26, 2^26), where r = 4 gamma_4 |c| ~ 1.7e-7 and one ulp is 1.5e-8.
   // Points pushed out along the boundary normal by 0.4 r are within r of the set (the radial
   // bound cannot show it near the minor axis's end: the exact distance does), by 2.5 r are not.
   const double c0 = 67108864;

@@ -60,8 +60,8 @@ TEST(Verdict, ScalarKalmanFilterAgreesAtZeroAndAtAMillion) {
   EXPECT_EQ(far.unresolved_steps, 0);
   // Same noise, same sets up to the rounding at 1e6 (~1e-10, a millionth of a half-width): at
   // most a handful of truths within that of the boundary may flip.
-  // Same noise, same sets up to the rounding at 1e6: the resolution there (~7e-10) admits truths
-  // within 2e-5 of a set's size of its boundary, and boundary noise puts the errors on a lattice,
+  // Same noise, same sets up to the rounding at 1e6: the resolution there (~1.3e-9) admits truths
+  // within 4e-5 of a set's size of its boundary, and boundary noise puts the errors on a lattice,
   // so a few of them flip (15 of 2000 with this seed): the rates agree within 1 %.
   EXPECT_NEAR(far.containment_rate, zero.containment_rate, 0.01);
 }

@@ -25,11 +25,12 @@ namespace bb {
 inline constexpr double kUnitRoundoff = 0x1p-53;
 
 // A set is resolvable at its location when its largest semi-axis exceeds kResolvableRatio times
-// the position resolution r: r is then at most 1 % of the set's extent, so the rounding of where
-// the set and the truth are moves the truth by at most 1 % of the set's size, and a truth admitted
-// by the resolution lies within 1 % of the set's size of it. Below that, the verdict would be the
-// rounding's, not the estimator's: kUnresolved unless the point is a miss by more than r.
-inline constexpr double kResolvableRatio = 100;
+// the position resolution r: the rounding of where the set and the truth are then moves the truth
+// by at most a quarter of the set's extent. Below that, the verdict would be the rounding's, not
+// the estimator's: kUnresolved unless the point is a miss by more than r. (Sound filters do make
+// sets this thin, e.g. a tangent interval intersection 5e-14 wide at 0.38, i.e. ~100 r: a larger
+// ratio would call their exact answers unresolved.)
+inline constexpr double kResolvableRatio = 4;
 
 enum class Containment {
   kContained,   // x in E(c, (1 + kContainmentTol) P) (+) B(r), the set resolvable
@@ -47,10 +48,12 @@ struct ContainmentCheck {
 };
 
 // The absolute position resolution r at which the verdict is taken: the Euclidean norm of
-// r_i = 2 gamma_{n+2} max(|c_i|, |x_i|), gamma_k = k u / (1 - k u). A component of x or c that
-// comes out of one step of an n-term affine map (n products, the input term and the noise or gain
-// term) carries a rounding error of at most gamma_{n+2} times the magnitudes summed, and x - c
-// carries both: a few ulps of the magnitudes involved, never a fixed fraction of them.
+// r_i = 4 gamma_{n+2} max(|c_i|, |x_i|), gamma_k = k u / (1 - k u). A component that comes out of
+// one step of an n-term affine map (n products, the input term and the noise or gain term)
+// carries a rounding error of at most gamma_{n+2} times the magnitudes summed. The truth carries
+// one such step; the centre a prediction and an update, whose correction and re-centring (an
+// intersection's endpoints, midpoint and half-width) cost up to two more: 4 gamma_{n+2} in all.
+// A few ulps of the magnitudes involved (12 u |x| for n = 1), never a fixed fraction of them.
 // 0 at the origin; not finite when x or c is not.
 double PositionResolution(const VecRef& center, const VecRef& x);
 
