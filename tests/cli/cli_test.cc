@@ -236,7 +236,7 @@ TEST_F(CliTest, RunWritesTableJsonAndCsv) {
   EXPECT_EQ(doc["run"]["threads"], 2);
   ASSERT_EQ(doc["cells"].size(), 4u);
   EXPECT_EQ(doc["cells"][0]["estimator"], "sm-ellipsoid");
-  EXPECT_EQ(doc["cells"][0]["steps"], 60);
+  EXPECT_EQ(doc["cells"][0]["total_steps"], 60);
   EXPECT_EQ(doc["cells"][0]["misses"], 0);
   EXPECT_EQ(Entries(),
             (std::vector<std::string>{"data.csv", "model.yaml", "res", "res/results.json",

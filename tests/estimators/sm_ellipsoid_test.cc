@@ -139,7 +139,8 @@ void RunTrajectory(Rng& rng, const ModelCase& mc, Estimator& estimator, int step
     stats.not_ok += status == StepStatus::kOk ? 0 : 1;
     const double distance = estimator.belief().set.NormalizedDistance(x);
     stats.max_distance = std::max(stats.max_distance, distance);
-    stats.misses += distance <= 1 + kContainmentTol ? 0 : 1;
+    // The containment verdict (containment.h): thin sets need its position resolution.
+    stats.misses += estimator.belief().set.Contains(x) ? 0 : 1;
     ++stats.steps;
     const Vec u = Gaussian(rng, model.input_dim(), 1);
     status = estimator.Predict(u);
