@@ -116,12 +116,16 @@ inline Vec InteriorPoint(Rng& rng, const FactoredSet& s) {
   return s.center + s.factor * UniformInBall(rng, static_cast<int>(s.factor.cols()));
 }
 
-// Pass when the normalised distance is <= 1 + tol; the message names the distance.
+// Pass when the normalised distance is <= 1 + tol or the containment verdict is kContained; the
+// message names the distance.
 inline ::testing::AssertionResult InSet(const Ellipsoid& set, const Vec& x,
                                         double tol = kContainmentTol) {
+  // The containment verdict (containment.h): computed points of thin and flat sets need its
+  // position resolution. A looser tol also accepts the plain distance.
   const double distance = set.NormalizedDistance(x);
-  if (distance <= 1 + tol) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "normalised distance " << distance << " > 1 + " << tol;
+  if (distance <= 1 + tol || set.Contains(x)) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "normalised distance " << distance << " > 1 + " << tol
+                                       << " and not contained";
 }
 
 // The largest t in [0, t_max] with inside(z0 + t u), by bisection, for a convex set given by an
