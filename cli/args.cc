@@ -61,7 +61,7 @@ ParsedArgs ParseArgs(const std::vector<std::string>& args, const std::vector<Opt
     }
     // No option of beliefbench takes empty text ("--out ''" would otherwise fail later, in a
     // message that names no option).
-    if (value.empty()) throw InputError("--" + name, "empty value");
+    if (!spec->flag && value.empty()) throw InputError("--" + name, "empty value");
     auto& slot = out.values[name];
     if (!slot.empty() && !spec->repeatable) throw InputError("--" + name, "given more than once");
     slot.push_back(std::move(value));

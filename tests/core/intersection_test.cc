@@ -286,6 +286,26 @@ TEST(StripIntersection, OptimumBeatsABruteForceScanOverLambda) {
   EXPECT_GT(updated, 80);
 }
 
+// The strip intersector works with the strip widened by 1e-13 (|y| + |a| |c|) (intersection.h: its
+// cover for the innovation's round-off, ~450 ulps), so the segment ends it computes for a thin set
+// may lie that far (in x: divided by |a|) from the exact intersection's ends: measured up to ~60
+// ulps of |c| on sets ~1e-12 |c| long, more than the verdict's position resolution (a few ulps,
+// containment.h). Points of the true intersection are therefore checked with that documented
+// slack: x passes when it, or the point `slack` closer to the centre, is contained.
+::testing::AssertionResult InStripResult(const Ellipsoid& set, const Vec& x, const Vec& a,
+                                         double y) {
+  const ::testing::AssertionResult plain = InSet(set, x);
+  if (plain) return plain;
+  const double slack = 1e-13 * (std::abs(y) + a.norm() * set.center().norm()) / a.norm();
+  const Vec toward = set.center() - x;
+  const double length = toward.norm();
+  Vec moved = set.center();
+  if (length > slack) moved = x + (slack / length) * toward;
+  if (InSet(set, moved)) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << plain.message() << " (also " << slack
+                                       << " closer to the centre)";
+}
+
 TEST(StripIntersection, ContainsEveryPointOfTheTrueIntersection) {
   Rng rng = MakeRng(43, {});
   long checked = 0;
@@ -303,7 +323,7 @@ TEST(StripIntersection, ContainsEveryPointOfTheTrueIntersection) {
         EXPECT_LE(result.set.Trace(), e.Trace() * (1 + 1e-9) + 1e-300);
       }
       for (const Vec& x : points) {
-        EXPECT_TRUE(InSet(result.set, x))
+        EXPECT_TRUE(InStripResult(result.set, x, sc.a, sc.y))
             << "trial " << trial << " " << testing::ShapeKindName(kind) << " n=" << n
             << " scale=" << scale << " r=" << sc.r << " " << ToString(criterion);
         ++checked;
@@ -337,11 +357,11 @@ TEST(StripIntersection, EmptyTangentAndContainingStrips) {
     for (SetCriterion criterion : {SetCriterion::kMinTrace, SetCriterion::kMinDeterminant}) {
       const IntersectionResult result = IntersectStrip(e, a, tangent, r, criterion);
       ASSERT_FALSE(result.empty) << "trial " << trial;
-      EXPECT_TRUE(InSet(result.set, touch)) << "trial " << trial;
+      EXPECT_TRUE(InStripResult(result.set, touch, a, tangent)) << "trial " << trial;
       // Exact measurement of a tangent hyperplane.
       const IntersectionResult exact = IntersectStrip(e, a, a.dot(touch), 0.0, criterion);
       ASSERT_FALSE(exact.empty);
-      EXPECT_TRUE(InSet(exact.set, touch));
+      EXPECT_TRUE(InStripResult(exact.set, touch, a, a.dot(touch)));
     }
     // A strip containing E leaves it unchanged.
     const IntersectionResult wide = IntersectStrip(e, a, ac + 0.1 * spread, 1.2 * spread);
