@@ -1,8 +1,8 @@
 // ReadSuiteFile lives apart from the schema parser: it needs the registries (envs, estimators),
 // ParseSuite does not.
+#include "bb/core/text_file.h"
 #include "bb/suites/suite_file.h"
 #include "bb/suites/validate.h"
-#include "bb/core/text_file.h"
 
 namespace bb {
 

@@ -313,7 +313,8 @@ TEST_F(CliTest, InconsistentObservationIsAWarningNotAnError) {
       << err[0];
   // The step is named by its file line, as errors about the same row are ("outlier.csv:14").
   EXPECT_NE(err[0].find("outlier.csv:14 (t = 12)"), std::string::npos) << err[0];
-  EXPECT_NE(err[1].find("observation noise at outlier.csv:14 (t = 12"), std::string::npos) << err[1];
+  EXPECT_NE(err[1].find("observation noise at outlier.csv:14 (t = 12"), std::string::npos)
+      << err[1];
   EXPECT_NE(r.out.find("1 inconsistent"), std::string::npos) << r.out;
   const auto csv = Lines(Slurp(dir_ / "out.csv"));
   ASSERT_EQ(csv.size(), 41u);

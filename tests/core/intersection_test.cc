@@ -24,9 +24,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // P+ = sigma2 (I - K C) P / (1 - l). In 1-D the shape is evaluated in the equivalent information
 // form P+ = sigma2 / ((1 - l) / P + l C^2 / R), which has no cancellation and stays exact as
 // l -> 1 (where 1-D optima live). `buggy` scales by (1 - l) instead of 1 / (1 - l), the slip of
-// the toolbox strip intersection that derivations.md §2 warns about: (1 - l)^2 times the correct shape.
-// Scalar = long double gives a reference with three more digits (for checking the O(p) formulas,
-// whose own error is below that of the double-precision direct formulas).
+// the toolbox strip intersection that derivations.md §2 warns about: (1 - l)^2 times the correct
+// shape. Scalar = long double gives a reference with three more digits (for checking the O(p)
+// formulas, whose own error is below that of the double-precision direct formulas).
 template <typename Scalar>
 struct MemberT {
   using V = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
@@ -302,8 +302,8 @@ TEST(StripIntersection, OptimumBeatsABruteForceScanOverLambda) {
   Vec moved = set.center();
   if (length > slack) moved = x + (slack / length) * toward;
   if (InSet(set, moved)) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << plain.message() << " (also " << slack
-                                       << " closer to the centre)";
+  return ::testing::AssertionFailure()
+         << plain.message() << " (also " << slack << " closer to the centre)";
 }
 
 TEST(StripIntersection, ContainsEveryPointOfTheTrueIntersection) {

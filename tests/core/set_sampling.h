@@ -124,8 +124,8 @@ inline ::testing::AssertionResult InSet(const Ellipsoid& set, const Vec& x,
   // position resolution. A looser tol also accepts the plain distance.
   const double distance = set.NormalizedDistance(x);
   if (distance <= 1 + tol || set.Contains(x)) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "normalised distance " << distance << " > 1 + " << tol
-                                       << " and not contained";
+  return ::testing::AssertionFailure()
+         << "normalised distance " << distance << " > 1 + " << tol << " and not contained";
 }
 
 // The largest t in [0, t_max] with inside(z0 + t u), by bisection, for a convex set given by an

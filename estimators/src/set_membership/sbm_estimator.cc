@@ -47,7 +47,8 @@ StepStatus SbmEstimator::DoUpdate(const VecRef& y) {
   if (!linearizer_.Linearize(belief_.set, y)) return StepStatus::kDegenerate;
   if (!linearizer_.is_linear()) {
     // v + r with |r_i| <= remainder_i: the min-trace bound of the Minkowski sum (derivations.md
-    // §1). For a box bound the two collinear segments along axis i are one segment of half-width q_i
+    // §1). For a box bound the two collinear segments along axis i are one segment of half-width
+    // q_i
     // + r_i (exact); for a box with no remainder this is NoiseBound::MinTraceShape.
     const Vec& remainder = linearizer_.remainder();
     r_builder_.Clear();

@@ -1,6 +1,6 @@
 // Outer ellipsoidal bounds of Minkowski sums E(c_1, P_1) (+) ... (+) E(c_k, P_k) (derivations.md
-// §1; SBRL Lemma A.2; Kurzhanski and Valyi 1997), degenerate terms included: a segment {s g : |s| <=
-// 1} is E(0, g g^T), and a box |w_i| <= q_i is the sum of its n axis segments E(0, q_i^2 e_i
+// §1; SBRL Lemma A.2; Kurzhanski and Valyi 1997), degenerate terms included: a segment {s g : |s|
+// <= 1} is E(0, g g^T), and a box |w_i| <= q_i is the sum of its n axis segments E(0, q_i^2 e_i
 // e_i^T).
 //
 // Guarantee: for every alpha in the open simplex (alpha_i > 0, sum alpha_i = 1) the sum is

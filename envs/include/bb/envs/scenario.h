@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "bb/core/system_model.h"
 #include "bb/core/params.h"
+#include "bb/core/system_model.h"
 
 namespace bb {
 

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "bb/core/belief.h"
-#include "bb/core/system_model.h"
 #include "bb/core/params.h"
+#include "bb/core/system_model.h"
 #include "bb/estimators/estimator.h"
 
 namespace bb {

@@ -2,14 +2,13 @@
 // so that a problem that cannot fit is refused up front instead of ending in std::bad_alloc.
 #pragma once
 
-#include "bb/verify/summarize.h"
-
 #include <cstdint>
 #include <optional>
 #include <string>
 
 #include "bb/estimators/registry.h"
 #include "bb/suites/suite.h"
+#include "bb/verify/summarize.h"
 
 namespace bb {
 
@@ -31,8 +30,7 @@ MemoryEstimate EstimateRunMemory(const Suite& suite, int threads, const Registry
 // The most one CellAccumulator holds: its fields and a full timing histogram (verify/summarize.h,
 // timing_histogram.h), independent of the number of trials and steps it has seen.
 inline constexpr std::uint64_t kAccumulatorBytes =
-    sizeof(CellAccumulator) +
-    TimingHistogram::kMaxBuckets * sizeof(std::pair<int, std::int64_t>);
+    sizeof(CellAccumulator) + TimingHistogram::kMaxBuckets * sizeof(std::pair<int, std::int64_t>);
 inline constexpr std::uint64_t kWorkspaceMatrices = 24;
 inline constexpr std::uint64_t kBaseBytes = 64ull << 20;
 
