@@ -261,7 +261,7 @@ void RegisterParticleFilter(Registry& registry) {
   info.guarantee = Guarantee::kConfidence;
   info.accepts_nonlinear = true;
   info.params = {
-      ParamSpec::Int("particles", 1000, 1, 10000000, "number of particles N"),
+      ParamSpec::Int("particles", 1000, 1, 1000000, "number of particles N"),
       ParamSpec::Double("resample_threshold", 0.5, 0.0, 1.0,
                         "systematic resampling when the effective sample size < threshold N"),
       ParamSpec::Choice("likelihood", "gaussian", {"gaussian", "bounded"},
