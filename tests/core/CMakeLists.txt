@@ -7,4 +7,5 @@ bb_add_test(core_minkowski_test SOURCES minkowski_test.cc DEPS bb::core)
 bb_add_test(core_intersection_test
   SOURCES strip_intersector_test.cc ellipsoidal_intersector_test.cc DEPS bb::core)
 bb_add_test(core_sets_alloc_test SOURCES sets_alloc_test.cc DEPS bb::core bb_test_alloc)
-bb_add_test(core_mvee_test SOURCES mvee_test.cc DEPS bb::core bb_test_alloc)
+bb_add_test(core_mvee_test
+  SOURCES mvee_test.cc symmetric_eigen_test.cc DEPS bb::core bb_test_alloc)
