@@ -1,6 +1,12 @@
 # Shared warning flags for every beliefbench target.
 set(BB_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual)
+if(BB_SANITIZE)
+  # GCC's manual (under -fsanitize=address) warns that the sanitizers raise the rate of false
+  # -Wmaybe-uninitialized reports; GCC 12 emits them inside libstdc++'s <regex> at -O1. The
+  # Release build keeps the warning as an error, so real cases are still caught there.
+  list(APPEND BB_WARNINGS -Wno-maybe-uninitialized)
+endif()
 
 # bb_add_library(NAME folder SOURCES ... DEPS ...)
 # One static library per top-level folder; headers live in <folder>/include/bb/<folder>/ so a
