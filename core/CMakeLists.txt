@@ -4,7 +4,8 @@ bb_add_library(core
     src/box.cc
     src/containment.cc
     src/ellipsoid.cc
-    src/intersection.cc
+    src/ellipsoidal_intersector.cc
+    src/intersection_status.cc
     src/linalg.cc
     src/linear_model.cc
     src/minkowski.cc
@@ -12,10 +13,14 @@ bb_add_library(core
     src/noise_bound.cc
     src/number_text.cc
     src/params.cc
+    src/polynomial_roots.cc
     src/quote.cc
     src/random.cc
     src/smooth_map.cc
     src/step_status.cc
+    src/strip_intersector.cc
+    src/symmetric_eigen.cc
     src/text_file.cc
     src/system_model.cc
+    src/triangular_solve.cc
   DEPS Eigen3::Eigen fmt::fmt Boost::headers)
