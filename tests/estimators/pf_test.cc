@@ -21,6 +21,8 @@
 #include "bb/envs/noise.h"
 #include "bb/envs/scenario.h"
 #include "bb/envs/simulate.h"
+#include "bb/estimators/particle/particle_kernel.h"
+#include "bb/estimators/particle/systematic_resampling.h"
 #include "bb/estimators/registry.h"
 #include "support/alloc_counter.h"
 

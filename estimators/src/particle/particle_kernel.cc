@@ -1,5 +1,7 @@
 // The per-particle work of the bootstrap filter: process-noise sampling inside its bound and the
-// observation likelihood (see pf.h and docs/estimators/pf.md).
+// observation likelihood (see particle_kernel.h and docs/estimators/pf.md).
+#include "bb/estimators/particle/particle_kernel.h"
+
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
@@ -7,7 +9,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include "bb/estimators/particle/pf.h"
 #include "normals.h"
 
 namespace bb {
@@ -41,6 +42,10 @@ Mat FlooredWhitening(const Mat& shape) {
 }
 
 }  // namespace
+
+std::string_view ToString(PfLikelihood likelihood) {
+  return likelihood == PfLikelihood::kBounded ? "bounded" : "gaussian";
+}
 
 ParticleKernel::ParticleKernel(const SystemModel& model, PfLikelihood likelihood, double floor)
     : model_(model),

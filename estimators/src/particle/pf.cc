@@ -13,6 +13,7 @@
 
 #include "bb/core/error.h"
 #include "bb/core/number_text.h"
+#include "bb/estimators/particle/systematic_resampling.h"
 #include "normals.h"
 
 namespace bb {
@@ -28,10 +29,6 @@ double Chi2Quantile(int n, double p) {
 }
 
 }  // namespace
-
-std::string_view ToString(PfLikelihood likelihood) {
-  return likelihood == PfLikelihood::kBounded ? "bounded" : "gaussian";
-}
 
 std::string_view ToString(PfBelief belief) {
   return belief == PfBelief::kCovariance ? "covariance" : "mvee";

@@ -1,9 +1,9 @@
-// Systematic resampling (see pf.h).
+// Systematic resampling (see systematic_resampling.h).
+#include "bb/estimators/particle/systematic_resampling.h"
+
 #include <fmt/format.h>
 
 #include <stdexcept>
-
-#include "bb/estimators/particle/pf.h"
 
 namespace bb {
 
