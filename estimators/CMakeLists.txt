@@ -9,15 +9,16 @@ bb_add_library(estimators
     src/particle/particle_kernel.cc
     src/particle/pf.cc
     src/particle/systematic_resampling.cc
-    src/set_membership/linearization.cc
     src/set_membership/sbm.cc
     src/set_membership/sbm_estimator.cc
     src/set_membership/sbm_fit.cc
     src/set_membership/sbm_gain_file.cc
     src/set_membership/observation_consistency.cc
+    src/set_membership/observation_linearizer.cc
     src/set_membership/sbm_update.cc
     src/set_membership/joint_ellipsoid_sdp.cc
     src/set_membership/sdp_problem.cc
+    src/set_membership/set_predictor.cc
     src/set_membership/sm_ellipsoid.cc
     src/set_membership/sm_sdp.cc
   DEPS bb::core bb::yaml NLopt::nlopt yaml-cpp SDPA::sdpa)

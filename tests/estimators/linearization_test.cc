@@ -2,8 +2,6 @@
 // linear map, the fused min-trace sum equals MinkowskiSumBuilder on the same terms, the linearised
 // measurement matches its formula, non-finite Hessian bounds give a degenerate step and a set
 // that contains nothing, and no step allocates.
-#include "bb/estimators/set_membership/linearization.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,6 +17,8 @@
 #include "bb/envs/scenario.h"
 #include "bb/envs/simulate.h"
 #include "bb/estimators/registry.h"
+#include "bb/estimators/set_membership/observation_linearizer.h"
+#include "bb/estimators/set_membership/set_predictor.h"
 #include "support/alloc_counter.h"
 
 namespace bb {

@@ -6,8 +6,9 @@
 #include "bb/core/minkowski.h"
 #include "bb/core/system_model.h"
 #include "bb/estimators/estimator.h"
-#include "bb/estimators/set_membership/linearization.h"
+#include "bb/estimators/set_membership/observation_linearizer.h"
 #include "bb/estimators/set_membership/sbm.h"
+#include "bb/estimators/set_membership/set_predictor.h"
 #include "observation_consistency.h"
 
 namespace bb::sbm_internal {

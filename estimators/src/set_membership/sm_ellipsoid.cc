@@ -15,7 +15,8 @@
 #include "bb/core/error.h"
 #include "bb/core/intersection.h"
 #include "bb/core/minkowski.h"
-#include "bb/estimators/set_membership/linearization.h"
+#include "bb/estimators/set_membership/observation_linearizer.h"
+#include "bb/estimators/set_membership/set_predictor.h"
 
 namespace bb {
 namespace {

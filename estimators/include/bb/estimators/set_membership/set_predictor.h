@@ -1,0 +1,57 @@
+// The guaranteed prediction f(E) (+) W that the set-membership family shares on linear and
+// nonlinear models (derivations.md §1 and §5). sm-ellipsoid and sbm both use it, so their sets
+// agree wherever the paper's methods agree.
+#pragma once
+
+#include <memory>
+
+#include "bb/core/ellipsoid.h"
+#include "bb/core/minkowski.h"
+#include "bb/core/step_status.h"
+#include "bb/core/system_model.h"
+
+namespace bb {
+
+// Outer bound of {f(x, u) + w : x in E(c, P), w in W}.
+// Linear f: A E(c, P) A^T (+) W by the Minkowski sum of §1 (a box W as its axis segments).
+// Nonlinear f (extended set-membership filter, Scholte and Campbell 2003): f(c, u) + J E(0, P) J^T
+// (+) remainder box (+) W, with J = df/dx(c, u) and the remainder box from LinearizationRemainder
+// over the box hull of E(c, P) (half-widths sqrt(diag P)), added as axis segments.
+// Allocation-free after construction.
+//
+// Why it is sound: for x in E(c, P), f(x, u) = f(c, u) + J (x - c) + r with |r_i| <= rho_i
+// (Taylor with the Lagrange remainder over the box hull, which contains E(c, P)); J (x - c) lies
+// in E(0, J P J^T), r in the box, w in W, and the Minkowski-sum bound of §1 holds for every
+// weight vector (minkowski.h). With the min-trace criterion the closed form of §1 is computed
+// in one fused pass over the terms (the same formula as MinkowskiSumBuilder::Finish); the
+// min-determinant criterion goes through MinkowskiSumBuilder.
+class SetPredictor {
+ public:
+  SetPredictor(const SystemModel& model, SetCriterion criterion, int det_iterations);
+  // In place. kOk, or kDegenerate when the numbers are not finite (an infinite Hessian bound
+  // included: the set is then non-finite and contains nothing, never a false bound) or the set
+  // lost every direction (tr P = 0).
+  StepStatus Predict(Ellipsoid& set, const VecRef& u);
+
+  // The remainder half-widths of the last nonlinear Predict (zero for a linear f). Diagnostics.
+  const Vec& remainder() const { return remainder_; }
+
+ private:
+  SetCriterion criterion_;
+  Mat a_;
+  Mat b_;
+  std::shared_ptr<const SmoothMap> dynamics_;  // null: linear
+  bool process_box_;
+  Vec process_widths_;
+  Mat process_shape_;
+  MinkowskiSumBuilder builder_;
+  Vec center_tmp_;
+  Mat jac_;    // A, or J = df/dx(c, u)
+  Mat jp_;     // J P
+  Mat core_;   // J P J^T
+  Vec delta_;  // sqrt(diag P)
+  Vec remainder_;
+  Mat hessian_;  // (n n) x n workspace of LinearizationRemainder
+};
+
+}  // namespace bb

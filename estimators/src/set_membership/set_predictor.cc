@@ -1,0 +1,127 @@
+// SetPredictor (derivations.md §1 and §5; Scholte and Campbell 2003).
+#include "bb/estimators/set_membership/set_predictor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "box_hull.h"
+
+namespace bb {
+namespace {
+
+using set_membership_internal::BoxHullHalfWidths;
+
+// The outcome of a prediction: the checks documented on SetPredictor::Predict.
+inline StepStatus PredictedHealth(const Ellipsoid& set) {
+  if (!set.center().allFinite() || !set.shape().allFinite()) return StepStatus::kDegenerate;
+  if (!(set.shape().trace() > 0)) return StepStatus::kDegenerate;
+  return StepStatus::kOk;
+}
+
+// The minimum-trace bound of core (+) W (+) the remainder's axis segments (kWithRemainder), the
+// closed form that MinkowskiSumBuilder::Finish computes for these terms (derivations.md §1), fused
+// into one symmetric pass for the common case: P = s (core / s_0 + sum_i W_i / s_i),
+// s_i = sqrt(tr W_i), s = sum_i s_i, with a box as its n axis segments (s_i = q_i,
+// W_i / s_i = q_i e_i e_i^T) or Q as one term. Terms of zero trace are skipped (their weight is
+// zero and they add nothing).
+// Internal linkage and one call site per instantiation, so it is inlined into Predict.
+template <bool kWithRemainder>
+void FusedMinTraceSum(const Mat& core, bool box, const Vec& widths, const Mat& shape,
+                      const Vec& remainder, Mat& p) {
+  const int n = static_cast<int>(p.rows());
+  const double s0 = std::sqrt(std::max(0.0, core.trace()));
+  const double s_noise = box ? widths.sum() : std::sqrt(std::max(0.0, shape.trace()));
+  const double s_extra = kWithRemainder ? remainder.sum() : 0.0;
+  const double total = s0 + s_noise + s_extra;
+  const double w0 = s0 > 0 ? total / s0 : 0.0;
+  const double w1 = s_noise > 0 ? (box ? total : total / s_noise) : 0.0;
+  for (int j = 0; j < n; ++j) {
+    for (int i = j; i < n; ++i) {
+      double value = w0 * 0.5 * (core(i, j) + core(j, i));
+      if (!box) value += w1 * shape(i, j);
+      p(i, j) = value;
+      p(j, i) = value;
+    }
+    if (box) p(j, j) += w1 * widths(j);
+    // Each remainder axis segment rho_j e_j has sqrt(trace) rho_j and adds total * rho_j to P_jj.
+    if (kWithRemainder) p(j, j) += total * remainder(j);
+  }
+}
+
+}  // namespace
+
+SetPredictor::SetPredictor(const SystemModel& model, SetCriterion criterion, int det_iterations)
+    : criterion_(criterion),
+      a_(model.linear.A),
+      b_(model.linear.B),
+      dynamics_(model.dynamics),
+      process_box_(model.process_noise().is_box()),
+      process_widths_(model.process_noise().half_widths()),
+      process_shape_(model.process_noise().ellipsoid_shape()),
+      // Terms: J P J^T and an ellipsoidal W (2 shapes); the n axis segments of a box W and the n
+      // of the remainder box (2 n segments).
+      builder_(model.state_dim(), 2, 2 * model.state_dim(), det_iterations),
+      center_tmp_(model.state_dim()),
+      jac_(model.linear.A),
+      jp_(model.state_dim(), model.state_dim()),
+      core_(model.state_dim(), model.state_dim()),
+      delta_(Vec::Zero(model.state_dim())),
+      remainder_(Vec::Zero(model.state_dim())),
+      hessian_(model.dynamics ? model.state_dim() * model.state_dim() : 0, model.state_dim()) {}
+
+StepStatus SetPredictor::Predict(Ellipsoid& set, const VecRef& u) {
+  Vec& c = set.mutable_center();
+  Mat& p = set.mutable_shape();
+  const int n = static_cast<int>(c.size());
+  const bool nonlinear = dynamics_ != nullptr;
+  if (!nonlinear) {
+    center_tmp_.noalias() = a_ * c;
+    if (b_.cols() > 0) center_tmp_.noalias() += b_ * u;
+  } else {
+    // Everything at the prior (c, P) first, then overwrite the set.
+    BoxHullHalfWidths(p, delta_);
+    LinearizationRemainder(*dynamics_, c, delta_, u, hessian_, remainder_);
+    if (!remainder_.allFinite()) {
+      // No finite bound on the linearisation error: a set that contains nothing (documented),
+      // never a finite set that could pass for a bound.
+      p.setConstant(std::numeric_limits<double>::infinity());
+      return StepStatus::kDegenerate;
+    }
+    dynamics_->Jacobian(c, u, jac_);
+    dynamics_->Evaluate(c, u, center_tmp_);
+    // No rounding cover for f(c), unlike y - h(c) below: a few ulps of |f(c)| are far below the
+    // position resolution at which containment is judged (kPositionResolution, 1e-8 relative),
+    // and without one a linear f through this path gives exactly the fast path's set (tested).
+  }
+  c = center_tmp_;
+  // J = A on the linear path: one product code for both (the linear path is the common case and
+  // must stay as fast as a plain A P A^T).
+  const Mat& j = nonlinear ? jac_ : a_;
+  jp_.noalias() = j * p;
+  core_.noalias() = jp_ * j.transpose();
+  if (criterion_ == SetCriterion::kMinTrace) {
+    // Two instantiations, so the linear fast path carries no remainder code.
+    if (nonlinear) {
+      FusedMinTraceSum<true>(core_, process_box_, process_widths_, process_shape_, remainder_, p);
+    } else {
+      FusedMinTraceSum<false>(core_, process_box_, process_widths_, process_shape_, remainder_, p);
+    }
+  } else {
+    builder_.Clear();
+    builder_.AddShape(core_);
+    if (nonlinear) {
+      for (int i = 0; i < n; ++i) builder_.AddAxisSegment(i, remainder_(i));
+    }
+    if (process_box_) {
+      // A box is the sum of its axis segments, never a ball (derivations.md §1).
+      for (int i = 0; i < n; ++i) builder_.AddAxisSegment(i, process_widths_(i));
+    } else {
+      builder_.AddShape(process_shape_);
+    }
+    builder_.Finish(criterion_, p);
+  }
+  return PredictedHealth(set);
+}
+
+}  // namespace bb
