@@ -19,13 +19,6 @@
 namespace bb {
 namespace {
 
-// Cyclic Jacobi sweeps stop when the off-diagonal mass is below (1e-15)^2 of the diagonal mass:
-// the eigenvalues are then accurate to ~eps |A| and the eigenvectors orthonormal to ~eps. Jacobi
-// converges quadratically, so a handful of sweeps suffice; 60 is a cap that is never reached in
-// practice (the result is still a usable rotation when it is).
-constexpr double kJacobiOffTol = 1e-15;
-constexpr int kJacobiMaxSweeps = 60;
-
 // X^-1 and every M_i are recomputed from the weights after this many rank-one updates (and always
 // before the stopping rule is accepted): each update loses ~eps cond(X) relative accuracy, and a
 // refresh costs about as much as r + 1 iterations.
@@ -34,53 +27,6 @@ constexpr int kRefreshPeriod = 32;
 // An away step that (nearly) empties the design (1 + beta (M_k - 1) below this) would make X
 // singular; it is replaced by a Khachiyan step. 1e-8 keeps cond(X) growth per step bounded by 1e8.
 constexpr double kMinAwayDenominator = 1e-8;
-
-// Symmetric eigendecomposition in place without heap allocation (Eigen's SelfAdjointEigenSolver
-// allocates a Householder workspace): on return the diagonal of `a` holds the eigenvalues and the
-// columns of `v` the eigenvectors (Golub and Van Loan, Algorithm 8.5.3, cyclic-by-row).
-void JacobiEigen(Eigen::Ref<Mat> a, Eigen::Ref<Mat> v) {
-  const Eigen::Index n = a.rows();
-  v.setIdentity();
-  for (int sweep = 0; sweep < kJacobiMaxSweeps; ++sweep) {
-    double off = 0;
-    double diag = 0;
-    for (Eigen::Index q = 0; q < n; ++q) {
-      diag += a(q, q) * a(q, q);
-      for (Eigen::Index p = 0; p < q; ++p) off += a(p, q) * a(p, q);
-    }
-    if (off <= kJacobiOffTol * kJacobiOffTol * diag) return;
-    for (Eigen::Index p = 0; p < n; ++p) {
-      for (Eigen::Index q = p + 1; q < n; ++q) {
-        const double apq = a(p, q);
-        if (apq == 0) continue;
-        const double tau = (a(q, q) - a(p, p)) / (2 * apq);
-        const double t = (tau >= 0 ? 1.0 : -1.0) / (std::abs(tau) + std::hypot(1.0, tau));
-        const double c = 1 / std::hypot(1.0, t);
-        const double s = t * c;
-        for (Eigen::Index k = 0; k < n; ++k) {  // A <- A J
-          const double akp = a(k, p);
-          const double akq = a(k, q);
-          a(k, p) = c * akp - s * akq;
-          a(k, q) = s * akp + c * akq;
-        }
-        for (Eigen::Index k = 0; k < n; ++k) {  // A <- J^T A
-          const double apk = a(p, k);
-          const double aqk = a(q, k);
-          a(p, k) = c * apk - s * aqk;
-          a(q, k) = s * apk + c * aqk;
-        }
-        a(p, q) = 0;
-        a(q, p) = 0;
-        for (Eigen::Index k = 0; k < n; ++k) {  // V <- V J
-          const double vkp = v(k, p);
-          const double vkq = v(k, q);
-          v(k, p) = c * vkp - s * vkq;
-          v(k, q) = s * vkp + c * vkq;
-        }
-      }
-    }
-  }
-}
 
 // Products of a small matrix with many columns, written out: Eigen's GEMM and row-major GEMV
 // kernels pack and zero-fill their operands on every call, which costs more than the arithmetic
@@ -132,7 +78,8 @@ void ColumnDots(const MatRef& a, const VecRef& v, Eigen::Ref<Vec> out) {
 
 }  // namespace
 
-MveeSolver::MveeSolver(int dim, int max_points) : n_(dim), max_m_(max_points) {
+MveeSolver::MveeSolver(int dim, int max_points)
+    : n_(dim), max_m_(max_points), scatter_eigen_(std::max(dim, 0)) {
   if (dim < 1 || max_points < 1) {
     throw std::invalid_argument(
         fmt::format("MveeSolver: dim {} and max_points {} must be >= 1", dim, max_points));
@@ -141,7 +88,6 @@ MveeSolver::MveeSolver(int dim, int max_points) : n_(dim), max_m_(max_points) {
   mean_.resize(n_);
   centered_.resize(n_, max_m_);
   scatter_.resize(n_, n_);
-  axes_.resize(n_, n_);
   to_white_.resize(n_, n_);
   from_white_.resize(n_, n_);
   flat_.resize(n_, n_);
@@ -190,8 +136,12 @@ MveeReport MveeSolver::Compute(const MatRef& points, const MveeOptions& options,
   y.colwise() -= mean_;
   scatter_.noalias() = y * y.transpose();
   scatter_ /= static_cast<double>(m);
-  JacobiEigen(scatter_, axes_);
-  const double l_max = scatter_.diagonal().maxCoeff();
+  // The principal axes; should the QR iteration not converge (finite input has never been seen to
+  // do so), the enclosing ball below is still a valid, if not minimal, answer.
+  const bool decomposed = scatter_eigen_.Compute(scatter_);
+  const Vec& variances = scatter_eigen_.eigenvalues();
+  const Mat& axes = scatter_eigen_.eigenvectors();
+  const double l_max = decomposed ? variances.maxCoeff() : 0.0;
   if (!(l_max > 0)) {
     EnclosingBall(points, out, &report);
     return report;
@@ -202,14 +152,14 @@ MveeReport MveeSolver::Compute(const MatRef& points, const MveeOptions& options,
   int r = 0;
   int flat = 0;
   for (int k = 0; k < n_; ++k) {
-    const double l = scatter_(k, k);
+    const double l = variances(k);
     if (l > flat_cut) {
       const double spread = std::sqrt(l);
-      to_white_.row(r) = axes_.col(k).transpose() / spread;
-      from_white_.col(r) = axes_.col(k) * spread;
+      to_white_.row(r) = axes.col(k).transpose() / spread;
+      from_white_.col(r) = axes.col(k) * spread;
       ++r;
     } else {
-      flat_.col(flat++) = axes_.col(k);
+      flat_.col(flat++) = axes.col(k);
     }
   }
   report.rank = r;

@@ -7,7 +7,8 @@ bb_add_test(core_minkowski_test SOURCES minkowski_test.cc DEPS bb::core)
 bb_add_test(core_intersection_test
   SOURCES strip_intersector_test.cc ellipsoidal_intersector_test.cc DEPS bb::core)
 bb_add_test(core_sets_alloc_test SOURCES sets_alloc_test.cc DEPS bb::core bb_test_alloc)
-bb_add_test(core_mvee_test SOURCES mvee_test.cc DEPS bb::core bb_test_alloc)
+bb_add_test(core_mvee_test
+  SOURCES mvee_test.cc symmetric_eigen_test.cc DEPS bb::core bb_test_alloc)
 # GCC 12 reports a false -Warray-bounds inside Eigen's inlined aligned loads of the test's
 # reference formulas (it depends on inlining decisions, not on the code; GCC bug 105523 family).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

@@ -36,6 +36,7 @@
 
 #include "bb/core/ellipsoid.h"
 #include "bb/core/linalg.h"
+#include "bb/core/symmetric_eigen.h"
 
 namespace bb {
 
@@ -107,14 +108,14 @@ class MveeSolver {
 
   int n_;
   int max_m_;
-  Vec reference_;     // the first point: centring on differences keeps large offsets out
-  Vec mean_;          // mean of the differences
-  Mat centered_;      // n x max_m: points - reference - mean
-  Mat scatter_;       // n x n, then its eigenvalues on the diagonal (Jacobi, in place)
-  Mat axes_;          // n x n eigenvectors
-  Mat to_white_;      // rows 0..r-1: the whitening map of the active axes
-  Mat from_white_;    // columns 0..r-1: its inverse (axes scaled by their spread)
-  Mat flat_;          // columns 0..n-r-1: the flat axes
+  Vec reference_;  // the first point: centring on differences keeps large offsets out
+  Vec mean_;       // mean of the differences
+  Mat centered_;   // n x max_m: points - reference - mean
+  Mat scatter_;    // n x n
+  SymmetricEigenSolver scatter_eigen_;  // its principal axes
+  Mat to_white_;                        // rows 0..r-1: the whitening map of the active axes
+  Mat from_white_;                      // columns 0..r-1: its inverse (axes scaled by their spread)
+  Mat flat_;                            // columns 0..n-r-1: the flat axes
   Mat lifted_;        // (n + 1) x max_m: whitened points with a row of ones (Khachiyan's lifting)
   Mat work_;          // (n + 1) x max_m
   Vec weights_;       // u, max_m

@@ -1,0 +1,49 @@
+// The symmetric eigensolver of the project's allocation-free hot paths (the ellipsoidal
+// intersector's p x p problem, the MVEE's scatter matrix).
+//
+// Eigen's SelfAdjointEigenSolver<Mat>::compute allocates once per call at dynamic size (the
+// Householder matrix Q is formed in a temporary), so this class runs the same algorithm
+// (Householder tridiagonalisation, then implicit symmetric QR on the tridiagonal matrix, with
+// Eigen's scaling by the largest entry) from Eigen's public parts on storage sized once: its
+// eigenvalues are Eigen's, bit for bit. For n <= 2 it uses closed forms, the only place where a
+// hand-written solver measurably wins: 18 ns against Eigen's 132 ns at n = 2 (min over 7 runs on
+// the development machine, -O3). At n = 3 .. 32 the hand-written Householder/QL it replaces was
+// within 10 % of Eigen (461 vs 526 ns at n = 3, 809 vs 811 ns at n = 4, 11.7 vs 10.6 us at
+// n = 16), and the cyclic Jacobi the MVEE used was 1.7x (n = 4) to 12x (n = 32) slower.
+#pragma once
+
+#include <Eigen/Eigenvalues>
+
+#include "bb/core/linalg.h"
+
+namespace bb {
+
+class SymmetricEigenSolver {
+ public:
+  explicit SymmetricEigenSolver(int n);
+
+  // Decomposes the symmetric n x n matrix `a` (its lower triangle is read). Returns false when
+  // the input or the result is not finite or the QR iteration did not converge; eigenvalues()
+  // and eigenvectors() are then unspecified. Allocation-free; throws std::invalid_argument on a
+  // size mismatch.
+  bool Compute(const MatRef& a);
+
+  // Ascending for n >= 3; for n = 2 the closed form's order.
+  const Vec& eigenvalues() const { return values_; }
+  // Orthonormal eigenvectors, one per column, in the order of eigenvalues().
+  const Mat& eigenvectors() const { return vectors_; }
+
+ private:
+  int n_;
+  Vec values_;
+  Mat vectors_;
+  Mat scaled_;                                         // a / max |a_ij|
+  Eigen::Tridiagonalization<Mat> tridiagonal_;         // a = Q T Q^T
+  Vec diagonal_;                                       // of T
+  Vec sub_diagonal_;                                   // of T
+  Eigen::SelfAdjointEigenSolver<Mat> of_tridiagonal_;  // T = Z D Z^T
+  Mat q_;                                              // Q
+  Vec householder_workspace_;
+};
+
+}  // namespace bb
