@@ -5,6 +5,7 @@ bb_add_library(core
     src/containment.cc
     src/ellipsoid.cc
     src/ellipsoidal_intersector.cc
+    src/householder_ql.cc
     src/intersection_status.cc
     src/linalg.cc
     src/linear_model.cc

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "bb/core/intersection.h"
+#include "householder_ql.h"
 #include "intersection_tolerances.h"
 #include "triangular_solve.h"
 
@@ -92,7 +93,6 @@ EllipsoidalIntersector::EllipsoidalIntersector(int n, int p)
       saved_shape_(n, n),
       ct_v_(n, p),
       h_(n, p),
-      eigen_(p),
       strip_(n) {
   if (n < 0 || p < 1) {
     throw std::invalid_argument(
@@ -134,9 +134,8 @@ bool EllipsoidalIntersector::Prepare(const VecRef& center, const MatRef& shape, 
   s_.transposeInPlace();
   ForwardSubstitute(l, s_);
   Symmetrize(s_);
-  if (!eigen_.Compute(s_)) return false;
-  v_ = eigen_.eigenvectors();
-  mu_ = eigen_.eigenvalues();
+  v_ = s_;
+  if (!SymmetricEigen(v_, mu_, work_p_)) return false;
   BackSubstituteTransposed(l, v_);
   mu_ = mu_.cwiseMax(0.0);
   e_.noalias() = v_.transpose() * d_;

@@ -28,7 +28,6 @@
 #include "bb/core/ellipsoid.h"
 #include "bb/core/linalg.h"
 #include "bb/core/minkowski.h"
-#include "bb/core/symmetric_eigen.h"
 
 namespace bb {
 
@@ -94,9 +93,9 @@ IntersectionResult IntersectStrip(const Ellipsoid& set, const VecRef& a, double 
 
 // Allocation-free intersection with an ellipsoidal measurement set, for p x n matrices C and a
 // positive definite p x p R. Cost O(p n^2 + n p^2 + p^3) per call: one generalised
-// eigendecomposition S v_i = mu_i R v_i (v_i^T R v_j = delta_ij, computed with the preallocated
-// SymmetricEigenSolver of symmetric_eigen.h), after which, with q = lambda / (1 - lambda),
-// e_i = v_i^T d, g_i = |P C^T v_i|^2 and phi_i = q / (1 + q mu_i),
+// eigendecomposition S v_i = mu_i R v_i (v_i^T R v_j = delta_ij, computed with a preallocated
+// Householder tridiagonalisation and implicit QL, core/src/householder_ql.h), after which, with q =
+// lambda / (1 - lambda), e_i = v_i^T d, g_i = |P C^T v_i|^2 and phi_i = q / (1 + q mu_i),
 //   sigma2 / (1 - lambda) = N(q) = 1 + q - sum_i e_i^2 phi_i,
 //   tr P+ = N(q) (tr P - sum_i g_i phi_i),
 //   log det P+ - log det P = n log N(q) - sum_i log(1 + q mu_i)
@@ -198,11 +197,10 @@ class EllipsoidalIntersector {
   double sqrt_diag_sum_ = 0;  // sum_j sqrt(P_jj)
   Vec saved_center_;
   Mat saved_shape_;
-  double scale_check_ = 1;      // N(q) of the last Apply
-  Mat ct_v_;                    // scratch, n x p (H Phi^(1/2) in Apply)
-  Mat h_;                       // P C^T V (n x p)
-  SymmetricEigenSolver eigen_;  // of L^-1 S L^-T
-  StripIntersector strip_;      // p = 1 is a strip
+  double scale_check_ = 1;  // N(q) of the last Apply
+  Mat ct_v_;                // scratch, n x p (H Phi^(1/2) in Apply)
+  Mat h_;                   // P C^T V (n x p)
+  StripIntersector strip_;  // p = 1 is a strip
 };
 
 IntersectionResult IntersectEllipsoidalMeasurement(

@@ -1,15 +1,14 @@
-// The symmetric eigensolver of the project's allocation-free hot paths (the ellipsoidal
-// intersector's p x p problem, the MVEE's scatter matrix).
+// The allocation-free symmetric eigensolver for dynamic sizes (the MVEE's scatter matrix).
 //
 // Eigen's SelfAdjointEigenSolver<Mat>::compute allocates once per call at dynamic size (the
 // Householder matrix Q is formed in a temporary), so this class runs the same algorithm
 // (Householder tridiagonalisation, then implicit symmetric QR on the tridiagonal matrix, with
 // Eigen's scaling by the largest entry) from Eigen's public parts on storage sized once: its
-// eigenvalues are Eigen's, bit for bit. For n <= 2 it uses closed forms, the only place where a
-// hand-written solver measurably wins: 18 ns against Eigen's 132 ns at n = 2 (min over 7 runs on
-// the development machine, -O3). At n = 3 .. 32 the hand-written Householder/QL it replaces was
-// within 10 % of Eigen (461 vs 526 ns at n = 3, 809 vs 811 ns at n = 4, 11.7 vs 10.6 us at
-// n = 16), and the cyclic Jacobi the MVEE used was 1.7x (n = 4) to 12x (n = 32) slower.
+// eigenvalues are Eigen's, bit for bit. For n <= 2 it uses closed forms, where a hand-written
+// solver measurably wins: 18 ns against Eigen's 132 ns at n = 2 (min over 7 runs, -O3). The
+// cyclic Jacobi the MVEE used before was 1.7x (n = 4) to 12x (n = 32) slower than this. The
+// ellipsoidal intersector keeps its own Householder/QL (core/src/householder_ql.h): as fast as
+// Eigen within 10 % at n = 3 .. 32, and its O(p) formulas were validated against its round-off.
 #pragma once
 
 #include <Eigen/Eigenvalues>
