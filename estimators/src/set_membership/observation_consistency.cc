@@ -6,7 +6,7 @@
 namespace bb {
 namespace {
 
-// The strip intersector's round-off allowances (core/src/intersection_tolerances.h, where they are derived):
+// The strip intersector's round-off allowances (derived in core/src/intersection_tolerances.h):
 // a relative 1e-13 on the innovation and the widths (the innovation's round-off is at most
 // ~(n + 1) eps / 2 (|y| + |H| |c|)), and 1e-13 |H^T u|^2 tr P on u^T H P H^T u. The same values, so
 // sbm calls impossible exactly what a strip update would (up to the direction tried).
