@@ -24,9 +24,9 @@ namespace bb {
 // in a correlated direction separates best.
 //
 // Round-off: the margin is widened by the slack of core's strip intersector (kRelSlack on the
-// innovation and the widths, kFlatRoundoff on u^T H P H^T u; core/src/intersection_tolerances.h), so data
-// exactly tangent to the set (boundary noise on a boundary state) are never declared impossible.
-// Allocation-free after construction.
+// innovation and the widths, kFlatRoundoff on u^T H P H^T u; core/src/intersection_tolerances.h),
+// so data exactly tangent to the set (boundary noise on a boundary state) are never declared
+// impossible. Allocation-free after construction.
 class ObservationConsistency {
  public:
   ObservationConsistency(int n, int p);
