@@ -12,6 +12,7 @@ bb_add_library(core
     src/minkowski.cc
     src/mvee.cc
     src/noise_bound.cc
+    src/psd_factor.cc
     src/number_text.cc
     src/params.cc
     src/polynomial_roots.cc

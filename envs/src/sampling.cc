@@ -3,6 +3,8 @@
 #include <array>
 #include <cmath>
 
+#include "bb/core/psd_factor.h"
+
 namespace bb::envs_internal {
 namespace {
 
@@ -14,24 +16,6 @@ struct CachedAxes {
 // Process and observation bounds alternate within a trial, and a thread may interleave a few
 // cells; four entries cover that without a lookup structure.
 constexpr int kCacheSize = 4;
-
-Mat ComputeAxes(const MatRef& shape) {
-  const Eigen::Index d = shape.rows();
-  if (d == 0) return Mat(0, 0);
-  const Mat sym = (shape + shape.transpose()) / 2;
-  Eigen::SelfAdjointEigenSolver<Mat> eig(sym);
-  const Vec& values = eig.eigenvalues();  // ascending
-  const double largest = values(d - 1);
-  if (!(largest > 0)) return Mat(d, 0);
-  Eigen::Index rank = 0;
-  for (Eigen::Index i = 0; i < d; ++i) rank += values(i) > kRankTol * largest ? 1 : 0;
-  Mat axes(d, rank);
-  for (Eigen::Index k = 0; k < rank; ++k) {
-    const Eigen::Index i = d - 1 - k;
-    axes.col(k) = std::sqrt(values(i)) * eig.eigenvectors().col(i);
-  }
-  return axes;
-}
 
 }  // namespace
 
@@ -47,7 +31,7 @@ std::shared_ptr<const Mat> PrincipalAxes(const MatRef& shape) {
   CachedAxes& slot = cache[static_cast<std::size_t>(next)];
   next = (next + 1) % kCacheSize;
   slot.shape = shape;
-  slot.axes = std::make_shared<const Mat>(ComputeAxes(shape));
+  slot.axes = std::make_shared<const Mat>(PsdRangeFactor(shape));
   return slot.axes;
 }
 

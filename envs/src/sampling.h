@@ -10,9 +10,8 @@
 
 namespace bb::envs_internal {
 
-// The principal semi-axes of E(0, shape): a d x r matrix L whose columns are sqrt(lambda_i) v_i
-// for the r eigenvalues above kRankTol * lambda_max, in decreasing order, so L L^T = shape up to
-// round-off and E(0, shape) = {L z : |z| <= 1} with z in R^r. r = 0 for a zero shape.
+// The principal semi-axes of E(0, shape): PsdRangeFactor (core/psd_factor.h), a d x r matrix L
+// with E(0, shape) = {L z : |z| <= 1}, largest semi-axis first; r = 0 for a zero shape.
 //
 // Eigen decompositions are cached per thread (the last few shapes, compared by value), because
 // generators are called once per step with the same two bounds; the cache makes the result

@@ -2,11 +2,11 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <stdexcept>
 
 #include "bb/core/ellipsoid.h"
+#include "bb/core/psd_factor.h"
 #include "bb/core/system_model.h"
 
 namespace bb {
@@ -27,24 +27,10 @@ Vec BallToCube(const VecRef& s) {
 }
 
 FalsificationSpace::Whitening FalsificationSpace::Axes(const MatRef& shape) {
-  // Principal semi-axes above the rank tolerance of ellipsoid.h, as envs' generators use them:
-  // the same flat directions count as absent in the search as in the noise generators.
+  // The semi-axes envs' noise generators use (the same function), so the same flat directions
+  // count as absent in the search as in the generators.
   Whitening w;
-  const Eigen::Index d = shape.rows();
-  w.axes.resize(d, 0);
-  if (d == 0) return w;
-  const Mat sym = (shape + shape.transpose()) / 2;
-  Eigen::SelfAdjointEigenSolver<Mat> eig(sym);
-  const Vec& values = eig.eigenvalues();  // ascending
-  const double largest = values(d - 1);
-  if (!(largest > 0)) return w;
-  Eigen::Index rank = 0;
-  for (Eigen::Index i = 0; i < d; ++i) rank += values(i) > kRankTol * largest ? 1 : 0;
-  w.axes.resize(d, rank);
-  for (Eigen::Index k = 0; k < rank; ++k) {
-    const Eigen::Index i = d - 1 - k;
-    w.axes.col(k) = std::sqrt(values(i)) * eig.eigenvectors().col(i);
-  }
+  w.axes = PsdRangeFactor(shape);
   return w;
 }
 

@@ -1,7 +1,7 @@
 bb_add_test(core_params_test
   SOURCES params_test.cc number_text_test.cc quote_test.cc DEPS bb::core)
 bb_add_test(core_sets_test
-  SOURCES ellipsoid_test.cc containment_test.cc box_test.cc noise_bound_test.cc
+  SOURCES ellipsoid_test.cc containment_test.cc box_test.cc noise_bound_test.cc psd_factor_test.cc
   DEPS bb::core)
 bb_add_test(core_minkowski_test SOURCES minkowski_test.cc DEPS bb::core)
 bb_add_test(core_intersection_test

@@ -10,36 +10,17 @@
 #include <string>
 
 #include "bb/core/error.h"
+#include "bb/core/psd_factor.h"
 #include "bb/estimators/set_membership/sm_ellipsoid.h"
 #include "joint_ellipsoid_sdp.h"
 
 namespace bb {
 namespace {
 
-// A factor G with G G^T >= shape in floating point, so that {G r : |r| <= 1} contains E(0, shape)
-// (eigen-based: valid for singular shapes too). The eigendecomposition V L V^T reproduces the
-// shape only to a residual R of order n eps |shape|, which along a thin direction of the shape can
-// exceed its width. Adding delta to every eigenvalue gives G G^T = V L V^T + delta V V^T, and with
-// V V^T = I + F, |F| <= n eps: G G^T - shape >= (delta (1 - |F|) - |R|) I >= 0 for delta = 2 |R|,
-// |R| bounded by its largest Gershgorin row sum plus the round-off of computing R itself.
-Mat SymmetricFactor(const Mat& shape) {
-  const Eigen::Index n = shape.rows();
-  Eigen::SelfAdjointEigenSolver<Mat> eig(shape);
-  const Vec eigenvalues = eig.eigenvalues().cwiseMax(0.0);
-  const Mat& v = eig.eigenvectors();
-  const Mat residual = shape - v * eigenvalues.asDiagonal() * v.transpose();
-  const double eps = std::numeric_limits<double>::epsilon();
-  const double scale = shape.cwiseAbs().rowwise().sum().maxCoeff();
-  const double residual_bound =
-      residual.cwiseAbs().rowwise().sum().maxCoeff() + 4.0 * static_cast<double>(n) * eps * scale;
-  const Vec widened = (eigenvalues.array() + 2.0 * residual_bound).sqrt();
-  return v * widened.asDiagonal();
-}
-
 // The noise factor of a bound: diag(q) for a box (each column a segment), Q^1/2 for an ellipsoid.
 Mat NoiseFactor(const NoiseBound& bound) {
   if (bound.is_box()) return bound.half_widths().asDiagonal();
-  return SymmetricFactor(bound.ellipsoid_shape());
+  return PsdCoveringFactor(bound.ellipsoid_shape());
 }
 
 // The sm-ellipsoid estimator (minimum trace) that computes the prediction and the fallback. It is
@@ -120,11 +101,11 @@ class SmSdp final : public Estimator {
     if (joint) {
       data.predicted_center = a_ * prior_.center();
       if (b_.cols() > 0) data.predicted_center += b_ * u_;
-      data.state_factor = a_ * SymmetricFactor(prior_.shape());
+      data.state_factor = a_ * PsdCoveringFactor(prior_.shape());
       data.process_factor = process_factor_;
     } else {
       data.predicted_center = belief_.set.center();
-      data.state_factor = SymmetricFactor(belief_.set.shape());
+      data.state_factor = PsdCoveringFactor(belief_.set.shape());
       data.process_factor = Mat::Zero(state_dim(), 0);
     }
     data.process_box = process_box_;
