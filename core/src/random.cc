@@ -1,6 +1,7 @@
 #include "bb/core/random.h"
 
 #include <cmath>
+#include <numbers>
 #include <string_view>
 
 namespace bb {
@@ -43,11 +44,55 @@ double Uniform(Rng& rng, double lo, double hi) {
   return lo + (hi - lo) * unit;
 }
 
-double StandardNormal(Rng& rng) {
-  // Box-Muller; 1 - U is in (0, 1] so the log is finite.
+namespace {
+
+// Box-Muller on two uniforms; 1 - U is in (0, 1] so the log is finite.
+struct NormalPair {
+  double radius;
+  double angle;
+};
+
+NormalPair DrawNormalPair(Rng& rng) {
   const double u1 = 1.0 - Uniform(rng, 0.0, 1.0);
   const double u2 = Uniform(rng, 0.0, 1.0);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  return {std::sqrt(-2.0 * std::log(u1)), 2.0 * std::numbers::pi * u2};
+}
+
+// Fills `out` with a standard normal vector whose direction is resolvable (squared norm at least
+// 1e-300, redrawn otherwise: probability zero in practice) and returns its squared norm.
+double FillNormalDirection(Rng& rng, Eigen::Ref<Vec> out) {
+  double norm_sq = 0;
+  do {
+    FillStandardNormals(rng, out);
+    norm_sq = out.squaredNorm();
+  } while (norm_sq < 1e-300);
+  return norm_sq;
+}
+
+}  // namespace
+
+double StandardNormal(Rng& rng) {
+  const NormalPair pair = DrawNormalPair(rng);
+  return pair.radius * std::cos(pair.angle);
+}
+
+void FillStandardNormals(Rng& rng, Eigen::Ref<Vec> out) {
+  const Eigen::Index count = out.size();
+  for (Eigen::Index i = 0; i < count; i += 2) {
+    const NormalPair pair = DrawNormalPair(rng);
+    out(i) = pair.radius * std::cos(pair.angle);
+    if (i + 1 < count) out(i + 1) = pair.radius * std::sin(pair.angle);
+  }
+}
+
+void FillUniformOnSphere(Rng& rng, Eigen::Ref<Vec> out) {
+  out /= std::sqrt(FillNormalDirection(rng, out));
+}
+
+void FillUniformInBall(Rng& rng, Eigen::Ref<Vec> out) {
+  const double norm_sq = FillNormalDirection(rng, out);
+  const double radius = std::pow(Uniform(rng, 0.0, 1.0), 1.0 / static_cast<double>(out.size()));
+  out *= radius / std::sqrt(norm_sq);
 }
 
 Vec UniformOnSphere(Rng& rng, int n) {

@@ -9,6 +9,7 @@ bb_add_test(core_intersection_test
 bb_add_test(core_sets_alloc_test SOURCES sets_alloc_test.cc DEPS bb::core bb_test_alloc)
 bb_add_test(core_mvee_test
   SOURCES mvee_test.cc symmetric_eigen_test.cc DEPS bb::core bb_test_alloc)
+bb_add_test(core_random_test SOURCES random_test.cc DEPS bb::core bb_test_alloc)
 # GCC 12 reports a false -Warray-bounds inside Eigen's inlined aligned loads of the test's
 # reference formulas (it depends on inlining decisions, not on the code; GCC bug 105523 family).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

@@ -9,28 +9,11 @@
 #include <limits>
 #include <stdexcept>
 
-#include "normals.h"
+#include "bb/core/psd_factor.h"
+#include "bb/core/random.h"
 
 namespace bb {
 namespace {
-
-// Factor F (n x k) of a PSD shape with F F^T = Q on its range: eigenvalues above kRankTol times
-// the largest (the ellipsoid class's rank rule) count, the rest are flat directions.
-Mat RangeFactor(const Mat& shape) {
-  Eigen::SelfAdjointEigenSolver<Mat> eig(shape);
-  const Vec& l = eig.eigenvalues();
-  const double l_max = l.size() > 0 ? l.maxCoeff() : 0.0;
-  int rank = 0;
-  for (Eigen::Index i = 0; i < l.size(); ++i) rank += l(i) > kRankTol * l_max && l(i) > 0;
-  Mat factor(shape.rows(), rank);
-  int k = 0;
-  for (Eigen::Index i = 0; i < l.size(); ++i) {
-    if (l(i) > kRankTol * l_max && l(i) > 0) {
-      factor.col(k++) = eig.eigenvectors().col(i) * std::sqrt(l(i));
-    }
-  }
-  return factor;
-}
 
 // W with |W v|^2 = v^T S_f^-1 v, S_f the shape S with its eigenvalues floored at kRankTol times
 // the largest (a degenerate direction gets a tiny but nonzero semi-axis, see pf.h).
@@ -65,7 +48,8 @@ ParticleKernel::ParticleKernel(const SystemModel& model, PfLikelihood likelihood
   if (process_box_) {
     process_half_widths_ = w.half_widths();
   } else {
-    process_factor_ = RangeFactor(w.ellipsoid_shape());
+    // Smallest semi-axis first: the column order the published pf streams were drawn with.
+    process_factor_ = PsdRangeFactor(w.ellipsoid_shape()).rowwise().reverse();
     ball_.resize(process_factor_.cols());
   }
 
@@ -92,19 +76,6 @@ ParticleKernel::ParticleKernel(const SystemModel& model, PfLikelihood likelihood
   }
 }
 
-void ParticleKernel::SampleUnitBall(Rng& rng, Eigen::Ref<Vec> z) {
-  // Uniform in the unit ball of R^k: a uniform direction (normalised standard normals) at radius
-  // U^(1/k). Written out because UniformInBall returns a new vector.
-  const Eigen::Index k = z.size();
-  double norm_sq = 0;
-  do {
-    particle_internal::FillStandardNormals(rng, z.data(), k);
-    norm_sq = z.squaredNorm();
-  } while (norm_sq < 1e-300);
-  const double radius = std::pow(Uniform(rng, 0.0, 1.0), 1.0 / static_cast<double>(k));
-  z *= radius / std::sqrt(norm_sq);
-}
-
 void ParticleKernel::Propagate(const VecRef& x, const VecRef& u, Rng& rng, Eigen::Ref<Vec> out) {
   model_.Propagate(x, u, out);
   if (process_box_) {
@@ -114,7 +85,7 @@ void ParticleKernel::Propagate(const VecRef& x, const VecRef& u, Rng& rng, Eigen
       out(i) += Uniform(rng, -q, q);
     }
   } else if (ball_.size() > 0) {
-    SampleUnitBall(rng, ball_);
+    FillUniformInBall(rng, ball_);
     out.noalias() += process_factor_ * ball_;
   }
 }

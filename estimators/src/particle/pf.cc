@@ -3,7 +3,6 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
@@ -13,8 +12,9 @@
 
 #include "bb/core/error.h"
 #include "bb/core/number_text.h"
+#include "bb/core/psd_factor.h"
+#include "bb/core/random.h"
 #include "bb/estimators/particle/systematic_resampling.h"
-#include "normals.h"
 
 namespace bb {
 namespace {
@@ -89,29 +89,13 @@ void ParticleFilter::DoReset(const Ellipsoid& initial_set) {
   rng_ = MakeRng(seed_, {StreamId()});
   // Uniform in E(c, P0): c + F z, z uniform in the unit ball of R^k, F F^T = P0 on its range
   // (the flat ellipsoid when P0 is singular). Reset may allocate; the steps do not.
-  Eigen::SelfAdjointEigenSolver<Mat> eig(initial_set.shape());
-  const Vec& l = eig.eigenvalues();
-  const double l_max = l.size() > 0 ? std::max(0.0, l.maxCoeff()) : 0.0;
-  std::vector<int> range;
-  for (Eigen::Index i = 0; i < l.size(); ++i) {
-    if (l(i) > kRankTol * l_max && l(i) > 0) range.push_back(static_cast<int>(i));
-  }
-  const int k = static_cast<int>(range.size());
-  Mat factor(state_dim(), k);
-  for (int j = 0; j < k; ++j) {
-    factor.col(j) = eig.eigenvectors().col(range[static_cast<std::size_t>(j)]) *
-                    std::sqrt(l(range[static_cast<std::size_t>(j)]));
-  }
-  Vec z(k);
+  // Smallest semi-axis first: the column order the published pf streams were drawn with.
+  const Mat factor = PsdRangeFactor(initial_set.shape()).rowwise().reverse();
+  Vec z(factor.cols());
   for (int i = 0; i < count_; ++i) {
     particles_.col(i) = initial_set.center();
-    if (k == 0) continue;
-    double norm_sq = 0;
-    do {
-      particle_internal::FillStandardNormals(rng_, z.data(), k);
-      norm_sq = z.squaredNorm();
-    } while (norm_sq < 1e-300);
-    z *= std::pow(Uniform(rng_, 0.0, 1.0), 1.0 / k) / std::sqrt(norm_sq);
+    if (z.size() == 0) continue;
+    FillUniformInBall(rng_, z);
     particles_.col(i).noalias() += factor * z;
   }
   weights_.setConstant(1.0 / count_);
@@ -227,7 +211,7 @@ void ParticleFilter::Roughen() {
     mean_(j) = scale * range;  // sigma_j (mean_ is free until Publish)
   }
   // One deviate per entry, drawn for the whole (contiguous) particle matrix at once.
-  particle_internal::FillStandardNormals(rng_, next_.data(), next_.size());
+  FillStandardNormals(rng_, Eigen::Map<Vec>(next_.data(), next_.size()));
   particles_.noalias() += mean_.asDiagonal() * next_;
 }
 

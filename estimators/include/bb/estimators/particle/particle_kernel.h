@@ -51,8 +51,6 @@ class ParticleKernel {
   double LogLikelihood(const VecRef& x, const VecRef& y);
 
  private:
-  void SampleUnitBall(Rng& rng, Eigen::Ref<Vec> z);
-
   SystemModel model_;
   PfLikelihood likelihood_;
   double log_floor_;

@@ -1,0 +1,91 @@
+// The samplers of core/random.h: the streams that published results are drawn with, the
+// distributions, and no allocation in the Fill versions.
+#include "bb/core/random.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "support/alloc_counter.h"
+
+namespace bb {
+namespace {
+
+TEST(Random, OneElementFillIsStandardNormal) {
+  Rng a = MakeRng(5, {1});
+  Rng b = MakeRng(5, {1});
+  Vec one(1);
+  for (int i = 0; i < 100; ++i) {
+    FillStandardNormals(a, one);
+    EXPECT_EQ(one(0), StandardNormal(b)) << "draw " << i;
+  }
+}
+
+// The particle filter's stream (both Box-Muller branches, normalised, then the radius), written
+// out independently of the implementation: its published figures depend on it draw for draw.
+TEST(Random, FillUniformInBallKeepsTheParticleFilterStream) {
+  Rng a = MakeRng(7, {2});
+  Rng b = MakeRng(7, {2});
+  for (const int k : {1, 2, 3, 5}) {
+    Vec z(k);
+    FillUniformInBall(a, z);
+    Vec expected(k);
+    for (int i = 0; i < k; i += 2) {
+      const double u1 = 1.0 - Uniform(b, 0.0, 1.0);
+      const double u2 = Uniform(b, 0.0, 1.0);
+      const double radius = std::sqrt(-2.0 * std::log(u1));
+      expected(i) = radius * std::cos(2.0 * std::numbers::pi * u2);
+      if (i + 1 < k) expected(i + 1) = radius * std::sin(2.0 * std::numbers::pi * u2);
+    }
+    const double norm_sq = expected.squaredNorm();
+    expected *= std::pow(Uniform(b, 0.0, 1.0), 1.0 / k) / std::sqrt(norm_sq);
+    for (int i = 0; i < k; ++i) EXPECT_EQ(z(i), expected(i)) << "k " << k << " entry " << i;
+  }
+}
+
+TEST(Random, SpheresAndBallsHaveTheRightRadii) {
+  Rng rng = MakeRng(9, {});
+  for (const int k : {1, 2, 3, 7}) {
+    Vec z(k);
+    double mean_radius_k = 0;  // E[r^k] = 1/2 for uniform in the ball
+    constexpr int kDraws = 20000;
+    for (int i = 0; i < kDraws; ++i) {
+      FillUniformOnSphere(rng, z);
+      EXPECT_NEAR(z.norm(), 1.0, 1e-15);
+      FillUniformInBall(rng, z);
+      ASSERT_LE(z.norm(), 1.0 + 1e-15);
+      mean_radius_k += std::pow(z.norm(), k) / kDraws;
+    }
+    // r^k is uniform on [0, 1]: standard deviation of the mean 1 / sqrt(12 N) = 0.002; 5 sigma.
+    EXPECT_NEAR(mean_radius_k, 0.5, 0.01) << "k " << k;
+  }
+}
+
+TEST(Random, NormalsHaveUnitMoments) {
+  Rng rng = MakeRng(11, {});
+  Vec z(20001);  // odd: the last deviate is a lone cosine branch
+  FillStandardNormals(rng, z);
+  const double mean = z.mean();
+  const double variance = (z.array() - mean).square().mean();
+  // Standard errors 1 / sqrt(N) = 0.007 and sqrt(2 / N) = 0.01; 5 sigma.
+  EXPECT_NEAR(mean, 0.0, 0.035);
+  EXPECT_NEAR(variance, 1.0, 0.05);
+}
+
+TEST(Random, FillSamplersDoNotAllocate) {
+  Rng rng = MakeRng(13, {});
+  Vec z(6);
+  Mat block(3, 4);
+  testing::AllocationScope scope;
+  for (int i = 0; i < 100; ++i) {
+    FillStandardNormals(rng, z);
+    FillUniformOnSphere(rng, z);
+    FillUniformInBall(rng, z);
+    FillStandardNormals(rng, Eigen::Map<Vec>(block.data(), block.size()));
+  }
+  EXPECT_EQ(scope.count(), 0);
+}
+
+}  // namespace
+}  // namespace bb
