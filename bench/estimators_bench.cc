@@ -19,6 +19,7 @@
 #include "bb/envs/simulate.h"
 #include "bb/estimators/particle/pf.h"
 #include "bb/estimators/registry.h"
+#include "bb/estimators/step_loop.h"
 
 namespace bb {
 namespace {
@@ -66,12 +67,10 @@ void RunSteps(benchmark::State& state, StepFixture& f) {
       f.estimator->Reset(initial);
       t = 0;
     }
-    if (f.trajectory.observed[static_cast<std::size_t>(t)] != 0) {
-      f.estimator->Update(f.trajectory.observations.col(t));
-    } else {
-      f.estimator->UpdateMissing();
-    }
-    f.estimator->Predict(f.trajectory.inputs.col(t));
+    // One step of StepThrough per benchmark iteration (the benchmark's loop owns the iteration,
+    // so it calls the loop's two halves itself; it predicts after the last step too, and resets).
+    UpdateAt(*f.estimator, f.trajectory, t);
+    PredictFrom(*f.estimator, f.trajectory, t);
     benchmark::DoNotOptimize(f.estimator->belief().set.shape().data());
     ++t;
   }

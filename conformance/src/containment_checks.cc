@@ -119,39 +119,31 @@ void CheckGuarantee(const Registry& registry, std::string_view estimator, const 
       e->SetSeed(rng());
       e->Reset(model.initial_set());
       audit.CheckReset(*e, where);
-      for (int t = 0; t < traj.steps(); ++t) {
-        std::string error;
-        std::optional<StepStatus> status = internal::CallStep(*e, traj, t, Phase::kUpdate, &error);
-        if (!status) {
-          audit.NoteException(error, Phase::kUpdate, t, where);
-          break;
-        }
-        audit.Check(*e, *status, Phase::kUpdate, t, where);
-        statuses.Add(*status);
-        const StepRecord record = MakeRecord(e->belief(), traj.states.col(t), *status, 0, t);
-        ++steps;
-        max_distance = std::max(max_distance, record.distance);
-        if (!record.contained) {
-          miss("update", trial, t, record.distance);
-          ++update_misses;
-        }
-        if (t + 1 == traj.steps()) break;
-        status = internal::CallStep(*e, traj, t, Phase::kPredict, &error);
-        if (!status) {
-          audit.NoteException(error, Phase::kPredict, t, where);
-          break;
-        }
-        audit.Check(*e, *status, Phase::kPredict, t, where);
-        statuses.Add(*status);
-        // The predicted set is the claim for x_{t+1}, before y_{t+1} is seen.
-        const ContainmentCheck check = CheckContainment(e->belief().set, traj.states.col(t + 1));
-        const double distance = check.distance;
-        max_distance = std::max(max_distance, distance);
-        if (check.verdict != Containment::kContained) {
-          miss("predict", trial, t, distance);
-          ++predict_misses;
-        }
-      }
+      const auto exception =
+          internal::StepThroughCatching(*e, traj, [&](Phase phase, int t, StepStatus status) {
+            audit.Check(*e, status, phase, t, where);
+            statuses.Add(status);
+            if (phase == Phase::kUpdate) {
+              const StepRecord record = MakeRecord(e->belief(), traj.states.col(t), status, 0, t);
+              ++steps;
+              max_distance = std::max(max_distance, record.distance);
+              if (!record.contained) {
+                miss("update", trial, t, record.distance);
+                ++update_misses;
+              }
+              return true;
+            }
+            // The predicted set is the claim for x_{t+1}, before y_{t+1} is seen.
+            const ContainmentCheck check =
+                CheckContainment(e->belief().set, traj.states.col(t + 1));
+            max_distance = std::max(max_distance, check.distance);
+            if (check.verdict != Containment::kContained) {
+              miss("predict", trial, t, check.distance);
+              ++predict_misses;
+            }
+            return true;
+          });
+      if (exception) audit.NoteException(*exception, where);
     }
     const std::string key = std::string(noise_name) + "_";
     internal::Record(key + "trials", trial);
@@ -209,24 +201,17 @@ void CheckConfidenceRate(const Registry& registry, std::string_view estimator,
     e->Reset(model.initial_set());
     audit.CheckReset(*e, where);
     level = e->belief().level;
-    for (int t = 0; t < traj.steps(); ++t) {
-      std::string error;
-      std::optional<StepStatus> status = internal::CallStep(*e, traj, t, Phase::kUpdate, &error);
-      if (!status) {
-        audit.NoteException(error, Phase::kUpdate, t, where);
-        break;
-      }
-      audit.Check(*e, *status, Phase::kUpdate, t, where);
-      ++steps;
-      contained += MakeRecord(e->belief(), traj.states.col(t), *status, 0, t).contained ? 1 : 0;
-      if (t + 1 == traj.steps()) break;
-      status = internal::CallStep(*e, traj, t, Phase::kPredict, &error);
-      if (!status) {
-        audit.NoteException(error, Phase::kPredict, t, where);
-        break;
-      }
-      audit.Check(*e, *status, Phase::kPredict, t, where);
-    }
+    const auto exception =
+        internal::StepThroughCatching(*e, traj, [&](Phase phase, int t, StepStatus status) {
+          audit.Check(*e, status, phase, t, where);
+          if (phase == Phase::kUpdate) {
+            ++steps;
+            contained +=
+                MakeRecord(e->belief(), traj.states.col(t), status, 0, t).contained ? 1 : 0;
+          }
+          return true;
+        });
+    if (exception) audit.NoteException(*exception, where);
   }
   const double rate = steps > 0 ? static_cast<double>(contained) / static_cast<double>(steps) : 0;
   const ProportionInterval ci = ClopperPearson(contained, steps);
@@ -300,27 +285,19 @@ void CheckAnees(const Registry& registry, std::string_view estimator, const Scen
     e->SetSeed(rng());
     e->Reset(model.initial_set());
     audit.CheckReset(*e, where);
-    for (int t = 0; t < steps; ++t) {
-      std::string error;
-      std::optional<StepStatus> status = internal::CallStep(*e, traj, t, Phase::kUpdate, &error);
-      if (!status) {
-        audit.NoteException(error, Phase::kUpdate, t, where);
-        break;
-      }
-      audit.Check(*e, *status, Phase::kUpdate, t, where);
-      // NEES = e^T Sigma^-1 e with Sigma = shape / chi2_n(level).
-      const Vec err = traj.states.col(t) - e->belief().set.center();
-      const double nees = chi2_level * err.dot(e->belief().set.shape().ldlt().solve(err));
-      sums[static_cast<std::size_t>(t)] +=
-          std::isfinite(nees) ? nees : std::numeric_limits<double>::infinity();
-      if (t + 1 == steps) break;
-      status = internal::CallStep(*e, traj, t, Phase::kPredict, &error);
-      if (!status) {
-        audit.NoteException(error, Phase::kPredict, t, where);
-        break;
-      }
-      audit.Check(*e, *status, Phase::kPredict, t, where);
-    }
+    const auto exception =
+        internal::StepThroughCatching(*e, traj, [&](Phase phase, int t, StepStatus status) {
+          audit.Check(*e, status, phase, t, where);
+          if (phase == Phase::kUpdate) {
+            // NEES = e^T Sigma^-1 e with Sigma = shape / chi2_n(level).
+            const Vec err = traj.states.col(t) - e->belief().set.center();
+            const double nees = chi2_level * err.dot(e->belief().set.shape().ldlt().solve(err));
+            sums[static_cast<std::size_t>(t)] +=
+                std::isfinite(nees) ? nees : std::numeric_limits<double>::infinity();
+          }
+          return true;
+        });
+    if (exception) audit.NoteException(*exception, where);
   }
   // N ANEES_t ~ chi2(N n) for a consistent Gaussian filter; Bonferroni over the T steps.
   const boost::math::chi_squared band_distribution(static_cast<double>(trials) * n);

@@ -207,19 +207,20 @@ void CheckNoAllocation(const Registry& registry, std::string_view estimator,
     const Trajectory& traj = run.trajectory;
     std::int64_t allocations = 0;
     std::string first;
-    for (int t = 0; t < traj.steps(); ++t) {
-      for (const Phase phase : {Phase::kUpdate, Phase::kPredict}) {
-        std::string error;
-        const std::int64_t before = AllocationCount();
-        const std::optional<StepStatus> status = internal::CallStep(*e, traj, t, phase, &error);
-        const std::int64_t made = AllocationCount() - before;
-        ASSERT_TRUE(status.has_value()) << estimator << " on " << run.label << ": " << error;
-        if (made > 0 && allocations == 0) {
-          first = fmt::format("{} at t={}", phase == Phase::kUpdate ? "update" : "predict", t);
-        }
-        allocations += made;
-      }
-    }
+    // Counted from the end of one visit to the end of the next: exactly one estimator call.
+    std::int64_t before = AllocationCount();
+    const auto exception =
+        internal::StepThroughCatching(*e, traj, [&](Phase phase, int t, StepStatus /*status*/) {
+          const std::int64_t made = AllocationCount() - before;
+          if (made > 0 && allocations == 0) {
+            first = fmt::format("{} at t={}", phase == Phase::kUpdate ? "update" : "predict", t);
+          }
+          allocations += made;
+          before = AllocationCount();
+          return true;
+        });
+    ASSERT_FALSE(exception.has_value())
+        << estimator << " on " << run.label << ": " << exception->message;
     EXPECT_EQ(allocations, 0) << estimator << " on " << run.label
                               << " declares allocation_free() but allocated per step; first in "
                               << first;

@@ -78,21 +78,6 @@ std::vector<RunCase> RunCases(const EstimatorInfo& info, const ConformanceOption
   return out;
 }
 
-std::optional<StepStatus> CallStep(Estimator& estimator, const Trajectory& trajectory, int t,
-                                   Phase phase, std::string* error) {
-  try {
-    if (phase == Phase::kPredict) return estimator.Predict(trajectory.inputs.col(t));
-    return trajectory.observed[static_cast<std::size_t>(t)]
-               ? estimator.Update(trajectory.observations.col(t))
-               : estimator.UpdateMissing();
-  } catch (const std::exception& e) {
-    *error = e.what();
-  } catch (...) {
-    *error = "an exception not derived from std::exception";
-  }
-  return std::nullopt;
-}
-
 void StepAudit::Violations::Add(const std::string& message) {
   if (count++ == 0) first = message;
 }
@@ -155,10 +140,9 @@ void StepAudit::Check(const Estimator& estimator, StepStatus returned, Phase pha
   CheckBelief(estimator, at);
 }
 
-void StepAudit::NoteException(std::string_view message, Phase phase, int t,
-                              std::string_view where) {
+void StepAudit::NoteException(const StepException& exception, std::string_view where) {
   exception_.Add(fmt::format("{}, {} at t={}: threw '{}' (expected outcomes are statuses)", where,
-                             PhaseName(phase), t, message));
+                             PhaseName(exception.phase), exception.t, exception.message));
 }
 
 void StepAudit::Expect() const {
@@ -182,20 +166,15 @@ RunHistory Run(Estimator& estimator, const RunCase& run, std::uint64_t seed, Ste
   estimator.Reset(run.model.initial_set());
   if (audit) audit->CheckReset(estimator, run.label);
   keep(estimator.status());
-  const Trajectory& traj = run.trajectory;
-  for (int t = 0; t < traj.steps(); ++t) {
-    for (const Phase phase : {Phase::kUpdate, Phase::kPredict}) {
-      if (phase == Phase::kPredict && t + 1 == traj.steps()) break;
-      std::string error;
-      const std::optional<StepStatus> status = CallStep(estimator, traj, t, phase, &error);
-      if (!status) {
-        if (audit) audit->NoteException(error, phase, t, run.label);
-        history.completed = false;
-        return history;
-      }
-      if (audit) audit->Check(estimator, *status, phase, t, run.label);
-      keep(*status);
-    }
+  const std::optional<StepException> exception =
+      StepThroughCatching(estimator, run.trajectory, [&](Phase phase, int t, StepStatus status) {
+        if (audit) audit->Check(estimator, status, phase, t, run.label);
+        keep(status);
+        return true;
+      });
+  if (exception) {
+    if (audit) audit->NoteException(*exception, run.label);
+    history.completed = false;
   }
   return history;
 }

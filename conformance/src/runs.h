@@ -13,6 +13,7 @@
 #include "bb/core/system_model.h"
 #include "bb/core/trajectory.h"
 #include "bb/estimators/registry.h"
+#include "bb/estimators/step_loop.h"
 
 namespace bb::conformance::internal {
 
@@ -36,13 +37,42 @@ RunCase ContractRun(bool box_noise, const ConformanceOptions& options);
 // info.accepts_nonlinear), simulated with `uniform` noise and options.missing_probability.
 std::vector<RunCase> RunCases(const EstimatorInfo& info, const ConformanceOptions& options);
 
-enum class Phase { kUpdate, kPredict };
+using Phase = StepPhase;
 
-// Update(y_t) (or UpdateMissing() where y_t is missing) for kUpdate, Predict(u_t) for kPredict.
-// An exception escaping the estimator breaks the contract (expected outcomes are statuses):
-// returns nullopt and the exception's message in *error.
-std::optional<StepStatus> CallStep(Estimator& estimator, const Trajectory& trajectory, int t,
-                                   Phase phase, std::string* error);
+// An exception that escaped the estimator: it breaks the contract (expected outcomes are
+// statuses). `phase` and `t` name the call that threw.
+struct StepException {
+  std::string message;
+  Phase phase = Phase::kUpdate;
+  int t = 0;
+};
+
+// StepThrough (the runner's loop) for the checks: an exception escaping the estimator ends the run
+// and is returned; one thrown by `visit` itself propagates (it is the check's own failure).
+template <typename Visit>
+std::optional<StepException> StepThroughCatching(Estimator& estimator, const Trajectory& trajectory,
+                                                 Visit&& visit) {
+  Phase next_phase = Phase::kUpdate;  // the call StepThrough makes next
+  int next_t = 0;
+  bool in_visit = false;
+  try {
+    StepThrough(estimator, trajectory, [&](Phase phase, int t, StepStatus status) {
+      in_visit = true;
+      const bool go_on = visit(phase, t, status);
+      in_visit = false;
+      next_phase = phase == Phase::kUpdate ? Phase::kPredict : Phase::kUpdate;
+      next_t = phase == Phase::kUpdate ? t : t + 1;
+      return go_on;
+    });
+  } catch (const std::exception& e) {
+    if (in_visit) throw;
+    return StepException{e.what(), next_phase, next_t};
+  } catch (...) {
+    if (in_visit) throw;
+    return StepException{"an exception not derived from std::exception", next_phase, next_t};
+  }
+  return std::nullopt;
+}
 
 // Checks the belief after Reset and after every step: a valid status equal to status(), the
 // model's dimension, finite centre and shape, a symmetric PSD shape, the declared guarantee with a
@@ -55,7 +85,7 @@ class StepAudit {
   void CheckReset(const Estimator& estimator, std::string_view where);
   void Check(const Estimator& estimator, StepStatus returned, Phase phase, int t,
              std::string_view where);
-  void NoteException(std::string_view message, Phase phase, int t, std::string_view where);
+  void NoteException(const StepException& exception, std::string_view where);
   // One EXPECT per kind of violation.
   void Expect() const;
   std::int64_t steps() const { return steps_; }

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "bb/estimators/step_loop.h"
 #include "bb/verify/step_record.h"
 
 namespace bb {
@@ -35,26 +36,27 @@ void ForEachStep(Estimator& estimator, const Trajectory& trajectory, const Ellip
   }
 
   estimator.Reset(initial_set);
+  // Record t covers the predict into t and the update at t: both statuses and both durations.
   StepStatus predict_status = StepStatus::kOk;
   std::int64_t predict_ns = 0;
-  for (int t = 0; t < steps; ++t) {
-    const Clock::time_point start = Clock::now();
-    const StepStatus update_status = trajectory.observed[static_cast<std::size_t>(t)]
-                                         ? estimator.Update(trajectory.observations.col(t))
-                                         : estimator.UpdateMissing();
-    const std::int64_t ns = predict_ns + Nanoseconds(start, Clock::now());
-    const StepStatus status = Worst(predict_status, update_status);
-    const StepRecord record =
-        trajectory.has_truth()
-            ? MakeRecord(estimator.belief(), trajectory.states.col(t), status, ns, t)
-            : MakeRecord(estimator.belief(), status, ns, t);
-    if (observer) observer(record, estimator);
-    if (t + 1 < steps) {
-      const Clock::time_point predict_start = Clock::now();
-      predict_status = estimator.Predict(trajectory.inputs.col(t));
-      predict_ns = Nanoseconds(predict_start, Clock::now());
+  Clock::time_point start = Clock::now();
+  StepThrough(estimator, trajectory, [&](StepPhase phase, int t, StepStatus status) {
+    const std::int64_t call_ns = Nanoseconds(start, Clock::now());
+    if (phase == StepPhase::kPredict) {
+      predict_status = status;
+      predict_ns = call_ns;
+    } else {
+      const StepStatus worst = Worst(predict_status, status);
+      const std::int64_t ns = predict_ns + call_ns;
+      const StepRecord record =
+          trajectory.has_truth()
+              ? MakeRecord(estimator.belief(), trajectory.states.col(t), worst, ns, t)
+              : MakeRecord(estimator.belief(), worst, ns, t);
+      if (observer) observer(record, estimator);
     }
-  }
+    start = Clock::now();
+    return true;
+  });
 }
 
 std::vector<StepRecord> RunTrial(Estimator& estimator, const Trajectory& trajectory,

@@ -26,3 +26,4 @@ bb_add_test(estimators_pf_test SOURCES pf_test.cc DEPS bb::estimators bb::envs b
 # Every guaranteed estimator flags observations its predicted set and the bound rule out.
 bb_add_test(estimators_guaranteed_inconsistency_test
   SOURCES guaranteed_inconsistency_test.cc DEPS bb::estimators bb::envs)
+bb_add_test(estimators_step_loop_test SOURCES step_loop_test.cc DEPS bb::estimators)

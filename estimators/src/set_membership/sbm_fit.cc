@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bb/estimators/set_membership/sbm_gain.h"
+#include "bb/estimators/step_loop.h"
 #include "sbm_estimator.h"
 
 namespace bb {
@@ -44,9 +45,9 @@ void CheckTrajectories(const SystemModel& model, const std::vector<Trajectory>& 
   }
 }
 
-// Runs the estimator over every trajectory (the trial loop of the runner: update at t, record,
-// predict); returns the mean trace of the recorded sets. `on_update` sees the estimator after
-// each update (t, steps).
+// Runs the estimator over every trajectory (StepThrough, the runner's loop); returns the mean
+// trace of the updated sets. `on_update` sees the estimator after each observed update
+// (t, steps).
 template <typename OnUpdate>
 double RunAll(SbmEstimator& estimator, const SystemModel& model,
               const std::vector<Trajectory>& trajectories, OnUpdate on_update) {
@@ -54,17 +55,14 @@ double RunAll(SbmEstimator& estimator, const SystemModel& model,
   long long count = 0;
   for (const Trajectory& traj : trajectories) {
     estimator.Reset(model.initial_set());
-    for (int t = 0; t < traj.steps(); ++t) {
-      if (traj.observed[static_cast<std::size_t>(t)]) {
-        estimator.Update(traj.observations.col(t));
-        on_update(t, traj.steps());
-      } else {
-        estimator.UpdateMissing();
+    StepThrough(estimator, traj, [&](StepPhase phase, int t, StepStatus /*status*/) {
+      if (phase == StepPhase::kUpdate) {
+        if (traj.observed[static_cast<std::size_t>(t)]) on_update(t, traj.steps());
+        sum += estimator.belief().set.Trace();
+        ++count;
       }
-      sum += estimator.belief().set.Trace();
-      ++count;
-      if (t + 1 < traj.steps()) estimator.Predict(traj.inputs.col(t));
-    }
+      return true;
+    });
   }
   return sum / static_cast<double>(count);
 }
