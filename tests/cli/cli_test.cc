@@ -13,98 +13,26 @@
 #include <string>
 #include <vector>
 
+#include "support/cli_harness.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;  // exit status; -1 when the process did not exit normally (a signal)
-  std::string out;
-  std::string err;
-};
+using Result = bb::testing::CliResult;
+using bb::testing::Lines;
+using bb::testing::Slurp;
+using bb::testing::WriteFile;
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void Write(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
-std::string Quote(const std::string& arg) {
-  std::string out = "'";
-  for (char c : arg) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-class CliTest : public ::testing::Test {
+class CliTest : public bb::testing::CliFixture {
  protected:
+  CliTest() : CliFixture("bb-cli") {}
   void SetUp() override {
-    std::string name = (fs::temp_directory_path() / "bb-cli-XXXXXX").string();
-    ASSERT_NE(::mkdtemp(name.data()), nullptr);
-    dir_ = name;
-    io_ = fs::path(name + "-io");
-    fs::create_directories(io_);
-    fs::copy_file(Example("model.yaml"), dir_ / "model.yaml");
-    fs::copy_file(Example("data.csv"), dir_ / "data.csv");
-  }
-  void TearDown() override {
-    fs::remove_all(dir_);
-    fs::remove_all(io_);
+    CopyExample("model.yaml");
+    CopyExample("data.csv");
   }
 
-  static fs::path Example(const std::string& file) {
-    return fs::path(BB_SOURCE_DIR) / "examples" / "constant_velocity" / file;
-  }
-
-  // Runs beliefbench in the temporary folder.
-  Result Run(const std::vector<std::string>& args) const {
-    std::string command = "cd " + Quote(dir_.string()) + " && " + Quote(BB_CLI_PATH);
-    for (const auto& a : args) command += " " + Quote(a);
-    command += " >" + Quote((io_ / "out").string()) + " 2>" + Quote((io_ / "err").string());
-    const int raw = std::system(command.c_str());
-    Result r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = Slurp(io_ / "out");
-    r.err = Slurp(io_ / "err");
-    return r;
-  }
-
-  std::vector<std::string> Entries() const {
-    std::vector<std::string> out;
-    for (const auto& e : fs::recursive_directory_iterator(dir_)) {
-      out.push_back(fs::relative(e.path(), dir_).string());
-    }
-    std::sort(out.begin(), out.end());
-    return out;
-  }
-
-  // Bad input: exit status 2, exactly one stderr line "beliefbench: error: ..." containing
-  // `names`, and the folder exactly as before (no output, no temporary file).
-  void ExpectBadInput(const std::vector<std::string>& args, const std::string& names) {
-    const std::vector<std::string> before = Entries();
-    const Result r = Run(args);
-    std::string joined;
-    for (const auto& a : args) joined += a + " ";
-    EXPECT_EQ(r.status, 2) << joined << "\nstderr: " << r.err;
-    const auto lines = Lines(r.err);
-    ASSERT_EQ(lines.size(), 1u) << joined << "\nstderr: " << r.err;
-    EXPECT_EQ(lines[0].rfind("beliefbench: error: ", 0), 0u) << lines[0];
-    EXPECT_NE(lines[0].find(names), std::string::npos)
-        << "expected '" << names << "' in: " << lines[0];
-    EXPECT_EQ(Entries(), before) << joined;
-  }
+  static fs::path Example(const std::string& file) { return bb::testing::ExampleFile(file); }
 
   std::vector<std::string> Estimate(const std::string& model, const std::string& data,
                                     std::vector<std::string> extra = {}) const {
@@ -120,7 +48,7 @@ class CliTest : public ::testing::Test {
     const std::size_t at = text.find(from);
     ASSERT_NE(at, std::string::npos) << from;
     text.replace(at, from.size(), to);
-    Write(dir_ / name, text);
+    WriteFile(dir_ / name, text);
   }
 
   // data.csv with line `line` (1-based, header = 1) replaced.
@@ -129,11 +57,8 @@ class CliTest : public ::testing::Test {
     lines.at(static_cast<std::size_t>(line - 1)) = text;
     std::string joined;
     for (const auto& l : lines) joined += l + "\n";
-    Write(dir_ / name, joined);
+    WriteFile(dir_ / name, joined);
   }
-
-  fs::path dir_;
-  fs::path io_;  // stdout and stderr captures, outside dir_ so they do not count as output
 };
 
 constexpr const char* kSmallSuite = R"(name: small
@@ -184,7 +109,7 @@ TEST_F(CliTest, UsageErrors) {
   ExpectBadInput({"--verbose"}, "unknown option '--verbose'");
   ExpectBadInput({"list", "extra"}, "unexpected argument 'extra'");
   ExpectBadInput({"run"}, "missing the suite file");
-  Write(dir_ / "small.yaml", kSmallSuite);
+  WriteFile(dir_ / "small.yaml", kSmallSuite);
   ExpectBadInput({"run", "small.yaml", "--outt", "x"}, "unknown option '--outt'");
   ExpectBadInput({"run", "small.yaml", "--out"}, "--out: needs a value");
   ExpectBadInput({"run", "small.yaml", "--threads", "0"}, "--threads: '0' is outside [1, ");
@@ -197,32 +122,32 @@ TEST_F(CliTest, UsageErrors) {
 
 TEST_F(CliTest, RunBadSuites) {
   ExpectBadInput({"run", "nope.yaml"}, "nope.yaml: no such file");
-  Write(dir_ / "syntax.yaml", "name: x\nseed: [1, 2\n");
+  WriteFile(dir_ / "syntax.yaml", "name: x\nseed: [1, 2\n");
   ExpectBadInput({"run", "syntax.yaml"}, "syntax.yaml:");
   std::string text = kSmallSuite;
-  Write(dir_ / "typo.yaml",
-        text.replace(text.find("    noise: uniform"), 18, "    nosie: uniform"));
+  WriteFile(dir_ / "typo.yaml",
+            text.replace(text.find("    noise: uniform"), 18, "    nosie: uniform"));
   ExpectBadInput({"run", "typo.yaml"},
                  "typo.yaml:9:5: scenarios[1].nosie: unknown key (valid: name, "
                  "type, params, noise, missing_probability)");
   text = kSmallSuite;
-  Write(dir_ / "est.yaml", text.replace(text.find("type: kf"), 8, "type: kff"));
+  WriteFile(dir_ / "est.yaml", text.replace(text.find("type: kf"), 8, "type: kff"));
   ExpectBadInput({"run", "est.yaml"}, "est.yaml:13:5: estimators[1].type: unknown estimator 'kff'");
   text = kSmallSuite;
-  Write(dir_ / "param.yaml",
-        text.replace(text.find("type: kf"), 8, "type: kf\n    params: {confidence: 7}"));
+  WriteFile(dir_ / "param.yaml",
+            text.replace(text.find("type: kf"), 8, "type: kf\n    params: {confidence: 7}"));
   ExpectBadInput(
       {"run", "param.yaml"},
       "param.yaml:13:5: estimators[1].params: confidence: '7' is outside [0.5, 0.999999]");
-  Write(dir_ / "a-file", "x");
+  WriteFile(dir_ / "a-file", "x");
   ExpectBadInput({"run", "param.yaml", "--out", "a-file"}, "param.yaml:13:5: estimators[1]");
-  Write(dir_ / "small.yaml", kSmallSuite);
+  WriteFile(dir_ / "small.yaml", kSmallSuite);
   ExpectBadInput({"run", "small.yaml", "--out", "a-file"},
                  "--out a-file: exists and is not a folder");
 }
 
 TEST_F(CliTest, RunWritesTableJsonAndCsv) {
-  Write(dir_ / "small.yaml", kSmallSuite);
+  WriteFile(dir_ / "small.yaml", kSmallSuite);
   const Result r = Run({"run", "small.yaml", "--out", "res", "--threads", "2"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
@@ -248,7 +173,7 @@ TEST_F(CliTest, RunWritesTableJsonAndCsv) {
 }
 
 TEST_F(CliTest, RunDefaultsToResultsSuiteName) {
-  Write(dir_ / "small.yaml", kSmallSuite);
+  WriteFile(dir_ / "small.yaml", kSmallSuite);
   const Result r = Run({"run", "small.yaml", "--threads", "1"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir_ / "results" / "small" / "results.json"));
@@ -282,7 +207,7 @@ TEST_F(CliTest, EstimateWithoutTruthAndWithParams) {
       cut = line.find(',', cut + 1);
     data += line.substr(0, cut) + "\n";
   }
-  Write(dir_ / "no-truth.csv", data);
+  WriteFile(dir_ / "no-truth.csv", data);
   const Result r = Run({"estimate", "--model", "model.yaml", "--data", "no-truth.csv",
                         "--estimator", "kf", "--param", "confidence=0.95", "--out", "kf.csv"});
   ASSERT_EQ(r.status, 0) << r.err;
@@ -325,7 +250,7 @@ TEST_F(CliTest, InconsistentObservationIsAWarningNotAnError) {
 
 TEST_F(CliTest, EstimateBadModels) {
   ExpectBadInput(Estimate("missing.yaml", "data.csv"), "missing.yaml");
-  Write(dir_ / "syntax.yaml", "A: [[1, 0.1], [0, 1]\nC: [[1, 0]]\n");
+  WriteFile(dir_ / "syntax.yaml", "A: [[1, 0.1], [0, 1]\nC: [[1, 0]]\n");
   ExpectBadInput(Estimate("syntax.yaml", "data.csv"), "syntax.yaml");
   EditModel("key.yaml", "process_noise:", "proces_noise:");
   ExpectBadInput(Estimate("key.yaml", "data.csv"), "proces_noise");
@@ -563,7 +488,7 @@ TEST_F(CliTest, ErrorsAreOneShortLine) {
   const std::string token(10'000'000, '7');
   std::string data = Slurp(dir_ / "data.csv");
   data.replace(data.find("0.344060"), 8, token + "x");
-  Write(dir_ / "long.csv", data);
+  WriteFile(dir_ / "long.csv", data);
   Result r = Run(Estimate("model.yaml", "long.csv"));
   EXPECT_EQ(r.status, 2);
   EXPECT_LT(r.err.size(), 200u) << r.err.substr(0, 300);
@@ -574,7 +499,7 @@ TEST_F(CliTest, ErrorsAreOneShortLine) {
 }
 
 TEST_F(CliTest, DataWithAByteOrderMarkReads) {
-  Write(dir_ / "bom.csv", "\xEF\xBB\xBF" + Slurp(dir_ / "data.csv"));
+  WriteFile(dir_ / "bom.csv", "\xEF\xBB\xBF" + Slurp(dir_ / "data.csv"));
   const Result r = Run(Estimate("model.yaml", "bom.csv"));
   EXPECT_EQ(r.status, 0) << r.err;
   EditData("time.csv", 6, "3,0.47,0.33,0.33,0.006");  // t = 3 again, after line 5's t = 3

@@ -14,28 +14,14 @@
 #include <string>
 #include <vector>
 
+#include "support/cli_harness.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string Quote(const std::string& arg) {
-  std::string out = "'";
-  for (char c : arg) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
+using Result = bb::testing::CliResult;
+using bb::testing::Slurp;
 
 // A 2-state, 1-output training scenario: its gain fits the cart of examples/constant_velocity.
 const std::vector<std::string> kFit = {"fit-gain",
@@ -56,33 +42,12 @@ const std::vector<std::string> kFit = {"fit-gain",
                                        "--seed",
                                        "3"};
 
-class FitGainCli : public ::testing::Test {
+class FitGainCli : public bb::testing::CliFixture {
  protected:
+  FitGainCli() : CliFixture("bb-fit-gain") {}
   void SetUp() override {
-    std::string name = (fs::temp_directory_path() / "bb-fit-gain-XXXXXX").string();
-    ASSERT_NE(::mkdtemp(name.data()), nullptr);
-    dir_ = name;
-    io_ = fs::path(name + "-io");
-    fs::create_directories(io_);
-    const fs::path example = fs::path(BB_SOURCE_DIR) / "examples" / "constant_velocity";
-    fs::copy_file(example / "model.yaml", dir_ / "model.yaml");
-    fs::copy_file(example / "data.csv", dir_ / "data.csv");
-  }
-  void TearDown() override {
-    fs::remove_all(dir_);
-    fs::remove_all(io_);
-  }
-
-  Result Run(const std::vector<std::string>& args) const {
-    std::string command = "cd " + Quote(dir_.string()) + " && " + Quote(BB_CLI_PATH);
-    for (const auto& a : args) command += " " + Quote(a);
-    command += " >" + Quote((io_ / "out").string()) + " 2>" + Quote((io_ / "err").string());
-    const int raw = std::system(command.c_str());
-    Result r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = Slurp(io_ / "out");
-    r.err = Slurp(io_ / "err");
-    return r;
+    CopyExample("model.yaml");
+    CopyExample("data.csv");
   }
 
   static std::vector<std::string> With(std::vector<std::string> args,
@@ -91,35 +56,12 @@ class FitGainCli : public ::testing::Test {
     return args;
   }
 
-  std::vector<std::string> Entries() const {
-    std::vector<std::string> out;
-    for (const auto& e : fs::recursive_directory_iterator(dir_)) {
-      out.push_back(fs::relative(e.path(), dir_).string());
-    }
-    std::sort(out.begin(), out.end());
-    return out;
-  }
-
-  void ExpectBadInput(const std::vector<std::string>& args, const std::string& names) {
-    const std::vector<std::string> before = Entries();
-    const Result r = Run(args);
-    EXPECT_EQ(r.status, 2) << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_EQ(r.err.rfind("beliefbench: error: ", 0), 0u) << r.err;
-    EXPECT_NE(r.err.find(names), std::string::npos) << "expected '" << names << "' in " << r.err;
-    EXPECT_EQ(Entries(), before);
-  }
-
-  // The mean trace printed by `estimate`.
   static double MeanTrace(const std::string& out) {
     const std::string key = "mean trace ";
     const auto at = out.find(key);
     EXPECT_NE(at, std::string::npos) << out;
     return at == std::string::npos ? 0.0 : std::stod(out.substr(at + key.size()));
   }
-
-  fs::path dir_;
-  fs::path io_;
 };
 
 TEST_F(FitGainCli, Help) {

@@ -14,55 +14,25 @@
 #include <string>
 #include <vector>
 
+#include "support/cli_harness.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string Quote(const std::string& arg) {
-  std::string out = "'";
-  for (char c : arg) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
+using Result = bb::testing::CliResult;
+using bb::testing::Slurp;
 
 bool Has(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
-class GuaranteesCli : public ::testing::Test {
+class GuaranteesCli : public bb::testing::CliFixture {
  protected:
+  GuaranteesCli() : CliFixture("bb-guarantees") {}
   void SetUp() override {
-    std::string name = (fs::temp_directory_path() / "bb-guarantees-XXXXXX").string();
-    ASSERT_NE(::mkdtemp(name.data()), nullptr);
-    dir_ = name;
-    const fs::path example = fs::path(BB_SOURCE_DIR) / "examples" / "constant_velocity";
-    fs::copy_file(example / "model.yaml", dir_ / "model.yaml");
-    data_ = Slurp(example / "data.csv");
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Result Run(const std::vector<std::string>& args) const {
-    std::string command = "cd " + Quote(dir_.string()) + " && " + Quote(BB_CLI_PATH);
-    for (const auto& a : args) command += " " + Quote(a);
-    command += " >" + Quote((dir_ / "stdout").string()) + " 2>" + Quote((dir_ / "stderr").string());
-    const int raw = std::system(command.c_str());
-    Result r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = Slurp(dir_ / "stdout");
-    r.err = Slurp(dir_ / "stderr");
-    return r;
+    CopyExample("model.yaml");
+    data_ = Slurp(bb::testing::ExampleFile("data.csv"));
   }
 
   // The example's data with line `line` (1-based, the header is line 1) replaced.
@@ -73,7 +43,6 @@ class GuaranteesCli : public ::testing::Test {
     for (int i = 1; std::getline(in, text); ++i) out << (i == line ? replacement : text) << '\n';
   }
 
-  fs::path dir_;
   std::string data_;
 };
 

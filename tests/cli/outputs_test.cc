@@ -19,26 +19,16 @@
 #include <thread>
 #include <vector>
 
+#include "support/cli_harness.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void Write(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
+using bb::testing::Lines;
+using bb::testing::Slurp;
+using bb::testing::WriteFile;
 
 // The fields of one CSV line (RFC 4180 quoting).
 std::vector<std::string> CsvFields(const std::string& line) {
@@ -114,21 +104,13 @@ estimators:
   - type: kf
 )";
 
-class OutputsTest : public ::testing::Test {
+class OutputsTest : public bb::testing::CliFixture {
  protected:
+  OutputsTest() : CliFixture("bb-outputs") {}
   void SetUp() override {
-    std::string name = (fs::temp_directory_path() / "bb-outputs-XXXXXX").string();
-    ASSERT_NE(::mkdtemp(name.data()), nullptr);
-    dir_ = name;
-    io_ = fs::path(name + "-io");
-    fs::create_directories(io_);
-    Write(dir_ / "small3.yaml", SmallSuite(3));
-    Write(dir_ / "small4.yaml", SmallSuite(4));
-    Write(dir_ / "long.yaml", kLongSuite);
-  }
-  void TearDown() override {
-    fs::remove_all(dir_);
-    fs::remove_all(io_);
+    WriteFile(dir_ / "small3.yaml", SmallSuite(3));
+    WriteFile(dir_ / "small4.yaml", SmallSuite(4));
+    WriteFile(dir_ / "long.yaml", kLongSuite);
   }
 
   // Starts beliefbench in dir_ with stdout and stderr to io_/<tag>.out and .err.
@@ -176,16 +158,6 @@ class OutputsTest : public ::testing::Test {
     return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   }
 
-  // Every entry under dir_, hidden ones included, relative and sorted.
-  std::vector<std::string> Entries() const {
-    std::vector<std::string> out;
-    for (const auto& e : fs::recursive_directory_iterator(dir_)) {
-      out.push_back(fs::relative(e.path(), dir_).string());
-    }
-    std::sort(out.begin(), out.end());
-    return out;
-  }
-
   // Temporary folders or files, and lock files, left beside or inside the results.
   std::vector<std::string> Leftovers() const {
     std::vector<std::string> out;
@@ -217,27 +189,13 @@ class OutputsTest : public ::testing::Test {
     return trials;
   }
 
-  // Bad input: exit status 2, one stderr line naming `names`, dir_ exactly as before.
-  void ExpectBadInput(const std::vector<std::string>& args, const std::string& names) {
-    const std::vector<std::string> before = Entries();
+  // The bad-input contract, and refused before the work: every command here would run for
+  // minutes.
+  void ExpectBadInput(const std::vector<std::string>& args, const std::string& names) const {
     const auto start = Clock::now();
-    const Result r = Run(args);
-    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    std::string joined;
-    for (const auto& a : args) joined += a + " ";
-    EXPECT_EQ(r.status, 2) << joined << "\nstderr: " << r.err;
-    const auto lines = Lines(r.err);
-    ASSERT_EQ(lines.size(), 1u) << joined << "\nstderr: " << r.err;
-    EXPECT_EQ(lines[0].rfind("beliefbench: error: ", 0), 0u) << lines[0];
-    EXPECT_NE(lines[0].find(names), std::string::npos)
-        << "expected '" << names << "' in " << lines[0];
-    EXPECT_EQ(Entries(), before) << joined;
-    // Refused before the work: every command here would run for minutes.
-    EXPECT_LT(seconds, 20) << joined;
+    CliFixture::ExpectBadInput(args, names);
+    EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 20) << args.at(0);
   }
-
-  fs::path dir_;
-  fs::path io_;
 };
 
 // SIGINT at a random moment of a small run, many times: the run either completes or leaves the
@@ -354,7 +312,7 @@ TEST_F(OutputsTest, ConcurrentSmallRunsNeverMix) {
 // replaced (before: results.json was replaced, then the second rename failed).
 TEST_F(OutputsTest, AFolderWhereAResultFileShouldBeReplacesNothing) {
   fs::create_directories(dir_ / "D" / "summary.csv" / "x");
-  Write(dir_ / "D" / "results.json", "precious");
+  WriteFile(dir_ / "D" / "results.json", "precious");
   ExpectBadInput({"run", "long.yaml", "--out", "D"},
                  "--out D: holds 'summary.csv', which is not a result file of a run");
   EXPECT_EQ(Slurp(dir_ / "D" / "results.json"), "precious");
@@ -384,7 +342,7 @@ TEST_F(OutputsTest, OutNeverOverwritesAnInput) {
                 dir_ / "model.yaml");
   fs::copy_file(fs::path(BB_SOURCE_DIR) / "examples" / "constant_velocity" / "data.csv",
                 dir_ / "data.csv");
-  Write(dir_ / "G.yaml", "gain: [[0.5], [0.1]]\neta: optimal\n");
+  WriteFile(dir_ / "G.yaml", "gain: [[0.5], [0.1]]\neta: optimal\n");
   const std::vector<std::string> sbm = {"--estimator", "sbm",     "--param",
                                         "gain=fixed",  "--param", "gain_file=G.yaml"};
   std::vector<std::string> estimate = {"estimate", "--model", "model.yaml", "--data", "data.csv"};
@@ -402,7 +360,7 @@ TEST_F(OutputsTest, OutNeverOverwritesAnInput) {
                  "is also an input file (model.yaml)");
   // The suite file inside --out, named like a result file.
   fs::create_directories(dir_ / "res");
-  Write(dir_ / "res" / "results.json", SmallSuite(3));
+  WriteFile(dir_ / "res" / "results.json", SmallSuite(3));
   ExpectBadInput({"run", "res/results.json", "--out", "res"},
                  "--out res: holds the input res/results.json");
   EXPECT_EQ(Slurp(dir_ / "res" / "results.json"), SmallSuite(3));
@@ -430,7 +388,7 @@ TEST_F(OutputsTest, SymbolicLinksAreWrittenThrough) {
   fs::copy_file(fs::path(BB_SOURCE_DIR) / "examples" / "constant_velocity" / "data.csv",
                 dir_ / "data.csv");
   fs::create_directories(dir_ / "kept");
-  Write(dir_ / "kept" / "est.csv", "old\n");
+  WriteFile(dir_ / "kept" / "est.csv", "old\n");
   fs::create_symlink("kept/est.csv", dir_ / "est-link.csv");
   const Result r = Run({"estimate", "--model", "model.yaml", "--data", "data.csv", "--estimator",
                         "kf", "--out", "est-link.csv"});
@@ -448,7 +406,7 @@ TEST_F(OutputsTest, SymbolicLinksAreWrittenThrough) {
 
 // A run that cannot fit in memory is refused up front with what it needs and what there is.
 TEST_F(OutputsTest, ARunThatCannotFitIsRefusedUpFront) {
-  Write(dir_ / "huge.yaml", R"(name: huge
+  WriteFile(dir_ / "huge.yaml", R"(name: huge
 seed: 1
 trials: 10000000
 steps: 10000000

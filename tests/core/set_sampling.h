@@ -14,6 +14,7 @@
 #include "bb/core/ellipsoid.h"
 #include "bb/core/linalg.h"
 #include "bb/core/random.h"
+#include "support/random_matrices.h"
 
 namespace bb::testing {
 
@@ -45,19 +46,6 @@ struct FactoredSet {
   Ellipsoid set() const { return Ellipsoid::Unchecked(center, factor * factor.transpose()); }
   Mat shape() const { return factor * factor.transpose(); }
 };
-
-inline Mat RandomGaussian(Rng& rng, int rows, int cols) {
-  Mat m(rows, cols);
-  for (int j = 0; j < cols; ++j) {
-    for (int i = 0; i < rows; ++i) m(i, j) = StandardNormal(rng);
-  }
-  return m;
-}
-
-inline Mat RandomOrthogonal(Rng& rng, int n) {
-  Eigen::HouseholderQR<Mat> qr(RandomGaussian(rng, n, n));
-  return qr.householderQ() * Mat::Identity(n, n);
-}
 
 // A factor of the given kind; `scale` multiplies the semi-axes.
 inline Mat RandomFactor(Rng& rng, int n, ShapeKind kind, double scale) {

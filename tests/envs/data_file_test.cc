@@ -6,12 +6,13 @@
 
 #include "bb/core/error.h"
 #include "bb/envs/model_file.h"
-#include "scratch_dir.h"
+#include "support/file_error.h"
+#include "support/temp_dir.h"
 
 namespace bb {
 namespace {
 
-using envs_testing::ScratchDir;
+using ::bb::testing::TempDir;
 
 // n = 2 states, m = 1 input, p = 2 observations (the reader only looks at the dimensions).
 LinearModel TwoStateModel(int inputs = 1) {
@@ -29,19 +30,11 @@ class DataFileTest : public ::testing::Test {
  protected:
   // The one-line message ReadDataFile throws for `contents`, with the file path removed.
   std::string ErrorFor(const std::string& contents, const LinearModel& model = TwoStateModel()) {
-    const std::string path = dir_.Write("data.csv", contents);
-    try {
-      ReadDataFile(path, model);
-    } catch (const InputError& e) {
-      const std::string message = e.what();
-      EXPECT_EQ(message.find('\n'), std::string::npos) << "not one line: " << message;
-      EXPECT_EQ(message.rfind(path, 0), 0u) << "does not name the file: " << message;
-      return message.substr(std::min(message.size(), path.size()));
-    }
-    ADD_FAILURE() << "no InputError for:\n" << contents;
-    return "";
+    return ::bb::testing::FileErrorFor(dir_, "data.csv", contents, [&](const std::string& path) {
+      static_cast<void>(ReadDataFile(path, model));
+    });
   }
-  ScratchDir dir_;
+  TempDir dir_;
 };
 
 TEST_F(DataFileTest, ReadsRowsAndMissingObservations) {

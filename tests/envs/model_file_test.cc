@@ -10,12 +10,13 @@
 
 #include "bb/core/box.h"
 #include "bb/core/error.h"
-#include "scratch_dir.h"
+#include "support/file_error.h"
+#include "support/temp_dir.h"
 
 namespace bb {
 namespace {
 
-using envs_testing::ScratchDir;
+using ::bb::testing::TempDir;
 
 constexpr const char* kGoodModel = R"(# a 2-state model
 A: [[1, 0.1], [0, 1]]
@@ -42,19 +43,11 @@ class ModelFileTest : public ::testing::Test {
  protected:
   // The one-line message ReadModelFile throws for `contents`, with the file path removed.
   std::string ErrorFor(const std::string& contents) {
-    const std::string path = dir_.Write("model.yaml", contents);
-    try {
-      ReadModelFile(path);
-    } catch (const InputError& e) {
-      const std::string message = e.what();
-      EXPECT_EQ(message.find('\n'), std::string::npos) << "not one line: " << message;
-      EXPECT_EQ(message.rfind(path, 0), 0u) << "does not name the file: " << message;
-      return message.substr(std::min(message.size(), path.size()));
-    }
-    ADD_FAILURE() << "no InputError for:\n" << contents;
-    return "";
+    return ::bb::testing::FileErrorFor(dir_, "model.yaml", contents, [](const std::string& path) {
+      static_cast<void>(ReadModelFile(path));
+    });
   }
-  ScratchDir dir_;
+  TempDir dir_;
 };
 
 TEST_F(ModelFileTest, ReadsAGoodModel) {

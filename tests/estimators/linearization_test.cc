@@ -19,7 +19,9 @@
 #include "bb/estimators/registry.h"
 #include "bb/estimators/set_membership/observation_linearizer.h"
 #include "bb/estimators/set_membership/set_predictor.h"
+#include "gaussian_test_support.h"
 #include "support/alloc_counter.h"
+#include "support/random_matrices.h"
 
 namespace bb {
 namespace {
@@ -29,38 +31,10 @@ namespace {
 // real difference.
 constexpr double kSameFormulaTol = 1e-12;
 
-Mat Gaussian(Rng& rng, int rows, int cols) {
-  Mat m(rows, cols);
-  for (int j = 0; j < cols; ++j) {
-    for (int i = 0; i < rows; ++i) m(i, j) = StandardNormal(rng);
-  }
-  return m;
-}
+using ::bb::testing::RandomGaussian;
 
 // x -> A x + B u (or C x) as a SmoothMap with a zero Hessian.
-class AffineMap final : public SmoothMap {
- public:
-  AffineMap(const Mat& a, const Mat& b)
-      : SmoothMap(static_cast<int>(a.cols()), static_cast<int>(b.cols()),
-                  static_cast<int>(a.rows())),
-        a_(a),
-        b_(b) {}
-  void Evaluate(const VecRef& x, const VecRef& u, Eigen::Ref<Vec> out) const override {
-    out.noalias() = a_ * x;
-    if (b_.cols() > 0) out.noalias() += b_ * u;
-  }
-  void Jacobian(const VecRef& /*x*/, const VecRef& /*u*/, Eigen::Ref<Mat> jac) const override {
-    jac = a_;
-  }
-  void HessianBound(const VecRef& /*center*/, const VecRef& /*delta*/, const VecRef& /*u*/,
-                    Eigen::Ref<Mat> bound) const override {
-    bound.setZero();
-  }
-
- private:
-  Mat a_;
-  Mat b_;
-};
+using AffineMap = ::bb::testing::LinearSmoothMap;
 
 // A map whose Hessian has no finite bound (as a map with a pole in the box would report).
 class UnboundedCurvature final : public SmoothMap {
@@ -80,14 +54,14 @@ class UnboundedCurvature final : public SmoothMap {
 
 LinearModel RandomLinearModel(Rng& rng, int n, int p, bool box) {
   LinearModel model;
-  model.A = 0.3 * Gaussian(rng, n, n);
-  model.B = Gaussian(rng, n, 1);
-  model.C = Gaussian(rng, p, n);
+  model.A = 0.3 * RandomGaussian(rng, n, n);
+  model.B = RandomGaussian(rng, n, 1);
+  model.C = RandomGaussian(rng, p, n);
   if (box) {
     model.process_noise = NoiseBound::MakeBox(Vec::Constant(n, 0.1));
     model.observation_noise = NoiseBound::MakeBox(Vec::Constant(p, 0.2));
   } else {
-    const Mat f = 0.1 * Gaussian(rng, n, n);
+    const Mat f = 0.1 * RandomGaussian(rng, n, n);
     model.process_noise = NoiseBound::MakeEllipsoid(f * f.transpose());
     model.observation_noise = NoiseBound::MakeEllipsoid(0.04 * Mat::Identity(p, p));
   }
@@ -114,8 +88,8 @@ TEST(SetPredictor, NonlinearPathOnALinearMapEqualsTheFastPath) {
       wrapped.dynamics = std::make_shared<AffineMap>(linear.A, linear.B);
       SetPredictor fast(linear, criterion, 50);
       SetPredictor general(wrapped, criterion, 50);
-      const Mat f = Gaussian(rng, 4, 4);
-      Ellipsoid a(Gaussian(rng, 4, 1).col(0), f * f.transpose());
+      const Mat f = RandomGaussian(rng, 4, 4);
+      Ellipsoid a(RandomGaussian(rng, 4, 1).col(0), f * f.transpose());
       Ellipsoid b = a;
       const Vec u = Vec::Constant(1, 0.7);
       for (int step = 0; step < 5; ++step) {
@@ -187,7 +161,7 @@ TEST(ObservationLinearizer, LinearObservationIsACopy) {
   const LinearModel linear = RandomLinearModel(rng, 3, 2, true);
   ObservationLinearizer linearizer(linear);
   EXPECT_TRUE(linearizer.is_linear());
-  const Vec y = Gaussian(rng, 2, 1).col(0);
+  const Vec y = RandomGaussian(rng, 2, 1).col(0);
   ASSERT_TRUE(linearizer.Linearize(linear.initial_set, y));
   EXPECT_EQ(linearizer.jacobian(), linear.C);
   EXPECT_EQ(linearizer.jacobian_transpose(), Mat(linear.C.transpose()));

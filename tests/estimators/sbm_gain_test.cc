@@ -23,6 +23,7 @@
 #include "bb/envs/simulate.h"
 #include "bb/estimators/registry.h"
 #include "bb/estimators/set_membership/sbm.h"
+#include "support/temp_dir.h"
 
 namespace bb {
 namespace {
@@ -188,13 +189,8 @@ TEST(GainFile, EtaZeroIsOptimal) {
 
 class ScratchDir : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::string name = (fs::temp_directory_path() / "bb-sbm-gain-XXXXXX").string();
-    ASSERT_NE(::mkdtemp(name.data()), nullptr);
-    dir_ = name;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  ::bb::testing::TempDir scratch_{"bb-sbm-gain"};
+  const fs::path& dir_ = scratch_.path();
 };
 
 using GainFileOnDisk = ScratchDir;

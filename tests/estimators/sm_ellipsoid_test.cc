@@ -15,6 +15,7 @@
 #include "bb/core/random.h"
 #include "bb/estimators/registry.h"
 #include "support/alloc_counter.h"
+#include "support/random_matrices.h"
 
 namespace bb {
 namespace {
@@ -28,26 +29,17 @@ const Registry& SmRegistry() {
   return registry;
 }
 
-Mat Gaussian(Rng& rng, int rows, int cols) {
-  Mat m(rows, cols);
-  for (int j = 0; j < cols; ++j) {
-    for (int i = 0; i < rows; ++i) m(i, j) = StandardNormal(rng);
-  }
-  return m;
-}
+using ::bb::testing::RandomGaussian;
+using ::bb::testing::SymmetricSquareRoot;
 
 // A random PSD shape; rank-deficient with probability 1/4.
 Mat RandomShape(Rng& rng, int n, double scale) {
   const int rank = n > 1 && Uniform(rng, 0, 1) < 0.25 ? n - 1 : n;
-  const Mat f = scale * Gaussian(rng, n, rank) / std::sqrt(double(rank));
+  const Mat f = scale * RandomGaussian(rng, n, rank) / std::sqrt(double(rank));
   return f * f.transpose();
 }
 
 // A factor L with shape = L L^T (eigen-based, works for singular shapes).
-Mat Factor(const Mat& shape) {
-  Eigen::SelfAdjointEigenSolver<Mat> eig(shape);
-  return eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
-}
 
 // Worst-case noise in a bound: a vertex (box) or a boundary point (ellipsoid), or for a box a point
 // on one face with the other coordinates uniform.
@@ -82,11 +74,11 @@ ModelCase RandomModel(Rng& rng, int n, int m, int p, bool box_process, bool box_
                       double scale) {
   ModelCase mc;
   LinearModel& model = mc.model;
-  Mat a = Gaussian(rng, n, n);
+  Mat a = RandomGaussian(rng, n, n);
   const double radius = a.eigenvalues().cwiseAbs().maxCoeff();
   model.A = a * (Uniform(rng, 0.5, 0.98) / std::max(radius, 1e-12));
-  model.B = Gaussian(rng, n, m);
-  model.C = Gaussian(rng, p, n);
+  model.B = RandomGaussian(rng, n, m);
+  model.C = RandomGaussian(rng, p, n);
   if (box_process) {
     Vec q(n);
     for (int i = 0; i < n; ++i)
@@ -105,10 +97,10 @@ ModelCase RandomModel(Rng& rng, int n, int m, int p, bool box_process, bool box_
     model.observation_noise = NoiseBound::MakeEllipsoid(r);
   }
   const Mat p0 = RandomShape(rng, n, 10 * scale) + 1e-2 * scale * scale * Mat::Identity(n, n);
-  model.initial_set = Ellipsoid(scale * Gaussian(rng, n, 1), p0);
-  mc.process_factor = Factor(model.process_noise.ellipsoid_shape());
-  mc.observation_factor = Factor(model.observation_noise.ellipsoid_shape());
-  mc.initial_factor = Factor(p0);
+  model.initial_set = Ellipsoid(scale * RandomGaussian(rng, n, 1), p0);
+  mc.process_factor = SymmetricSquareRoot(model.process_noise.ellipsoid_shape());
+  mc.observation_factor = SymmetricSquareRoot(model.observation_noise.ellipsoid_shape());
+  mc.initial_factor = SymmetricSquareRoot(p0);
   return mc;
 }
 
@@ -142,7 +134,7 @@ void RunTrajectory(Rng& rng, const ModelCase& mc, Estimator& estimator, int step
     // The containment verdict (containment.h): thin sets need its position resolution.
     stats.misses += estimator.belief().set.Contains(x) ? 0 : 1;
     ++stats.steps;
-    const Vec u = Gaussian(rng, model.input_dim(), 1);
+    const Vec u = RandomGaussian(rng, model.input_dim(), 1);
     status = estimator.Predict(u);
     stats.not_ok += status == StepStatus::kOk ? 0 : 1;
     x = model.A * x + model.B * u + WorstCaseNoise(rng, model.process_noise, mc.process_factor);
@@ -298,7 +290,7 @@ TEST(SmEllipsoid, PredictionIsTheMinkowskiBoundOfTheImage) {
       auto estimator = SmRegistry().Create("sm-ellipsoid", mc.model,
                                            {{"criterion", std::string(ToString(criterion))}});
       estimator->Reset(mc.model.initial_set);
-      const Vec u = Gaussian(rng, 1, 1);
+      const Vec u = RandomGaussian(rng, 1, 1);
       const Ellipsoid before = estimator->belief().set;
       estimator->Predict(u);
       MinkowskiSumBuilder builder(n, 2, n);
@@ -392,15 +384,15 @@ TEST(SmEllipsoid, SingularEllipsoidalObservationBoundIsHandled) {
   LinearModel model;
   model.A = 0.9 * Mat::Identity(3, 3);
   model.B = Mat::Zero(3, 0);
-  model.C = Gaussian(rng, 2, 3);
+  model.C = RandomGaussian(rng, 2, 3);
   model.process_noise = NoiseBound::MakeBox(Vec::Constant(3, 0.1));
   const Vec g = (Vec(2) << 0.3, 0.1).finished();
   model.observation_noise = NoiseBound::MakeEllipsoid(g * g.transpose());  // a segment
   model.initial_set = Ellipsoid(Vec::Zero(3), Mat::Identity(3, 3));
   ModelCase mc;
   mc.model = model;
-  mc.process_factor = Factor(model.process_noise.ellipsoid_shape());
-  mc.observation_factor = Factor(model.observation_noise.ellipsoid_shape());
+  mc.process_factor = SymmetricSquareRoot(model.process_noise.ellipsoid_shape());
+  mc.observation_factor = SymmetricSquareRoot(model.observation_noise.ellipsoid_shape());
   mc.initial_factor = Mat::Identity(3, 3);
   auto estimator = SmRegistry().Create("sm-ellipsoid", model);
   RunStats stats;
@@ -424,7 +416,7 @@ TEST(SmEllipsoid, StepsDoNotAllocate) {
         ys.col(t) =
             mc.model.C * x + WorstCaseNoise(rng, mc.model.observation_noise, mc.observation_factor);
         if (t % 50 == 17) ys(0, t) += 1e6;  // an inconsistent observation now and then
-        us.col(t) = Gaussian(rng, 2, 1);
+        us.col(t) = RandomGaussian(rng, 2, 1);
         x = mc.model.A * x + mc.model.B * us.col(t) +
             WorstCaseNoise(rng, mc.model.process_noise, mc.process_factor);
       }

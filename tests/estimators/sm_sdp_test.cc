@@ -17,6 +17,7 @@
 #include "bb/core/random.h"
 #include "bb/estimators/registry.h"
 #include "bb/estimators/set_membership/sm_ellipsoid.h"
+#include "support/random_matrices.h"
 
 namespace bb {
 namespace {
@@ -45,18 +46,8 @@ const Registry& TestRegistry() {
   return registry;
 }
 
-Mat Gaussian(Rng& rng, int rows, int cols) {
-  Mat m(rows, cols);
-  for (int j = 0; j < cols; ++j) {
-    for (int i = 0; i < rows; ++i) m(i, j) = StandardNormal(rng);
-  }
-  return m;
-}
-
-Mat Factor(const Mat& shape) {
-  Eigen::SelfAdjointEigenSolver<Mat> eig(shape);
-  return eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
-}
+using ::bb::testing::RandomGaussian;
+using ::bb::testing::SymmetricSquareRoot;
 
 // A point of a bound given by its factor G (box: G = diag(q)): on the boundary (a vertex for a
 // box, the sphere for an ellipsoid) or uniform inside.
@@ -89,9 +80,9 @@ StepCase RandomStep(Rng& rng, int n, bool box) {
   StepCase sc;
   LinearModel& m = sc.model;
   const int p = 1 + n / 3;
-  m.A = Gaussian(rng, n, n) * (0.9 / std::sqrt(static_cast<double>(n)));
-  m.B = Gaussian(rng, n, 1);
-  m.C = Gaussian(rng, p, n);
+  m.A = RandomGaussian(rng, n, n) * (0.9 / std::sqrt(static_cast<double>(n)));
+  m.B = RandomGaussian(rng, n, 1);
+  m.C = RandomGaussian(rng, p, n);
   if (box) {
     Vec q(n);
     for (int i = 0; i < n; ++i) q(i) = Uniform(rng, 0.05, 0.5);
@@ -100,20 +91,20 @@ StepCase RandomStep(Rng& rng, int n, bool box) {
     for (int i = 0; i < p; ++i) r(i) = Uniform(rng, 0.2, 1.0);
     m.observation_noise = NoiseBound::MakeBox(r);
   } else {
-    const Mat g = Gaussian(rng, n, n) * 0.2;
+    const Mat g = RandomGaussian(rng, n, n) * 0.2;
     m.process_noise = NoiseBound::MakeEllipsoid(g * g.transpose());
-    const Mat h = Gaussian(rng, p, p) * 0.5;
+    const Mat h = RandomGaussian(rng, p, p) * 0.5;
     m.observation_noise = NoiseBound::MakeEllipsoid(h * h.transpose() + 0.1 * Mat::Identity(p, p));
   }
-  const Mat f = Gaussian(rng, n, n) / std::sqrt(static_cast<double>(n));
-  sc.prior = Ellipsoid(Gaussian(rng, n, 1), f * f.transpose() + 0.05 * Mat::Identity(n, n));
+  const Mat f = RandomGaussian(rng, n, n) / std::sqrt(static_cast<double>(n));
+  sc.prior = Ellipsoid(RandomGaussian(rng, n, 1), f * f.transpose() + 0.05 * Mat::Identity(n, n));
   m.initial_set = sc.prior;
-  sc.u = Gaussian(rng, 1, 1);
-  sc.prior_factor = Factor(sc.prior.shape());
+  sc.u = RandomGaussian(rng, 1, 1);
+  sc.prior_factor = SymmetricSquareRoot(sc.prior.shape());
   sc.process_factor = box ? Mat(m.process_noise.half_widths().asDiagonal())
-                          : Factor(m.process_noise.ellipsoid_shape());
+                          : SymmetricSquareRoot(m.process_noise.ellipsoid_shape());
   sc.obs_factor = box ? Mat(m.observation_noise.half_widths().asDiagonal())
-                      : Factor(m.observation_noise.ellipsoid_shape());
+                      : SymmetricSquareRoot(m.observation_noise.ellipsoid_shape());
   const Vec x = sc.prior.center() + sc.prior_factor * UniformInBall(rng, n);
   sc.truth = m.A * x + m.B * sc.u + NoisePoint(rng, m.process_noise, sc.process_factor, true);
   sc.y = m.C * sc.truth + NoisePoint(rng, m.observation_noise, sc.obs_factor, true);
@@ -286,9 +277,9 @@ TEST(SmSdp, FlatPriorAndZeroHalfWidthsAreSound) {
     q(0) = 0.0;
     sc.model.process_noise = NoiseBound::MakeBox(q);
     sc.process_factor = q.asDiagonal();
-    const Mat f = Gaussian(rng, 3, 2);
+    const Mat f = RandomGaussian(rng, 3, 2);
     sc.prior = Ellipsoid(sc.prior.center(), f * f.transpose());
-    sc.prior_factor = Factor(sc.prior.shape());
+    sc.prior_factor = SymmetricSquareRoot(sc.prior.shape());
     const Vec x = sc.prior.center() + sc.prior_factor * UniformInBall(rng, 3);
     sc.truth = sc.model.A * x + sc.model.B * sc.u + q.cwiseProduct(Vec::Constant(3, 1.0));
     sc.y = sc.model.C * sc.truth;
@@ -417,12 +408,12 @@ TEST(SmSdp, SolverFailureFallsBackToSmEllipsoid) {
     ell->Reset(m.initial_set);
     Rng rng = MakeRng(35, {});
     for (int t = 0; t < 5; ++t) {
-      const Vec y = m.C * ell->belief().set.center() + 0.1 * Gaussian(rng, m.obs_dim(), 1);
+      const Vec y = m.C * ell->belief().set.center() + 0.1 * RandomGaussian(rng, m.obs_dim(), 1);
       EXPECT_EQ(sdp->Update(y), StepStatus::kSolverFailed);
       EXPECT_EQ(ell->Update(y), StepStatus::kOk);
       EXPECT_EQ(sdp->belief().set.center(), ell->belief().set.center());
       EXPECT_EQ(sdp->belief().set.shape(), ell->belief().set.shape());
-      const Vec u = Gaussian(rng, 1, 1);
+      const Vec u = RandomGaussian(rng, 1, 1);
       sdp->Predict(u);
       ell->Predict(u);
     }

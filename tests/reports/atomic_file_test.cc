@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "bb/core/error.h"
-#include "temp_dir.h"
+#include "support/temp_dir.h"
 
 namespace bb {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "bb/core/error.h"
 #include "bb/reports/atomic_file.h"
-#include "temp_dir.h"
+#include "support/temp_dir.h"
 
 namespace bb {
 namespace {

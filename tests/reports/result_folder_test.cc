@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "bb/core/error.h"
-#include "temp_dir.h"
+#include "support/temp_dir.h"
 
 namespace bb {
 namespace {
@@ -21,14 +21,8 @@ using ::bb::testing::TempDir;
 const std::vector<ResultFolder::Entry> kEntries = {
     {"results.json", false}, {"summary.csv", false}, {"replays", true}};
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void Write(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+using ::bb::testing::Slurp;
+using ::bb::testing::WriteFile;
 
 // The message of the InputError that `make` throws ("" when it throws none).
 template <typename F>
@@ -118,7 +112,7 @@ TEST(ResultFolder, RefusesFoldersItWouldSpoil) {
   const fs::path target = dir.path() / "D";
   // A folder where a result file should be: nothing is replaced.
   fs::create_directories(target / "summary.csv" / "x");
-  Write(target / "results.json", "precious");
+  WriteFile(target / "results.json", "precious");
   EXPECT_NE(ErrorOf([&] {
               ResultFolder f(target, kEntries, {}, "--out");
             }).find("holds 'summary.csv', which is not a result file of a run"),
@@ -130,14 +124,14 @@ TEST(ResultFolder, RefusesFoldersItWouldSpoil) {
   // Anything else the user keeps there.
   const fs::path notes = dir.path() / "N";
   fs::create_directories(notes);
-  Write(notes / "notes.txt", "mine");
+  WriteFile(notes / "notes.txt", "mine");
   EXPECT_NE(ErrorOf([&] { ResultFolder f(notes, kEntries, {}, "--out"); }).find("'notes.txt'"),
             std::string::npos);
 
   // An input inside the folder, even under a result file's name.
   const fs::path with_input = dir.path() / "I";
   fs::create_directories(with_input);
-  Write(with_input / "results.json", "name: suite");
+  WriteFile(with_input / "results.json", "name: suite");
   EXPECT_NE(ErrorOf([&] {
               ResultFolder f(with_input, kEntries, {with_input / "results.json"}, "--out");
             }).find("holds the input"),
@@ -145,7 +139,7 @@ TEST(ResultFolder, RefusesFoldersItWouldSpoil) {
   EXPECT_EQ(Slurp(with_input / "results.json"), "name: suite");
 
   // Not a folder, and names that are none.
-  Write(dir.path() / "file", "x");
+  WriteFile(dir.path() / "file", "x");
   EXPECT_NE(ErrorOf([&] {
               ResultFolder f(dir.path() / "file", kEntries, {}, "--out");
             }).find("exists and is not a folder"),

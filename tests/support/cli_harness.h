@@ -1,0 +1,104 @@
+// Running the built beliefbench executable from a test: a working folder, stdout and stderr
+// captured outside it, and the bad-input contract (exit status 2, one "beliefbench: error: ..."
+// line naming the culprit, nothing written). For the CLI test targets, which define BB_CLI_PATH
+// and BB_SOURCE_DIR.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "support/temp_dir.h"
+
+namespace bb::testing {
+
+struct CliResult {
+  int status = -1;  // exit status; -1 when the process did not exit normally (a signal)
+  std::string out;
+  std::string err;
+};
+
+// `arg` in single quotes for /bin/sh.
+inline std::string ShellQuote(const std::string& arg) {
+  std::string out = "'";
+  for (char c : arg) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// A file of the README's worked example (examples/constant_velocity/).
+inline std::filesystem::path ExampleFile(const std::string& name) {
+  return std::filesystem::path(BB_SOURCE_DIR) / "examples" / "constant_velocity" / name;
+}
+
+// A working folder for the executable and a second one for its captured output, so that the
+// captures never count as something the command wrote.
+class CliFolders {
+ public:
+  explicit CliFolders(const std::string& prefix) : work_(prefix), io_(prefix + "-io") {}
+
+  const std::filesystem::path& dir() const { return work_.path(); }
+  const std::filesystem::path& io() const { return io_.path(); }
+
+  // Runs beliefbench with `args` in dir().
+  CliResult Run(const std::vector<std::string>& args) const {
+    std::string command = "cd " + ShellQuote(dir().string()) + " && " + ShellQuote(BB_CLI_PATH);
+    for (const auto& a : args) command += " " + ShellQuote(a);
+    command +=
+        " >" + ShellQuote((io() / "out").string()) + " 2>" + ShellQuote((io() / "err").string());
+    const int raw = std::system(command.c_str());
+    CliResult r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = Slurp(io() / "out");
+    r.err = Slurp(io() / "err");
+    return r;
+  }
+
+  // Everything below dir(), relative, sorted.
+  std::vector<std::string> Entries() const { return work_.EntriesBelow(); }
+
+  // Bad input: exit status 2, exactly one stderr line "beliefbench: error: ..." containing
+  // `names`, and dir() exactly as before (no output, no temporary file).
+  void ExpectBadInput(const std::vector<std::string>& args, const std::string& names) const {
+    const std::vector<std::string> before = Entries();
+    const CliResult r = Run(args);
+    std::string joined;
+    for (const auto& a : args) joined += a + " ";
+    EXPECT_EQ(r.status, 2) << joined << "\nstderr: " << r.err;
+    const auto lines = Lines(r.err);
+    ASSERT_EQ(lines.size(), 1u) << joined << "\nstderr: " << r.err;
+    EXPECT_EQ(lines[0].rfind("beliefbench: error: ", 0), 0u) << lines[0];
+    EXPECT_NE(lines[0].find(names), std::string::npos)
+        << "expected '" << names << "' in: " << lines[0];
+    EXPECT_EQ(Entries(), before) << joined;
+  }
+
+ private:
+  TempDir work_;
+  TempDir io_;
+};
+
+// A test fixture over CliFolders: Run, Entries and ExpectBadInput in dir_.
+class CliFixture : public ::testing::Test {
+ protected:
+  explicit CliFixture(const std::string& prefix) : folders_(prefix) {}
+
+  CliResult Run(const std::vector<std::string>& args) const { return folders_.Run(args); }
+  std::vector<std::string> Entries() const { return folders_.Entries(); }
+  void ExpectBadInput(const std::vector<std::string>& args, const std::string& names) const {
+    folders_.ExpectBadInput(args, names);
+  }
+  // Copies the worked example's file `name` into dir_.
+  void CopyExample(const std::string& name) const {
+    std::filesystem::copy_file(ExampleFile(name), dir_ / name);
+  }
+
+  CliFolders folders_;
+  const std::filesystem::path& dir_ = folders_.dir();
+  const std::filesystem::path& io_ = folders_.io();
+};
+
+}  // namespace bb::testing
