@@ -39,8 +39,6 @@ Mat RandomShape(Rng& rng, int n, double scale) {
   return f * f.transpose();
 }
 
-// A factor L with shape = L L^T (eigen-based, works for singular shapes).
-
 // Worst-case noise in a bound: a vertex (box) or a boundary point (ellipsoid), or for a box a point
 // on one face with the other coordinates uniform.
 Vec WorstCaseNoise(Rng& rng, const NoiseBound& bound, const Mat& factor) {
