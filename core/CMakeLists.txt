@@ -3,6 +3,7 @@ bb_add_library(core
     src/belief.cc
     src/box.cc
     src/containment.cc
+    src/control.cc
     src/ellipsoid.cc
     src/ellipsoidal_intersector.cc
     src/householder_ql.cc

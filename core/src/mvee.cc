@@ -202,7 +202,7 @@ MveeReport MveeSolver::Compute(const MatRef& points, const MveeOptions& options,
   center_.noalias() += from_white_.leftCols(r) * cz;
 
   // Exact containment scaling on the stored shape: s = max_i |L^-1 (x_i - c)|^2, P = L L^T. The
-  // offsets are formed as x_i - c, exactly as NormalizedDistance forms them.
+  // offsets are formed as x_i - c, as the containment check forms them (containment.cc).
   small_ = shape_;
   Eigen::LLT<Eigen::Ref<Mat>> llt(small_);
   if (llt.info() != Eigen::Success) {

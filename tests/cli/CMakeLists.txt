@@ -15,11 +15,8 @@ function(bb_add_cli_test name)
   endif()
 endfunction()
 
-# Every command on good and bad input.
-bb_add_cli_test(cli_test SOURCES cli_test.cc)
-# fit-gain end to end (writes a gain file; estimate and run use it).
-bb_add_cli_test(cli_fit_gain_test SOURCES fit_gain_test.cc)
-# Inconsistent data, the ground-truth check, falsify's starts and diverging scenarios end to end.
-bb_add_cli_test(cli_guarantees_test SOURCES guarantees_cli_test.cc)
-# Outputs under faults: interrupts, concurrent runs, unwritable or protected paths, replays.
-bb_add_cli_test(cli_outputs_test SOURCES outputs_test.cc)
+# Every command on good and bad input; fit-gain end to end (writes a gain file that estimate and
+# run use); inconsistent data, the ground-truth check, falsify's starts and diverging scenarios;
+# outputs under faults (interrupts, concurrent runs, unwritable or protected paths, replays).
+bb_add_cli_test(cli_test
+  SOURCES cli_test.cc fit_gain_test.cc guarantees_cli_test.cc outputs_test.cc)

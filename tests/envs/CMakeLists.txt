@@ -1,7 +1,10 @@
-bb_add_test(envs_scenario_test SOURCES scenario_test.cc DEPS bb::envs)
-bb_add_test(envs_noise_test SOURCES noise_test.cc DEPS bb::envs)
-bb_add_test(envs_simulate_test SOURCES simulate_test.cc DEPS bb::envs)
-bb_add_test(envs_model_file_test SOURCES model_file_test.cc DEPS bb::envs)
-bb_add_test(envs_data_file_test SOURCES data_file_test.cc DEPS bb::envs)
-bb_add_test(envs_nonlinear_maps_test SOURCES nonlinear_maps_test.cc DEPS bb::envs)
-bb_add_test(envs_nonlinear_scenario_test SOURCES nonlinear_scenario_test.cc DEPS bb::envs)
+bb_add_test(envs_test
+  SOURCES
+    data_file_test.cc
+    model_file_test.cc
+    noise_test.cc
+    nonlinear_maps_test.cc
+    nonlinear_scenario_test.cc
+    scenario_test.cc
+    simulate_test.cc
+  DEPS bb::envs)

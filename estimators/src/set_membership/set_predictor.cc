@@ -90,9 +90,10 @@ StepStatus SetPredictor::Predict(Ellipsoid& set, const VecRef& u) {
     }
     dynamics_->Jacobian(c, u, jac_);
     dynamics_->Evaluate(c, u, center_tmp_);
-    // No rounding cover for f(c), unlike y - h(c) below: a few ulps of |f(c)| are far below the
-    // position resolution at which containment is judged (kPositionResolution, 1e-8 relative),
-    // and without one a linear f through this path gives exactly the fast path's set (tested).
+    // No rounding cover for f(c), unlike y - h(c) below: the few ulps of |f(c)| a smooth map's
+    // evaluation errs by lie within the position resolution at which containment is judged
+    // (4 gamma_{n+2} of the magnitudes, containment.h), and without one a linear f through this
+    // path gives exactly the fast path's set (tested).
   }
   c = center_tmp_;
   // J = A on the linear path: one product code for both (the linear path is the common case and

@@ -32,7 +32,7 @@ struct SmEllipsoidOptions {
 };
 
 // Belief: guaranteed (level 1): it contains x_t whenever x_0 is in the initial set and the noise
-// respects its bounds (up to kContainmentTol and kPositionResolution, see ellipsoid.h).
+// respects its bounds (up to the tolerances of the containment check, see containment.h).
 // Statuses: kInconsistent when the observation contradicts the bounds (an empty intersection):
 // the predicted set is kept for that step. kDegenerate when the set has lost every direction
 // (tr P = 0: a point, still exact) or the numbers are not finite: an update that breaks down
