@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "bb/core/symmetric_eigen.h"
+
 namespace bb::intersection_internal {
 
 bool SymmetricEigen(Eigen::Ref<Mat> v, Eigen::Ref<Vec> d, Eigen::Ref<Vec> e) {
@@ -15,23 +17,8 @@ bool SymmetricEigen(Eigen::Ref<Mat> v, Eigen::Ref<Vec> d, Eigen::Ref<Vec> e) {
     return std::isfinite(d(0));
   }
   if (n == 2) {
-    // One Jacobi rotation diagonalises a 2 x 2 matrix exactly: cot(2 theta) = (a22 - a11) / 2 a12,
-    // t = tan(theta) in its stable form, eigenvalues a11 - t a12 and a22 + t a12.
     const double a11 = v(0, 0), a12 = v(1, 0), a22 = v(1, 1);
-    double c = 1, s = 0, t = 0;
-    if (a12 != 0) {
-      const double tau = (a22 - a11) / (2 * a12);
-      t = (tau >= 0 ? 1.0 : -1.0) / (std::abs(tau) + std::sqrt(1 + tau * tau));
-      c = 1 / std::sqrt(1 + t * t);
-      s = t * c;
-    }
-    d(0) = a11 - t * a12;
-    d(1) = a22 + t * a12;
-    v(0, 0) = c;
-    v(1, 0) = -s;
-    v(0, 1) = s;
-    v(1, 1) = c;
-    return d.allFinite() && v.allFinite();
+    return SymmetricEigen2x2(a11, a12, a22, d, v);
   }
   // tred2.
   for (int j = 0; j < n; ++j) d(j) = v(n - 1, j);

@@ -8,6 +8,24 @@
 
 namespace bb {
 
+bool SymmetricEigen2x2(double a11, double a12, double a22, Eigen::Ref<Vec> values,
+                       Eigen::Ref<Mat> vectors) {
+  double c = 1, s = 0, t = 0;
+  if (a12 != 0) {
+    const double tau = (a22 - a11) / (2 * a12);
+    t = (tau >= 0 ? 1.0 : -1.0) / (std::abs(tau) + std::sqrt(1 + tau * tau));
+    c = 1 / std::sqrt(1 + t * t);
+    s = t * c;
+  }
+  values(0) = a11 - t * a12;
+  values(1) = a22 + t * a12;
+  vectors(0, 0) = c;
+  vectors(1, 0) = -s;
+  vectors(0, 1) = s;
+  vectors(1, 1) = c;
+  return values.allFinite() && vectors.allFinite();
+}
+
 SymmetricEigenSolver::SymmetricEigenSolver(int n)
     : n_(n),
       values_(n),
@@ -33,25 +51,7 @@ bool SymmetricEigenSolver::Compute(const MatRef& a) {
     vectors_(0, 0) = 1;
     return std::isfinite(values_(0));
   }
-  if (n_ == 2) {
-    // One Jacobi rotation diagonalises a 2 x 2 matrix exactly: cot(2 theta) = (a22 - a11) / 2 a12,
-    // t = tan(theta) in its stable form, eigenvalues a11 - t a12 and a22 + t a12.
-    const double a11 = a(0, 0), a12 = a(1, 0), a22 = a(1, 1);
-    double c = 1, s = 0, t = 0;
-    if (a12 != 0) {
-      const double tau = (a22 - a11) / (2 * a12);
-      t = (tau >= 0 ? 1.0 : -1.0) / (std::abs(tau) + std::sqrt(1 + tau * tau));
-      c = 1 / std::sqrt(1 + t * t);
-      s = t * c;
-    }
-    values_(0) = a11 - t * a12;
-    values_(1) = a22 + t * a12;
-    vectors_(0, 0) = c;
-    vectors_(1, 0) = -s;
-    vectors_(0, 1) = s;
-    vectors_(1, 1) = c;
-    return values_.allFinite() && vectors_.allFinite();
-  }
+  if (n_ == 2) return SymmetricEigen2x2(a(0, 0), a(1, 0), a(1, 1), values_, vectors_);
   // SelfAdjointEigenSolver::compute, step by step on preallocated storage: scale by the largest
   // entry of the lower triangle, tridiagonalise, QR on the tridiagonal matrix, back-transform.
   double scale = 0;

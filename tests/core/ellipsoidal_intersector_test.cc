@@ -62,15 +62,7 @@ std::vector<Vec> EllipsoidalIntersectionPoints(Rng& rng, const EllipsoidalCase& 
     return z.squaredNorm() <= 1 && llt.matrixL().solve(d - g * z).squaredNorm() <= 1;
   };
   auto to_x = [&](const Vec& z) -> Vec { return e.center + e.factor * z; };
-  for (int i = 0; i < 20 * count; ++i) {
-    const Vec z = UniformOnSphere(rng, k);
-    if (inside(z)) points.push_back(to_x(z));
-  }
-  if (inside(ec.z_true)) {
-    for (int i = 0; i < count; ++i) {
-      points.push_back(to_x(testing::RayCast(inside, ec.z_true, UniformOnSphere(rng, k), 2.0)));
-    }
-  }
+  testing::AppendSphereAndBoundaryPoints(inside, to_x, ec.z_true, count, rng, points);
   return points;
 }
 

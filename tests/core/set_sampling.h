@@ -10,6 +10,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "bb/core/ellipsoid.h"
 #include "bb/core/linalg.h"
@@ -127,6 +128,25 @@ inline Vec RayCast(const std::function<bool(const Vec&)>& inside, const Vec& z0,
     (inside(z0 + mid * u) ? lo : hi) = mid;
   }
   return z0 + lo * u;
+}
+
+// Points of a convex set given by `inside` in the unit-ball coordinates z of a k-dimensional
+// ellipsoid (k = z_inside.size()), mapped to x by to_x and appended to `points`: the unit-sphere
+// samples that lie in the set (20 count tries), then, when z_inside is in the set, `count` points
+// of its boundary by RayCast from z_inside in random directions.
+inline void AppendSphereAndBoundaryPoints(const std::function<bool(const Vec&)>& inside,
+                                          const std::function<Vec(const Vec&)>& to_x,
+                                          const Vec& z_inside, int count, Rng& rng,
+                                          std::vector<Vec>& points) {
+  const int k = static_cast<int>(z_inside.size());
+  for (int i = 0; i < 20 * count; ++i) {
+    const Vec z = UniformOnSphere(rng, k);
+    if (inside(z)) points.push_back(to_x(z));
+  }
+  if (!inside(z_inside)) return;
+  for (int i = 0; i < count; ++i) {
+    points.push_back(to_x(RayCast(inside, z_inside, UniformOnSphere(rng, k), 2.0)));
+  }
 }
 
 }  // namespace bb::testing

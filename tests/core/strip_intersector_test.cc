@@ -54,15 +54,7 @@ std::vector<Vec> StripIntersectionPoints(Rng& rng, const StripCase& sc, int coun
     }
     if (k == 1) points.push_back(to_x(z0));
   }
-  for (int i = 0; i < 20 * count; ++i) {
-    const Vec z = UniformOnSphere(rng, k);
-    if (inside(z)) points.push_back(to_x(z));
-  }
-  if (inside(sc.z_true)) {
-    for (int i = 0; i < count; ++i) {
-      points.push_back(to_x(testing::RayCast(inside, sc.z_true, UniformOnSphere(rng, k), 2.0)));
-    }
-  }
+  testing::AppendSphereAndBoundaryPoints(inside, to_x, sc.z_true, count, rng, points);
   return points;
 }
 

@@ -17,6 +17,13 @@
 
 namespace bb {
 
+// The eigendecomposition of the symmetric 2 x 2 matrix [a11 a12; a12 a22] in closed form: one
+// Jacobi rotation diagonalises it exactly. values (2 entries) gets a11 - t a12 and a22 + t a12
+// (t = tan(theta) in its stable form, cot(2 theta) = (a22 - a11) / 2 a12), vectors (2 x 2) the
+// rotation's columns. Returns whether both are finite. Allocation-free.
+bool SymmetricEigen2x2(double a11, double a12, double a22, Eigen::Ref<Vec> values,
+                       Eigen::Ref<Mat> vectors);
+
 class SymmetricEigenSolver {
  public:
   explicit SymmetricEigenSolver(int n);
