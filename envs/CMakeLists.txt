@@ -14,4 +14,8 @@ bb_add_library(envs
     src/scenario_scalar.cc
     src/scenario_van_der_pol.cc
     src/simulate.cc
+    src/task.cc
+    src/task_mountain_hike.cc
+    src/task_registry.cc
+    src/task_safe_nav.cc
   DEPS bb::core bb::yaml yaml-cpp fmt::fmt Boost::headers)

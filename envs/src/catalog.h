@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bb/core/error.h"
@@ -22,16 +23,17 @@ std::vector<Info> InfosOf(const std::vector<Def>& defs) {
   return out;
 }
 
-// Validates `raw` against the named definition's params and calls its factory. Throws InputError
-// naming `where` for an unknown name (listing the valid ones, `kind` says what they are) or a bad
-// parameter.
-template <typename Def>
+// Validates `raw` against the named definition's params and calls its factory (with `extra` after
+// the parameters: a task's noise generator). Throws InputError naming `where` for an unknown name
+// (listing the valid ones, `kind` says what they are) or a bad parameter.
+template <typename Def, typename... Extra>
 auto MakeFromCatalog(const std::vector<Def>& defs, const char* kind, const std::string& name,
-                     const RawParams& raw, const std::string& where) {
+                     const RawParams& raw, const std::string& where, Extra&&... extra) {
   std::vector<std::string> names;
   for (const auto& def : defs) {
     if (def.info.name == name) {
-      return def.make(ParamValues::Parse(def.info.params, raw, fmt::format("{} {}", where, name)));
+      return def.make(ParamValues::Parse(def.info.params, raw, fmt::format("{} {}", where, name)),
+                      std::forward<Extra>(extra)...);
     }
     names.push_back(def.info.name);
   }
