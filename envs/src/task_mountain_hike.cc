@@ -44,7 +44,9 @@ double MountainHikeHeight(double x, double y) {
   return 4 * (1 - flat * flat * flat * flat) - 4.5 + (x + y) / 4;
 }
 
-Vec MountainHikeSummit() {
+namespace {
+
+Vec FindSummit() {
   // A 0.01 grid finds the basin of the highest point (the bumps are at least 0.1 wide); a compass
   // search then climbs it, halving the step down to 1e-12 (far below any use of the point).
   constexpr int kGrid = 200;
@@ -80,6 +82,13 @@ Vec MountainHikeSummit() {
   }
   Vec summit(2);
   summit << best_x, best_y;
+  return summit;
+}
+
+}  // namespace
+
+Vec MountainHikeSummit() {
+  static const Vec summit = FindSummit();  // a few milliseconds: once per process
   return summit;
 }
 

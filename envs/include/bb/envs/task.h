@@ -74,7 +74,8 @@ class Task {
   const std::string& name() const { return setup_.name; }
   const SystemModel& model() const { return setup_.model; }
   const ActionSpace& actions() const { return setup_.context.actions; }
-  // The context an episode starts from (its target is the first episode-independent one).
+  // The context an episode starts from: layout, action space, hazards, arena, and a target that
+  // an episode may replace (safe-nav's goals; Mountain Hike's summit stays).
   const ControlContext& context() const { return setup_.context; }
   int horizon() const { return setup_.horizon; }
   int state_dim() const { return setup_.model.state_dim(); }
