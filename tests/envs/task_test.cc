@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bb/core/error.h"
@@ -240,6 +241,30 @@ TEST(TasksTest, OneEpisodeObjectRestartsExactlyAndEpisodesDoNotShareState) {
     ASSERT_TRUE(SameBits(first->state(), alone.states[static_cast<std::size_t>(t)])) << t;
     first->Step(actions.Next());
     second->Step(Vec::Constant(2, -1));
+  }
+}
+
+TEST(TasksTest, ThreadsSharingOneTaskGetTheSequentialResults) {
+  // A Task is immutable: episodes on two threads at once reproduce the same episodes run one
+  // after the other (every generator, including the ones with per-thread caches).
+  for (const auto& generator : NoiseGenerators()) {
+    const auto task = Make("safe-nav", {{"horizon", "200"}, {"flicker", "0.2"}}, generator.name);
+    std::vector<Record> sequential, threaded(4);
+    for (int k = 0; k < 4; ++k)
+      sequential.push_back(RunEpisode(*task, 3, k, RandomActions(2, 2, 1)));
+    std::vector<std::thread> threads;
+    for (int k = 0; k < 4; ++k) {
+      threads.emplace_back([&, k] {
+        threaded[static_cast<std::size_t>(k)] = RunEpisode(*task, 3, k, RandomActions(2, 2, 1));
+      });
+    }
+    for (auto& thread : threads) thread.join();
+    for (std::size_t k = 0; k < 4; ++k) {
+      for (std::size_t t = 0; t < sequential[k].states.size(); ++t) {
+        ASSERT_TRUE(SameBits(sequential[k].states[t], threaded[k].states[t])) << generator.name;
+      }
+      ASSERT_EQ(sequential[k].rewards, threaded[k].rewards) << generator.name;
+    }
   }
 }
 
