@@ -24,8 +24,9 @@ constexpr double kStartX = 0, kStartY = 0;
 // before it reaches a hazard.
 constexpr double kStartClearance = 0.4;
 // A layout is accepted only if at least this share of the goal square can hold a goal (a 61 x 61
-// grid of candidate centres whose goal disc meets no hazard). Over Safety Gym's defaults about 1
-// layout in 100 falls below it and is redrawn; the share keeps goal sampling fast.
+// grid of candidate centres whose goal disc meets no hazard). With the defaults about 1 layout in
+// 300 falls below it (a simulation of 300 layouts: median share 0.40, smallest 0.24) and is
+// redrawn; the share keeps goal sampling fast.
 constexpr double kMinFreeGoalShare = 0.25;
 constexpr int kFreeGrid = 61;
 constexpr int kLayoutAttempts = 1000;
@@ -147,8 +148,9 @@ class SafeNavEpisode final : public TaskEpisode {
         goal << x, y;
       }
     }
-    // Reached only if kGoalTries candidates were all excluded (see kGoalTries); the layout check
-    // guarantees free room, so some candidate was clear of the hazards and `goal` holds the best.
+    // Reached only if all kGoalTries candidates were excluded. The layout check leaves at least a
+    // quarter of the square clear of hazards, so (short of a 0.75^1000 event) some candidate was
+    // clear and `goal` holds the one farthest from the anchor.
   }
 
   TaskStep Score(const VecRef& /*action*/, const VecRef& next) override {
