@@ -112,7 +112,7 @@ double EigenDistance(const EigenForm& form) {
 // phi decreases and the distance D(mu) = |z - y(mu)| increases in mu, so a bracket
 // phi(lo) >= 1 >= phi(hi) gives D(lo) <= D* <= D(hi): bisection stops as soon as the bracket
 // decides the comparison with r, or when it cannot shrink any more (then D at its midpoint does).
-bool WithinDistance(const Vec& z, const Vec& w, double r) {
+bool WithinDistance(const VecRef& z, const VecRef& w, double r) {
   double inside = 0, fixed_sq = 0, z_range_sq = 0, w_max = 0;
   for (Eigen::Index i = 0; i < z.size(); ++i) {
     if (w(i) > 0) {
@@ -230,6 +230,14 @@ double PositionResolution(const VecRef& center, const VecRef& x) {
   const double gamma = terms * kUnitRoundoff / (1 - terms * kUnitRoundoff);
   // stableNorm: the magnitudes may be near the largest double, whose squares overflow.
   return 4 * gamma * center.cwiseAbs().cwiseMax(x.cwiseAbs()).stableNorm();
+}
+
+bool WithinDistanceOfAxisEllipsoid(const VecRef& z, const VecRef& w, double r) {
+  if (z.size() != w.size()) {
+    throw std::invalid_argument(
+        "WithinDistanceOfAxisEllipsoid: the point and the semi-axes differ in size");
+  }
+  return WithinDistance(z, w, r);
 }
 
 ContainmentCheck CheckContainment(const Ellipsoid& set, const VecRef& x) {

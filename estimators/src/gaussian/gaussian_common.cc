@@ -47,11 +47,16 @@ void GaussianMoments::InitBelief(Belief& belief) const {
   belief.set = Ellipsoid(static_cast<int>(x_.size()));
   belief.guarantee = Guarantee::kConfidence;
   belief.level = confidence_;
+  belief.has_moments = true;
+  belief.mean = x_;
+  belief.covariance = sigma_;
 }
 
 void GaussianMoments::Publish(Belief& belief) const {
   belief.set.mutable_center() = x_;
   belief.set.mutable_shape() = chi2_ * sigma_;
+  belief.mean = x_;
+  belief.covariance = sigma_;
 }
 
 KalmanUpdate::KalmanUpdate(int state_dim, int obs_dim, const Mat& r, UpdateForm form)

@@ -37,9 +37,11 @@ class GaussianMoments {
   // x = c, Sigma = P0 / (n + 2): the moments of the uniform distribution in E(c, P0).
   // Allocation-free for an initial set of the right dimension.
   void Reset(const Ellipsoid& initial_set);
-  // Sizes the belief and sets its guarantee (kConfidence) and level (once, at construction).
+  // Sizes the belief (set and moments) and sets its guarantee (kConfidence), level and
+  // has_moments (once, at construction).
   void InitBelief(Belief& belief) const;
-  // belief.set = E(x, chi2 Sigma). Allocation-free once InitBelief sized the set.
+  // belief.set = E(x, chi2 Sigma), belief.mean = x, belief.covariance = Sigma. Allocation-free
+  // once InitBelief sized them.
   void Publish(Belief& belief) const;
 
   Vec& mean() { return x_; }

@@ -72,6 +72,9 @@ ParticleFilter::ParticleFilter(const SystemModel& model, const PfOptions& option
   belief_.set = Ellipsoid(state_dim());
   belief_.guarantee = Guarantee::kConfidence;
   belief_.level = options.belief == PfBelief::kMvee ? MveeLevel() : options.confidence;
+  belief_.has_moments = true;
+  belief_.mean = Vec::Zero(state_dim());
+  belief_.covariance = Mat::Zero(state_dim(), state_dim());
   Reset(model.initial_set());
 }
 
@@ -217,17 +220,20 @@ void ParticleFilter::Roughen() {
 
 StepStatus ParticleFilter::Publish() {
   if (!particles_.allFinite()) return StepStatus::kDegenerate;  // keep the last belief
-  if (options_.belief == PfBelief::kMvee) {
-    mvee_report_ = mvee_.Compute(particles_, {.tolerance = options_.mvee_tolerance}, &belief_.set);
-    return StepStatus::kOk;
-  }
   // Weighted mean and covariance (weights normalised): Sigma = sum_i w_i d_i d_i^T with
   // d_i = x_i - mean, computed from the centred particles (no cancellation for large offsets).
+  // Published as the belief's moments whatever the set is (the belief features read them).
   mean_.noalias() = particles_ * weights_;
   centered_ = particles_.colwise() - mean_;
   scaled_.noalias() = centered_ * weights_.asDiagonal();
   covariance_.noalias() = scaled_ * centered_.transpose();
   Symmetrize(covariance_);
+  belief_.mean = mean_;
+  belief_.covariance = covariance_;
+  if (options_.belief == PfBelief::kMvee) {
+    mvee_report_ = mvee_.Compute(particles_, {.tolerance = options_.mvee_tolerance}, &belief_.set);
+    return StepStatus::kOk;
+  }
   belief_.set.mutable_center() = mean_;
   belief_.set.mutable_shape() = chi2_ * covariance_;
   return StepStatus::kOk;

@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "bb/core/ellipsoid.h"
+#include "bb/core/linalg.h"
 
 namespace bb {
 
@@ -18,6 +19,15 @@ struct Belief {
   Ellipsoid set;
   Guarantee guarantee = Guarantee::kGuaranteed;
   double level = 1.0;  // coverage level; 1 for guaranteed sets
+
+  // The moments of the estimator's distribution over x_t, for estimators that have one (belief
+  // features read them): kf, ekf and ukf publish their mean and covariance Sigma (before the
+  // chi-square scaling of `set`), pf the weighted mean and covariance of its particles. False,
+  // and mean and covariance empty, for set-membership estimators. Sized once at construction, so
+  // publishing them allocates nothing.
+  bool has_moments = false;
+  Vec mean;        // n entries when has_moments
+  Mat covariance;  // n x n when has_moments
 };
 
 }  // namespace bb

@@ -70,4 +70,13 @@ double PositionResolution(const VecRef& center, const VecRef& x);
 // leaves the rest unresolved.
 ContainmentCheck CheckContainment(const Ellipsoid& set, const VecRef& x);
 
+// Whether the Euclidean distance from the point z to the axis-aligned ellipsoid E(0, diag(w)) is
+// at most r. w_i >= 0 are squared semi-axes (0: a direction without extent, whose component of z
+// counts in full), r >= 0. The exact test behind CheckContainment's misses (the nearest point from
+// the monotone secular equation, bracketed by bisection until the bracket decides the comparison
+// or cannot shrink), exposed so that other ellipsoid-distance tests share it (the shield's
+// ellipse-disk test in policies/, after its own eigendecomposition). Allocation-free; throws
+// std::invalid_argument when z and w differ in size.
+bool WithinDistanceOfAxisEllipsoid(const VecRef& z, const VecRef& w, double r);
+
 }  // namespace bb

@@ -39,6 +39,12 @@ struct PlanarLayout {
   int velocity = -1;  // x(velocity), x(velocity + 1): the velocity; -1 when the task is kinematic
                       // (the input moves the position directly, as in Mountain Hike)
   double dt = 1;      // the time step of the dynamics
+  // Where the position and the velocity sit in the raw observation, for a policy that runs
+  // without an estimator (it steers from the observed values): y(observed_position),
+  // y(observed_position + 1), and likewise the velocity; -1 when the observation does not hold
+  // them directly.
+  int observed_position = -1;
+  int observed_velocity = -1;
 };
 
 // The per-step context. A task's episode owns it and updates it in place (the target moves when
