@@ -36,15 +36,17 @@ std::string_view ToString(FeatureKind kind) {
   return "unknown";
 }
 
-std::vector<std::string> FeatureKindNames() { return {"set", "gaussian", "particle", "observation"}; }
+std::vector<std::string> FeatureKindNames() {
+  return {"set", "gaussian", "particle", "observation"};
+}
 
 FeatureKind FeatureKindFromString(std::string_view name) {
   for (FeatureKind kind : {FeatureKind::kSet, FeatureKind::kGaussian, FeatureKind::kParticle,
                            FeatureKind::kObservation}) {
     if (ToString(kind) == name) return kind;
   }
-  throw InputError("features", fmt::format("unknown feature map {} (valid: {})",
-                                           QuoteExcerpt(name), fmt::join(FeatureKindNames(), ", ")));
+  throw InputError("features", fmt::format("unknown feature map {} (valid: {})", QuoteExcerpt(name),
+                                           fmt::join(FeatureKindNames(), ", ")));
 }
 
 FeatureMap::FeatureMap(FeatureKind kind, int state_dim, int obs_dim)
@@ -74,8 +76,8 @@ void FeatureMap::CheckSource(bool has_estimator, bool has_moments) const {
 
 void FeatureMap::Write(const Belief* belief, const Vec* observation, Eigen::Ref<Vec> out) const {
   if (out.size() != dim()) {
-    throw std::invalid_argument(fmt::format("FeatureMap::Write: {} entries for a {}-dimensional map",
-                                            out.size(), dim()));
+    throw std::invalid_argument(
+        fmt::format("FeatureMap::Write: {} entries for a {}-dimensional map", out.size(), dim()));
   }
   if (kind_ == FeatureKind::kObservation) {
     if (observation == nullptr) {

@@ -68,8 +68,9 @@ class GoalSeekingPolicy final : public Policy {
     from_observation_ = source_ == PointSource::kBeliefCentre && !sources.belief;
     if (from_observation_ &&
         (layout.observed_position < 0 || (layout.velocity >= 0 && layout.observed_velocity < 0))) {
-      throw InputError(where, "without an estimator it steers from the observed position (and "
-                              "velocity), which this task's observation does not hold directly");
+      throw InputError(where,
+                       "without an estimator it steers from the observed position (and "
+                       "velocity), which this task's observation does not hold directly");
     }
   }
 
@@ -100,8 +101,8 @@ class GoalSeekingPolicy final : public Policy {
     const Eigen::Vector2d p = point->segment<2>(position);
     const Eigen::Vector2d v =
         kinematic ? Eigen::Vector2d::Zero() : Eigen::Vector2d(point->segment<2>(velocity));
-    const Eigen::Vector2d target = target_override_ ? *target_override_
-                                                    : Eigen::Vector2d(context.target.head<2>());
+    const Eigen::Vector2d target =
+        target_override_ ? *target_override_ : Eigen::Vector2d(context.target.head<2>());
     SteerToward(context, gains_, p, v, target, action);
   }
 

@@ -33,8 +33,9 @@ class RandomPolicy final : public Policy {
 PolicyInfo RandomPolicyInfo() {
   PolicyInfo info;
   info.name = "random";
-  info.description = "an action uniform over the action space (box or norm ball), from the "
-                     "episode's policy stream";
+  info.description =
+      "an action uniform over the action space (box or norm ball), from the "
+      "episode's policy stream";
   info.factory = [](const ParamValues& /*params*/) -> std::unique_ptr<Policy> {
     return std::make_unique<RandomPolicy>();
   };

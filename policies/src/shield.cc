@@ -72,8 +72,8 @@ Shield::Shield(std::unique_ptr<Policy> inner, const SystemModel& model,
       builder_(model.state_dim(), 2, model.state_dim()) {
   if (!inner_) throw std::invalid_argument("Shield: no policy to wrap");
   if (options.grid < 2 || options.max_brake_steps < 0) {
-    throw std::invalid_argument(fmt::format("Shield: grid = {}, max_brake_steps = {}",
-                                            options.grid, options.max_brake_steps));
+    throw std::invalid_argument(fmt::format("Shield: grid = {}, max_brake_steps = {}", options.grid,
+                                            options.max_brake_steps));
   }
   shapes_.assign(static_cast<std::size_t>(horizon_) + 1, Mat::Zero(n_, n_));
   forms_.assign(static_cast<std::size_t>(horizon_) + 1, PlanarEllipseForm{});
@@ -93,8 +93,8 @@ void Shield::DoReset(const ControlContext& context, const PolicySources& sources
     throw InputError(kWhere, "needs an estimator whose belief is a set; no estimator runs");
   }
   if (sources.state_dim != n_) {
-    throw InputError(kWhere, fmt::format("the model has {} states, the task {}", n_,
-                                         sources.state_dim));
+    throw InputError(kWhere,
+                     fmt::format("the model has {} states, the task {}", n_, sources.state_dim));
   }
   if (context.actions.dim != m_) {
     throw InputError(kWhere, fmt::format("the model has {} inputs, the task's action space {}", m_,
@@ -115,8 +115,9 @@ void Shield::DoReset(const ControlContext& context, const PolicySources& sources
     Eigen::FullPivLU<Eigen::Matrix2d> lu(bv);
     lu.setThreshold(1e-12);
     if (!lu.isInvertible()) {
-      throw InputError(kWhere, "the input cannot set both velocity components (B's velocity rows "
-                               "are singular), so the robot has no braking input");
+      throw InputError(kWhere,
+                       "the input cannot set both velocity components (B's velocity rows "
+                       "are singular), so the robot has no braking input");
     }
     velocity_input_inverse_ = lu.inverse();
   }
@@ -146,8 +147,7 @@ void Shield::EnsureShapes(int j) {
     }
     Mat& next = shapes_[static_cast<std::size_t>(shapes_ready_) + 1];
     builder_.Finish(SetCriterion::kMinTrace, next);
-    PlanarEllipseForm form =
-        PlanarEllipseForm::FromShape(next.block<2, 2>(position_, position_));
+    PlanarEllipseForm form = PlanarEllipseForm::FromShape(next.block<2, 2>(position_, position_));
     form.squared_semi_axes *= 1 + kShieldMargin;
     forms_[static_cast<std::size_t>(shapes_ready_) + 1] = form;
   }
@@ -160,8 +160,8 @@ bool Shield::ClearOfHazards(const ControlContext& context, int j, const Vec& c) 
   for (const Disk& hazard : context.hazards) {
     const Eigen::Vector2d h = hazard.center.head<2>();
     const double radius =
-        hazard.radius +
-        kShieldMargin * (hazard.radius + centre.lpNorm<Eigen::Infinity>() + h.lpNorm<Eigen::Infinity>());
+        hazard.radius + kShieldMargin * (hazard.radius + centre.lpNorm<Eigen::Infinity>() +
+                                         h.lpNorm<Eigen::Infinity>());
     if (EllipseMeetsDisk(centre, form, h, radius)) return false;
   }
   return true;
@@ -214,8 +214,7 @@ void Shield::DoAct(const PolicyInput& input, Rng& rng, Eigen::Ref<Vec> action) {
   shapes_[0] = set.shape();
   shapes_ready_ = 0;
   context.actions.Apply(action, proposed_input_);
-  if (finite && proposed_input_.allFinite() &&
-      Admissible(context, set.center(), proposed_input_)) {
+  if (finite && proposed_input_.allFinite() && Admissible(context, set.center(), proposed_input_)) {
     KeepTail();
     return;
   }

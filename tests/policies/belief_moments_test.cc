@@ -81,7 +81,9 @@ TEST(BeliefMomentsTest, GaussianFiltersPublishTheirMeanAndCovarianceBeforeScalin
     testing::AllocationScope scope;
     filter->Update(y);
     filter->Predict(u);
-    if (filter->allocation_free()) EXPECT_EQ(scope.count(), 0) << name;
+    if (filter->allocation_free()) {
+      EXPECT_EQ(scope.count(), 0) << name;
+    }
   }
 }
 

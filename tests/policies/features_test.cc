@@ -16,7 +16,7 @@ Belief SetBelief() {
   Mat p(3, 3);
   p << 4, 1, 0,  //
       1, 9, 2,   //
-      0, 2, 0.25;
+      0, 2, 1;
   b.set = Ellipsoid(Vec::Map(std::array<double, 3>{1, -2, 3}.data(), 3), p);
   return b;
 }
@@ -35,9 +35,9 @@ TEST(FeatureMapTest, SetFeaturesAreTheCentreAndTheSemiAxesOfTheBoundingBox) {
   const FeatureMap map(FeatureKind::kSet, 3, 2);
   Vec out(6);
   map.Write(&b, nullptr, out);
-  // [c, sqrt(diag P)] = [1, -2, 3, sqrt 4, sqrt 9, sqrt 0.25].
+  // [c, sqrt(diag P)] = [1, -2, 3, sqrt 4, sqrt 9, sqrt 1].
   Vec expected(6);
-  expected << 1, -2, 3, 2, 3, 0.5;
+  expected << 1, -2, 3, 2, 3, 1;
   EXPECT_EQ(out, expected);
 }
 

@@ -96,8 +96,8 @@ TEST(GoalSeekingTest, DoubleIntegratorReachesTheTargetFromRandomStartsAndVelocit
     Vec x0(4);
     for (int i = 0; i < 2; ++i) x0(i) = Uniform(rng, -1.5, 1.5);
     for (int i = 2; i < 4; ++i) x0(i) = Uniform(rng, -1, 1);
-    context.target = Vec::Map(std::array<double, 2>{Uniform(rng, -1.2, 1.2),
-                                                    Uniform(rng, -1.2, 1.2)}.data(), 2);
+    context.target =
+        Vec::Map(std::array<double, 2>{Uniform(rng, -1.2, 1.2), Uniform(rng, -1.2, 1.2)}.data(), 2);
     const Mat path = RunNoiseless(*policy, model, context, x0, 400);
     EXPECT_LT((path.col(400).head<2>() - context.target).norm(), 1e-6) << trial;
     EXPECT_LT(path.col(400).tail<2>().norm(), 1e-6) << trial;

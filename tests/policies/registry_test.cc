@@ -43,11 +43,15 @@ TEST(PolicyRegistryTest, BadInputGetsOneLineNamingIt) {
   EXPECT_NE(unknown.find("approach_steps"), std::string::npos) << "lists the valid names";
   const std::string range = ErrorOf([&] { registry.Create("greedy", {{"brake_fraction", "2"}}); });
   EXPECT_NE(range.find("brake_fraction"), std::string::npos) << range;
-  EXPECT_EQ(ErrorOf([&] { registry.Create("oracle", {{"target", "1"}}); }),
+  EXPECT_EQ(ErrorOf([&] {
+              registry.Create("oracle", {{"target", "1"}});
+            }),
             "policy oracle: target: expected two numbers \"x,y\"");
   const std::string number = ErrorOf([&] { registry.Create("greedy", {{"target", "1,x"}}); });
   EXPECT_EQ(number.rfind("policy greedy: target", 0), 0u) << number;
-  EXPECT_EQ(ErrorOf([&] { registry.Create("random", {{"seed", "1"}}); }).rfind("policy random", 0),
+  EXPECT_EQ(ErrorOf([&] {
+              registry.Create("random", {{"seed", "1"}});
+            }).rfind("policy random", 0),
             0u);
   for (const std::string& message : {unknown, range, number}) {
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;

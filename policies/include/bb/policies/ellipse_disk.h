@@ -12,7 +12,7 @@ namespace bb {
 // An ellipse's shape in its eigenbasis, computed once and tested against many disks and centres
 // (the shield's predicted shapes do not depend on the action).
 struct PlanarEllipseForm {
-  Eigen::Matrix2d axes = Eigen::Matrix2d::Identity();  // V: columns are the eigenvectors
+  Eigen::Matrix2d axes = Eigen::Matrix2d::Identity();           // V: columns are the eigenvectors
   Eigen::Vector2d squared_semi_axes = Eigen::Vector2d::Zero();  // l >= 0 (round-off clipped)
 
   // From a symmetric PSD 2 x 2 shape; allocation-free.

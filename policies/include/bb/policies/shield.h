@@ -21,9 +21,10 @@
 // When none is, the shield brakes and counts a shield-infeasible step: it continues the braking
 // tail of the last plan it certified while one is left (those inputs were certified from a set
 // that contains the present state, see docs/policies.md), else it brakes from the current centre
-// (b at the current centre: full deceleration on each saturated axis). Everything is exact in what it checks and bounded: at most
-// (candidates + 1) (max_brake_steps + 1) hazard tests, and the predicted shapes, which do not
-// depend on the inputs of a linear model, are computed once per step. No allocation after Reset.
+// (b at the current centre: full deceleration on each saturated axis). Everything is exact in what
+// it checks and bounded: at most (candidates + 1) (max_brake_steps + 1) hazard tests, and the
+// predicted shapes, which do not depend on the inputs of a linear model, are computed once per
+// step. No allocation after Reset.
 //
 // What it guarantees (docs/policies.md gives the argument and its limits): if x_t is in E_t and
 // the noise stays in its bound, the true positions along the chosen plan stay out of every hazard.
@@ -110,11 +111,11 @@ class Shield final : public Policy {
   Vec distances_;           // squared distance of each candidate to the proposed input
   std::vector<int> order_;  // candidate indices by distance
   MinkowskiSumBuilder builder_;
-  std::vector<Mat> shapes_;                // E_j's shape, j = 0 .. horizon_ (0: the belief)
-  std::vector<PlanarEllipseForm> forms_;   // their widened position marginals
-  int shapes_ready_ = 0;                   // shapes_[0 .. shapes_ready_] are current
-  Mat drifted_shape_, product_;            // A P A^T and A P (n x n)
-  Mat plan_inputs_;                        // m x horizon_
+  std::vector<Mat> shapes_;               // E_j's shape, j = 0 .. horizon_ (0: the belief)
+  std::vector<PlanarEllipseForm> forms_;  // their widened position marginals
+  int shapes_ready_ = 0;                  // shapes_[0 .. shapes_ready_] are current
+  Mat drifted_shape_, product_;           // A P A^T and A P (n x n)
+  Mat plan_inputs_;                       // m x horizon_
   int plan_length_ = 0;
   Mat tail_;  // m x horizon_: the braking inputs of the last certified plan not yet applied
   int tail_length_ = 0, tail_next_ = 0;
