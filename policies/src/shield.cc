@@ -71,9 +71,10 @@ Shield::Shield(std::unique_ptr<Policy> inner, const SystemModel& model,
       // At most one shape (A P A^T), plus the noise: a shape or n axis segments.
       builder_(model.state_dim(), 2, model.state_dim()) {
   if (!inner_) throw std::invalid_argument("Shield: no policy to wrap");
-  if (options.grid < 2 || options.max_brake_steps < 0) {
-    throw std::invalid_argument(fmt::format("Shield: grid = {}, max_brake_steps = {}", options.grid,
-                                            options.max_brake_steps));
+  if (options.grid < 2 || options.max_brake_steps < 0 || !(options.margin >= 0) ||
+      !std::isfinite(options.margin)) {
+    throw std::invalid_argument(fmt::format("Shield: grid = {}, max_brake_steps = {}, margin = {}",
+                                            options.grid, options.max_brake_steps, options.margin));
   }
   shapes_.assign(static_cast<std::size_t>(horizon_) + 1, Mat::Zero(n_, n_));
   forms_.assign(static_cast<std::size_t>(horizon_) + 1, PlanarEllipseForm{});
@@ -159,9 +160,9 @@ bool Shield::ClearOfHazards(const ControlContext& context, int j, const Vec& c) 
   const Eigen::Vector2d centre = c.segment<2>(position_);
   for (const Disk& hazard : context.hazards) {
     const Eigen::Vector2d h = hazard.center.head<2>();
-    const double radius =
-        hazard.radius + kShieldMargin * (hazard.radius + centre.lpNorm<Eigen::Infinity>() +
-                                         h.lpNorm<Eigen::Infinity>());
+    const double buffered = hazard.radius + active_margin_;
+    const double radius = buffered + kShieldMargin * (buffered + centre.lpNorm<Eigen::Infinity>() +
+                                                      h.lpNorm<Eigen::Infinity>());
     if (EllipseMeetsDisk(centre, form, h, radius)) return false;
   }
   return true;
@@ -214,29 +215,41 @@ void Shield::DoAct(const PolicyInput& input, Rng& rng, Eigen::Ref<Vec> action) {
   shapes_[0] = set.shape();
   shapes_ready_ = 0;
   context.actions.Apply(action, proposed_input_);
-  if (finite && proposed_input_.allFinite() && Admissible(context, set.center(), proposed_input_)) {
-    KeepTail();
-    return;
-  }
+  const bool proposal_finite = proposed_input_.allFinite();
   const Eigen::Index brake = candidates_.cols() - 1;
   if (finite) {
     BrakeInput(context, set.center(), candidates_.col(brake));
-    if (!proposed_input_.allFinite()) proposed_input_.setZero();  // order by the norm then
-    for (Eigen::Index k = 0; k < candidates_.cols(); ++k) {
-      distances_(k) = (candidates_.col(k) - proposed_input_).squaredNorm();
-      order_[static_cast<std::size_t>(k)] = static_cast<int>(k);
-    }
-    std::sort(order_.begin(), order_.end(), [&](int i, int j) {
-      return distances_(i) < distances_(j) || (distances_(i) == distances_(j) && i < j);
-    });
-    for (int k : order_) {
-      if (Admissible(context, set.center(), candidates_.col(k))) {
-        last_.changed = true;
-        ++interventions_;
-        action = candidates_.col(k);
+    bool ordered = false;
+    // With a margin, the search runs first against the buffered hazards, then against the
+    // hazards themselves: the buffer keeps the robot away from the edge, and only the hazards
+    // decide feasibility.
+    for (const double margin : {options_.margin, 0.0}) {
+      active_margin_ = margin;
+      if (proposal_finite && Admissible(context, set.center(), proposed_input_)) {
         KeepTail();
         return;
       }
+      if (!ordered) {
+        if (!proposal_finite) proposed_input_.setZero();  // order by the norm then
+        for (Eigen::Index k = 0; k < candidates_.cols(); ++k) {
+          distances_(k) = (candidates_.col(k) - proposed_input_).squaredNorm();
+          order_[static_cast<std::size_t>(k)] = static_cast<int>(k);
+        }
+        std::sort(order_.begin(), order_.end(), [&](int a, int b) {
+          return distances_(a) < distances_(b) || (distances_(a) == distances_(b) && a < b);
+        });
+        ordered = true;
+      }
+      for (int k : order_) {
+        if (Admissible(context, set.center(), candidates_.col(k))) {
+          last_.changed = true;
+          ++interventions_;
+          action = candidates_.col(k);
+          KeepTail();
+          return;
+        }
+      }
+      if (options_.margin == 0) break;
     }
   } else {
     // A non-finite belief says nothing about where the robot is: no plan can be certified, and
@@ -266,6 +279,9 @@ std::vector<ParamSpec> ShieldParams() {
   return {
       ParamSpec::Int("grid", 21, 2, 201,
                      "candidate lattice points per action axis (grid^2 candidates, odd: 0 is one)"),
+      ParamSpec::Double("margin", 0, 0, 1e6,
+                        "added to every hazard's radius in the check (a buffer against the "
+                        "belief set's step-to-step size changes)"),
       ParamSpec::Int("max_brake_steps", 100, 0, 10000,
                      "a plan whose centre has not stopped after this many braking steps is not "
                      "admissible"),
@@ -283,6 +299,7 @@ std::unique_ptr<Shield> MakeShield(std::unique_ptr<Policy> inner, const SystemMo
   ShieldOptions options;
   options.grid = static_cast<int>(params.GetInt("grid"));
   options.max_brake_steps = static_cast<int>(params.GetInt("max_brake_steps"));
+  options.margin = params.GetDouble("margin");
   return std::make_unique<Shield>(std::move(inner), model, options);
 }
 

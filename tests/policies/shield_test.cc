@@ -402,7 +402,11 @@ TEST(ShieldTest, ActingAllocatesNothing) {
 // enters a hazard, and the shield had to act. Infeasible steps do occur (the robot is held at the
 // edge of admissibility while greedy pushes on, and the set-membership update is not always
 // inside the predicted set): they brake, mostly along the last certified plan.
-TEST(ShieldTest, ClosedLoopWithAGuaranteedEstimatorHasNoViolations) {
+struct LoopCounts {
+  long long interventions = 0, infeasible = 0, uncertified = 0, steps = 0;
+};
+
+void RunClosedLoop(const RawParams& shield_params, LoopCounts& counts) {
   const double dt = 0.1;
   Vec q(4);
   q << 0.001, 0.001, 0.01, 0.01;
@@ -416,8 +420,7 @@ TEST(ShieldTest, ClosedLoopWithAGuaranteedEstimatorHasNoViolations) {
                      {Vec::Map(std::array<double, 2>{0.6, 0.9}.data(), 2), 0.2},
                      {Vec::Map(std::array<double, 2>{-0.7, -0.5}.data(), 2), 0.2}};
   auto estimator = BuiltinRegistry().Create("sm-ellipsoid", model);
-  auto shield = MakeShield(BuiltinPolicyRegistry().Create("greedy"), model);
-  long long interventions = 0, infeasible = 0, steps = 0;
+  auto shield = MakeShield(BuiltinPolicyRegistry().Create("greedy"), model, shield_params);
   for (std::uint64_t episode = 0; episode < 10; ++episode) {
     Rng noise = MakeRng(99, {episode});
     Rng policy_rng = MakeRng(99, {episode, 1});
@@ -431,6 +434,7 @@ TEST(ShieldTest, ClosedLoopWithAGuaranteedEstimatorHasNoViolations) {
       estimator->Update(y);
       ASSERT_TRUE(estimator->belief().set.Contains(x)) << episode << " " << t;
       shield->Act({.context = &context, .belief = &estimator->belief()}, policy_rng, a);
+      counts.uncertified += shield->last_step().infeasible && !shield->last_step().from_plan;
       context.actions.Apply(a, u);
       estimator->Predict(u);
       for (int i = 0; i < 4; ++i) w(i) = Uniform(noise, 0, 1) < 0.5 ? -q(i) : q(i);
@@ -439,14 +443,23 @@ TEST(ShieldTest, ClosedLoopWithAGuaranteedEstimatorHasNoViolations) {
         ASSERT_GT((x.head<2>() - h.center).norm(), h.radius) << episode << " " << t;
       }
     }
-    interventions += shield->interventions();
-    infeasible += shield->infeasible_steps();
-    steps += 150;
+    counts.interventions += shield->interventions();
+    counts.infeasible += shield->infeasible_steps();
+    counts.steps += 150;
   }
-  EXPECT_GT(interventions, 0);
-  RecordProperty("interventions", std::to_string(interventions));
-  RecordProperty("infeasible", std::to_string(infeasible));
-  EXPECT_LT(infeasible, steps / 4);
+}
+
+TEST(ShieldTest, ClosedLoopWithAGuaranteedEstimatorHasNoViolations) {
+  for (const char* margin : {"0", "0.05"}) {
+    LoopCounts counts;
+    RunClosedLoop({{"margin", margin}}, counts);
+    EXPECT_GT(counts.interventions, 0);
+    EXPECT_LT(counts.infeasible, counts.steps / 4);
+    const std::string key = std::string("margin_") + margin;
+    RecordProperty(key + "_interventions", std::to_string(counts.interventions));
+    RecordProperty(key + "_infeasible", std::to_string(counts.infeasible));
+    RecordProperty(key + "_uncertified", std::to_string(counts.uncertified));
+  }
 }
 
 TEST(ShieldTest, BadInputIsRefused) {
@@ -463,6 +476,7 @@ TEST(ShieldTest, BadInputIsRefused) {
     EXPECT_NE(std::string(e.what()).find("grid"), std::string::npos) << e.what();
   }
   EXPECT_THROW(make({{"grids", "11"}}), InputError);
+  EXPECT_THROW(make({{"margin", "-0.1"}}), InputError);
   // A shield needs a belief set, a 2-component input and a braking input.
   ControlContext context = DoubleIntegratorContext(0.1, 1);
   auto shield = make({});

@@ -53,6 +53,11 @@ inline constexpr double kShieldMargin = 1e-9;
 struct ShieldOptions {
   int grid = 21;              // lattice points per action axis, >= 2 (odd: the lattice has 0)
   int max_brake_steps = 100;  // a plan that has not stopped by then is not admissible
+  // A buffer (>= 0) added to every hazard's radius in a first search; only when nothing is
+  // admissible against the buffered hazards does a second search run against the hazards
+  // themselves. It keeps the robot off the edge of admissibility, where a belief set that comes
+  // out larger at the next step would make the step infeasible.
+  double margin = 0;
 };
 
 // What the shield did at the last step.
@@ -113,9 +118,11 @@ class Shield final : public Policy {
   MinkowskiSumBuilder builder_;
   std::vector<Mat> shapes_;               // E_j's shape, j = 0 .. horizon_ (0: the belief)
   std::vector<PlanarEllipseForm> forms_;  // their widened position marginals
-  int shapes_ready_ = 0;                  // shapes_[0 .. shapes_ready_] are current
-  Mat drifted_shape_, product_;           // A P A^T and A P (n x n)
-  Mat plan_inputs_;                       // m x horizon_
+  int shapes_ready_ = 0;
+  double active_margin_ = 0;  // the buffer of the search under way                  // shapes_[0 ..
+                              // shapes_ready_] are current
+  Mat drifted_shape_, product_;  // A P A^T and A P (n x n)
+  Mat plan_inputs_;              // m x horizon_
   int plan_length_ = 0;
   Mat tail_;  // m x horizon_: the braking inputs of the last certified plan not yet applied
   int tail_length_ = 0, tail_next_ = 0;
