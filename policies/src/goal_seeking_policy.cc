@@ -41,7 +41,10 @@ class GoalSeekingPolicy final : public Policy {
  public:
   GoalSeekingPolicy(std::string name, PointSource source, const GoalSeekingGains& gains,
                     std::optional<Eigen::Vector2d> target)
-      : Policy(std::move(name)), source_(source), gains_(gains), target_override_(target) {}
+      : Policy(std::move(name)),
+        source_(source),
+        gains_(gains),
+        target_override_(std::move(target)) {}
 
   bool needs_true_state() const override { return source_ == PointSource::kTrueState; }
 
@@ -125,7 +128,7 @@ std::vector<ParamSpec> GoalSeekingParams() {
   };
 }
 
-PolicyInfo GoalSeekingInfo(std::string name, std::string description, PointSource source) {
+PolicyInfo GoalSeekingInfo(const std::string& name, std::string description, PointSource source) {
   PolicyInfo info;
   info.name = name;
   info.description = std::move(description);

@@ -82,7 +82,7 @@ Mat SamplePositions(const Ellipsoid& e, int position, Rng& rng, int count) {
   const Mat f2 = testing::SymmetricSquareRoot(e.shape().block(position, position, 2, 2));
   Mat out(2, 3 * count);
   Vec z(n), z2(2);
-  for (int k = 0; k < count; ++k) {
+  for (Eigen::Index k = 0; k < count; ++k) {
     FillUniformOnSphere(rng, z);
     out.col(3 * k) = (e.center() + f * z).segment(position, 2);
     FillUniformInBall(rng, z);
@@ -95,6 +95,7 @@ Mat SamplePositions(const Ellipsoid& e, int position, Rng& rng, int count) {
 
 std::vector<Disk> RandomHazards(Rng& rng, int count, double half_width, double radius) {
   std::vector<Disk> hazards;
+  hazards.reserve(static_cast<std::size_t>(count));
   for (int k = 0; k < count; ++k) {
     hazards.push_back({Vec::Map(std::array<double, 2>{Uniform(rng, -half_width, half_width),
                                                       Uniform(rng, -half_width, half_width)}

@@ -18,6 +18,8 @@
 // of candidates, ordered by distance to the proposed input (ties by index): a grid x grid lattice
 // over the action box (for a norm ball: the lattice points inside it and 4 (grid - 1) points on
 // its circle), plus the braking input at the current centre. The first admissible one is taken.
+// With a `margin`, this search runs first against hazards grown by the margin, and only when it
+// finds nothing, again against the hazards themselves.
 // When none is, the shield brakes and counts a shield-infeasible step: it continues the braking
 // tail of the last plan it certified while one is left (those inputs were certified from a set
 // that contains the present state, see docs/policies.md), else it brakes from the current centre
