@@ -170,7 +170,7 @@ std::unique_ptr<Task> Make(const ParamValues& params, std::shared_ptr<const Nois
   setup.model = std::move(model);
 
   ControlContext& context = setup.context;
-  context.layout = PlanarLayout{0, -1, 1.0};
+  context.layout = PlanarLayout{0, -1, 1.0, 0, -1};  // y = p + v: the position is observed directly
   context.actions.kind = ActionSpace::Kind::kNormBall;
   context.actions.radius = kMaxStep;
   context.actions.dim = 2;

@@ -231,7 +231,7 @@ std::unique_ptr<Task> Make(const ParamValues& params, std::shared_ptr<const Nois
   setup.model = std::move(model);
 
   ControlContext& context = setup.context;
-  context.layout = PlanarLayout{0, 2, dt};
+  context.layout = PlanarLayout{0, 2, dt, 0, 2};  // y = x + v: position and velocity observed
   context.actions.kind = ActionSpace::Kind::kBox;
   context.actions.half_widths = Vec::Constant(2, accel);
   context.actions.dim = 2;

@@ -40,6 +40,8 @@ TEST(MountainHikeTest, ModelIsTheIdentityWalkWithTheDeclaredBounds) {
   EXPECT_EQ(task->actions().kind, ActionSpace::Kind::kNormBall);
   EXPECT_EQ(task->actions().radius, 0.5);
   EXPECT_EQ(task->context().layout.velocity, -1);
+  EXPECT_EQ(task->context().layout.observed_position, 0);  // y = p + v
+  EXPECT_EQ(task->context().layout.observed_velocity, -1);
   EXPECT_TRUE(task->context().hazards.empty());
   EXPECT_EQ(task->context().arena_low, Vec::Constant(2, -10));
   EXPECT_EQ(task->context().arena_high, Vec::Constant(2, 10));

@@ -54,6 +54,8 @@ TEST(SafeNavTest, ModelIsTheDampedDoubleIntegratorWithTheDeclaredBounds) {
   EXPECT_EQ(defaults->context().layout.position, 0);
   EXPECT_EQ(defaults->context().layout.velocity, 2);
   EXPECT_EQ(defaults->context().layout.dt, 0.1);
+  EXPECT_EQ(defaults->context().layout.observed_position, 0);  // y = x + v
+  EXPECT_EQ(defaults->context().layout.observed_velocity, 2);
   EXPECT_TRUE(defaults->model().initial_set().center().isZero());
 }
 
