@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/small_suite.h"
 #include "support/cli_harness.h"
 
 namespace {
@@ -61,20 +62,7 @@ class CliTest : public bb::testing::CliFixture {
   }
 };
 
-constexpr const char* kSmallSuite = R"(name: small
-seed: 3
-trials: 3
-steps: 20
-scenarios:
-  - type: scalar
-    noise: boundary
-  - type: constant-velocity
-    noise: uniform
-    missing_probability: 0.2
-estimators:
-  - type: sm-ellipsoid
-  - type: kf
-)";
+const std::string kSmallSuite = bb::testing::SmallSuite(3);
 
 TEST_F(CliTest, VersionAndHelp) {
   Result r = Run({"--version"});

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "cli/small_suite.h"
 #include "support/cli_harness.h"
 
 namespace {
@@ -74,22 +75,7 @@ struct Result {
   std::string err;
 };
 
-// Two suites that differ in their trial count, so a results.json and a summary.csv from different
-// runs are told apart by the trials they report.
-std::string SmallSuite(int trials) {
-  return "name: small\nseed: 3\ntrials: " + std::to_string(trials) + R"(
-steps: 20
-scenarios:
-  - type: scalar
-    noise: boundary
-  - type: constant-velocity
-    noise: uniform
-    missing_probability: 0.2
-estimators:
-  - type: sm-ellipsoid
-  - type: kf
-)";
-}
+using bb::testing::SmallSuite;
 
 // Long enough (seconds) that a signal or a second run always comes while it works.
 constexpr const char* kLongSuite = R"(name: long
