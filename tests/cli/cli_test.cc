@@ -191,8 +191,9 @@ TEST_F(CliTest, EstimateWithoutTruthAndWithParams) {
   std::string data;
   for (const auto& line : Lines(Slurp(dir_ / "data.csv"))) {
     std::size_t cut = 0;
-    for (int commas = 0; commas < 3 && cut != std::string::npos; ++commas)
+    for (int commas = 0; commas < 3 && cut != std::string::npos; ++commas) {
       cut = line.find(',', cut + 1);
+    }
     data += line.substr(0, cut) + "\n";
   }
   WriteFile(dir_ / "no-truth.csv", data);
@@ -208,7 +209,7 @@ TEST_F(CliTest, EstimateWithoutTruthAndWithParams) {
 TEST_F(CliTest, InconsistentObservationIsAWarningNotAnError) {
   // Line 14 is t = 12; its position is observed 5 m (100 bounds) away from the truth.
   const auto lines = Lines(Slurp(dir_ / "data.csv"));
-  std::string row = lines[13];
+  const std::string& row = lines[13];
   ASSERT_EQ(row.rfind("12,", 0), 0u);
   std::vector<std::string> cells;
   std::stringstream ss(row);
@@ -473,7 +474,8 @@ TEST_F(CliTest, MessagesDoNotMislead) {
 
 // A 10 MB token, control bytes and a NUL-free escape: one short line on stderr.
 TEST_F(CliTest, ErrorsAreOneShortLine) {
-  const std::string token(10'000'000, '7');
+  // 10 MB on purpose: the message must quote a short excerpt of it.
+  const std::string token(10'000'000, '7');  // NOLINT(bugprone-string-constructor)
   std::string data = Slurp(dir_ / "data.csv");
   data.replace(data.find("0.344060"), 8, token + "x");
   WriteFile(dir_ / "long.csv", data);
