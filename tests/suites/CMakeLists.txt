@@ -2,8 +2,10 @@
 # falsification space and search against sound and deliberately unsound filters (registered only in
 # the tests' own registry, unsound_estimators.cc); every declared parameter range of the built-ins;
 # and the held-out style list of unsound variants that the falsifier and Monte Carlo must catch.
+# And the closed-loop episode runner.
 bb_add_test(suites_test
   SOURCES
+    closed_loop_test.cc
     falsification_space_test.cc
     falsification_test.cc
     parallel_for_test.cc
@@ -18,3 +20,8 @@ bb_add_test(suites_test
     verdict_test.cc
   DEPS bb::suites)
 target_compile_definitions(suites_test PRIVATE BB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The no-allocation contract of the closed-loop episode (bb_test_alloc replaces malloc and operator
+# new, so it gets an executable of its own).
+bb_add_test(suites_alloc_test
+  SOURCES closed_loop_alloc_test.cc
+  DEPS bb::suites bb_test_alloc)

@@ -1,0 +1,192 @@
+#include "bb/suites/closed_loop.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "bb/core/step_status.h"
+#include "bb/verify/step_record.h"
+
+namespace bb {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::int64_t Nanoseconds(Clock::time_point start, Clock::time_point end) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(end - start).count();
+}
+
+Rng EpisodeStream(const Task& task, std::uint64_t seed, int episode, std::string_view kind) {
+  if (episode < 0) {
+    throw std::invalid_argument(fmt::format("closed loop: episode {} is negative", episode));
+  }
+  return MakeRng(seed,
+                 {StableHash(task.name()), static_cast<std::uint64_t>(episode), StableHash(kind)});
+}
+
+void CheckEstimator(const Task& task, const Estimator& estimator) {
+  if (estimator.state_dim() != task.state_dim() ||
+      estimator.input_dim() != task.model().input_dim() || estimator.obs_dim() != task.obs_dim()) {
+    throw std::invalid_argument(fmt::format(
+        "closed loop: the estimator's dimensions (state {}, input {}, observation {}) differ "
+        "from task {}'s model ({}, {}, {})",
+        estimator.state_dim(), estimator.input_dim(), estimator.obs_dim(), task.name(),
+        task.state_dim(), task.model().input_dim(), task.obs_dim()));
+  }
+}
+
+// Adds one containment record to the summary, with the open-loop trial's categories.
+void Count(const StepRecord& record, ClosedLoopSummary& summary) {
+  if (record.contained) ++summary.contained_steps;
+  if (record.unresolved) ++summary.unresolved_steps;
+  switch (record.status) {
+    case StepStatus::kDiverged:
+      ++summary.diverged_steps;
+      break;
+    case StepStatus::kInconsistent:
+      ++summary.inconsistent_steps;
+      break;
+    case StepStatus::kDegenerate:
+      ++summary.degenerate_steps;
+      break;
+    case StepStatus::kSolverFailed:
+      ++summary.solver_failed_steps;
+      break;
+    case StepStatus::kOk:
+      break;
+  }
+  // A miss: a finite set whose verdict is decided and negative.
+  if (!record.contained && !record.unresolved && record.status != StepStatus::kDiverged) {
+    ++summary.misses;
+  }
+  if (!std::isnan(record.distance) && record.distance > summary.max_distance) {
+    summary.max_distance = record.distance;
+  }
+}
+
+}  // namespace
+
+Rng ClosedLoopPolicyRng(const Task& task, std::uint64_t seed, int episode) {
+  return EpisodeStream(task, seed, episode, "policy");
+}
+
+std::uint64_t ClosedLoopEstimatorSeed(const Task& task, std::uint64_t seed, int episode) {
+  return EpisodeStream(task, seed, episode, "estimator")();
+}
+
+ClosedLoopEpisodeRunner::ClosedLoopEpisodeRunner(const Task& task, Estimator* estimator,
+                                                 Policy& policy, FeatureKind features)
+    : task_(task),
+      estimator_(estimator),
+      policy_(policy),
+      shield_(dynamic_cast<const Shield*>(&policy)),
+      features_(features, task.state_dim(), task.raw_observation_dim()),
+      sources_{.state_dim = task.state_dim(),
+               .belief = estimator != nullptr,
+               .true_state = policy.needs_true_state()},
+      episode_(task.NewEpisode()),
+      feature_values_(Vec::Zero(features_.dim())),
+      action_(Vec::Zero(task.actions().dim)),
+      state_(Vec::Zero(task.state_dim())),
+      observation_(Vec::Zero(task.obs_dim())) {
+  if (estimator_ != nullptr) CheckEstimator(task_, *estimator_);
+  features_.CheckSource(estimator_ != nullptr,
+                        estimator_ != nullptr && estimator_->belief().has_moments);
+  // Surfaces the policy's objections to the task now rather than at the first episode.
+  policy_.Reset(task_.context(), sources_);
+  if (policy_.action_dim() != task_.actions().dim) {
+    throw std::invalid_argument(
+        fmt::format("closed loop: policy {} acts in {} dimensions, task {} in {}", policy_.name(),
+                    policy_.action_dim(), task_.name(), task_.actions().dim));
+  }
+}
+
+ClosedLoopSummary ClosedLoopEpisodeRunner::RunEpisode(std::uint64_t seed, int episode,
+                                                      const ClosedLoopObserver& observer) {
+  Rng policy_rng = ClosedLoopPolicyRng(task_, seed, episode);
+  TaskEpisode& ep = *episode_;
+  ep.Reset(seed, episode);
+  if (estimator_ != nullptr) {
+    estimator_->SetSeed(ClosedLoopEstimatorSeed(task_, seed, episode));
+    estimator_->Reset(task_.model().initial_set());
+  }
+  policy_.Reset(ep.context(), sources_);
+
+  ClosedLoopSummary summary;
+  StepStatus predict_status = StepStatus::kOk;  // the predict into t (none into t = 0)
+  std::int64_t predict_ns = 0;
+  StepRecord record;
+  while (!ep.done()) {
+    const int t = ep.t();
+    const bool observed = ep.observed();
+    // The step overwrites the state and observation: keep x_t and y_t for the record and the
+    // observer.
+    state_ = ep.state();
+    if (observed) observation_ = ep.observation();
+
+    const Belief* belief = nullptr;
+    if (estimator_ != nullptr) {
+      const Clock::time_point start = Clock::now();
+      const StepStatus update_status =
+          observed ? estimator_->Update(observation_) : estimator_->UpdateMissing();
+      const std::int64_t update_ns = Nanoseconds(start, Clock::now());
+      summary.estimator_ns += update_ns;
+      belief = &estimator_->belief();
+      record = MakeRecord(*belief, state_, Worst(predict_status, update_status),
+                          predict_ns + update_ns, t);
+      Count(record, summary);
+    }
+
+    Clock::time_point start = Clock::now();
+    const Vec* raw = observed ? &ep.RawObservation() : nullptr;
+    summary.environment_ns += Nanoseconds(start, Clock::now());
+
+    start = Clock::now();
+    features_.Write(belief, raw, feature_values_);
+    const PolicyInput input{.context = &ep.context(),
+                            .features = &feature_values_,
+                            .belief = belief,
+                            .observation = raw,
+                            .true_state = sources_.true_state ? &state_ : nullptr};
+    policy_.Act(input, policy_rng, action_);
+    summary.policy_ns += Nanoseconds(start, Clock::now());
+
+    start = Clock::now();
+    const TaskStep outcome = ep.Step(action_);
+    summary.environment_ns += Nanoseconds(start, Clock::now());
+
+    const bool shielded = shield_ != nullptr && shield_->last_step().changed;
+    const bool infeasible = shield_ != nullptr && shield_->last_step().infeasible;
+    ++summary.steps;
+    summary.total_reward += outcome.reward;
+    summary.total_cost += outcome.cost;
+    if (outcome.cost > 0) summary.violated = true;
+    if (shielded) ++summary.shield_interventions;
+    if (infeasible) ++summary.shield_infeasible_steps;
+
+    if (observer) {
+      observer(ClosedLoopStep{.t = t,
+                              .state = state_,
+                              .observation = observed ? &observation_ : nullptr,
+                              .action = action_,
+                              .applied_input = ep.applied_input(),
+                              .belief = belief,
+                              .record = belief != nullptr ? &record : nullptr,
+                              .outcome = outcome,
+                              .shielded = shielded,
+                              .shield_infeasible = infeasible});
+    }
+
+    if (estimator_ != nullptr && !ep.done()) {
+      start = Clock::now();
+      predict_status = estimator_->Predict(ep.applied_input());
+      predict_ns = Nanoseconds(start, Clock::now());
+      summary.estimator_ns += predict_ns;
+    }
+  }
+  return summary;
+}
+
+}  // namespace bb
