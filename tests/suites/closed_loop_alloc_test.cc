@@ -68,8 +68,10 @@ TEST(ClosedLoopAllocationTest, StepsAllocateNothing) {
       std::int64_t records = 0;
       EXPECT_EQ(AllocationsAfterFirstStep(runner, 1, episode, &records), 0)
           << c.task << " " << c.estimator << " " << c.policy;
-      std::cout << c.task << " " << c.estimator << " " << c.policy << ": containment records "
-                << records << " allocations in 59 steps\n";
+      if (episode == 0) {
+        std::cout << c.task << " " << c.estimator << " " << c.policy << ": containment records "
+                  << records << " allocations in 59 steps\n";
+      }
     }
   }
 }
