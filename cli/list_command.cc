@@ -11,7 +11,10 @@
 #include "bb/core/quote.h"
 #include "bb/envs/noise.h"
 #include "bb/envs/scenario.h"
+#include "bb/envs/task.h"
 #include "bb/estimators/registry.h"
+#include "bb/policies/registry.h"
+#include "bb/policies/shield.h"
 #include "commands.h"
 #include "exit_codes.h"
 
@@ -20,16 +23,17 @@ namespace {
 
 constexpr const char* kHelp = R"(usage: beliefbench list
 
-Lists the estimators, scenarios and noise generators with their parameters: name, type, default,
-range and help. These are the names and parameters a suite file and `estimate --param` accept.
+Lists the estimators, scenarios, noise generators, closed-loop tasks and policies (with the shield
+that wraps any of them) with their parameters: name, type, default, range and help. These are the
+names and parameters a suite file and `estimate --param` accept.
 
 options:
   -h, --help   show this help
 )";
 
 // Widths of the name, type, default and range columns: the longest value of each over one
-// section (estimators, scenarios or noise generators), so the columns line up within it and a
-// long value never runs into the next column.
+// section (estimators, scenarios, noise generators, tasks or policies), so the columns line up
+// within it and a long value never runs into the next column.
 using ColumnWidths = std::array<std::size_t, 4>;
 
 template <typename Info>
@@ -61,6 +65,7 @@ void PrintParams(const std::vector<ParamSpec>& params, const ColumnWidths& width
 template <typename Info>
 std::vector<const Info*> Pointers(const std::vector<Info>& infos) {
   std::vector<const Info*> out;
+  out.reserve(infos.size());
   for (const Info& info : infos) out.push_back(&info);
   return out;
 }
@@ -98,6 +103,28 @@ int ListCommand(const std::vector<std::string>& args) {
   for (const NoiseGeneratorInfo& info : NoiseGenerators()) {
     std::cout << fmt::format("  {}: {}\n", info.name, info.description);
     PrintParams(info.params, noise_widths);
+  }
+  std::cout << "\nclosed-loop tasks (parameters shared by every task: horizon, flicker, "
+               "relative):\n";
+  const ColumnWidths task_widths = Widths(Pointers(Tasks()));
+  for (const TaskInfo& info : Tasks()) {
+    std::cout << fmt::format("  {}: {}\n", info.name, info.description);
+    PrintParams(info.params, task_widths);
+  }
+  const PolicyRegistry& policies = BuiltinPolicyRegistry();
+  // The shield is listed with the policies: it wraps any of them and takes its own parameters.
+  PolicyInfo shield;
+  shield.name = "shield";
+  shield.description = std::string(ShieldDescription());
+  shield.params = ShieldParams();
+  std::vector<const PolicyInfo*> policy_infos;
+  for (const std::string& name : policies.names()) policy_infos.push_back(&policies.Info(name));
+  policy_infos.push_back(&shield);
+  std::cout << "\npolicies:\n";
+  const ColumnWidths policy_widths = Widths(policy_infos);
+  for (const PolicyInfo* info : policy_infos) {
+    std::cout << fmt::format("  {}: {}\n", info->name, info->description);
+    PrintParams(info->params, policy_widths);
   }
   return kExitOk;
 }

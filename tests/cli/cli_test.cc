@@ -84,9 +84,31 @@ TEST_F(CliTest, VersionAndHelp) {
 TEST_F(CliTest, ListShowsEveryFamilyWithParameters) {
   const Result r = Run({"list"});
   EXPECT_EQ(r.status, 0);
-  for (const char* name : {"sm-ellipsoid", "kf", "confidence", "constant-velocity", "random-stable",
-                           "scalar", "uniform", "boundary", "vertex", "truncated-gaussian",
-                           "bimodal", "sinusoid", "bias", "state_dim"}) {
+  for (const char* name : {"sm-ellipsoid",
+                           "kf",
+                           "confidence",
+                           "constant-velocity",
+                           "random-stable",
+                           "scalar",
+                           "uniform",
+                           "boundary",
+                           "vertex",
+                           "truncated-gaussian",
+                           "bimodal",
+                           "sinusoid",
+                           "bias",
+                           "state_dim",
+                           "closed-loop tasks",
+                           "mountain-hike",
+                           "safe-nav",
+                           "flicker",
+                           "distractor",
+                           "policies:",
+                           "random",
+                           "greedy",
+                           "oracle",
+                           "shield",
+                           "max_brake_steps"}) {
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
   }
 }
