@@ -28,7 +28,8 @@ commands:
             per-step times: beliefbench run suites/default.yaml
   estimate  run one estimator over logged data: beliefbench estimate --model M.yaml --data D.csv
             --estimator sm-ellipsoid --out F.csv
-  list      list the estimators, scenarios and noise generators with their parameters
+  list      list the estimators, scenarios, noise generators, closed-loop tasks and policies
+            with their parameters
   falsify   search the noise inside its bounds for a counterexample to an estimator's guarantee:
             beliefbench falsify --scenario constant-velocity --estimator sm-ellipsoid
   fit-gain  learn a constant gain for the sbm estimator on a scenario: beliefbench fit-gain
