@@ -12,4 +12,16 @@ std::string_view ToString(Guarantee guarantee) {
   return "unknown";
 }
 
+std::string_view ToString(BeliefForm form) {
+  switch (form) {
+    case BeliefForm::kSet:
+      return "set";
+    case BeliefForm::kGaussian:
+      return "gaussian";
+    case BeliefForm::kParticle:
+      return "particle";
+  }
+  return "unknown";
+}
+
 }  // namespace bb

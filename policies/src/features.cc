@@ -49,6 +49,18 @@ FeatureKind FeatureKindFromString(std::string_view name) {
                                            fmt::join(FeatureKindNames(), ", ")));
 }
 
+FeatureKind FeaturesFor(BeliefForm form) {
+  switch (form) {
+    case BeliefForm::kSet:
+      return FeatureKind::kSet;
+    case BeliefForm::kGaussian:
+      return FeatureKind::kGaussian;
+    case BeliefForm::kParticle:
+      return FeatureKind::kParticle;
+  }
+  throw std::invalid_argument("FeaturesFor: unknown belief form");
+}
+
 FeatureMap::FeatureMap(FeatureKind kind, int state_dim, int obs_dim)
     : kind_(kind), n_(state_dim), p_(obs_dim) {
   if (state_dim < 1 || obs_dim < 0) {

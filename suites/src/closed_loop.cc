@@ -162,7 +162,10 @@ ClosedLoopSummary ClosedLoopEpisodeRunner::RunEpisode(std::uint64_t seed, int ep
     ++summary.steps;
     summary.total_reward += outcome.reward;
     summary.total_cost += outcome.cost;
-    if (outcome.cost > 0) summary.violated = true;
+    if (outcome.cost > 0) {
+      summary.violated = true;
+      ++summary.violation_steps;
+    }
     if (shielded) ++summary.shield_interventions;
     if (infeasible) ++summary.shield_infeasible_steps;
 

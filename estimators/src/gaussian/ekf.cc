@@ -92,6 +92,7 @@ void RegisterExtendedKalmanFilter(Registry& registry) {
       "extended Kalman filter (Jacobians at the estimate), covariances moment-matched to the "
       "bounds; belief = chi-square confidence ellipsoid";
   info.guarantee = Guarantee::kConfidence;
+  info.belief_form = BeliefForm::kGaussian;
   info.accepts_nonlinear = true;
   info.params = {gaussian_internal::ConfidenceParam(), gaussian_internal::UpdateFormParam()};
   info.factory = [](const SystemModel& model,

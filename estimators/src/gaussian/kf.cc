@@ -87,6 +87,7 @@ void RegisterKalmanFilter(Registry& registry) {
       "Kalman filter, covariances moment-matched to the bounds (uniform); belief = chi-square "
       "confidence ellipsoid";
   info.guarantee = Guarantee::kConfidence;
+  info.belief_form = BeliefForm::kGaussian;
   info.params = {gaussian_internal::ConfidenceParam(), gaussian_internal::UpdateFormParam()};
   info.factory = [](const SystemModel& model,
                     const ParamValues& params) -> std::unique_ptr<Estimator> {

@@ -251,6 +251,7 @@ void RegisterUnscentedKalmanFilter(Registry& registry) {
       "unscented Kalman filter (Merwe scaled sigma points, additive noise), covariances "
       "moment-matched to the bounds; belief = chi-square confidence ellipsoid";
   info.guarantee = Guarantee::kConfidence;
+  info.belief_form = BeliefForm::kGaussian;
   info.accepts_nonlinear = true;
   info.params = {
       gaussian_internal::ConfidenceParam(),

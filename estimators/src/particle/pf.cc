@@ -246,6 +246,7 @@ void RegisterParticleFilter(Registry& registry) {
       "bootstrap particle filter, noise uniform in its bounds, systematic resampling; belief = "
       "weighted-covariance chi-square ellipsoid or the particles' minimum-volume ellipsoid";
   info.guarantee = Guarantee::kConfidence;
+  info.belief_form = BeliefForm::kParticle;
   info.accepts_nonlinear = true;
   info.params = {
       ParamSpec::Int("particles", 1000, 1, 1000000, "number of particles N"),

@@ -15,6 +15,15 @@ enum class Guarantee {
 
 std::string_view ToString(Guarantee guarantee);
 
+// What an estimator's belief is, beyond its set: the feature map a policy reads follows from it.
+enum class BeliefForm {
+  kSet,       // a set only (the set-membership estimators)
+  kGaussian,  // a Gaussian: mean and covariance (kf, ekf, ukf)
+  kParticle,  // weighted particles, summarised by their moments (pf)
+};
+
+std::string_view ToString(BeliefForm form);
+
 struct Belief {
   Ellipsoid set;
   Guarantee guarantee = Guarantee::kGuaranteed;

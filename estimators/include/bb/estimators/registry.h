@@ -23,6 +23,8 @@ struct EstimatorInfo {
   std::string name;         // "sm-ellipsoid"
   std::string description;  // one line
   Guarantee guarantee = Guarantee::kGuaranteed;
+  // kGaussian and kParticle beliefs publish moments (Belief::has_moments).
+  BeliefForm belief_form = BeliefForm::kSet;
   std::vector<ParamSpec> params;
   // True when the factory accepts models with a nonlinear f or h; Create rejects nonlinear models
   // with an InputError otherwise (never a silently linearised filter).

@@ -26,6 +26,8 @@ std::string_view ToString(FeatureKind kind);
 std::vector<std::string> FeatureKindNames();
 // Throws InputError("features", ...) naming the unknown map and listing the valid ones.
 FeatureKind FeatureKindFromString(std::string_view name);
+// The map a policy reads behind an estimator whose belief has this form: set, gaussian, particle.
+FeatureKind FeaturesFor(BeliefForm form);
 
 class FeatureMap {
  public:

@@ -1,0 +1,80 @@
+#include "bb/suites/closed_loop_setup.h"
+
+#include <fmt/format.h>
+
+#include <utility>
+
+#include "bb/core/error.h"
+#include "bb/envs/noise.h"
+#include "bb/policies/shield.h"
+#include "bb/suites/closed_loop.h"
+
+namespace bb {
+namespace {
+
+// Runs `make`; any failure but an InputError that already names its place becomes one at `where`.
+template <typename F>
+auto At(const std::string& where, F&& make) {
+  try {
+    return make();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(where, e.what());
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<Task> MakeTaskFromEntry(const TaskEntry& entry) {
+  std::shared_ptr<const NoiseGenerator> noise = At(entry.where + ".noise", [&] {
+    return std::shared_ptr<const NoiseGenerator>(
+        MakeNoiseGenerator(entry.noise, entry.noise_params, entry.where + ".noise"));
+  });
+  return At(entry.where, [&] { return MakeTask(entry.type, entry.params, noise, entry.where); });
+}
+
+ClosedLoopParts MakeClosedLoopParts(const Task& task, const EstimatorEntry& estimator,
+                                    const PolicyEntry& policy, const Registry& registry,
+                                    const PolicyRegistry& policies) {
+  ClosedLoopParts parts;
+  const bool baseline = estimator.type == kNoEstimator;
+  if (!baseline) {
+    // The registry's messages name only the estimator; prefix the entry and the task.
+    try {
+      parts.estimator = registry.Create(estimator.type, task.model(), estimator.params);
+    } catch (const std::exception& e) {
+      throw InputError(fmt::format("{} on task {}", estimator.where, task.name()), e.what());
+    }
+    parts.features = FeaturesFor(registry.Info(estimator.type).belief_form);
+  }
+
+  try {
+    parts.policy = policies.Create(policy.type, policy.params);
+  } catch (const std::exception& e) {
+    throw InputError(policy.where, e.what());
+  }
+  if (policy.shield) {
+    if (baseline) {
+      throw InputError(policy.where + ".shield",
+                       fmt::format("the shield predicts from the estimator's belief set, and "
+                                   "estimator {} has none",
+                                   estimator.name.empty() ? estimator.type : estimator.name));
+    }
+    try {
+      parts.policy = MakeShield(std::move(parts.policy), task.model(), policy.shield_params);
+    } catch (const std::exception& e) {
+      throw InputError(fmt::format("{}.shield on task {}", policy.where, task.name()), e.what());
+    }
+  }
+
+  // The runner's own checks (dimensions, feature sources, the policy's objections to the task),
+  // now, with the entries named.
+  At(fmt::format("{} with {} on task {}", policy.where, estimator.where, task.name()), [&] {
+    ClosedLoopEpisodeRunner check(task, parts.estimator.get(), *parts.policy, parts.features);
+    return 0;
+  });
+  return parts;
+}
+
+}  // namespace bb
