@@ -15,6 +15,10 @@ std::vector<std::filesystem::path> SuiteInputFiles(const Suite& suite) {
     AddInputFiles(entry.params, inputs);
     AddInputFiles(entry.noise_params, inputs);
   }
+  for (const TaskEntry& entry : suite.tasks) {
+    AddInputFiles(entry.params, inputs);
+    AddInputFiles(entry.noise_params, inputs);
+  }
   for (const EstimatorEntry& entry : suite.estimators) AddInputFiles(entry.params, inputs);
   return inputs;
 }

@@ -7,10 +7,12 @@
 #include "args.h"
 #include "bb/core/error.h"
 #include "bb/core/quote.h"
+#include "bb/reports/closed_loop_table.h"
 #include "bb/reports/console_table.h"
 #include "bb/reports/csv_report.h"
 #include "bb/reports/json_report.h"
 #include "bb/reports/result_folder.h"
+#include "bb/reports/shell_quote.h"
 #include "bb/suites/data_file_text.h"
 #include "bb/suites/interrupted.h"
 #include "bb/suites/memory_estimate.h"
@@ -37,6 +39,11 @@ summary.csv under DIR. Every estimator of a trial sees the same simulated data, 
 (timings aside) do not depend on the number of threads. For each cell whose verdict is "held NO"
 it prints the first miss and a command that replays that trial, whose data it writes to
 DIR/replays/.
+
+A closed-loop suite (tasks, estimators, policies) runs every task x estimator x policy cell for
+`trials` episodes, each estimator and policy on the same noise, and prints the return, the safety
+cost, the shield's work and the belief's containment along the loop; for a cell held NO it prints
+the `beliefbench simulate` command that reruns the failing episode.
 
 options:
   --out DIR      output folder (default: results/<suite name>): a new or empty folder, or one an
@@ -96,6 +103,55 @@ std::string ReplayLine(const Suite& suite, const CellResult& cell, const MissLoc
                      miss.distance, command);
 }
 
+// The line that locates a closed-loop cell's first miss, with the simulate command whose last
+// episode is that one (simulate runs episodes 0 .. N-1 of the same seed with the same streams).
+std::string ClosedLoopMissLine(const Suite& suite, const ClosedLoopCellResult& cell,
+                               const MissLocation& miss) {
+  const TaskEntry& task = suite.tasks[static_cast<std::size_t>(cell.cell.task)];
+  const EstimatorEntry& estimator = suite.estimators[static_cast<std::size_t>(cell.cell.estimator)];
+  const PolicyEntry& policy = suite.policies[static_cast<std::size_t>(cell.cell.policy)];
+  std::vector<std::string> words = {"beliefbench", "simulate", "--task", task.type};
+  const auto add = [&](const char* option, const RawParams& params) {
+    for (const auto& [name, value] : params) {
+      words.insert(words.end(), {option, fmt::format("{}={}", name, value)});
+    }
+  };
+  add("--task-param", task.params);
+  words.insert(words.end(), {"--noise", task.noise});
+  add("--noise-param", task.noise_params);
+  words.insert(words.end(), {"--estimator", estimator.type});
+  add("--param", estimator.params);
+  words.insert(words.end(), {"--policy", policy.type});
+  add("--policy-param", policy.params);
+  if (policy.shield) words.emplace_back("--shield");
+  add("--shield-param", policy.shield_params);
+  words.insert(words.end(), {"--episodes", fmt::format("{}", miss.trial + 1), "--seed",
+                             fmt::format("{}", suite.seed), "--out", "episode.csv"});
+  const std::string what =
+      miss.reason == "miss" ? "first miss" : fmt::format("first {} step", miss.reason);
+  return fmt::format("{} / {} / {} / {}: {}: episode {}, t = {}, distance {:.6g}; rerun: {}",
+                     task.name, task.noise, estimator.name, policy.name, what, miss.trial, miss.t,
+                     miss.distance, ShellCommand(words));
+}
+
+// The heading line: what is about to run.
+std::string Heading(const Suite& suite, int threads) {
+  if (!suite.tasks.empty()) {
+    return fmt::format(
+        "beliefbench {}: suite '{}' ({}): closed loop, {} task entries x {} estimators x {} "
+        "policies = {} cells, {} episodes, seed {}, {} threads\n\n",
+        Version(), suite.name, suite.file, suite.tasks.size(), suite.estimators.size(),
+        suite.policies.size(), ExpandClosedLoopCells(suite).size(), suite.trials, suite.seed,
+        threads);
+  }
+  return fmt::format(
+      "beliefbench {}: suite '{}' ({}): {} scenario entries x {} estimators = {} cells, {} trials "
+      "x {} steps, seed {}, {} threads\n\n",
+      Version(), suite.name, suite.file, suite.scenarios.size(), suite.estimators.size(),
+      suite.scenarios.size() * suite.estimators.size(), suite.trials, suite.steps, suite.seed,
+      threads);
+}
+
 }  // namespace
 
 int RunCommand(const std::vector<std::string>& args) {
@@ -124,29 +180,36 @@ int RunCommand(const std::vector<std::string>& args) {
   CheckMemory(suite, threads);
   ResultFolder folder(out, kResultEntries, SuiteInputFiles(suite), "--out");
 
-  const std::size_t cell_count = suite.scenarios.size() * suite.estimators.size();
-  std::cout << fmt::format(
-      "beliefbench {}: suite '{}' ({}): {} scenario entries x {} estimators = {} cells, {} trials "
-      "x {} steps, seed {}, {} threads\n\n",
-      Version(), suite.name, suite.file, suite.scenarios.size(), suite.estimators.size(),
-      cell_count, suite.trials, suite.steps, suite.seed, threads);
+  std::cout << Heading(suite, threads);
   std::cout.flush();
 
-  const std::unique_ptr<ProgressReporter> progress = MakeProgress(
-      parsed, "run", "trials",
-      static_cast<std::int64_t>(suite.scenarios.size()) * static_cast<std::int64_t>(suite.trials));
+  const bool closed_loop = !suite.tasks.empty();
+  const std::size_t entries = closed_loop ? suite.tasks.size() : suite.scenarios.size();
+  const std::unique_ptr<ProgressReporter> progress =
+      MakeProgress(parsed, "run", closed_loop ? "episodes" : "trials",
+                   static_cast<std::int64_t>(entries) * static_cast<std::int64_t>(suite.trials));
   options.on_progress = [&](std::int64_t done, std::int64_t) { progress->Update(done); };
   options.stop_requested = StopRequested;
   const SuiteRun run = RunSuite(suite, options);
   progress->Finish();
   const Report report = MakeSuiteReport(suite, run);
-  std::cout << FormatConsoleTable(report) << '\n' << FormatTableLegend() << '\n';
+  if (closed_loop) {
+    std::cout << FormatClosedLoopTable(report) << '\n' << FormatClosedLoopLegend() << '\n';
+  } else {
+    std::cout << FormatConsoleTable(report) << '\n' << FormatTableLegend() << '\n';
+  }
 
   std::vector<std::string> replays;
   for (std::size_t i = 0; i < run.cells.size(); ++i) {
     const CellResult& cell = run.cells[i];
     if (cell.error.empty() && !cell.summary.guarantee_held && cell.summary.first_miss) {
       replays.push_back(ReplayLine(suite, cell, *cell.summary.first_miss, i, out, folder));
+    }
+  }
+  for (const ClosedLoopCellResult& cell : run.closed_loop_cells) {
+    const CellSummary& containment = cell.summary.containment;
+    if (cell.error.empty() && !containment.guarantee_held && containment.first_miss) {
+      replays.push_back(ClosedLoopMissLine(suite, cell, *containment.first_miss));
     }
   }
   folder.Write("results.json", FormatResultsJson(report));
@@ -161,9 +224,12 @@ int RunCommand(const std::vector<std::string>& args) {
 
   std::size_t failed = 0;
   for (const CellResult& cell : run.cells) failed += cell.error.empty() ? 0 : 1;
+  for (const ClosedLoopCellResult& cell : run.closed_loop_cells) {
+    failed += cell.error.empty() ? 0 : 1;
+  }
   if (failed > 0) {
     std::cerr << fmt::format("beliefbench: error: {} of {} cells failed (see the table)\n", failed,
-                             run.cells.size());
+                             run.cells.size() + run.closed_loop_cells.size());
     return kExitCellsFailed;
   }
   return kExitOk;

@@ -3,6 +3,7 @@
 bb_add_library(reports
   SOURCES
     src/atomic_file.cc
+    src/closed_loop_table.cc
     src/console_table.cc
     src/csv.cc
     src/csv_report.cc
@@ -13,4 +14,5 @@ bb_add_library(reports
     src/progress.cc
     src/result_folder.cc
     src/shell_quote.cc
+    src/text_table.cc
   DEPS bb::core fmt::fmt nlohmann_json::nlohmann_json)

@@ -86,12 +86,81 @@ json Cell(const ReportCell& cell) {
   return out;
 }
 
+json ClosedLoopCell(const ClosedLoopReportCell& cell) {
+  const ClosedLoopCellSummary& s = cell.summary;
+  const CellSummary& c = s.containment;
+  json out = {
+      {"task", s.task},
+      {"task_type", cell.task_type},
+      {"task_params", Params(cell.task_params)},
+      {"noise", s.noise},
+      {"noise_params", Params(cell.noise_params)},
+      {"estimator", s.estimator},
+      {"estimator_type", cell.estimator_type},
+      {"estimator_params", Params(cell.estimator_params)},
+      {"policy", s.policy},
+      {"policy_type", cell.policy_type},
+      {"policy_params", Params(cell.policy_params)},
+      {"shield", cell.shield},
+      {"shield_params", cell.shield ? Params(cell.shield_params) : json(nullptr)},
+      {"error", cell.error.empty() ? json(nullptr) : json(cell.error)},
+  };
+  const bool ran = cell.error.empty();
+  auto stat = [&](const char* key, json value) {
+    out[key] = ran ? std::move(value) : json(nullptr);
+  };
+  stat("episodes", s.episodes);
+  stat("total_steps", s.steps);
+  stat("return_mean", Number(s.return_mean));
+  stat("return_std", Number(s.return_std));
+  stat("return_ci_low", Number(s.return_ci_low));
+  stat("return_ci_high", Number(s.return_ci_high));
+  stat("cost_mean", Number(s.cost_mean));
+  stat("violation_episodes", s.violation_episodes);
+  stat("violation_steps", s.violation_steps);
+  stat("shield_interventions", s.shield_interventions);
+  stat("shield_infeasible_steps", s.shield_infeasible_steps);
+  stat("environment_ns", Number(s.environment_ns));
+  stat("estimator_ns", Number(s.estimator_ns));
+  stat("policy_ns", Number(s.policy_ns));
+  // The belief's containment along the loop, with the open-loop cell's fields; null without an
+  // estimator.
+  json containment = nullptr;
+  if (s.has_estimator) {
+    containment = {{"guarantee", std::string(ToString(c.guarantee))},
+                   {"level", Number(c.level)},
+                   {"misses", c.misses},
+                   {"containment_rate", Number(c.containment_rate)},
+                   {"ci_low", Number(c.ci_low)},
+                   {"ci_high", Number(c.ci_high)},
+                   {"max_distance", Number(c.max_distance)},
+                   {"mean_trace", Number(c.mean_trace)},
+                   {"max_trace", Number(c.max_trace)},
+                   {"rmse", Number(c.rmse)},
+                   {"inconsistent_steps", c.inconsistent_steps},
+                   {"degenerate_steps", c.degenerate_steps},
+                   {"solver_failed_steps", c.solver_failed_steps},
+                   {"diverged_steps", c.diverged_steps},
+                   {"unresolved_steps", c.unresolved_steps},
+                   {"ns_median", Number(c.ns_median)},
+                   {"ns_p99", Number(c.ns_p99)},
+                   {"guarantee_held", c.guarantee_held},
+                   {"first_miss", FirstMiss(c.first_miss)}};
+  }
+  stat("containment", std::move(containment));
+  return out;
+}
+
 }  // namespace
 
 nlohmann::ordered_json ResultsJson(const Report& report) {
   const RunInfo& run = report.run;
   json cells = json::array();
   for (const ReportCell& cell : report.cells) cells.push_back(Cell(cell));
+  json closed_loop_cells = json::array();
+  for (const ClosedLoopReportCell& cell : report.closed_loop_cells) {
+    closed_loop_cells.push_back(ClosedLoopCell(cell));
+  }
   return {
       {"format", kResultsFormat},
       {"format_version", kResultsFormatVersion},
@@ -100,6 +169,7 @@ nlohmann::ordered_json ResultsJson(const Report& report) {
        {{"name", run.suite_name},
         {"file", run.suite_file},
         {"description", run.description},
+        {"kind", report.closed_loop() ? "closed-loop" : "open-loop"},
         {"seed", run.seed},
         {"trials", run.trials},
         {"steps", run.steps}}},
@@ -113,6 +183,7 @@ nlohmann::ordered_json ResultsJson(const Report& report) {
         {"cpus", run.host.cpus},
         {"compiler", run.host.compiler}}},
       {"cells", std::move(cells)},
+      {"closed_loop_cells", std::move(closed_loop_cells)},
   };
 }
 

@@ -11,6 +11,7 @@
 
 #include "bb/core/records.h"
 #include "bb/envs/scenario.h"
+#include "bb/suites/closed_loop_setup.h"
 #include "bb/suites/runner.h"
 #include "bb/verify/summarize.h"
 
@@ -21,6 +22,7 @@ constexpr std::uint64_t kDouble = sizeof(double);
 
 // The `particles` parameter of an estimator entry, 0 when it has none.
 std::uint64_t Particles(const EstimatorEntry& entry, const Registry& registry) {
+  if (entry.type == kNoEstimator) return 0;
   const EstimatorInfo& info = registry.Info(entry.type);
   for (const ParamSpec& spec : info.params) {
     if (spec.name != "particles") continue;
@@ -69,7 +71,45 @@ std::string FormatBytes(std::uint64_t bytes) {
   return unit == 0 ? fmt::format("{} B", bytes) : fmt::format("{:.3g} {}", value, units[unit]);
 }
 
+namespace {
+
+// A closed loop keeps no trajectory: each worker holds every cell's estimator, policy and runner
+// and each task's noise for one episode (n + p draws and a flicker draw per step).
+MemoryEstimate EstimateClosedLoopMemory(const Suite& suite, int threads, const Registry& registry) {
+  const auto workers = static_cast<std::uint64_t>(std::max(threads, 1));
+  std::uint64_t particles = 0;
+  for (const EstimatorEntry& entry : suite.estimators) {
+    particles = std::max(particles, Particles(entry, registry));
+  }
+  const std::vector<ClosedLoopCellSpec> cells = ExpandClosedLoopCells(suite);
+  std::uint64_t per_worker = 0;
+  for (std::size_t t = 0; t < suite.tasks.size(); ++t) {
+    const std::unique_ptr<Task> task = MakeTaskFromEntry(suite.tasks[t]);
+    const auto n = static_cast<std::uint64_t>(task->state_dim());
+    const auto p = static_cast<std::uint64_t>(task->raw_observation_dim());
+    const auto horizon = static_cast<std::uint64_t>(task->horizon());
+    const auto task_cells = static_cast<std::uint64_t>(std::count_if(
+        cells.begin(), cells.end(),
+        [&](const ClosedLoopCellSpec& c) { return static_cast<std::size_t>(c.task) == t; }));
+    const std::uint64_t episode = (n + p + 1) * (horizon + 1) * kDouble;
+    const std::uint64_t workspace =
+        (kWorkspaceMatrices * (n + p) * (n + p) + 4 * n * particles) * kDouble;
+    per_worker += task_cells * (episode + workspace);
+  }
+  const std::uint64_t accumulators =
+      (RunBlockItems(threads) + 1) * cells.size() * kAccumulatorBytes;
+  MemoryEstimate estimate;
+  estimate.bytes = kBaseBytes + workers * per_worker + accumulators;
+  estimate.breakdown =
+      fmt::format("{} threads x {} for {} cells, accumulators {}", workers, FormatBytes(per_worker),
+                  cells.size(), FormatBytes(accumulators));
+  return estimate;
+}
+
+}  // namespace
+
 MemoryEstimate EstimateRunMemory(const Suite& suite, int threads, const Registry& registry) {
+  if (!suite.tasks.empty()) return EstimateClosedLoopMemory(suite, threads, registry);
   const auto steps = static_cast<std::uint64_t>(suite.steps);
   const auto workers = static_cast<std::uint64_t>(std::max(threads, 1));
   std::uint64_t particles = 0;

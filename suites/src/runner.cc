@@ -71,7 +71,8 @@ int ResolveThreads(const Suite& suite, const RunOptions& options) {
   int threads = static_cast<int>(std::thread::hardware_concurrency());
   if (suite.threads) threads = *suite.threads;
   if (options.threads) threads = *options.threads;
-  const std::size_t items = suite.scenarios.size() * static_cast<std::size_t>(suite.trials);
+  const std::size_t entries = suite.tasks.empty() ? suite.scenarios.size() : suite.tasks.size();
+  const std::size_t items = entries * static_cast<std::size_t>(suite.trials);
   return static_cast<int>(std::clamp<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), 1,
                                                   std::max<std::size_t>(items, 1)));
 }
@@ -83,6 +84,7 @@ std::size_t RunBlockItems(int threads) {
 }
 
 SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
+  if (!suite.tasks.empty()) return RunClosedLoopSuite(suite, options);
   if (suite.trials < 1 || suite.steps < 1 || suite.scenarios.empty() || suite.estimators.empty()) {
     throw std::invalid_argument(
         "RunSuite: the suite needs trials, steps, scenarios and estimators "

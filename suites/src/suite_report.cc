@@ -4,7 +4,10 @@
 
 #include "bb/envs/noise.h"
 #include "bb/envs/scenario.h"
+#include "bb/envs/task.h"
 #include "bb/estimators/registry.h"
+#include "bb/policies/registry.h"
+#include "bb/policies/shield.h"
 #include "bb/reports/host_info.h"
 #include "bb/suites/version.h"
 
@@ -43,13 +46,33 @@ Report MakeSuiteReport(const Suite& suite, const SuiteRun& run, const Registry& 
   info.description = suite.description;
   info.seed = suite.seed;
   info.trials = suite.trials;
-  info.steps = suite.steps;
+  info.steps = suite.tasks.empty() ? suite.steps : 0;  // a closed loop: each task its horizon
   info.threads = run.threads;
   info.version = std::string(Version());
   info.host = CurrentHost();
   info.started_at = run.started_at;
   info.wall_seconds = run.wall_seconds;
 
+  for (const ClosedLoopCellResult& result : run.closed_loop_cells) {
+    const TaskEntry& t = suite.tasks[static_cast<std::size_t>(result.cell.task)];
+    const EstimatorEntry& e = suite.estimators[static_cast<std::size_t>(result.cell.estimator)];
+    const PolicyEntry& p = suite.policies[static_cast<std::size_t>(result.cell.policy)];
+    ClosedLoopReportCell cell;
+    cell.summary = result.summary;
+    cell.error = result.error;
+    cell.task_type = t.type;
+    cell.task_params = Resolve(SpecsOf(Tasks(), t.type), t.params, t.where);
+    cell.noise_params = Resolve(SpecsOf(NoiseGenerators(), t.noise), t.noise_params, t.where);
+    cell.estimator_type = e.type;
+    if (e.type != kNoEstimator) {
+      cell.estimator_params = Resolve(registry.Info(e.type).params, e.params, e.where);
+    }
+    cell.policy_type = p.type;
+    cell.policy_params = Resolve(BuiltinPolicyRegistry().Info(p.type).params, p.params, p.where);
+    cell.shield = p.shield;
+    if (p.shield) cell.shield_params = Resolve(ShieldParams(), p.shield_params, p.where);
+    report.closed_loop_cells.push_back(std::move(cell));
+  }
   for (const CellResult& result : run.cells) {
     const ScenarioEntry& s = suite.scenarios[static_cast<std::size_t>(result.cell.scenario)];
     const EstimatorEntry& e = suite.estimators[static_cast<std::size_t>(result.cell.estimator)];

@@ -10,6 +10,8 @@
 #include "bb/envs/noise.h"
 #include "bb/envs/scenario.h"
 #include "bb/estimators/registry.h"
+#include "bb/suites/closed_loop_setup.h"
+#include "bb/suites/runner.h"
 
 namespace bb {
 namespace {
@@ -42,10 +44,33 @@ auto Checked(const std::string& where, F&& make) {
   }
 }
 
+// Every cell's parts built once: the messages of MakeClosedLoopParts, naming the entries.
+void ValidateClosedLoop(const Suite& suite, const Registry& registry) {
+  std::vector<std::unique_ptr<Task>> tasks;
+  for (const TaskEntry& t : suite.tasks) tasks.push_back(MakeTaskFromEntry(t));
+  for (const ClosedLoopCellSpec& cell : ExpandClosedLoopCells(suite)) {
+    MakeClosedLoopParts(*tasks[static_cast<std::size_t>(cell.task)],
+                        suite.estimators[static_cast<std::size_t>(cell.estimator)],
+                        suite.policies[static_cast<std::size_t>(cell.policy)], registry);
+  }
+}
+
 }  // namespace
 
 void ValidateSuite(const Suite& suite, const Registry& registry) {
+  const bool closed_loop = !suite.tasks.empty();
   for (const EstimatorEntry& e : suite.estimators) {
+    if (e.type == kNoEstimator) {
+      if (!closed_loop) {
+        throw InputError(e.where + ".type",
+                         "estimator none (the raw-observation baseline) runs only in a "
+                         "closed-loop suite, with tasks and policies");
+      }
+      if (!e.params.empty()) {
+        throw InputError(e.where + ".params", "estimator none has no parameters");
+      }
+      continue;
+    }
     if (!registry.Contains(e.type)) {
       throw InputError(e.where + ".type",
                        fmt::format("unknown estimator {} (valid: {})", QuoteExcerpt(e.type),
@@ -85,6 +110,7 @@ void ValidateSuite(const Suite& suite, const Registry& registry) {
       }
     }
   }
+  if (closed_loop) ValidateClosedLoop(suite, registry);
 }
 
 }  // namespace bb

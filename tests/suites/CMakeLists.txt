@@ -6,6 +6,7 @@
 bb_add_test(suites_test
   SOURCES
     closed_loop_setup_test.cc
+    closed_loop_suite_test.cc
     closed_loop_test.cc
     falsification_space_test.cc
     falsification_test.cc

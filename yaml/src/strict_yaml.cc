@@ -125,6 +125,12 @@ std::int64_t StrictReader::Integer(const YAML::Node& node, const std::string& ke
   return ParseInteger(node.Scalar(), min, max, Where(node, key));
 }
 
+bool StrictReader::Boolean(const YAML::Node& node, const std::string& key) const {
+  if (node.IsScalar() && node.Scalar() == "true") return true;
+  if (node.IsScalar() && node.Scalar() == "false") return false;
+  Fail(node, key, fmt::format("expected true or false, got {}", Describe(node)));
+}
+
 std::uint64_t StrictReader::Seed(const YAML::Node& node, const std::string& key) const {
   if (!node.IsScalar()) Fail(node, key, fmt::format("expected a seed, got {}", Describe(node)));
   return ParseSeed(node.Scalar(), Where(node, key));

@@ -21,4 +21,9 @@ std::string FormatConsoleTable(const Report& report);
 // Two or three lines that explain the columns, for printing under the table.
 std::string FormatTableLegend();
 
+// The table's "guarantee" entry: "guaranteed" or "conf <level>".
+std::string FormatGuarantee(const CellSummary& summary);
+// The table's "flags" entry: the nonzero counts that explain a verdict ("incons 3, unres 1").
+std::string FormatFlags(const CellSummary& summary);
+
 }  // namespace bb

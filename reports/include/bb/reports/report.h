@@ -32,6 +32,21 @@ struct ReportCell {
   std::string error;
 };
 
+// One closed-loop row: a task entry x estimator entry x policy entry, with its settings.
+struct ClosedLoopReportCell {
+  ClosedLoopCellSummary summary;  // labels and statistics (meaningless when error is set)
+  std::string task_type;          // "safe-nav"
+  std::vector<ReportParam> task_params;
+  std::vector<ReportParam> noise_params;  // the generator's name is summary.noise
+  std::string estimator_type;             // "none" for the raw-observation baseline
+  std::vector<ReportParam> estimator_params;
+  std::string policy_type;  // the wrapped policy's registry name, e.g. "greedy"
+  std::vector<ReportParam> policy_params;
+  bool shield = false;
+  std::vector<ReportParam> shield_params;  // empty without a shield
+  std::string error;  // empty when the cell ran; otherwise the lowest failing episode's error
+};
+
 struct HostInfo {
   std::string hostname;
   std::string os;        // "Linux 6.1.0-18-amd64 x86_64"
@@ -55,7 +70,9 @@ struct RunInfo {
 
 struct Report {
   RunInfo run;
-  std::vector<ReportCell> cells;  // in table order
+  std::vector<ReportCell> cells;  // in table order; empty for a closed-loop suite
+  std::vector<ClosedLoopReportCell> closed_loop_cells;  // in table order; a closed-loop suite's
+  bool closed_loop() const { return !closed_loop_cells.empty(); }
 };
 
 }  // namespace bb

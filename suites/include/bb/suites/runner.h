@@ -1,4 +1,5 @@
-// Running a suite: every cell (scenario entry x estimator entry) over its trials, on a thread pool.
+// Running a suite: every cell (scenario entry x estimator entry, or closed loop task entry x
+// estimator entry x policy entry) over its trials, on a thread pool.
 #pragma once
 
 #include <cstdint>
@@ -9,6 +10,7 @@
 
 #include "bb/core/records.h"
 #include "bb/estimators/registry.h"
+#include "bb/suites/closed_loop_stats.h"
 #include "bb/suites/suite.h"
 
 namespace bb {
@@ -21,6 +23,17 @@ struct CellSpec {
 
 // Scenario-major: (s0, e0), (s0, e1), ..., (s1, e0), ... — the order of the table and the files.
 std::vector<CellSpec> ExpandCells(const Suite& suite);
+
+// One closed-loop table row: tasks[task] x estimators[estimator] x policies[policy].
+struct ClosedLoopCellSpec {
+  int task = 0;
+  int estimator = 0;
+  int policy = 0;
+};
+
+// Task-major, then estimator, then policy: the order of the table and the files. A policy entry
+// with `tasks` or `estimators` lists appears only with those entries.
+std::vector<ClosedLoopCellSpec> ExpandClosedLoopCells(const Suite& suite);
 
 struct RunOptions {
   // Worker threads; overrides suite.threads; neither: std::thread::hardware_concurrency().
@@ -44,15 +57,23 @@ struct CellResult {
   std::string error;
 };
 
+struct ClosedLoopCellResult {
+  ClosedLoopCellSpec cell;
+  ClosedLoopCellSummary summary;  // statistics meaningless when error is set
+  // Empty when every episode ran; otherwise "episode K: <what()>" for the lowest failing K.
+  std::string error;
+};
+
 struct SuiteRun {
-  std::vector<CellResult> cells;  // ExpandCells() order
-  int threads = 1;                // worker threads used
-  std::string started_at;         // UTC ISO 8601
+  std::vector<CellResult> cells;  // ExpandCells() order; empty for a closed-loop suite
+  std::vector<ClosedLoopCellResult> closed_loop_cells;  // ExpandClosedLoopCells() order
+  int threads = 1;                                      // worker threads used
+  std::string started_at;                               // UTC ISO 8601
   double wall_seconds = 0;
 };
 
 // The thread count RunSuite uses for these options: options.threads, else suite.threads, else the
-// hardware threads; at most one per work item (scenario entry x trial); at least 1.
+// hardware threads; at most one per work item (scenario or task entry x trial); at least 1.
 int ResolveThreads(const Suite& suite, const RunOptions& options);
 
 // Work items are (scenario entry, trial). Each simulates its trajectory once
@@ -70,7 +91,21 @@ int ResolveThreads(const Suite& suite, const RunOptions& options);
 // A failure inside a cell (an exception from the simulation or the estimator) does not stop the
 // run: the cell carries the error and the other cells complete. The suite must have passed
 // ValidateSuite (ReadSuiteFile does that).
+//
+// A closed-loop suite (tasks) runs RunClosedLoopSuite instead; its work items are (task entry,
+// episode), each running every cell of that task for that episode.
 SuiteRun RunSuite(const Suite& suite, const RunOptions& options = {});
+
+// The closed loop: each work item (task entry, episode k) runs episode k of every (estimator,
+// policy) cell of the task with ClosedLoopEpisodeRunner (closed_loop.h) on the suite's seed, so
+// every cell of a task sees the same noise (common random numbers: the task keys its noise by
+// (task, seed, episode)) and the trajectories differ only through the actions. Each worker keeps
+// its own tasks, estimators, policies and runners, built on first use. Episodes are reduced to
+// ClosedLoopAccumulators on the workers and merged in episode order block by block, so every
+// figure except the timings is bit-identical for any thread count. A failure in a cell stops only
+// that cell ("episode K: ..."). The containment verdict is on the guarantee the estimator declares
+// in the registry, as in the open loop.
+SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options = {});
 
 // Work items per block for `threads` workers: enough that the barrier at the end of a block costs
 // little, few enough that the block's accumulators stay small.

@@ -52,6 +52,9 @@ struct PolicyEntry {
   RawParams params;
   bool shield = false;
   RawParams shield_params;
+  // The task and estimator labels it runs with; empty: every task, every estimator.
+  std::vector<std::string> tasks;
+  std::vector<std::string> estimators;
   std::string where;  // "suite.yaml: policies[1]"
 };
 

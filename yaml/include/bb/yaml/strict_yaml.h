@@ -57,6 +57,9 @@ class StrictReader {
   // A whole number in [min, max].
   std::int64_t Integer(const YAML::Node& node, const std::string& key, std::int64_t min,
                        std::int64_t max) const;
+  // `true` or `false`, as written (YAML 1.1's yes/no/on/off are refused: they read as text to a
+  // reader who does not know them).
+  bool Boolean(const YAML::Node& node, const std::string& key) const;
   // A seed in [0, kMaxSeed].
   std::uint64_t Seed(const YAML::Node& node, const std::string& key) const;
   // A non-empty list of numbers.
