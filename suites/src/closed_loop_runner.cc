@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "bb/core/error.h"
 #include "bb/reports/host_info.h"
 #include "bb/suites/closed_loop.h"
 #include "bb/suites/closed_loop_setup.h"
@@ -51,16 +52,6 @@ struct WorkerCache {
   std::vector<std::unique_ptr<Task>> tasks;        // by task entry
   std::vector<std::unique_ptr<WorkerCell>> cells;  // by ExpandClosedLoopCells() index
 };
-
-std::string What(const std::exception_ptr& error) {
-  try {
-    std::rethrow_exception(error);
-  } catch (const std::exception& e) {
-    return e.what();
-  } catch (...) {
-    return "unknown exception";
-  }
-}
 
 bool Listed(const std::vector<std::string>& labels, const std::string& label) {
   return labels.empty() || std::find(labels.begin(), labels.end(), label) != labels.end();
@@ -160,7 +151,7 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
         out.level = cell.level;
       } catch (...) {
         out.stats = ClosedLoopAccumulator();
-        out.error = What(std::current_exception());
+        out.error = ExceptionMessage(std::current_exception());
       }
     }
   };

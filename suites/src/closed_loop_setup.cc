@@ -10,28 +10,13 @@
 #include "bb/suites/closed_loop.h"
 
 namespace bb {
-namespace {
-
-// Runs `make`; any failure but an InputError that already names its place becomes one at `where`.
-template <typename F>
-auto At(const std::string& where, F&& make) {
-  try {
-    return make();
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw InputError(where, e.what());
-  }
-}
-
-}  // namespace
-
 std::unique_ptr<Task> MakeTaskFromEntry(const TaskEntry& entry) {
-  std::shared_ptr<const NoiseGenerator> noise = At(entry.where + ".noise", [&] {
+  std::shared_ptr<const NoiseGenerator> noise = InputErrorAt(entry.where + ".noise", [&] {
     return std::shared_ptr<const NoiseGenerator>(
         MakeNoiseGenerator(entry.noise, entry.noise_params, entry.where + ".noise"));
   });
-  return At(entry.where, [&] { return MakeTask(entry.type, entry.params, noise, entry.where); });
+  return InputErrorAt(entry.where,
+                      [&] { return MakeTask(entry.type, entry.params, noise, entry.where); });
 }
 
 ClosedLoopParts MakeClosedLoopParts(const Task& task, const EstimatorEntry& estimator,
@@ -70,10 +55,11 @@ ClosedLoopParts MakeClosedLoopParts(const Task& task, const EstimatorEntry& esti
 
   // The runner's own checks (dimensions, feature sources, the policy's objections to the task),
   // now, with the entries named.
-  At(fmt::format("{} with {} on task {}", policy.where, estimator.where, task.name()), [&] {
-    ClosedLoopEpisodeRunner check(task, parts.estimator.get(), *parts.policy, parts.features);
-    return 0;
-  });
+  InputErrorAt(
+      fmt::format("{} with {} on task {}", policy.where, estimator.where, task.name()), [&] {
+        ClosedLoopEpisodeRunner check(task, parts.estimator.get(), *parts.policy, parts.features);
+        return 0;
+      });
   return parts;
 }
 

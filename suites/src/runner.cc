@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "bb/core/error.h"
 #include "bb/core/random.h"
 #include "bb/envs/noise.h"
 #include "bb/envs/scenario.h"
@@ -46,16 +47,6 @@ struct WorkerCache {
   std::vector<std::unique_ptr<Scenario>> scenarios;
   std::vector<std::unique_ptr<NoiseGenerator>> noises;
 };
-
-std::string What(const std::exception_ptr& error) {
-  try {
-    std::rethrow_exception(error);
-  } catch (const std::exception& e) {
-    return e.what();
-  } catch (...) {
-    return "unknown exception";
-  }
-}
 
 }  // namespace
 
@@ -133,7 +124,8 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
       scenario = cache.scenarios[s].get();
       trajectory = SimulateSuiteTrial(suite, s, k, *scenario, *cache.noises[s]);
     } catch (...) {
-      const std::string message = "simulating the scenario: " + What(std::current_exception());
+      const std::string message =
+          "simulating the scenario: " + ExceptionMessage(std::current_exception());
       for (std::size_t e = 0; e < estimator_count; ++e) outcome(e).error = message;
       return;
     }
@@ -162,7 +154,7 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
         throw;
       } catch (...) {
         out.stats = CellAccumulator();
-        out.error = What(std::current_exception());
+        out.error = ExceptionMessage(std::current_exception());
       }
     }
   };

@@ -31,19 +31,6 @@ std::string Names(const std::vector<Info>& infos) {
   return fmt::format("{}", fmt::join(names, ", "));
 }
 
-// Factories may reject a combination with std::invalid_argument or std::runtime_error; in a suite
-// that is the user's input at `where`.
-template <typename F>
-auto Checked(const std::string& where, F&& make) {
-  try {
-    return make();
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw InputError(where, e.what());
-  }
-}
-
 // Every cell's parts built once: the messages of MakeClosedLoopParts, naming the entries.
 void ValidateClosedLoop(const Suite& suite, const Registry& registry) {
   std::vector<std::unique_ptr<Task>> tasks;
@@ -94,9 +81,9 @@ void ValidateSuite(const Suite& suite, const Registry& registry) {
     ParamValues::Parse(noise->params, s.noise_params, s.where + ".noise.params");
 
     const std::unique_ptr<Scenario> built =
-        Checked(s.where, [&] { return MakeScenario(s.type, s.params, s.where); });
-    Checked(s.where + ".noise",
-            [&] { return MakeNoiseGenerator(s.noise, s.noise_params, s.where); });
+        InputErrorAt(s.where, [&] { return MakeScenario(s.type, s.params, s.where); });
+    InputErrorAt(s.where + ".noise",
+                 [&] { return MakeNoiseGenerator(s.noise, s.noise_params, s.where); });
     for (const EstimatorEntry& e : suite.estimators) {
       // The registry's own InputError names only the estimator ("estimator sm-sdp: needs a
       // linear model"), so unlike the scenario's it is prefixed with both suite entries.

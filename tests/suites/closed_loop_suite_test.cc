@@ -190,7 +190,7 @@ TEST(ClosedLoopSuiteRun, IdenticalForAnyThreadCount) {
 // Common random numbers: a policy whose actions do not read the belief (random) drives the same
 // true trajectory under every estimator, so the returns agree exactly; and, the task being
 // linear, the estimation error does not depend on the inputs, so sm-ellipsoid's containment
-// figures agree across the policies too.
+// figures agree across the policies too (up to rounding).
 TEST(ClosedLoopSuiteRun, CommonRandomNumbersAcrossEstimatorsAndPolicies) {
   const Suite suite = Parsed();
   const SuiteRun run = RunSuite(suite, {.threads = 2});
@@ -203,7 +203,10 @@ TEST(ClosedLoopSuiteRun, CommonRandomNumbersAcrossEstimatorsAndPolicies) {
   for (int t = 0; t < 2; ++t) {
     EXPECT_EQ(cell(t, 0, 0).return_mean, cell(t, 1, 0).return_mean);
     EXPECT_EQ(cell(t, 0, 0).return_mean, cell(t, 2, 0).return_mean);
-    EXPECT_EQ(cell(t, 0, 0).containment.max_distance, cell(t, 0, 1).containment.max_distance);
+    // Up to rounding: x + u and c + u round differently for different u.
+    EXPECT_NEAR(cell(t, 0, 0).containment.max_distance, cell(t, 0, 1).containment.max_distance,
+                1e-9);
+    EXPECT_EQ(cell(t, 0, 0).containment.misses, cell(t, 0, 1).containment.misses);
     // Greedy reads the belief: the estimators steer differently.
     EXPECT_NE(cell(t, 0, 1).return_mean, cell(t, 1, 1).return_mean);
   }

@@ -2,8 +2,10 @@
 // StepStatus, never an exception; exceptions are for misuse and bad input only.
 #pragma once
 
+#include <exception>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace bb {
 
@@ -15,5 +17,32 @@ class InputError : public std::runtime_error {
   InputError(const std::string& where, const std::string& what)
       : std::runtime_error(where.empty() ? what : where + ": " + what) {}
 };
+
+// Runs `make` and returns its result; any failure other than an InputError (which already names
+// its place) becomes an InputError at `where`: factories reject a combination with
+// std::invalid_argument or std::runtime_error, and in a file or on the command line that is the
+// user's input at `where`.
+template <typename F>
+auto InputErrorAt(const std::string& where, F&& make) {
+  try {
+    return std::forward<F>(make)();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(where, e.what());
+  }
+}
+
+// The what() of the exception `error` holds, "unknown exception" for one of another type: for
+// a run that records a failure and goes on.
+inline std::string ExceptionMessage(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "unknown exception";
+  }
+}
 
 }  // namespace bb

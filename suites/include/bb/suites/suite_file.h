@@ -23,6 +23,26 @@
 //       type: kf                 #   required; a registered estimator
 //       params: {confidence: 0.99}  # optional map of the estimator's parameters
 //
+// A closed-loop suite has, instead of `steps` and `scenarios` (docs/file-formats.md):
+//
+//   tasks:                       # required; a non-empty list of
+//     - name: hike               #   optional label, defaults to the type
+//       type: mountain-hike      #   required; a task (beliefbench list)
+//       params: {flicker: 0.5}   #   optional map of the task's parameters
+//       noise: boundary          #   required; as for a scenario
+//   estimators: [...]            # as above; type `none` (kNoEstimator) is the raw-observation
+//                                # baseline, labelled "observation" by default
+//   policies:                    # required; a non-empty list of
+//     - name: greedy+shield      #   optional label; defaults to the type, "+shield" if shielded
+//       type: greedy             #   required; a registered policy
+//       params: {...}            #   optional map of the policy's parameters
+//       shield: true             #   optional; true, false or a map of the shield's parameters
+//       tasks: [hike]            #   optional; the task labels it runs with (default: all)
+//       estimators: [kf]         #   optional; the estimator labels it runs with (default: all)
+//
+// `trials` counts episodes there. A suite with both scenarios and tasks, `steps` with tasks or
+// `policies` with scenarios is an error naming the key.
+//
 // Parameter values are YAML scalars; they are checked against the declared ParamSpecs. A row of
 // the table is (scenario name, noise) x estimator name: two scenario entries may not share both
 // name and noise, and estimator names must be unique. Duplicate keys in a map are errors.
