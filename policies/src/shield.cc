@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -266,7 +267,30 @@ void Shield::DoAct(const PolicyInput& input, Rng& rng, Eigen::Ref<Vec> action) {
     action = tail_.col(tail_next_++);
     return;
   }
-  action = candidates_.col(brake);
+  action = finite ? candidates_.col(Retreat(context, set.center())) : candidates_.col(brake);
+}
+
+Eigen::Index Shield::Retreat(const ControlContext& context, const Vec& c0) {
+  // The candidate whose next predicted centre is farthest outside the nearest hazard: nothing is
+  // certified any more, and braking in place would leave the robot where its set meets a hazard,
+  // at the mercy of the noise; moving away makes room for a certified plan again.
+  drifted_.noalias() = a_ * c0;
+  Eigen::Index best = candidates_.cols() - 1;  // the brake, if no candidate is better
+  double best_clearance = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index k = 0; k < candidates_.cols(); ++k) {
+    centre_ = drifted_;
+    centre_.noalias() += b_ * candidates_.col(k);
+    const Eigen::Vector2d p = centre_.segment<2>(position_);
+    double clearance = std::numeric_limits<double>::infinity();
+    for (const Disk& hazard : context.hazards) {
+      clearance = std::min(clearance, (p - hazard.center.head<2>()).norm() - hazard.radius);
+    }
+    if (clearance > best_clearance) {
+      best_clearance = clearance;
+      best = k;
+    }
+  }
+  return best;
 }
 
 void Shield::KeepTail() {

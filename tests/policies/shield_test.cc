@@ -279,7 +279,7 @@ TEST(ShieldTest, KeepsASafeProposalAndChangesAnUnsafeOneToTheNearestSafeCandidat
   EXPECT_EQ(shield->infeasible_steps(), 0);
 }
 
-TEST(ShieldTest, BrakesAndCountsAnInfeasibleStepWhenNothingIsAdmissible) {
+TEST(ShieldTest, RetreatsAndCountsAnInfeasibleStepWhenNothingIsAdmissible) {
   const double dt = 0.1, accel = 1;
   const LinearModel model = DoubleIntegratorModel(dt, Vec::Constant(4, 0.001), 0.05);
   ControlContext context = DoubleIntegratorContext(dt, accel);
@@ -304,15 +304,18 @@ TEST(ShieldTest, BrakesAndCountsAnInfeasibleStepWhenNothingIsAdmissible) {
     EXPECT_EQ(shield->infeasible_steps(), k);
     EXPECT_EQ(shield->interventions(), k);
   }
-  // Full deceleration against the velocity: the brake is clamp(-v / dt) = (-1, -1).
-  EXPECT_EQ(action, Vec::Constant(2, -accel));
-  // A belief inside the hazard: infeasible too; a slow centre is braked to rest exactly.
+  // No certified tail: the retreat. The next centre is (0.3, 0.05) + dt^2 / 2 u, 0.2 short of
+  // the hazard's centre (0.5, 0) and 0.05 to the side; the corner (-1, 1) of the action box
+  // moves it farthest from the hazard (braking, (-1, -1), would move it back toward the axis).
+  EXPECT_EQ(action, Eigen::Vector2d(-accel, accel));
+  // A belief inside the hazard, moving slowly along +x past its centre: the retreat goes on
+  // along +x, where the centre already is the farther from the hazard's centre, and to the side
+  // (both sides are as good; the lower lattice index, -1, wins the tie).
   centre << 0.5, 0, 0.05, 0;
   belief.set = Ellipsoid::Ball(centre, 0.05);
   shield->Act({.context = &context, .belief = &belief}, rng, action);
   EXPECT_TRUE(shield->last_step().infeasible);
-  EXPECT_NEAR(action(0), -0.5, 1e-12);
-  EXPECT_EQ(action(1), 0);
+  EXPECT_EQ(action, Eigen::Vector2d(accel, -accel));
   // A non-finite belief: infeasible, zero input.
   centre(0) = std::numeric_limits<double>::quiet_NaN();
   belief.set = Ellipsoid::Unchecked(centre, 0.01 * Mat::Identity(4, 4));
@@ -354,11 +357,12 @@ TEST(ShieldTest, AnInfeasibleStepContinuesTheLastCertifiedBrakingPlan) {
     EXPECT_TRUE(shield->last_step().from_plan);
     EXPECT_EQ(action, Vec(plan.col(j))) << j;
   }
-  // The plan used up: full braking from the current centre, clamp(-0.8 / 0.1) = -1.
+  // The plan used up: the retreat, away from the hazard ahead at (1, 0): -1 along x, and to a
+  // side (a tie between the sides; the lower lattice index, -1, wins).
   shield->Act({.context = &context, .belief = &belief}, rng, action);
   EXPECT_TRUE(shield->last_step().infeasible);
   EXPECT_FALSE(shield->last_step().from_plan);
-  EXPECT_EQ(action, Eigen::Vector2d(-1, 0));
+  EXPECT_EQ(action, Eigen::Vector2d(-1, -1));
 }
 
 TEST(ShieldTest, WithoutHazardsItKeepsEveryProposal) {

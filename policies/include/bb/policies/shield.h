@@ -20,13 +20,14 @@
 // its circle), plus the braking input at the current centre. The first admissible one is taken.
 // With a `margin`, this search runs first against hazards grown by the margin, and only when it
 // finds nothing, again against the hazards themselves.
-// When none is, the shield brakes and counts a shield-infeasible step: it continues the braking
+// When none is, the shield counts a shield-infeasible step: it continues the braking
 // tail of the last plan it certified while one is left (those inputs were certified from a set
-// that contains the present state, see docs/policies.md), else it brakes from the current centre
-// (b at the current centre: full deceleration on each saturated axis). Everything is exact in what
-// it checks and bounded: at most (candidates + 1) (max_brake_steps + 1) hazard tests, and the
-// predicted shapes, which do not depend on the inputs of a linear model, are computed once per
-// step. No allocation after Reset.
+// that contains the present state, see docs/policies.md), else it retreats: the candidate whose
+// next predicted centre is farthest from the nearest hazard's disk (uncertified, but it makes room
+// for a certified plan, where braking in place would leave the robot at the hazard's edge).
+// Everything is exact in what it checks and bounded: at most (candidates + 1) (max_brake_steps + 1)
+// hazard tests, and the predicted shapes, which do not depend on the inputs of a linear model, are
+// computed once per step. No allocation after Reset.
 //
 // What it guarantees (docs/policies.md gives the argument and its limits): if x_t is in E_t and
 // the noise stays in its bound, the true positions along the chosen plan stay out of every hazard.
@@ -104,6 +105,9 @@ class Shield final : public Policy {
   void EnsureShapes(int j);
   // After a certified step: its braking inputs become the fallback of the next steps.
   void KeepTail();
+  // Infeasible with the certified tail used up: the candidate that moves the centre farthest
+  // from the nearest hazard.
+  Eigen::Index Retreat(const ControlContext& context, const Vec& c0);
 
   std::unique_ptr<Policy> inner_;
   ShieldOptions options_;
