@@ -6,6 +6,7 @@
 bb_add_library(suites
   SOURCES
     src/closed_loop.cc
+    src/closed_loop_episodes.cc
     src/closed_loop_setup.cc
     src/closed_loop_stats.cc
     src/data_file_text.cc

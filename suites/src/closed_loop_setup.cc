@@ -2,9 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "bb/core/error.h"
+#include "bb/core/quote.h"
 #include "bb/envs/noise.h"
 #include "bb/policies/shield.h"
 #include "bb/suites/closed_loop.h"
@@ -39,6 +42,26 @@ ClosedLoopParts MakeClosedLoopParts(const Task& task, const EstimatorEntry& esti
                                     const PolicyRegistry& policies) {
   ClosedLoopParts parts;
   const bool baseline = estimator.type == kNoEstimator;
+  // An unknown name is reported at the entry alone (the registries' own messages would repeat
+  // "estimator" / "policy" after it), and the estimators listed include the baseline.
+  if (!baseline && !registry.Contains(estimator.type)) {
+    std::vector<std::string> valid = registry.names();
+    valid.emplace_back(kNoEstimator);
+    throw InputError(estimator.where,
+                     fmt::format("unknown estimator {} (valid: {})", QuoteExcerpt(estimator.type),
+                                 fmt::join(valid, ", ")));
+  }
+  if (baseline && !estimator.params.empty()) {
+    throw InputError(estimator.where,
+                     fmt::format("estimator {} (the observation baseline) takes no parameters; got "
+                                 "{}",
+                                 kNoEstimator, QuoteExcerpt(estimator.params.begin()->first)));
+  }
+  if (!policies.Contains(policy.type)) {
+    throw InputError(policy.where,
+                     fmt::format("unknown policy {} (valid: {})", QuoteExcerpt(policy.type),
+                                 fmt::join(policies.names(), ", ")));
+  }
   if (!baseline) {
     // The registry's messages name only the estimator; prefix the entry and the task.
     try {

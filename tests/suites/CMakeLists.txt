@@ -5,6 +5,7 @@
 # And the closed-loop episode runner.
 bb_add_test(suites_test
   SOURCES
+    closed_loop_episodes_test.cc
     closed_loop_setup_test.cc
     closed_loop_test.cc
     falsification_space_test.cc

@@ -91,14 +91,28 @@ TEST(ClosedLoopSetupTest, BadCombinationsNameTheEntry) {
   EXPECT_EQ(ErrorOf([&] { MakeClosedLoopParts(*task, Estimator("none"), Policy("greedy", true)); }),
             "s.yaml: policies[0].shield: the shield predicts from the estimator's belief set, and "
             "estimator none has none");
+  // A known estimator that refuses its parameters (or the task's model) names the task too.
+  EstimatorEntry bad_param = Estimator("kf");
+  bad_param.params = {{"confidence", "2"}};
   EXPECT_NE(ErrorOf([&] {
-              MakeClosedLoopParts(*task, Estimator("nope"), Policy("greedy"));
-            }).find("s.yaml: estimators[0] on task safe-nav: "),
+              MakeClosedLoopParts(*task, bad_param, Policy("greedy"));
+            }).find("s.yaml: estimators[0] on task safe-nav: estimator kf: confidence"),
             std::string::npos);
   EXPECT_NE(ErrorOf([&] {
               MakeClosedLoopParts(*task, Estimator("kf"), Policy("nope"));
             }).find("s.yaml: policies[0]: "),
             std::string::npos);
+  // An unknown name is reported at the entry once, and the baseline is among the estimators.
+  EXPECT_EQ(ErrorOf([&] { MakeClosedLoopParts(*task, Estimator("kff"), Policy("greedy")); }),
+            "s.yaml: estimators[0]: unknown estimator 'kff' (valid: ekf, kf, pf, sbm, "
+            "sm-ellipsoid, sm-sdp, ukf, none)");
+  EXPECT_EQ(ErrorOf([&] { MakeClosedLoopParts(*task, Estimator("kf"), Policy("gredy")); }),
+            "s.yaml: policies[0]: unknown policy 'gredy' (valid: greedy, oracle, random)");
+  EstimatorEntry none = Estimator("none");
+  none.params = {{"confidence", "0.9"}};
+  EXPECT_EQ(ErrorOf([&] { MakeClosedLoopParts(*task, none, Policy("greedy")); }),
+            "s.yaml: estimators[0]: estimator none (the observation baseline) takes no "
+            "parameters; got 'confidence'");
   EXPECT_NE(ErrorOf([&] { MakeTaskFromEntry(Entry("nope")); }).find("s.yaml: tasks[0]"),
             std::string::npos);
   EXPECT_NE(ErrorOf([&] {
