@@ -11,7 +11,9 @@ add_executable(beliefbench
   param_option.cc
   progress_option.cc
   run_command.cc
-  signals.cc)
+  signals.cc
+  simulate_command.cc
+  trajectory_csv.cc)
 target_link_libraries(beliefbench PRIVATE bb::suites bb::reports bb::envs bb::estimators bb::core
                                           fmt::fmt yaml-cpp)
 target_compile_options(beliefbench PRIVATE ${BB_WARNINGS})

@@ -12,5 +12,6 @@ int EstimateCommand(const std::vector<std::string>& args);
 int ListCommand(const std::vector<std::string>& args);
 int FalsifyCommand(const std::vector<std::string>& args);
 int FitGainCommand(const std::vector<std::string>& args);
+int SimulateCommand(const std::vector<std::string>& args);
 
 }  // namespace bb::cli

@@ -34,6 +34,9 @@ commands:
             beliefbench falsify --scenario constant-velocity --estimator sm-ellipsoid
   fit-gain  learn a constant gain for the sbm estimator on a scenario: beliefbench fit-gain
             --scenario constant-velocity --out gain.yaml
+  simulate  run closed-loop episodes (a policy acting on a task from an estimator's belief) and
+            write every step: beliefbench simulate --task mountain-hike --estimator sm-ellipsoid
+            --policy greedy --episodes 10 --seed 1 --out traj.csv
 
 `beliefbench <command> --help` describes a command's options.
 
@@ -54,7 +57,9 @@ std::string OneLine(const std::string& text) { return bb::OneLineMessage(text); 
 int Dispatch(const std::vector<std::string>& args) {
   if (args.empty()) {
     throw InputError(
-        "", "missing command (run, estimate, list, fit-gain or falsify; see beliefbench --help)");
+        "",
+        "missing command (run, estimate, list, fit-gain, falsify or simulate; see beliefbench "
+        "--help)");
   }
   const std::string& command = args[0];
   const std::vector<std::string> rest(args.begin() + 1, args.end());
@@ -71,14 +76,16 @@ int Dispatch(const std::vector<std::string>& args) {
   if (command == "list") return ListCommand(rest);
   if (command == "falsify") return FalsifyCommand(rest);
   if (command == "fit-gain") return FitGainCommand(rest);
+  if (command == "simulate") return SimulateCommand(rest);
   if (!command.empty() && command[0] == '-') {
     throw InputError("", fmt::format("unknown option {} (valid: --help, --version, or a command: "
-                                     "run, estimate, list, fit-gain, falsify)",
+                                     "run, estimate, list, fit-gain, falsify, simulate)",
                                      bb::QuoteExcerpt(command)));
   }
-  throw InputError("",
-                   fmt::format("unknown command {} (valid: run, estimate, list, fit-gain, falsify)",
-                               bb::QuoteExcerpt(command)));
+  throw InputError(
+      "",
+      fmt::format("unknown command {} (valid: run, estimate, list, fit-gain, falsify, simulate)",
+                  bb::QuoteExcerpt(command)));
 }
 
 }  // namespace
