@@ -90,6 +90,12 @@ estimators:
   - type: kf
 )";
 
+// A simulate run long enough that a signal always comes while it works.
+const std::vector<std::string> kLongSimulate = {
+    "simulate", "--task", "safe-nav", "--estimator", "sm-ellipsoid",
+    "--policy", "greedy", "--shield", "--episodes",  "1000000",
+    "--seed",   "1",      "--out",    "traj.csv"};
+
 class OutputsTest : public bb::testing::CliFixture {
  protected:
   OutputsTest() : CliFixture("bb-outputs") {}
@@ -248,6 +254,32 @@ TEST_F(OutputsTest, SigintAndSigtermStopALongRunCleanly) {
   }
 }
 
+// simulate under SIGINT and SIGTERM: the workers stop, the temporary goes, an earlier file stays.
+TEST_F(OutputsTest, SimulateStopsCleanlyOnSignals) {
+  WriteFile(dir_ / "traj.csv", "precious\n");
+  for (const int signal : {SIGINT, SIGTERM}) {
+    const pid_t pid = Start(kLongSimulate, "sim");
+    const KillOnExit guard{pid};
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    const auto sent = Clock::now();
+    ::kill(pid, signal);
+    const Result r = Wait(pid, "sim");
+    const double seconds = std::chrono::duration<double>(Clock::now() - sent).count();
+    EXPECT_EQ(r.status, 128 + signal) << r.err;
+    EXPECT_LT(seconds, 5) << "the workers did not stop";
+    EXPECT_NE(r.err.find(std::string("beliefbench: interrupted by ") +
+                         (signal == SIGINT ? "SIGINT" : "SIGTERM") + " with "),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find(" of 1000000 episodes done; nothing written\n"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(Lines(r.err).size(), 1u) << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(Slurp(dir_ / "traj.csv"), "precious\n");
+    EXPECT_EQ(Leftovers(), std::vector<std::string>{});
+  }
+}
+
 // Two runs into one folder at once: the second is refused at once, the first completes.
 TEST_F(OutputsTest, ASecondRunIntoAFolderInUseIsRefused) {
   const pid_t first = Start({"run", "long.yaml", "--out", "res", "--threads", "1"}, "first");
@@ -321,6 +353,9 @@ TEST_F(OutputsTest, UnwritableOutputsFailAtOnce) {
   ExpectBadInput({"estimate", "--model", "model.yaml", "--data", "data.csv", "--estimator", "kf",
                   "--out", "/proc/e.csv"},
                  "--out /proc/e.csv: cannot create a file there");
+  std::vector<std::string> simulate = kLongSimulate;
+  simulate.back() = "/proc/traj.csv";
+  ExpectBadInput(simulate, "--out /proc/traj.csv: cannot create a file there");
 }
 
 // --out never replaces a file the command reads, wherever it was named.
@@ -340,6 +375,12 @@ TEST_F(OutputsTest, OutNeverOverwritesAnInput) {
   falsify.insert(falsify.end(), sbm.begin(), sbm.end());
   falsify.insert(falsify.end(), {"--out", "./G.yaml"});
   ExpectBadInput(falsify, "--out ./G.yaml: is also an input file (G.yaml)");
+  std::vector<std::string> simulate = {"simulate", "--task", "mountain-hike",
+                                       "--policy", "greedy", "--episodes",
+                                       "1",        "--seed", "1"};
+  simulate.insert(simulate.end(), sbm.begin(), sbm.end());
+  simulate.insert(simulate.end(), {"--out", "G.yaml"});
+  ExpectBadInput(simulate, "--out G.yaml: is also an input file (G.yaml)");
   // A symbolic link to the model is the model.
   fs::create_symlink("model.yaml", dir_ / "link.yaml");
   ExpectBadInput({"estimate", "--model", "model.yaml", "--data", "data.csv", "--estimator", "kf",
@@ -366,6 +407,9 @@ TEST_F(OutputsTest, DashIsNotAnOutput) {
                  "--out -: standard output is not supported here");
   ExpectBadInput({"fit-gain", "--scenario", "scalar", "--out", "-"},
                  "--out -: standard output is not supported here");
+  std::vector<std::string> simulate = kLongSimulate;
+  simulate.back() = "-";
+  ExpectBadInput(simulate, "--out -: standard output is not supported here");
 }
 
 // --out onto a symbolic link writes through it: the link stays, its target gets the output.
@@ -382,6 +426,15 @@ TEST_F(OutputsTest, SymbolicLinksAreWrittenThrough) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::is_symlink(dir_ / "est-link.csv"));
   EXPECT_EQ(Slurp(dir_ / "kept" / "est.csv").rfind("t,status,", 0), 0u);
+
+  WriteFile(dir_ / "kept" / "traj.csv", "old\n");
+  fs::create_symlink("kept/traj.csv", dir_ / "traj-link.csv");
+  const Result sim =
+      Run({"simulate", "--task", "mountain-hike", "--task-param", "horizon=3", "--estimator", "kf",
+           "--policy", "greedy", "--episodes", "1", "--seed", "1", "--out", "traj-link.csv"});
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  EXPECT_TRUE(fs::is_symlink(dir_ / "traj-link.csv"));
+  EXPECT_EQ(Lines(Slurp(dir_ / "kept" / "traj.csv")).size(), 4u);
 
   fs::create_directories(dir_ / "real-res");
   fs::create_directory_symlink("real-res", dir_ / "res-link");
