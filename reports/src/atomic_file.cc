@@ -89,8 +89,9 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::string& c
 void WriteFilesAtomically(const std::vector<OutputFile>& files) {
   std::vector<std::string> temporaries;
   try {
-    for (const OutputFile& file : files)
+    for (const OutputFile& file : files) {
       temporaries.push_back(WriteTemporary(file.path, file.content));
+    }
   } catch (...) {
     for (const std::string& name : temporaries) ::unlink(name.c_str());
     throw;

@@ -57,12 +57,11 @@ ClosedLoopRun RunClosedLoopEpisodes(const Task& task, const EstimatorEntry& esti
       const int episode = static_cast<int>(block_start + slot);
       std::string& text = texts[slot];
       text.clear();
-      stats[slot] = RunAccumulatedEpisode(*worker.runner, options.seed, episode,
-                                          [&](const ClosedLoopStep& step) {
-                                            if (formatter) formatter(episode, step, text);
-                                            if ((step.t + 1) % kStopPollSteps == 0 && stop())
-                                              throw Interrupted();
-                                          });
+      const auto observe = [&](const ClosedLoopStep& step) {
+        if (formatter) formatter(episode, step, text);
+        if ((step.t + 1) % kStopPollSteps == 0 && stop()) throw Interrupted();
+      };
+      stats[slot] = RunAccumulatedEpisode(*worker.runner, options.seed, episode, observe);
       const std::int64_t finished = done.fetch_add(1) + 1;
       if (options.on_progress) {
         options.on_progress(finished, static_cast<std::int64_t>(episodes));
