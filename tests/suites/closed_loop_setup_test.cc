@@ -132,7 +132,7 @@ ClosedLoopSummary Episode(double total_reward, double cost, int steps) {
   s.total_cost = cost;
   s.violated = cost > 0;
   s.violation_steps = static_cast<std::int64_t>(cost);
-  s.environment_ns = 10 * steps;
+  s.environment_ns = 10 * static_cast<std::int64_t>(steps);
   return s;
 }
 
