@@ -249,7 +249,7 @@ int SimulateCommand(const std::vector<std::string>& args) {
   const TrajectoryLayout layout = LayoutOf(*task);
   int written = 0;  // episodes in the temporary file so far
   ClosedLoopRun run;
-  {
+  try {
     AtomicFileWriter writer(out_file);
     writer.Append(TrajectoryHeader(layout));
     const std::unique_ptr<ProgressReporter> progress =
@@ -260,27 +260,25 @@ int SimulateCommand(const std::vector<std::string>& args) {
     options.threads = setup.threads;
     options.on_progress = [&](std::int64_t done, std::int64_t) { progress->Update(done); };
     options.stop_requested = StopRequested;
-    try {
-      run = RunClosedLoopEpisodes(
-          *task, setup.estimator, setup.policy, options,
-          [&](int episode, const ClosedLoopStep& step, std::string& text) {
-            AppendTrajectoryRow(layout, episode, step, text);
-          },
-          [&](int, const std::string& text) {
-            writer.Append(text);
-            ++written;
-          });
-      // A stop that arrives after the last episode still leaves nothing written, as in `run`.
-      if (StopRequested()) throw Interrupted();
-    } catch (const Interrupted&) {
-      progress->Finish();
-      std::cerr << fmt::format(
-          "beliefbench: interrupted by {} with {} of {} episodes done; nothing written\n",
-          SignalName(StopSignal()), written, setup.episodes);
-      return ExitStatusForSignal(StopSignal());
-    }
+    run = RunClosedLoopEpisodes(
+        *task, setup.estimator, setup.policy, options,
+        [&](int episode, const ClosedLoopStep& step, std::string& text) {
+          AppendTrajectoryRow(layout, episode, step, text);
+        },
+        [&](int, const std::string& text) {
+          writer.Append(text);
+          ++written;
+        });
     progress->Finish();
+    // A stop that arrives after the last episode still leaves nothing written, as in `run`.
+    if (StopRequested()) throw Interrupted();
     writer.Commit();
+  } catch (const Interrupted&) {
+    // The writer removed its temporary and the progress line was cleared while this unwound.
+    std::cerr << fmt::format(
+        "beliefbench: interrupted by {} with {} of {} episodes done; nothing written\n",
+        SignalName(StopSignal()), written, setup.episodes);
+    return ExitStatusForSignal(StopSignal());
   }
 
   const ClosedLoopCellSummary summary = run.stats.Finish(labels, setup.policy.name, has_estimator);
