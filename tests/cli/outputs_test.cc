@@ -151,6 +151,21 @@ class OutputsTest : public bb::testing::CliFixture {
     return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   }
 
+  // Waits (up to 20 s) until dir_ holds an entry whose name starts with `prefix`: a command's
+  // staging folder or temporary file, which it creates after its signal handlers are installed,
+  // so a signal sent afterwards meets the command at work even on a slow (sanitized, loaded)
+  // machine.
+  bool WaitForEntry(const std::string& prefix) const {
+    const auto start = Clock::now();
+    while (Clock::now() - start < std::chrono::seconds(20)) {
+      for (const auto& e : fs::directory_iterator(dir_)) {
+        if (e.path().filename().string().rfind(prefix, 0) == 0) return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+
   // Temporary folders or files, and lock files, left beside or inside the results.
   std::vector<std::string> Leftovers() const {
     std::vector<std::string> out;
@@ -238,7 +253,8 @@ TEST_F(OutputsTest, SigintAndSigtermStopALongRunCleanly) {
   for (const int signal : {SIGINT, SIGTERM}) {
     const pid_t pid = Start({"run", "long.yaml", "--out", "res", "--threads", "2"}, "long");
     const KillOnExit guard{pid};
-    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    ASSERT_TRUE(WaitForEntry(".res.tmp-"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
     const auto sent = Clock::now();
     ::kill(pid, signal);
     const Result r = Wait(pid, "long");
@@ -260,7 +276,8 @@ TEST_F(OutputsTest, SimulateStopsCleanlyOnSignals) {
   for (const int signal : {SIGINT, SIGTERM}) {
     const pid_t pid = Start(kLongSimulate, "sim");
     const KillOnExit guard{pid};
-    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    ASSERT_TRUE(WaitForEntry(".traj.csv.tmp-"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
     const auto sent = Clock::now();
     ::kill(pid, signal);
     const Result r = Wait(pid, "sim");
@@ -285,15 +302,7 @@ TEST_F(OutputsTest, ASecondRunIntoAFolderInUseIsRefused) {
   const pid_t first = Start({"run", "long.yaml", "--out", "res", "--threads", "1"}, "first");
   const KillOnExit guard{first};
   // Wait until the first run holds the folder (its staging folder exists).
-  const auto start = Clock::now();
-  bool held = false;
-  while (!held && Clock::now() - start < std::chrono::seconds(20)) {
-    for (const auto& e : fs::directory_iterator(dir_)) {
-      held = held || e.path().filename().string().rfind(".res.tmp-", 0) == 0;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  ASSERT_TRUE(held);
+  ASSERT_TRUE(WaitForEntry(".res.tmp-"));
   const Result second = Run({"run", "small3.yaml", "--out", "res"});
   EXPECT_EQ(second.status, 2) << second.err;
   EXPECT_NE(second.err.find("--out res: is in use by another beliefbench run"), std::string::npos)
