@@ -55,7 +55,7 @@ struct ClosedLoopSummary {
   int steps = 0;
   double total_reward = 0;  // the return: the undiscounted sum of rewards
   double total_cost = 0;
-  bool violated = false;  // some step had cost > 0 (a violation episode)
+  bool violated = false;             // some step had cost > 0 (a violation episode)
   std::int64_t violation_steps = 0;  // steps with cost > 0
   // Containment, as the open-loop trial counts it (records.h).
   std::int64_t contained_steps = 0;
