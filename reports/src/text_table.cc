@@ -37,6 +37,7 @@ std::string FormatTextTable(const std::vector<TableColumn>& columns,
                             const std::vector<std::vector<std::string>>& rows,
                             std::size_t label_columns) {
   std::vector<std::size_t> widths;
+  widths.reserve(columns.size());
   for (const TableColumn& c : columns) widths.push_back(c.header.size());
   for (const auto& row : rows) {
     // An error row only sizes the label columns; its message is not a column entry.
@@ -48,6 +49,7 @@ std::string FormatTextTable(const std::vector<TableColumn>& columns,
 
   std::string out;
   std::vector<std::string> header;
+  header.reserve(columns.size());
   for (const TableColumn& c : columns) header.push_back(c.header);
   AppendRow(out, columns, widths, header);
   const std::vector<TableColumn> labels(

@@ -19,7 +19,7 @@ using YamlFields = yaml::StrictReader;
 
 // [A-Za-z0-9._+-], 1 to 64 characters: labels that are safe in tables, CSV and folder names.
 std::string Label(const YamlFields& fields, const YAML::Node& node, const std::string& path) {
-  const std::string text = fields.Text(node, path);
+  std::string text = fields.Text(node, path);
   const bool ok =
       !text.empty() && text.size() <= 64 && std::all_of(text.begin(), text.end(), [](char c) {
         return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||

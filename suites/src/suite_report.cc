@@ -32,6 +32,7 @@ std::vector<ReportParam> Resolve(const std::vector<ParamSpec>& specs, const RawP
 std::vector<ReportParam> ToReportParams(const std::vector<ParamSpec>& specs,
                                         const ParamValues& values) {
   std::vector<ReportParam> out;
+  out.reserve(specs.size());
   for (const ParamSpec& spec : specs) {
     out.push_back({spec.name, values.GetString(spec.name), spec.type});
   }

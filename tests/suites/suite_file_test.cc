@@ -222,7 +222,8 @@ TEST(ParseSuite, DeepNestingSaysSo) {
 
 // A 10 MB value is quoted as a short excerpt.
 TEST(ParseSuite, LongValuesAreQuotedShort) {
-  const std::string error = ErrorAt(Good("name: unit", "name: " + std::string(10'000'000, 'u')));
+  const std::string long_value(std::size_t{10'000'000}, 'u');
+  const std::string error = ErrorAt(Good("name: unit", "name: " + long_value));
   EXPECT_LT(error.size(), 150u) << error.substr(0, 300);
   EXPECT_NE(error.find("(10000000 bytes)"), std::string::npos) << error.substr(0, 300);
 }
