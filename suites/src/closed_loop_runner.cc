@@ -18,25 +18,15 @@
 #include "bb/suites/interrupted.h"
 #include "bb/suites/parallel_for.h"
 #include "bb/suites/runner.h"
+#include "cell_progress.h"
 
 namespace bb {
 namespace {
 
-// One cell's episode, reduced on the worker.
-struct EpisodeOutcome {
-  ClosedLoopAccumulator stats;
-  Guarantee guarantee = Guarantee::kGuaranteed;
-  double level = 1.0;
-  std::string error;  // empty: ran
-};
-
-// A cell while the blocks are merged: its episodes so far, in order.
-struct CellState {
-  ClosedLoopAccumulator stats;
-  Guarantee guarantee = Guarantee::kGuaranteed;  // of episode 0
-  double level = 1.0;
-  std::string error;  // of the lowest failing episode
-};
+// One cell's episode, reduced on the worker, and a cell while the blocks are merged: its
+// episodes so far, in order.
+using EpisodeOutcome = suites_internal::CellProgress<ClosedLoopAccumulator>;
+using CellState = suites_internal::CellProgress<ClosedLoopAccumulator>;
 
 // One cell's parts on one worker, built on first use and reused across its episodes.
 struct WorkerCell {
@@ -171,18 +161,8 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
       const std::size_t k = item % episodes;
       const std::vector<std::size_t>& task_cells = cells_of_task[t];
       for (std::size_t j = 0; j < task_cells.size(); ++j) {
-        EpisodeOutcome& out = block_outcomes[slot * width + j];
-        CellState& cell = cells[task_cells[j]];
-        if (k == 0) {
-          cell.guarantee = out.guarantee;
-          cell.level = out.level;
-        }
-        if (!cell.error.empty()) continue;  // the lowest failing episode is the one reported
-        if (!out.error.empty()) {
-          cell.error = fmt::format("episode {}: {}", k, out.error);
-          continue;
-        }
-        cell.stats.Merge(out.stats);
+        suites_internal::MergeItem(cells[task_cells[j]], block_outcomes[slot * width + j], k,
+                                   "episode");
       }
     }
   }

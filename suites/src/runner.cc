@@ -21,25 +21,15 @@
 #include "bb/suites/suite_trial.h"
 #include "bb/suites/trial.h"
 #include "bb/verify/summarize.h"
+#include "cell_progress.h"
 
 namespace bb {
 namespace {
 
-// What one estimator did in one trial, reduced on the worker (see CellAccumulator).
-struct TrialOutcome {
-  CellAccumulator stats;
-  Guarantee guarantee = Guarantee::kGuaranteed;
-  double level = 1.0;
-  std::string error;  // empty: ran
-};
-
-// A cell while the blocks are merged: its trials so far, in order.
-struct CellState {
-  CellAccumulator stats;
-  Guarantee guarantee = Guarantee::kGuaranteed;  // of trial 0
-  double level = 1.0;
-  std::string error;  // of the lowest failing trial
-};
+// What one estimator did in one trial, reduced on the worker (see CellAccumulator), and a cell
+// while the blocks are merged: its trials so far, in order.
+using TrialOutcome = suites_internal::CellProgress<CellAccumulator>;
+using CellState = suites_internal::CellProgress<CellAccumulator>;
 
 // A worker's scenarios and noise generators, built on first use and reused across its trials.
 // Each worker builds its own so that nothing mutable is shared between threads.
@@ -173,18 +163,8 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
       const std::size_t s = item / trials;
       const std::size_t k = item % trials;
       for (std::size_t e = 0; e < estimator_count; ++e) {
-        TrialOutcome& out = block_outcomes[slot * estimator_count + e];
-        CellState& cell = cells[s * estimator_count + e];
-        if (k == 0) {
-          cell.guarantee = out.guarantee;
-          cell.level = out.level;
-        }
-        if (!cell.error.empty()) continue;  // the lowest failing trial is the one reported
-        if (!out.error.empty()) {
-          cell.error = fmt::format("trial {}: {}", k, out.error);
-          continue;
-        }
-        cell.stats.Merge(out.stats);
+        const TrialOutcome& out = block_outcomes[slot * estimator_count + e];
+        suites_internal::MergeItem(cells[s * estimator_count + e], out, k, "trial");
       }
     }
   }
