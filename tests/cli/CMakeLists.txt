@@ -19,4 +19,5 @@ endfunction()
 # run use); inconsistent data, the ground-truth check, falsify's starts and diverging scenarios;
 # outputs under faults (interrupts, concurrent runs, unwritable or protected paths, replays).
 bb_add_cli_test(cli_test
-  SOURCES cli_test.cc fit_gain_test.cc guarantees_cli_test.cc outputs_test.cc simulate_test.cc)
+  SOURCES cli_test.cc closed_loop_run_test.cc fit_gain_test.cc guarantees_cli_test.cc outputs_test.cc
+          simulate_test.cc)
