@@ -2,8 +2,9 @@
 # (measured in the same run, so machine noise mostly cancels) after the usual benchmark output.
 add_executable(bb_bench
   main.cc
+  closed_loop_bench.cc
   estimators_bench.cc
   set_ops_bench.cc
   sets_bench.cc)
-target_link_libraries(bb_bench PRIVATE bb::estimators bb::envs bb::core benchmark::benchmark fmt::fmt)
+target_link_libraries(bb_bench PRIVATE bb::suites bb::policies bb::estimators bb::envs bb::core benchmark::benchmark fmt::fmt)
 target_compile_options(bb_bench PRIVATE ${BB_WARNINGS})

@@ -40,25 +40,33 @@ struct RatioTarget {
   // When set, the target binds only at this argument suffix ("/n:4"); the other sizes are printed
   // for information.
   std::string only_at;
+  // When set, the line is headed by this label rather than by the numerator's name (a pair of
+  // single benchmarks without arguments).
+  std::string label;
 };
 
 // The speed targets, with their reasons in docs/benchmarks.md.
 const std::vector<RatioTarget> kTargets = {
-    {"step/sm-ellipsoid", "step/kf", 3.0, 1.0, ""},
-    {"step/ukf", "step/kf", 4.0, 1.0, ""},
-    {"pendulum/sm-ellipsoid", "pendulum/ekf", 4.0, 1.0, ""},
+    {"step/sm-ellipsoid", "step/kf", 3.0, 1.0, "", ""},
+    {"step/ukf", "step/kf", 4.0, 1.0, "", ""},
+    {"pendulum/sm-ellipsoid", "pendulum/ekf", 4.0, 1.0, "", ""},
     // It binds at n = 4. At larger n progressive correction runs more stages per update
     // (an informative update), so the ratio grows by design (docs/estimators/pf.md).
-    {"pf/particles:1000", "pf/one-particle", 10.0, 1000.0, "/n:4"},
+    {"pf/particles:1000", "pf/one-particle", 10.0, 1000.0, "/n:4", ""},
+    // The closed loop's own work (task, record, features, policy, bookkeeping) should cost no
+    // more than the estimator step it wraps.
+    {"loop/mountain-hike/sm-ellipsoid/greedy", "loop/mountain-hike/sm-ellipsoid/estimator-only",
+     2.0, 1.0, "", "loop / estimator-only"},
 };
 
-// Prints every numerator/denominator pair that share the same argument suffix ("/n:8").
+// Prints every numerator/denominator pair that share the same argument suffix ("/n:8"; none for a
+// numerator that is a single benchmark).
 int ReportRatios(const std::vector<std::pair<std::string, double>>& ns) {
   int missed = 0;
   std::printf("\nSpeed targets (ratios of CPU time measured in this run):\n");
   for (const RatioTarget& target : kTargets) {
     for (const auto& [name, num_ns] : ns) {
-      if (name.rfind(target.numerator + "/", 0) != 0) continue;
+      if (name != target.numerator && name.rfind(target.numerator + "/", 0) != 0) continue;
       const std::string suffix = name.substr(target.numerator.size());
       const std::string den_name = target.denominator + suffix;
       auto den =
@@ -70,7 +78,8 @@ int ReportRatios(const std::vector<std::pair<std::string, double>>& ns) {
       missed += ok || !binding ? 0 : 1;
       const std::string scale =
           target.denominator_scale == 1.0 ? "" : fmt::format("{:g} x ", target.denominator_scale);
-      std::printf("  %-40s %8.2fx  (target <= %.1fx vs %s%s)  %s\n", name.c_str(), ratio,
+      const std::string& head = target.label.empty() ? name : target.label;
+      std::printf("  %-40s %8.2fx  (target <= %.1fx vs %s%s)  %s\n", head.c_str(), ratio,
                   target.max_ratio, scale.c_str(), den_name.c_str(),
                   !binding ? "(information only)"
                   : ok     ? "ok"
