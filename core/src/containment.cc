@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <stdexcept>
 
 namespace bb {
@@ -23,86 +22,19 @@ constexpr double kCholeskyRcond = 1e-8;
 // doubles): from [0, hi] that takes at most ~1100 halvings. The cap only guards the loop.
 constexpr int kMaxBisections = 2200;
 
-// The offset and the shape divided by a common scale s (and r with them): every entry of the
-// offset and every diagonal entry of the shape is then at most 1 in magnitude, so products,
-// squares and the factorisations below cannot overflow, and the largest of them is ~1, so nothing
-// relevant underflows either. Distances are invariant under the scaling.
-struct ScaledProblem {
-  Vec offset;               // (x - c) / s
-  Mat shape;                // P / s^2
-  double resolution = 0;    // r / s
-  bool coincident = false;  // x == c and P == 0 (s = 0): the point set containing x
-};
+// Eigen's SelfAdjointEigenSolver gives up after this many QR sweeps per dimension
+// (SelfAdjointEigenSolver::m_maxIterations); the replica below must stop where it stops.
+constexpr int kEigenMaxIterations = 30;
 
-ScaledProblem Scale(const Ellipsoid& set, const VecRef& x) {
-  ScaledProblem out;
-  // x - c can overflow for finite x and c of opposite signs near the largest double: then the
-  // problem is halved first (offset / 2, shape / 4), which changes no distance.
-  double half = 1;
-  out.offset = x - set.center();
-  if (!out.offset.allFinite()) {
-    half = 0.5;
-    out.offset = 0.5 * x - 0.5 * set.center();
-  }
-  const double max_diagonal = std::max(0.0, set.shape().diagonal().maxCoeff());
-  const double s = std::max(out.offset.lpNorm<Eigen::Infinity>(), half * std::sqrt(max_diagonal));
-  if (s == 0) {
-    out.coincident = true;
-    return out;
-  }
-  out.offset /= s;
-  // (P / s) / s rather than P / s^2: s^2 may overflow or underflow where neither quotient does.
-  out.shape = (set.shape() / s) / s;
-  if (half != 1) out.shape *= half * half;
-  out.resolution = half * (PositionResolution(set.center(), x) / s);
-  return out;
-}
-
-// The eigendecomposition of the scaled shape with the rank tolerance applied: eigenvalues at or
-// below kRankTol l_max (round-off negatives included) are raised to that cut, which is 0 for a
-// zero shape (a point).
-struct EigenForm {
-  Vec lambda;    // effective eigenvalues, >= 0
-  Vec z;         // V^T offset
-  bool flat{};   // some direction had an eigenvalue at or below the cut
-  double cut{};  // kRankTol l_max
-  bool ok{};
-};
-
-EigenForm Decompose(const ScaledProblem& p) {
-  EigenForm form;
-  Eigen::SelfAdjointEigenSolver<Mat> eig(p.shape);
-  if (eig.info() != Eigen::Success) return form;
-  form.ok = true;
-  form.lambda = eig.eigenvalues();
-  form.cut = kRankTol * std::max(0.0, form.lambda.maxCoeff());
-  for (Eigen::Index i = 0; i < form.lambda.size(); ++i) {
-    if (!(form.lambda(i) > form.cut && form.lambda(i) > 0)) {
-      form.lambda(i) = form.cut;
-      form.flat = true;
-    }
-  }
-  form.z = eig.eigenvectors().transpose() * p.offset;
-  return form;
-}
-
-// The plain distance from the eigen form: the range part z_i^2 / l_i plus the flat part
-// |z_off|^2 / cut, +infinity when the flat part alone exceeds 1 (or the cut is 0).
-double EigenDistance(const EigenForm& form) {
-  double distance = 0;
-  Vec off = Vec::Zero(form.z.size());
-  for (Eigen::Index i = 0; i < form.z.size(); ++i) {
-    if (form.lambda(i) > form.cut) {  // flat directions were raised to the cut exactly
-      distance += form.z(i) * form.z(i) / form.lambda(i);
-    } else {
-      off(i) = form.z(i);
-    }
-  }
-  const double off_range = off.stableNorm();
-  if (off_range == 0) return distance;
-  if (form.cut == 0) return kInf;
-  const double ratio_sq = (off_range * off_range) / form.cut;
-  return ratio_sq > 1 ? kInf : distance + ratio_sq;
+// r = 4 gamma_{n+2} |max(|c_i|, |x_i|)| with the magnitudes formed in `magnitudes` (n entries):
+// the stable norm of a stored vector, which is what Eigen computes for the expression too (it
+// evaluates it into a temporary first).
+double Resolution(const VecRef& center, const VecRef& x, Vec& magnitudes) {
+  const double terms = static_cast<double>(x.size()) + 2;
+  const double gamma = terms * kUnitRoundoff / (1 - terms * kUnitRoundoff);
+  magnitudes = center.cwiseAbs().cwiseMax(x.cwiseAbs());
+  // stableNorm: the magnitudes may be near the largest double, whose squares overflow.
+  return 4 * gamma * magnitudes.stableNorm();
 }
 
 // Whether the Euclidean distance from z to E(0, diag(w)) is at most r, w_i >= 0 the widened
@@ -160,50 +92,278 @@ bool WithinDistance(const VecRef& z, const VecRef& w, double r) {
   return distance_sq(0.5 * (lo + hi)) <= r_sq;
 }
 
+}  // namespace
+
+ContainmentChecker::ContainmentChecker(int dim) {
+  if (dim < 0) throw std::invalid_argument("ContainmentChecker: negative dimension");
+  Resize(dim);
+}
+
+void ContainmentChecker::Resize(int dim) {
+  dim_ = dim;
+  const Eigen::Index n = dim;
+  const Eigen::Index below = n > 1 ? n - 1 : 0;
+  offset_.resize(n);
+  shape_.resize(n, n);
+  magnitudes_.resize(n);
+  llt_ = Eigen::LLT<Mat>(n);
+  w_.resize(n);
+  g_.resize(n);
+  estimate_.resize(n);
+  sign_.resize(n);
+  old_sign_.resize(n);
+  vectors_.resize(n, n);
+  lambda_.resize(n);
+  sub_diagonal_.resize(below);
+  householder_coeffs_.resize(below);
+  householder_workspace_.resize(n);
+  z_.resize(n);
+  off_range_.resize(n);
+  widened_.resize(n);
+}
+
+// The offset and the shape divided by a common scale s (and r with them): every entry of the
+// offset and every diagonal entry of the shape is then at most 1 in magnitude, so products,
+// squares and the factorisations below cannot overflow, and the largest of them is ~1, so nothing
+// relevant underflows either. Distances are invariant under the scaling. s = 0 means x == c and
+// P == 0: the point set containing x.
+bool ContainmentChecker::Scale(const Ellipsoid& set, const VecRef& x) {
+  // x - c can overflow for finite x and c of opposite signs near the largest double: then the
+  // problem is halved first (offset / 2, shape / 4), which changes no distance.
+  double half = 1;
+  offset_ = x - set.center();
+  if (!offset_.allFinite()) {
+    half = 0.5;
+    offset_ = 0.5 * x - 0.5 * set.center();
+  }
+  const double max_diagonal = std::max(0.0, set.shape().diagonal().maxCoeff());
+  const double s = std::max(offset_.lpNorm<Eigen::Infinity>(), half * std::sqrt(max_diagonal));
+  if (s == 0) return false;
+  offset_ /= s;
+  // (P / s) / s rather than P / s^2: s^2 may overflow or underflow where neither quotient does.
+  shape_ = (set.shape() / s) / s;
+  if (half != 1) shape_ *= half * half;
+  resolution_ = half * (Resolution(set.center(), x, magnitudes_) / s);
+  return true;
+}
+
+// Above kCholeskyRcond (LLT's estimate) the shape is comfortably full rank. The largest absolute
+// column sum is taken as LLT::compute takes it, for the estimate.
+bool ContainmentChecker::Factor() {
+  const Eigen::Index n = dim_;
+  l1_norm_ = 0;
+  for (Eigen::Index col = 0; col < n; ++col) {
+    const double abs_col_sum =
+        shape_.col(col).tail(n - col).lpNorm<1>() + shape_.row(col).head(col).lpNorm<1>();
+    if (abs_col_sum > l1_norm_) l1_norm_ = abs_col_sum;
+  }
+  llt_.compute(shape_);
+  return llt_.info() == Eigen::Success && Rcond() > kCholeskyRcond;
+}
+
+// LLT::rcond() (Eigen's rcond_estimate_helper and rcond_invmatrix_L1_norm_estimate, Hager's
+// method as Higham refines it), operation for operation on the workspace: Eigen's version
+// allocates its vectors on every call.
+double ContainmentChecker::Rcond() {
+  const Eigen::Index n = dim_;
+  if (n == 0) return std::numeric_limits<double>::infinity();
+  if (l1_norm_ == 0) return 0;
+  if (n == 1) return 1;
+  // An estimate of |P^-1|_1 from a few solves.
+  Vec& v = estimate_;
+  v.setConstant(1.0 / static_cast<double>(n));
+  llt_.solveInPlace(v);
+  double lower_bound = v.lpNorm<1>();
+  double old_lower_bound = lower_bound;
+  Eigen::Index v_max_abs_index = -1;
+  Eigen::Index old_v_max_abs_index = v_max_abs_index;
+  for (int k = 0; k < 4; ++k) {
+    for (Eigen::Index i = 0; i < n; ++i) sign_(i) = v(i) < 0 ? -1.0 : 1.0;
+    if (k > 0 && sign_ == old_sign_) break;
+    v = sign_;
+    llt_.solveInPlace(v);
+    v.cwiseAbs().maxCoeff(&v_max_abs_index);
+    if (v_max_abs_index == old_v_max_abs_index) break;
+    v.setZero();
+    v(v_max_abs_index) = 1;
+    llt_.solveInPlace(v);  // v = P^-1 e_j
+    lower_bound = v.lpNorm<1>();
+    if (lower_bound <= old_lower_bound) break;
+    old_sign_ = sign_;
+    old_v_max_abs_index = v_max_abs_index;
+    old_lower_bound = lower_bound;
+  }
+  double alternating_sign = 1;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    v(i) = alternating_sign * (1 + (static_cast<double>(i) / static_cast<double>(n - 1)));
+    alternating_sign = -alternating_sign;
+  }
+  llt_.solveInPlace(v);
+  const double alternate_lower_bound = (2 * v.lpNorm<1>()) / (3 * static_cast<double>(n));
+  const double inverse_norm = std::max(lower_bound, alternate_lower_bound);
+  return inverse_norm == 0 ? 0 : (1 / inverse_norm) / l1_norm_;
+}
+
+// SelfAdjointEigenSolver<Mat>::compute of the scaled shape, step for step on the workspace
+// (Eigen's forms the eigenvectors with a temporary): scale by the largest entry of the lower
+// triangle, tridiagonalise in place, form Q in place, then implicit symmetric QR, which sorts the
+// eigenvalues ascending. lambda_ gets the eigenvalues, vectors_ the eigenvectors when `vectors`.
+bool ContainmentChecker::Eigendecompose(bool vectors) {
+  const Eigen::Index n = dim_;
+  if (n == 1) {
+    lambda_(0) = shape_(0, 0);
+    vectors_(0, 0) = 1;
+    return true;
+  }
+  vectors_ = shape_.triangularView<Eigen::Lower>();
+  double scale = vectors_.cwiseAbs().maxCoeff();
+  if (scale == 0) scale = 1;
+  vectors_.triangularView<Eigen::Lower>() /= scale;
+  Eigen::internal::tridiagonalization_inplace(vectors_, householder_coeffs_);
+  lambda_ = vectors_.diagonal();
+  sub_diagonal_ = vectors_.diagonal<-1>();
+  if (vectors) {
+    Eigen::HouseholderSequence<Mat, Vec>(vectors_, householder_coeffs_)
+        .setLength(n - 1)
+        .setShift(1)
+        .evalTo(vectors_, householder_workspace_);
+  }
+  const Eigen::ComputationInfo info = Eigen::internal::computeFromTridiagonal_impl(
+      lambda_, sub_diagonal_, kEigenMaxIterations, vectors, vectors_);
+  lambda_ *= scale;
+  return info == Eigen::Success;
+}
+
+// The eigendecomposition of the scaled shape with the rank tolerance applied: eigenvalues at or
+// below kRankTol l_max (round-off negatives included) are raised to that cut, which is 0 for a
+// zero shape (a point); z_ = V^T offset.
+bool ContainmentChecker::Decompose() {
+  if (!Eigendecompose(true)) return false;
+  cut_ = kRankTol * std::max(0.0, lambda_.maxCoeff());
+  for (Eigen::Index i = 0; i < lambda_.size(); ++i) {
+    if (!(lambda_(i) > cut_ && lambda_(i) > 0)) lambda_(i) = cut_;
+  }
+  z_.noalias() = vectors_.transpose() * offset_;
+  return true;
+}
+
+// The plain distance from the eigen form: the range part z_i^2 / l_i plus the flat part
+// |z_off|^2 / cut, +infinity when the flat part alone exceeds 1 (or the cut is 0).
+double ContainmentChecker::EigenDistance() {
+  double distance = 0;
+  off_range_.setZero();
+  for (Eigen::Index i = 0; i < z_.size(); ++i) {
+    if (lambda_(i) > cut_) {  // flat directions were raised to the cut exactly
+      distance += z_(i) * z_(i) / lambda_(i);
+    } else {
+      off_range_(i) = z_(i);
+    }
+  }
+  const double off_range = off_range_.stableNorm();
+  if (off_range == 0) return distance;
+  if (cut_ == 0) return kInf;
+  const double ratio_sq = (off_range * off_range) / cut_;
+  return ratio_sq > 1 ? kInf : distance + ratio_sq;
+}
+
 // A point inside the widened set or within r of it: contained when the set is resolvable (its
 // largest semi-axis clearly above r), unresolved otherwise. Below the resolution the computed
 // offset is mostly the rounding of where the set and the truth are, so even a point that came out
 // inside proves nothing (a Kalman filter whose 1e-4 set sits at 1e20 has c = y = x exactly).
-Containment Resolvability(const ScaledProblem& p, const EigenForm* form) {
+// `have_form`: lambda_ holds the effective eigenvalues already.
+Containment ContainmentChecker::Resolvability(bool have_form) {
   const double widen = 1 + kContainmentTol;
-  const double threshold = kResolvableRatio * p.resolution;
+  const double threshold = kResolvableRatio * resolution_;
   // max diag P <= l_max: a cheap lower bound first.
-  const double max_diagonal = std::max(0.0, p.shape.diagonal().maxCoeff());
+  const double max_diagonal = std::max(0.0, shape_.diagonal().maxCoeff());
   if (std::sqrt(widen * max_diagonal) > threshold) return Containment::kContained;
   double l_max = 0;
-  if (form != nullptr) {
-    l_max = form->lambda.maxCoeff();
+  if (have_form) {
+    l_max = lambda_.maxCoeff();
   } else {
-    Eigen::SelfAdjointEigenSolver<Mat> eig(p.shape, Eigen::EigenvaluesOnly);
-    if (eig.info() != Eigen::Success) return Containment::kUnresolved;
-    l_max = std::max(0.0, eig.eigenvalues().maxCoeff());
+    if (!Eigendecompose(false)) return Containment::kUnresolved;
+    l_max = std::max(0.0, lambda_.maxCoeff());
   }
   return std::sqrt(widen * l_max) > threshold ? Containment::kContained : Containment::kUnresolved;
 }
 
-double ScaledDistance(const ScaledProblem& p, const Eigen::LLT<Mat>& llt, bool cholesky) {
-  if (cholesky) return llt.matrixL().solve(p.offset).squaredNorm();
-  const EigenForm form = Decompose(p);
-  return form.ok ? EigenDistance(form) : kNaN;
+double ContainmentChecker::ScaledDistance(bool cholesky) {
+  if (cholesky) {
+    w_ = offset_;
+    llt_.matrixL().solveInPlace(w_);
+    return w_.squaredNorm();
+  }
+  return Decompose() ? EigenDistance() : kNaN;
 }
 
-bool UseCholesky(const Eigen::LLT<Mat>& llt) {
-  return llt.info() == Eigen::Success && llt.rcond() > kCholeskyRcond;
+double ContainmentChecker::NormalizedDistance(const Ellipsoid& set, const VecRef& x) {
+  if (x.size() != set.dim()) {
+    throw std::invalid_argument("Ellipsoid::NormalizedDistance: point has the wrong size");
+  }
+  if (set.dim() == 0) return 0;
+  if (!x.allFinite() || !set.center().allFinite() || !set.shape().allFinite()) return kNaN;
+  if (set.dim() != dim_) Resize(set.dim());
+  if (!Scale(set, x)) return 0;
+  return ScaledDistance(Factor());
 }
 
-}  // namespace
+ContainmentCheck ContainmentChecker::Check(const Ellipsoid& set, const VecRef& x) {
+  if (x.size() != set.dim()) {
+    throw std::invalid_argument(
+        fmt::format("CheckContainment: the point has {} entries, the set {}", x.size(), set.dim()));
+  }
+  ContainmentCheck out;
+  if (set.dim() == 0) return out;
+  if (!x.allFinite() || !set.center().allFinite() || !set.shape().allFinite()) {
+    return {Containment::kUnresolved, kNaN};
+  }
+  if (set.dim() != dim_) Resize(set.dim());
+  if (!Scale(set, x)) return out;
+  const double widen = 1 + kContainmentTol;
+
+  // Fast path: a comfortably full-rank shape.
+  double distance = kNaN;
+  const bool cholesky = Factor();
+  if (cholesky) {
+    w_ = offset_;
+    llt_.matrixL().solveInPlace(w_);
+    distance = w_.squaredNorm();
+    if (distance <= widen) return {Resolvability(false), distance};
+    // Sound bounds on the Euclidean distance D from x to E' = E(c, widen P) (scaled units).
+    const double norm = offset_.norm();
+    if (std::isfinite(distance)) {
+      // The radial point c + (x - c) / sqrt(distance / widen) lies on E': D <= |x - c| (1 -
+      // 1 / sqrt(distance / widen)).
+      const double upper = norm * (1 - std::sqrt(widen / distance));
+      if (upper <= resolution_) return {Resolvability(false), distance};
+      // The hyperplane with normal g = P^-1 (x - c) separates x from E': D >= (g^T (x - c) -
+      // h_E'(g)) / |g| = sqrt(d) (sqrt(d) - sqrt(widen)) / |g|.
+      g_ = w_;
+      llt_.matrixL().transpose().solveInPlace(g_);
+      const double lower =
+          std::sqrt(distance) * (std::sqrt(distance) - std::sqrt(widen)) / g_.norm();
+      if (lower > resolution_) return {Containment::kMissed, distance};
+    }
+    // E' lies in the ball of radius sqrt(widen l_max) <= sqrt(widen tr P) around c.
+    if (norm - std::sqrt(widen * shape_.trace()) > resolution_) {
+      return {Containment::kMissed, distance};
+    }
+  }
+  if (!Decompose()) return {Containment::kUnresolved, kNaN};
+  if (!cholesky) {
+    distance = EigenDistance();
+    if (distance <= widen) return {Resolvability(true), distance};
+  }
+  if (std::isnan(distance)) return {Containment::kUnresolved, distance};
+  widened_ = widen * lambda_;
+  if (!WithinDistance(z_, widened_, resolution_)) return {Containment::kMissed, distance};
+  return {Resolvability(true), distance};
+}
 
 // Defined here rather than in ellipsoid.cc: the distance shares its scaling with the verdict.
 double Ellipsoid::NormalizedDistance(const VecRef& x) const {
-  if (x.size() != dim()) {
-    throw std::invalid_argument("Ellipsoid::NormalizedDistance: point has the wrong size");
-  }
-  if (dim() == 0) return 0;
-  if (!x.allFinite() || !center().allFinite() || !shape().allFinite()) return kNaN;
-  const ScaledProblem p = Scale(*this, x);
-  if (p.coincident) return 0;
-  const Eigen::LLT<Mat> llt(p.shape);
-  return ScaledDistance(p, llt, UseCholesky(llt));
+  ContainmentChecker checker(dim());
+  return checker.NormalizedDistance(*this, x);
 }
 
 bool Ellipsoid::Contains(const VecRef& x) const {
@@ -226,10 +386,8 @@ double PositionResolution(const VecRef& center, const VecRef& x) {
   if (center.size() != x.size()) {
     throw std::invalid_argument("PositionResolution: the point and the centre differ in size");
   }
-  const double terms = static_cast<double>(x.size()) + 2;
-  const double gamma = terms * kUnitRoundoff / (1 - terms * kUnitRoundoff);
-  // stableNorm: the magnitudes may be near the largest double, whose squares overflow.
-  return 4 * gamma * center.cwiseAbs().cwiseMax(x.cwiseAbs()).stableNorm();
+  Vec magnitudes(x.size());
+  return Resolution(center, x, magnitudes);
 }
 
 bool WithinDistanceOfAxisEllipsoid(const VecRef& z, const VecRef& w, double r) {
@@ -241,59 +399,8 @@ bool WithinDistanceOfAxisEllipsoid(const VecRef& z, const VecRef& w, double r) {
 }
 
 ContainmentCheck CheckContainment(const Ellipsoid& set, const VecRef& x) {
-  if (x.size() != set.dim()) {
-    throw std::invalid_argument(
-        fmt::format("CheckContainment: the point has {} entries, the set {}", x.size(), set.dim()));
-  }
-  ContainmentCheck out;
-  if (set.dim() == 0) return out;
-  if (!x.allFinite() || !set.center().allFinite() || !set.shape().allFinite()) {
-    return {Containment::kUnresolved, kNaN};
-  }
-  const ScaledProblem p = Scale(set, x);
-  if (p.coincident) return out;
-  const double widen = 1 + kContainmentTol;
-
-  // Fast path: a comfortably full-rank shape.
-  Eigen::LLT<Mat> llt(p.shape);
-  std::optional<EigenForm> form;
-  double distance = kNaN;
-  const bool cholesky = UseCholesky(llt);
-  if (cholesky) {
-    const Vec w = llt.matrixL().solve(p.offset);
-    distance = w.squaredNorm();
-    out.distance = distance;
-    if (distance <= widen) return {Resolvability(p, nullptr), distance};
-    // Sound bounds on the Euclidean distance D from x to E' = E(c, widen P) (scaled units).
-    const double norm = p.offset.norm();
-    if (std::isfinite(distance)) {
-      // The radial point c + (x - c) / sqrt(distance / widen) lies on E': D <= |x - c| (1 -
-      // 1 / sqrt(distance / widen)).
-      const double upper = norm * (1 - std::sqrt(widen / distance));
-      if (upper <= p.resolution) return {Resolvability(p, nullptr), distance};
-      // The hyperplane with normal g = P^-1 (x - c) separates x from E': D >= (g^T (x - c) -
-      // h_E'(g)) / |g| = sqrt(d) (sqrt(d) - sqrt(widen)) / |g|.
-      const Vec g = llt.matrixL().transpose().solve(w);
-      const double lower =
-          std::sqrt(distance) * (std::sqrt(distance) - std::sqrt(widen)) / g.norm();
-      if (lower > p.resolution) return {Containment::kMissed, distance};
-    }
-    // E' lies in the ball of radius sqrt(widen l_max) <= sqrt(widen tr P) around c.
-    if (norm - std::sqrt(widen * p.shape.trace()) > p.resolution) {
-      return {Containment::kMissed, distance};
-    }
-  }
-  form = Decompose(p);
-  if (!form->ok) return {Containment::kUnresolved, kNaN};
-  if (!cholesky) {
-    distance = EigenDistance(*form);
-    out.distance = distance;
-    if (distance <= widen) return {Resolvability(p, &*form), distance};
-  }
-  if (std::isnan(distance)) return {Containment::kUnresolved, distance};
-  const Vec widened = widen * form->lambda;
-  if (!WithinDistance(form->z, widened, p.resolution)) return {Containment::kMissed, distance};
-  return {Resolvability(p, &*form), distance};
+  ContainmentChecker checker(set.dim());
+  return checker.Check(set, x);
 }
 
 }  // namespace bb

@@ -15,7 +15,8 @@ bb_add_test(core_test
     strip_intersector_test.cc
   DEPS bb::core)
 bb_add_test(core_alloc_test
-  SOURCES mvee_test.cc random_test.cc sets_alloc_test.cc symmetric_eigen_test.cc
+  SOURCES containment_alloc_test.cc mvee_test.cc random_test.cc sets_alloc_test.cc
+    symmetric_eigen_test.cc
   DEPS bb::core bb_test_alloc)
 # GCC 12 reports a false -Warray-bounds inside Eigen's inlined aligned loads of the intersection
 # tests' reference formulas (it depends on inlining decisions, not on the code; GCC bug 105523

@@ -67,8 +67,63 @@ double PositionResolution(const VecRef& center, const VecRef& x);
 // monotone secular equation, bracketed by bisection) the rest. Degenerate shapes use the rank
 // tolerance of Ellipsoid::NormalizedDistance: flat directions count with the semi-axis
 // sqrt(kRankTol l_max); a point set contains its own point, misses what is farther than r and
-// leaves the rest unresolved.
+// leaves the rest unresolved. Allocates its temporaries (a ContainmentChecker of the set's
+// dimension); a loop that checks a belief per step keeps a ContainmentChecker instead.
 ContainmentCheck CheckContainment(const Ellipsoid& set, const VecRef& x);
+
+// CheckContainment and Ellipsoid::NormalizedDistance on a workspace sized once: the no-allocation
+// contract of the per-step check. Construction sizes every temporary the check can need for sets
+// of dimension dim() (the scaled offset and shape, the Cholesky factor and its condition estimate,
+// the eigendecomposition and the vectors built from it); after that, Check and NormalizedDistance
+// on a set of that dimension perform no heap allocation on any path (fast path, bounds, exact
+// distance, degenerate shapes), and their results are those of the free functions bit for bit
+// (the same Eigen algorithms, run step by step on the workspace: Eigen's LLT::rcond and
+// SelfAdjointEigenSolver::compute each allocate per call). A set of another dimension resizes the
+// workspace first (allocating, once). Keep one per thread; the trial loop and the closed-loop
+// runner each own one.
+class ContainmentChecker {
+ public:
+  // dim >= 0 (std::invalid_argument otherwise).
+  explicit ContainmentChecker(int dim);
+
+  int dim() const { return dim_; }
+  // CheckContainment(set, x).
+  ContainmentCheck Check(const Ellipsoid& set, const VecRef& x);
+  // set.NormalizedDistance(x).
+  double NormalizedDistance(const Ellipsoid& set, const VecRef& x);
+
+ private:
+  void Resize(int dim);
+  // The offset and shape divided by a common scale; false when x == c and P == 0.
+  bool Scale(const Ellipsoid& set, const VecRef& x);
+  bool Factor();  // the Cholesky factor of the scaled shape; whether it is comfortably full rank
+  double Rcond();
+  bool Eigendecompose(bool vectors);
+  bool Decompose();  // the eigen form with the rank tolerance applied
+  double EigenDistance();
+  Containment Resolvability(bool have_form);
+  double ScaledDistance(bool cholesky);
+
+  int dim_ = 0;
+  // The scaled problem (see containment.cc).
+  Vec offset_;
+  Mat shape_;
+  double resolution_ = 0;
+  Vec magnitudes_;  // max(|c_i|, |x_i|), for the position resolution
+  // The Cholesky path: the factor, the max absolute column sum of the shape, the whitened offset
+  // w = L^-1 offset and g = L^-T w, and the condition estimate's vectors.
+  Eigen::LLT<Mat> llt_;
+  double l1_norm_ = 0;
+  Vec w_, g_;
+  Vec estimate_, sign_, old_sign_;
+  // The eigen path: the eigenvectors (the tridiagonalisation in place first), the eigenvalues
+  // (then raised to the rank cut), the sub-diagonal, the Householder coefficients and workspace;
+  // V^T offset, its flat part, and the widened eigenvalues.
+  Mat vectors_;
+  Vec lambda_, sub_diagonal_, householder_coeffs_, householder_workspace_;
+  Vec z_, off_range_, widened_;
+  double cut_ = 0;
+};
 
 // Whether the Euclidean distance from the point z to the axis-aligned ellipsoid E(0, diag(w)) is
 // at most r. w_i >= 0 are squared semi-axes (0: a direction without extent, whose component of z
