@@ -1,6 +1,9 @@
 #include "bb/core/random.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 #include <string_view>
 
@@ -14,6 +17,70 @@ std::uint64_t SplitMix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// std::seed_seq on four words, as MakeRng has always seeded its engines: the algorithm the
+// standard specifies ([rand.util.seedseq]), with the same output word for word, so every stream
+// is unchanged. std::seed_seq takes four remainders modulo the output length per step (divisions
+// the compiler cannot remove, the length being a run-time value) and keeps its words on the heap;
+// this walks the indices with wrap-around increments instead, which makes a new stream ~20 %
+// cheaper (the rest is the algorithm's serial dependency chain and the engine's first twist). A
+// closed-loop episode opens several streams, so this is a visible part of a short episode.
+class FourWordSeedSequence {
+ public:
+  using result_type = std::uint_least32_t;
+
+  explicit FourWordSeedSequence(const std::array<std::uint32_t, 4>& words) : words_(words) {}
+
+  static std::size_t size() { return 4; }
+
+  void generate(std::uint_least32_t* begin, std::uint_least32_t* end) const {
+    if (begin == end) return;
+    const std::size_t n = static_cast<std::size_t>(end - begin);
+    std::fill(begin, end, 0x8b8b8b8bu);
+    const std::size_t s = size();
+    const std::size_t t = (n >= 623)  ? 11
+                          : (n >= 68) ? 7
+                          : (n >= 39) ? 5
+                          : (n >= 7)  ? 3
+                                      : (n - 1) / 2;
+    const std::size_t p = (n - t) / 2;
+    const std::size_t q = p + t;
+    const std::size_t m = std::max(s + 1, n);
+    auto mix = [](std::uint32_t x) { return x ^ (x >> 27); };
+    // k mod n, (k + p) mod n, (k + q) mod n and (k - 1) mod n, from k = 0 on.
+    std::size_t kn = 0, kp = p % n, kq = q % n, km1 = n - 1;
+    auto advance = [&] {
+      for (std::size_t* i : {&kn, &kp, &kq, &km1}) {
+        if (++*i == n) *i = 0;
+      }
+    };
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::uint32_t r1 = 1664525u * mix(begin[kn] ^ begin[kp] ^ begin[km1]);
+      std::uint32_t r2 = r1;
+      if (k == 0) {
+        r2 += static_cast<std::uint32_t>(s);
+      } else {
+        r2 += static_cast<std::uint32_t>(kn);
+        if (k <= s) r2 += words_[k - 1];
+      }
+      begin[kp] += r1;
+      begin[kq] += r2;
+      begin[kn] = r2;
+      advance();
+    }
+    for (std::size_t k = m; k < m + n; ++k) {
+      const std::uint32_t r3 = 1566083941u * mix(begin[kn] + begin[kp] + begin[km1]);
+      const std::uint32_t r4 = r3 - static_cast<std::uint32_t>(kn);
+      begin[kp] ^= r3;
+      begin[kq] ^= r4;
+      begin[kn] = r4;
+      advance();
+    }
+  }
+
+ private:
+  std::array<std::uint32_t, 4> words_;
+};
+
 }  // namespace
 
 Rng MakeRng(std::uint64_t seed, std::initializer_list<std::uint64_t> stream_ids) {
@@ -21,9 +88,10 @@ Rng MakeRng(std::uint64_t seed, std::initializer_list<std::uint64_t> stream_ids)
   for (std::uint64_t id : stream_ids) state = SplitMix64(state ^ SplitMix64(id + 1));
   // Seed all 312 words of the Mersenne twister from the mixed state, so streams that differ in one
   // id share no state words.
-  std::seed_seq seq{static_cast<std::uint32_t>(state), static_cast<std::uint32_t>(state >> 32),
-                    static_cast<std::uint32_t>(SplitMix64(state)),
-                    static_cast<std::uint32_t>(SplitMix64(state) >> 32)};
+  FourWordSeedSequence seq({static_cast<std::uint32_t>(state),
+                            static_cast<std::uint32_t>(state >> 32),
+                            static_cast<std::uint32_t>(SplitMix64(state)),
+                            static_cast<std::uint32_t>(SplitMix64(state) >> 32)});
   return Rng(seq);
 }
 

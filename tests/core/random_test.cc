@@ -5,12 +5,46 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <initializer_list>
 #include <numbers>
 
 #include "support/alloc_counter.h"
 
 namespace bb {
 namespace {
+
+// MakeRng's streams, written out independently of the implementation (which generates the seed
+// words itself, without std::seed_seq's divisions): the ids mixed into the seed with SplitMix64,
+// four words of the result through std::seed_seq into the engine. Every published figure depends
+// on these streams.
+std::uint64_t ReferenceSplitMix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+Rng ReferenceStream(std::uint64_t seed, std::initializer_list<std::uint64_t> ids) {
+  std::uint64_t state = ReferenceSplitMix64(seed);
+  for (std::uint64_t id : ids) state = ReferenceSplitMix64(state ^ ReferenceSplitMix64(id + 1));
+  const std::uint64_t second = ReferenceSplitMix64(state);
+  std::seed_seq seq{static_cast<std::uint32_t>(state), static_cast<std::uint32_t>(state >> 32),
+                    static_cast<std::uint32_t>(second), static_cast<std::uint32_t>(second >> 32)};
+  return Rng(seq);
+}
+
+TEST(Random, StreamsAreTheSeedSequenceEngines) {
+  for (std::uint64_t seed : {0ULL, 1ULL, 20240501ULL, 0xffffffffffffffffULL}) {
+    for (std::uint64_t id = 0; id < 200; ++id) {
+      Rng a = MakeRng(seed, {id, StableHash("process"), 3 * id});
+      Rng b = ReferenceStream(seed, {id, StableHash("process"), 3 * id});
+      ASSERT_TRUE(a == b) << "seed " << seed << " id " << id;
+      ASSERT_EQ(a(), b());
+    }
+    EXPECT_TRUE(MakeRng(seed, {}) == ReferenceStream(seed, {}));
+  }
+}
 
 TEST(Random, OneElementFillIsStandardNormal) {
   Rng a = MakeRng(5, {1});
