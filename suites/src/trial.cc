@@ -5,6 +5,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "bb/core/containment.h"
 #include "bb/estimators/step_loop.h"
 #include "bb/verify/step_record.h"
 
@@ -36,6 +37,8 @@ void ForEachStep(Estimator& estimator, const Trajectory& trajectory, const Ellip
   }
 
   estimator.Reset(initial_set);
+  // Sized once per trial, so that taking the records allocates nothing per step.
+  ContainmentChecker checker(estimator.state_dim());
   // Record t covers the predict into t and the update at t: both statuses and both durations.
   StepStatus predict_status = StepStatus::kOk;
   std::int64_t predict_ns = 0;
@@ -50,7 +53,7 @@ void ForEachStep(Estimator& estimator, const Trajectory& trajectory, const Ellip
       const std::int64_t ns = predict_ns + call_ns;
       const StepRecord record =
           trajectory.has_truth()
-              ? MakeRecord(estimator.belief(), trajectory.states.col(t), worst, ns, t)
+              ? MakeRecord(estimator.belief(), trajectory.states.col(t), worst, ns, t, checker)
               : MakeRecord(estimator.belief(), worst, ns, t);
       if (observer) observer(record, estimator);
     }

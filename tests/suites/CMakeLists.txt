@@ -21,8 +21,8 @@ bb_add_test(suites_test
     verdict_test.cc
   DEPS bb::suites)
 target_compile_definitions(suites_test PRIVATE BB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# The no-allocation contract of the closed-loop episode (bb_test_alloc replaces malloc and operator
-# new, so it gets an executable of its own).
+# The no-allocation contracts of the closed-loop episode and of the trial loop's steps with their
+# records (bb_test_alloc replaces malloc and operator new, so they get an executable of their own).
 bb_add_test(suites_alloc_test
-  SOURCES closed_loop_alloc_test.cc
+  SOURCES closed_loop_alloc_test.cc trial_alloc_test.cc
   DEPS bb::suites bb_test_alloc)

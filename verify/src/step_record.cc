@@ -15,13 +15,19 @@ bool IsDiverged(const Belief& belief) {
 
 StepRecord MakeRecord(const Belief& belief, const VecRef& truth, StepStatus status,
                       std::int64_t nanoseconds, int t) {
+  ContainmentChecker checker(belief.set.dim());
+  return MakeRecord(belief, truth, status, nanoseconds, t, checker);
+}
+
+StepRecord MakeRecord(const Belief& belief, const VecRef& truth, StepStatus status,
+                      std::int64_t nanoseconds, int t, ContainmentChecker& checker) {
   if (truth.size() != belief.set.dim()) {
     throw std::invalid_argument(fmt::format("MakeRecord: truth has {} entries, the belief {}",
                                             truth.size(), belief.set.dim()));
   }
   StepRecord record = MakeRecord(belief, status, nanoseconds, t);
   if (record.status == StepStatus::kDiverged) return record;  // contains nothing, no distance
-  const ContainmentCheck check = CheckContainment(belief.set, truth);
+  const ContainmentCheck check = checker.Check(belief.set, truth);
   record.distance = check.distance;
   record.contained = check.verdict == Containment::kContained;
   record.unresolved = check.verdict == Containment::kUnresolved;

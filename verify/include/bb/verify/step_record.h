@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "bb/core/belief.h"
+#include "bb/core/containment.h"
 #include "bb/core/linalg.h"
 #include "bb/core/records.h"
 #include "bb/core/step_status.h"
@@ -22,6 +23,11 @@ bool IsDiverged(const Belief& belief);
 // dimension differs from the belief's.
 StepRecord MakeRecord(const Belief& belief, const VecRef& truth, StepStatus status,
                       std::int64_t nanoseconds, int t);
+// The same record with the containment check on `checker`'s workspace: allocation-free for a
+// belief of the checker's dimension (core/containment.h). For the loops that take a record per
+// step (the trial loop, the closed-loop runner).
+StepRecord MakeRecord(const Belief& belief, const VecRef& truth, StepStatus status,
+                      std::int64_t nanoseconds, int t, ContainmentChecker& checker);
 
 // The record of step t when the truth is unknown (logged data without ground truth): distance and
 // squared error are NaN and the step counts as contained, unless the belief diverged (as above).
