@@ -65,9 +65,17 @@ void TaskEpisode::Reset(std::uint64_t seed, int episode) {
   for (int t = 0; t <= horizon_; ++t) {
     observation_noise_.col(t) = noise.Sample(model.observation_noise(), t, observation);
   }
-  Rng flicker = EpisodeStream("flicker");
-  for (int t = 0; t <= horizon_; ++t) flicker_draws_(t) = Uniform(flicker, 0.0, 1.0);
-  distractor_rng_ = EpisodeStream("distractors");
+  // Without flicker no draw can blank a step (none is below 0), so the stream is not drawn.
+  if (task_.flicker() > 0) {
+    Rng flicker = EpisodeStream("flicker");
+    for (int t = 0; t <= horizon_; ++t) flicker_draws_(t) = Uniform(flicker, 0.0, 1.0);
+  } else {
+    flicker_draws_.setOnes();
+  }
+  // The distractor stream is opened by the first RawObservation() that draws from it (MakeRng
+  // allocates nothing, so that call stays allocation-free): opening a stream costs ~5 us, the
+  // price of several steps, and a run whose policy steers from a belief never reads them.
+  distractor_rng_seeded_ = false;
 
   Rng start = EpisodeStream("start");
   ResetTask(start, x_);
@@ -126,6 +134,10 @@ const Vec& TaskEpisode::RawObservation() {
   const int l = task_.distractor_dim();
   raw_.head(p) = y_;
   if (l == 0) return raw_;
+  if (!distractor_rng_seeded_) {
+    distractor_rng_ = EpisodeStream("distractors");
+    distractor_rng_seeded_ = true;
+  }
   // Uniform takes exactly one draw of the stream, so step t's distractors start at draw t l.
   const std::uint64_t first = static_cast<std::uint64_t>(t_) * static_cast<std::uint64_t>(l);
   if (first > distractor_draws_) distractor_rng_.discard(first - distractor_draws_);

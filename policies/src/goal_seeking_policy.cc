@@ -47,6 +47,10 @@ class GoalSeekingPolicy final : public Policy {
         target_override_(std::move(target)) {}
 
   bool needs_true_state() const override { return source_ == PointSource::kTrueState; }
+  // Without an estimator, greedy steers from the observed position.
+  bool reads_observation(const PolicySources& sources) const override {
+    return source_ == PointSource::kBeliefCentre && !sources.belief;
+  }
 
  private:
   void DoReset(const ControlContext& context, const PolicySources& sources) override {
@@ -68,7 +72,7 @@ class GoalSeekingPolicy final : public Policy {
     if (!target_override_ && context.target.size() != 2) {
       throw InputError(where, "the task declares no target; set the target parameter");
     }
-    from_observation_ = source_ == PointSource::kBeliefCentre && !sources.belief;
+    from_observation_ = reads_observation(sources);
     if (from_observation_ &&
         (layout.observed_position < 0 || (layout.velocity >= 0 && layout.observed_velocity < 0))) {
       throw InputError(where,

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "bb/core/containment.h"
 #include "bb/core/step_status.h"
 #include "bb/verify/step_record.h"
 
@@ -90,7 +91,8 @@ ClosedLoopEpisodeRunner::ClosedLoopEpisodeRunner(const Task& task, Estimator* es
       feature_values_(Vec::Zero(features_.dim())),
       action_(Vec::Zero(task.actions().dim)),
       state_(Vec::Zero(task.state_dim())),
-      observation_(Vec::Zero(task.obs_dim())) {
+      observation_(Vec::Zero(task.obs_dim())),
+      checker_(task.state_dim()) {
   if (estimator_ != nullptr) CheckEstimator(task_, *estimator_);
   features_.CheckSource(estimator_ != nullptr,
                         estimator_ != nullptr && estimator_->belief().has_moments);
@@ -101,6 +103,7 @@ ClosedLoopEpisodeRunner::ClosedLoopEpisodeRunner(const Task& task, Estimator* es
         fmt::format("closed loop: policy {} acts in {} dimensions, task {} in {}", policy_.name(),
                     policy_.action_dim(), task_.name(), task_.actions().dim));
   }
+  reads_raw_ = !features_.reads_belief() || policy_.reads_observation(sources_);
 }
 
 ClosedLoopSummary ClosedLoopEpisodeRunner::RunEpisode(std::uint64_t seed, int episode,
@@ -118,32 +121,42 @@ ClosedLoopSummary ClosedLoopEpisodeRunner::RunEpisode(std::uint64_t seed, int ep
   StepStatus predict_status = StepStatus::kOk;  // the predict into t (none into t = 0)
   std::int64_t predict_ns = 0;
   StepRecord record;
+  // The clock is read once per boundary between two parts of a step (a reading costs ~25 ns, a
+  // fair share of a small step): a reading that ends one timed part starts the next, and the
+  // untimed parts (the record, the copies, the observer) lie between two readings. The update of
+  // step t starts at the reading that ended the predict into t, and without an observer the
+  // predict starts at the reading that ended the task's step: only the loop's own control and the
+  // summary's counts lie between them.
+  Clock::time_point mark = Clock::now();
   while (!ep.done()) {
     const int t = ep.t();
     const bool observed = ep.observed();
-    // The step overwrites the state and observation: keep x_t and y_t for the record and the
-    // observer.
-    state_ = ep.state();
-    if (observed) observation_ = ep.observation();
 
     const Belief* belief = nullptr;
     if (estimator_ != nullptr) {
-      const Clock::time_point start = Clock::now();
       const StepStatus update_status =
-          observed ? estimator_->Update(observation_) : estimator_->UpdateMissing();
-      const std::int64_t update_ns = Nanoseconds(start, Clock::now());
+          observed ? estimator_->Update(ep.observation()) : estimator_->UpdateMissing();
+      const Clock::time_point updated = Clock::now();
+      const std::int64_t update_ns = Nanoseconds(mark, updated);
       summary.estimator_ns += update_ns;
       belief = &estimator_->belief();
-      record = MakeRecord(*belief, state_, Worst(predict_status, update_status),
-                          predict_ns + update_ns, t);
+      record = MakeRecord(*belief, ep.state(), Worst(predict_status, update_status),
+                          predict_ns + update_ns, t, checker_);
       Count(record, summary);
     }
+    // The step overwrites the state and observation: keep x_t and y_t for the observer (and the
+    // oracle).
+    state_ = ep.state();
+    if (observed) observation_ = ep.observation();
 
-    Clock::time_point start = Clock::now();
-    const Vec* raw = observed ? &ep.RawObservation() : nullptr;
-    summary.environment_ns += Nanoseconds(start, Clock::now());
-
-    start = Clock::now();
+    mark = Clock::now();
+    const Vec* raw = nullptr;
+    if (observed && reads_raw_) {
+      raw = &ep.RawObservation();
+      const Clock::time_point drawn = Clock::now();
+      summary.environment_ns += Nanoseconds(mark, drawn);
+      mark = drawn;
+    }
     features_.Write(belief, raw, feature_values_);
     const PolicyInput input{.context = &ep.context(),
                             .features = &feature_values_,
@@ -151,11 +164,12 @@ ClosedLoopSummary ClosedLoopEpisodeRunner::RunEpisode(std::uint64_t seed, int ep
                             .observation = raw,
                             .true_state = sources_.true_state ? &state_ : nullptr};
     policy_.Act(input, policy_rng, action_);
-    summary.policy_ns += Nanoseconds(start, Clock::now());
+    const Clock::time_point acted = Clock::now();
+    summary.policy_ns += Nanoseconds(mark, acted);
 
-    start = Clock::now();
     const TaskStep outcome = ep.Step(action_);
-    summary.environment_ns += Nanoseconds(start, Clock::now());
+    mark = Clock::now();
+    summary.environment_ns += Nanoseconds(acted, mark);
 
     const bool shielded = shield_ != nullptr && shield_->last_step().changed;
     const bool infeasible = shield_ != nullptr && shield_->last_step().infeasible;
@@ -183,9 +197,11 @@ ClosedLoopSummary ClosedLoopEpisodeRunner::RunEpisode(std::uint64_t seed, int ep
     }
 
     if (estimator_ != nullptr && !ep.done()) {
-      start = Clock::now();
+      // Without an observer only the summary's counts lie between the step and the predict.
+      const Clock::time_point start = observer ? Clock::now() : mark;
       predict_status = estimator_->Predict(ep.applied_input());
-      predict_ns = Nanoseconds(start, Clock::now());
+      mark = Clock::now();
+      predict_ns = Nanoseconds(start, mark);
       summary.estimator_ns += predict_ns;
     }
   }

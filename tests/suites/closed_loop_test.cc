@@ -26,10 +26,11 @@ std::unique_ptr<Task> MountainHike(const RawParams& params, const std::string& g
 // What the observer saw at one step, copied out of the call.
 struct SeenStep {
   int t = 0;
-  Vec state, action, input;
+  Vec state, action, input, observation;  // observation: y_t, empty when blanked
   bool observed = false;
   double reward = 0, cost = 0;
   bool has_record = false, contained = false, shielded = false;
+  double distance = 0;  // the record's (0 without one)
 };
 
 std::vector<SeenStep> RunAndRecord(ClosedLoopEpisodeRunner& runner, std::uint64_t seed, int episode,
@@ -40,12 +41,14 @@ std::vector<SeenStep> RunAndRecord(ClosedLoopEpisodeRunner& runner, std::uint64_
                     .state = step.state,
                     .action = step.action,
                     .input = step.applied_input,
+                    .observation = step.observation != nullptr ? *step.observation : Vec(),
                     .observed = step.observation != nullptr,
                     .reward = step.outcome.reward,
                     .cost = step.outcome.cost,
                     .has_record = step.record != nullptr,
                     .contained = step.record != nullptr && step.record->contained,
-                    .shielded = step.shielded});
+                    .shielded = step.shielded,
+                    .distance = step.record != nullptr ? step.record->distance : 0.0});
   });
   if (summary != nullptr) *summary = s;
   return seen;
@@ -204,6 +207,98 @@ TEST(ClosedLoopTest, DeterministicInSeedAndEpisode) {
   ClosedLoopEpisodeRunner fresh(*task, estimator2.get(), *policy2, FeatureKind::kParticle);
   ExpectSameSummary(first, fresh.RunEpisode(5, 2));
   EXPECT_NE(first.total_reward, fresh.RunEpisode(6, 2).total_reward);
+}
+
+// greedy behind a probe that records what the runner offers it: whether it declares that it reads
+// the raw observation is up to the test, the actions are greedy's.
+class ObservationProbe final : public Policy {
+ public:
+  explicit ObservationProbe(bool reads) : Policy("probe"), reads_(reads) {}
+
+  bool reads_observation(const PolicySources& /*sources*/) const override { return reads_; }
+  // The raw observation at each step (empty when none was offered).
+  const std::vector<Vec>& seen() const { return seen_; }
+
+ private:
+  void DoReset(const ControlContext& context, const PolicySources& sources) override {
+    inner_->Reset(context, sources);
+    seen_.clear();
+  }
+  void DoAct(const PolicyInput& input, Rng& rng, Eigen::Ref<Vec> action) override {
+    seen_.push_back(input.observation != nullptr ? *input.observation : Vec());
+    inner_->Act(input, rng, action);
+  }
+
+  bool reads_;
+  std::unique_ptr<Policy> inner_ = BuiltinPolicyRegistry().Create("greedy");
+  std::vector<Vec> seen_;
+};
+
+// Behind an estimator the raw observation, whose 100 distractors cost more than the rest of a
+// step, is drawn only for a policy that reads it; drawing it or not changes nothing else (the
+// distractors have their own stream), and a policy that reads it gets y_t and its distractors.
+TEST(ClosedLoopTest, RawObservationDrawnOnlyWhenReadAndChangesNothingElse) {
+  const auto task = MountainHike({{"flicker", "0.2"}}, "uniform");
+  ASSERT_EQ(task->distractor_dim(), 100);
+  const auto estimator = BuiltinRegistry().Create("sm-ellipsoid", task->model());
+  ObservationProbe ignores(false), reads(true);
+  ClosedLoopEpisodeRunner without(*task, estimator.get(), ignores, FeatureKind::kSet);
+  ClosedLoopEpisodeRunner with(*task, estimator.get(), reads, FeatureKind::kSet);
+  int observed = 0, blanked = 0;
+  for (int episode = 0; episode < 3; ++episode) {
+    ClosedLoopSummary a, b;
+    const std::vector<SeenStep> run_a = RunAndRecord(without, 9, episode, &a);
+    const std::vector<SeenStep> run_b = RunAndRecord(with, 9, episode, &b);
+    ExpectSameSummary(a, b);
+    ASSERT_EQ(run_a.size(), run_b.size());
+    for (std::size_t t = 0; t < run_a.size(); ++t) {
+      EXPECT_EQ(run_a[t].state, run_b[t].state) << episode << " " << t;
+      EXPECT_EQ(run_a[t].action, run_b[t].action) << episode << " " << t;
+      EXPECT_EQ(run_a[t].reward, run_b[t].reward) << episode << " " << t;
+      EXPECT_EQ(run_a[t].observed, run_b[t].observed) << episode << " " << t;
+      EXPECT_EQ(run_a[t].contained, run_b[t].contained) << episode << " " << t;
+      EXPECT_EQ(run_a[t].distance, run_b[t].distance) << episode << " " << t;
+      EXPECT_EQ(ignores.seen()[t].size(), 0) << "not offered to a policy that does not read it";
+      const Vec& raw = reads.seen()[t];
+      if (!run_b[t].observed) {
+        EXPECT_EQ(raw.size(), 0) << "a blanked step offers none";
+        ++blanked;
+        continue;
+      }
+      ++observed;
+      ASSERT_EQ(raw.size(), task->raw_observation_dim());
+      EXPECT_EQ(raw.head(task->obs_dim()), run_b[t].observation) << episode << " " << t;
+      const Vec distractors = raw.tail(task->distractor_dim());
+      EXPECT_LT(distractors.cwiseAbs().maxCoeff(), task->distractor_half_range());
+      EXPECT_GT(distractors.cwiseAbs().maxCoeff(), 0.5 * task->distractor_half_range());
+    }
+  }
+  EXPECT_GT(observed, 0);
+  EXPECT_GT(blanked, 0);
+}
+
+// The observation baseline still sees the distractors: its feature vector and the observation it
+// is offered are the task's raw observation, step for step, as the episode itself draws it.
+TEST(ClosedLoopTest, BaselineSeesTheDistractors) {
+  const auto task = MountainHike({{"flicker", "0.2"}}, "uniform");
+  ObservationProbe probe(false);  // the `observation` feature map draws it anyway
+  ClosedLoopEpisodeRunner runner(*task, nullptr, probe, FeatureKind::kObservation);
+  const std::vector<SeenStep> seen = RunAndRecord(runner, 4, 1);
+  // Replay the episode's actions on a fresh episode of the same (seed, episode).
+  const std::unique_ptr<TaskEpisode> replay = task->NewEpisode();
+  replay->Reset(4, 1);
+  int compared = 0;
+  for (std::size_t t = 0; t < seen.size(); ++t) {
+    const Vec& offered = probe.seen()[t];
+    if (seen[t].observed) {
+      EXPECT_EQ(offered, replay->RawObservation()) << t;
+      ++compared;
+    } else {
+      EXPECT_EQ(offered.size(), 0) << t;
+    }
+    replay->Step(seen[t].action);
+  }
+  EXPECT_GT(compared, 0);
 }
 
 // The guaranteed estimator contains the truth at every step of 20 episodes under the worst-case

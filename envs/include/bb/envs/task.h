@@ -18,8 +18,10 @@
 // "observation", "flicker", "distractors", "start" and the task's own ("goals"). The process and
 // observation noise and the flicker mask are drawn in full by Reset, before any action is taken,
 // so for a given (task, seed, episode) they are the same whatever estimator and policy run; the
-// trajectories differ only through the actions. Distractors are drawn only when RawObservation()
-// is called, at a fixed place of their stream, so reading them or not changes nothing else.
+// trajectories differ only through the actions (without flicker no mask is drawn: nothing is
+// blanked). Distractors are drawn only when RawObservation() is called, at a fixed place of their
+// stream, which the first such call of an episode opens, so reading them or not changes nothing
+// else and an episode that never reads them does not pay for their stream.
 #pragma once
 
 #include <cstdint>
@@ -170,6 +172,7 @@ class TaskEpisode {
   Mat observation_noise_;  // p x (horizon + 1): v_0 .. v_T
   Vec flicker_draws_;      // horizon + 1 uniforms; y_t is blanked when draw_t < flicker
   Rng distractor_rng_;
+  bool distractor_rng_seeded_ = false;  // for this episode (RawObservation seeds it)
   std::uint64_t distractor_draws_ = 0;  // draws taken from distractor_rng_ so far
   int raw_step_ = -1;                   // the step raw_ was filled for (-1: none)
   ControlContext context_;

@@ -28,7 +28,10 @@ struct PolicyInput {
   const Belief* belief = nullptr;           // the belief for x_t after the update; null without
                                             // an estimator
   const Vec* observation = nullptr;         // y_t as observed (distractors included); null when
-                                            // it is missing at this step
+                                            // it is missing at this step, and in a run whose
+                                            // feature map does not read it either when the
+                                            // policy does not (reads_observation): the
+                                            // distractors are then never drawn
   const Vec* true_state = nullptr;          // x_t: the oracle's input, null for every other policy
 };
 
@@ -49,6 +52,10 @@ class Policy {
   const std::string& name() const { return name_; }
   // Whether the policy reads the true state (the oracle). The runner passes it only then.
   virtual bool needs_true_state() const { return false; }
+  // Whether the policy reads PolicyInput::observation in a run with these sources (greedy without
+  // an estimator). The runner draws the raw observation only for such a policy or for the
+  // `observation` feature map, since drawing its distractors costs more than the rest of a step.
+  virtual bool reads_observation(const PolicySources& /*sources*/) const { return false; }
 
   // Starts an episode on `context` (its action space, layout, hazards) with the given sources.
   // Throws InputError("policy <name>", ...) when the policy cannot act on them (e.g. a layout

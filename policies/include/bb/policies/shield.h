@@ -76,6 +76,9 @@ class Shield final : public Policy {
   Shield(std::unique_ptr<Policy> inner, const SystemModel& model, const ShieldOptions& options);
 
   bool needs_true_state() const override { return inner_->needs_true_state(); }
+  bool reads_observation(const PolicySources& sources) const override {
+    return inner_->reads_observation(sources);
+  }
   const Policy& inner() const { return *inner_; }
   const ShieldStep& last_step() const { return last_; }
   // Steps since Reset whose action the shield changed / that were infeasible.

@@ -22,6 +22,7 @@
 #include <memory>
 
 #include "bb/core/belief.h"
+#include "bb/core/containment.h"
 #include "bb/core/linalg.h"
 #include "bb/core/random.h"
 #include "bb/core/records.h"
@@ -55,7 +56,7 @@ struct ClosedLoopSummary {
   int steps = 0;
   double total_reward = 0;  // the return: the undiscounted sum of rewards
   double total_cost = 0;
-  bool violated = false;  // some step had cost > 0 (a violation episode)
+  bool violated = false;             // some step had cost > 0 (a violation episode)
   std::int64_t violation_steps = 0;  // steps with cost > 0
   // Containment, as the open-loop trial counts it (records.h).
   std::int64_t contained_steps = 0;
@@ -111,6 +112,10 @@ class ClosedLoopEpisodeRunner {
   PolicySources sources_;
   std::unique_ptr<TaskEpisode> episode_;
   Vec feature_values_, action_, state_, observation_;
+  ContainmentChecker checker_;  // the records' containment checks, allocation-free
+  // Whether anything reads the raw observation (the feature map or the policy); only then are
+  // the distractors drawn.
+  bool reads_raw_ = false;
 };
 
 // The streams of episode `episode` (see the file comment), exposed for tests and for a runner
