@@ -18,6 +18,12 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // as the eigendecomposition, for O(n^3 / 3) instead of ~9 n^3.
 constexpr double kCholeskyRcond = 1e-8;
 
+// The sufficient test for a reciprocal condition estimate above kCholeskyRcond (Factor): a
+// diagonal dominance of at least kDominanceRatio relative to the largest column sum, for shapes
+// of dimension at most kDominanceMaxDim.
+constexpr double kDominanceRatio = 100 * kCholeskyRcond;
+constexpr Eigen::Index kDominanceMaxDim = 100;
+
 // Bisection on the secular equation stops when the bracket cannot shrink any more (adjacent
 // doubles): from [0, hi] that takes at most ~1100 halvings. The cap only guards the loop.
 constexpr int kMaxBisections = 2200;
@@ -149,16 +155,35 @@ bool ContainmentChecker::Scale(const Ellipsoid& set, const VecRef& x) {
 
 // Above kCholeskyRcond (LLT's estimate) the shape is comfortably full rank. The largest absolute
 // column sum is taken as LLT::compute takes it, for the estimate.
+//
+// The estimate costs about six pairs of triangular solves, two thirds of a whole check at n = 2,
+// so a sufficient test comes first, whose answer is the estimate's. LLT factors A, the symmetric
+// matrix of the shape's lower triangle, and its column sums are those of A. When A is strictly
+// diagonally dominant, delta = min_i (a_ii - sum_{j != i} |a_ij|) > 0, then ||A^-1||_1 =
+// ||A^-1||_inf <= 1 / delta (Varah's bound). Every candidate of the estimate of ||A^-1||_1 is
+// ||x||_1 / ||b||_1 for a computed solve x of A x = b, which is backward stable, so the estimate
+// is at most ||A^-1||_1 (1 + e) with e of order n^3 u cond(A), and the estimated reciprocal
+// condition number is at least (delta / ||A||_1) (1 - e) up to the rounding of the norm. With
+// delta >= kDominanceRatio ||A||_1 (a hundred times the cut) and n <= kDominanceMaxDim, cond(A)
+// <= n / kDominanceRatio and e < 1e-3: the estimate is certainly above kCholeskyRcond, and the
+// computed delta (2 a_ii less the column sum, within n u ||A||_1 of the exact one) does not
+// change that. Otherwise the estimate decides.
 bool ContainmentChecker::Factor() {
   const Eigen::Index n = dim_;
   l1_norm_ = 0;
+  double dominance = kInf;
   for (Eigen::Index col = 0; col < n; ++col) {
     const double abs_col_sum =
         shape_.col(col).tail(n - col).lpNorm<1>() + shape_.row(col).head(col).lpNorm<1>();
     if (abs_col_sum > l1_norm_) l1_norm_ = abs_col_sum;
+    dominance = std::min(dominance, 2 * shape_(col, col) - abs_col_sum);
   }
   llt_.compute(shape_);
-  return llt_.info() == Eigen::Success && Rcond() > kCholeskyRcond;
+  if (llt_.info() != Eigen::Success) return false;
+  if (n <= kDominanceMaxDim && dominance > 0 && dominance >= kDominanceRatio * l1_norm_) {
+    return true;
+  }
+  return Rcond() > kCholeskyRcond;
 }
 
 // LLT::rcond() (Eigen's rcond_estimate_helper and rcond_invmatrix_L1_norm_estimate, Hager's

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -231,6 +232,44 @@ TEST(CheckContainment, RandomPointsAgreeWithTheirConstruction) {
       }
     }
   }
+}
+
+// The check takes its Cholesky path when LLT's reciprocal condition estimate exceeds 1e-8, and
+// skips the estimate for a shape whose diagonal dominance is at least 1e-6 of its largest column
+// sum (containment.cc, ContainmentChecker::Factor): that is sound only if the estimate is then
+// always above the cut. It is at least dominance / column sum (Varah's bound), here on shapes whose
+// dominance sits near the threshold, with off-diagonal entries over six decades.
+TEST(CheckContainment, DiagonalDominanceImpliesTheConditionEstimate) {
+  Rng rng = MakeRng(97, {});
+  int dominant = 0;
+  for (int n : {1, 2, 3, 5, 10, 40, 100}) {
+    for (int k = 0; k < 200; ++k) {
+      Mat a(n, n);
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < i; ++j) {
+          a(i, j) = a(j, i) = Uniform(rng, -1, 1) * std::pow(10.0, Uniform(rng, -3, 3));
+        }
+      }
+      for (int i = 0; i < n; ++i) {
+        double off = 0;
+        for (int j = 0; j < n; ++j) off += j == i ? 0.0 : std::abs(a(i, j));
+        // A margin from 1e-7 to 1e-5 of the row's size (1 for an empty row).
+        a(i, i) = off + std::pow(10.0, Uniform(rng, -7, -5)) * std::max(2 * off, 1.0);
+      }
+      double l1 = 0, dominance = kInf;
+      for (int c = 0; c < n; ++c) {
+        const double sum = a.col(c).tail(n - c).lpNorm<1>() + a.row(c).head(c).lpNorm<1>();
+        l1 = std::max(l1, sum);
+        dominance = std::min(dominance, 2 * a(c, c) - sum);
+      }
+      const Eigen::LLT<Mat> llt(a);
+      if (llt.info() != Eigen::Success || !(dominance >= 1e-6 * l1)) continue;
+      ++dominant;
+      EXPECT_GT(llt.rcond(), 1e-8) << "n = " << n << ", dominance " << dominance / l1;
+      EXPECT_GE(llt.rcond(), 0.99 * dominance / l1) << "n = " << n;
+    }
+  }
+  EXPECT_GT(dominant, 100);
 }
 
 TEST(CheckContainment, ContainsIsTheVerdict) {
