@@ -57,11 +57,21 @@ void BM_LoopStep(benchmark::State& state) {
   ClosedLoopEpisodeRunner runner(*f.task, f.parts.estimator.get(), *f.parts.policy,
                                  f.parts.features);
   int episode = 0;
+  double environment_ns = 0, estimator_ns = 0, policy_ns = 0;
   while (state.KeepRunningBatch(f.task->horizon())) {
     const ClosedLoopSummary summary = runner.RunEpisode(kSeed, episode);
     benchmark::DoNotOptimize(summary.total_reward);
+    environment_ns += static_cast<double>(summary.environment_ns);
+    estimator_ns += static_cast<double>(summary.estimator_ns);
+    policy_ns += static_cast<double>(summary.policy_ns);
     episode = (episode + 1) % kEpisodes;
   }
+  // The runner's own time split (wall time per step; the rest of a step is the episode's reset,
+  // the containment record, the clock readings and the bookkeeping).
+  state.counters["env_ns"] = benchmark::Counter(environment_ns, benchmark::Counter::kAvgIterations);
+  state.counters["estimator_ns"] =
+      benchmark::Counter(estimator_ns, benchmark::Counter::kAvgIterations);
+  state.counters["policy_ns"] = benchmark::Counter(policy_ns, benchmark::Counter::kAvgIterations);
 }
 
 // What the estimator saw in one episode of the loop: y_t (or none) and the input u_t it was told.

@@ -73,8 +73,9 @@ void TaskEpisode::Reset(std::uint64_t seed, int episode) {
     flicker_draws_.setOnes();
   }
   // The distractor stream is opened by the first RawObservation() that draws from it (MakeRng
-  // allocates nothing, so that call stays allocation-free): opening a stream costs ~5 us, the
-  // price of several steps, and a run whose policy steers from a belief never reads them.
+  // allocates nothing, so that call stays allocation-free): opening a stream costs a few
+  // microseconds, the price of several steps, and a run whose policy steers from a belief never
+  // reads them.
   distractor_rng_seeded_ = false;
 
   Rng start = EpisodeStream("start");

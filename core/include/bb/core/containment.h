@@ -76,11 +76,12 @@ ContainmentCheck CheckContainment(const Ellipsoid& set, const VecRef& x);
 // of dimension dim() (the scaled offset and shape, the Cholesky factor and its condition estimate,
 // the eigendecomposition and the vectors built from it); after that, Check and NormalizedDistance
 // on a set of that dimension perform no heap allocation on any path (fast path, bounds, exact
-// distance, degenerate shapes), and their results are those of the free functions bit for bit
-// (the same Eigen algorithms, run step by step on the workspace: Eigen's LLT::rcond and
-// SelfAdjointEigenSolver::compute each allocate per call). A set of another dimension resizes the
-// workspace first (allocating, once). Keep one per thread; the trial loop and the closed-loop
-// runner each own one.
+// distance, degenerate shapes). Eigen's LLT::rcond and SelfAdjointEigenSolver::compute allocate on
+// every call, so the checker runs the same algorithms step by step on the workspace: verdicts and
+// distances are those that Eigen's calls give, bit for bit, and do not depend on what the
+// workspace checked before. A set of another dimension resizes the workspace first (allocating,
+// once). Not thread-safe: keep one per thread; the trial loop and the closed-loop runner each own
+// one (tests/core/containment_alloc_test.cc checks the contract).
 class ContainmentChecker {
  public:
   // dim >= 0 (std::invalid_argument otherwise).

@@ -14,7 +14,8 @@ namespace bb {
 using Rng = std::mt19937_64;
 
 // A stream for (seed, ids...): the ids are mixed into the seed with SplitMix64, so neighbouring
-// ids give unrelated streams.
+// ids give unrelated streams. Allocates nothing (a task opens its distractor stream mid-episode);
+// opening a stream costs a few microseconds (the seed sequence's mixing and the engine's state).
 Rng MakeRng(std::uint64_t seed, std::initializer_list<std::uint64_t> stream_ids);
 
 // Stable 64-bit hash of a string (FNV-1a), to derive stream ids from names.
