@@ -94,6 +94,7 @@ void CheckGuarantee(const Registry& registry, std::string_view estimator, const 
   const SystemModel& model = scenario->model();
   const auto e = registry.Create(estimator, model, options.params);
   internal::StepAudit audit(info, model.state_dim());
+  ContainmentChecker checker(model.state_dim());  // the checks of every step, allocation-free
   for (const char* noise_name : {"boundary", "vertex"}) {
     SCOPED_TRACE(noise_name);
     const auto noise = MakeNoiseGenerator(noise_name, {});
@@ -124,7 +125,8 @@ void CheckGuarantee(const Registry& registry, std::string_view estimator, const 
             audit.Check(*e, status, phase, t, where);
             statuses.Add(status);
             if (phase == Phase::kUpdate) {
-              const StepRecord record = MakeRecord(e->belief(), traj.states.col(t), status, 0, t);
+              const StepRecord record =
+                  MakeRecord(e->belief(), traj.states.col(t), status, 0, t, checker);
               ++steps;
               max_distance = std::max(max_distance, record.distance);
               if (!record.contained) {
@@ -134,8 +136,7 @@ void CheckGuarantee(const Registry& registry, std::string_view estimator, const 
               return true;
             }
             // The predicted set is the claim for x_{t+1}, before y_{t+1} is seen.
-            const ContainmentCheck check =
-                CheckContainment(e->belief().set, traj.states.col(t + 1));
+            const ContainmentCheck check = checker.Check(e->belief().set, traj.states.col(t + 1));
             max_distance = std::max(max_distance, check.distance);
             if (check.verdict != Containment::kContained) {
               miss("predict", trial, t, check.distance);
@@ -186,6 +187,7 @@ void CheckConfidenceRate(const Registry& registry, std::string_view estimator,
   const auto e = registry.Create(estimator, model, options.params);
   const auto noise = MakeNoiseGenerator("uniform", {});
   internal::StepAudit audit(info, model.state_dim());
+  ContainmentChecker checker(model.state_dim());  // the checks of every step, allocation-free
   const internal::TimeBox time_box(options.seconds_per_case, options.min_trials);
   std::int64_t steps = 0, contained = 0;
   double level = 0;
@@ -206,8 +208,9 @@ void CheckConfidenceRate(const Registry& registry, std::string_view estimator,
           audit.Check(*e, status, phase, t, where);
           if (phase == Phase::kUpdate) {
             ++steps;
-            contained +=
-                MakeRecord(e->belief(), traj.states.col(t), status, 0, t).contained ? 1 : 0;
+            const StepRecord record =
+                MakeRecord(e->belief(), traj.states.col(t), status, 0, t, checker);
+            contained += record.contained ? 1 : 0;
           }
           return true;
         });

@@ -385,10 +385,20 @@ ContainmentCheck ContainmentChecker::Check(const Ellipsoid& set, const VecRef& x
   return {Resolvability(true), distance};
 }
 
+namespace {
+
+// The free functions' workspace: one per thread, resized when the dimension changes. Its results
+// do not depend on what it checked before, so sharing it between callers is invisible to them.
+ContainmentChecker& ThreadChecker() {
+  thread_local ContainmentChecker checker(0);
+  return checker;
+}
+
+}  // namespace
+
 // Defined here rather than in ellipsoid.cc: the distance shares its scaling with the verdict.
 double Ellipsoid::NormalizedDistance(const VecRef& x) const {
-  ContainmentChecker checker(dim());
-  return checker.NormalizedDistance(*this, x);
+  return ThreadChecker().NormalizedDistance(*this, x);
 }
 
 bool Ellipsoid::Contains(const VecRef& x) const {
@@ -424,8 +434,7 @@ bool WithinDistanceOfAxisEllipsoid(const VecRef& z, const VecRef& w, double r) {
 }
 
 ContainmentCheck CheckContainment(const Ellipsoid& set, const VecRef& x) {
-  ContainmentChecker checker(set.dim());
-  return checker.Check(set, x);
+  return ThreadChecker().Check(set, x);
 }
 
 }  // namespace bb

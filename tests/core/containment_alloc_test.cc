@@ -57,12 +57,12 @@ TEST(ContainmentAllocation, CheckerAllocatesNothingOnAnyPath) {
   for (int n : {2, 4, 40}) {
     Rng rng = MakeRng(83, {static_cast<std::uint64_t>(n)});
     const std::vector<Case> cases = Cases(n, rng);
-    // What fresh workspaces give (the free functions build one per call).
+    // What fresh workspaces give.
     std::vector<ContainmentCheck> expected;
     std::vector<double> expected_distance;
     for (const Case& c : cases) {
-      expected.push_back(CheckContainment(c.set, c.point));
-      expected_distance.push_back(c.set.NormalizedDistance(c.point));
+      expected.push_back(ContainmentChecker(n).Check(c.set, c.point));
+      expected_distance.push_back(ContainmentChecker(n).NormalizedDistance(c.set, c.point));
     }
     std::vector<ContainmentCheck> got(cases.size());
     std::vector<double> got_distance(cases.size());
@@ -89,16 +89,23 @@ TEST(ContainmentAllocation, CheckerAllocatesNothingOnAnyPath) {
   }
 }
 
-// A checker used on sets of other dimensions resizes itself and still gives the fresh results.
+// A checker used on sets of other dimensions resizes itself and still gives the fresh results; so
+// do the free functions, which share the thread's checker.
 TEST(ContainmentAllocation, CheckerFollowsTheDimension) {
   ContainmentChecker checker(3);
   Rng rng = MakeRng(89, {});
   for (int n : {3, 1, 5, 3, 2}) {
     for (const Case& c : Cases(n, rng)) {
       const ContainmentCheck got = checker.Check(c.set, c.point);
-      const ContainmentCheck expected = CheckContainment(c.set, c.point);
+      const ContainmentCheck expected = ContainmentChecker(n).Check(c.set, c.point);
+      const ContainmentCheck shared = CheckContainment(c.set, c.point);
       EXPECT_EQ(got.verdict, expected.verdict) << n;
       EXPECT_TRUE(SameBits(got.distance, expected.distance)) << n;
+      EXPECT_EQ(shared.verdict, expected.verdict) << n;
+      EXPECT_TRUE(SameBits(shared.distance, expected.distance)) << n;
+      EXPECT_TRUE(SameBits(c.set.NormalizedDistance(c.point),
+                           ContainmentChecker(n).NormalizedDistance(c.set, c.point)))
+          << n;
       EXPECT_EQ(checker.dim(), n);
     }
   }

@@ -67,8 +67,9 @@ double PositionResolution(const VecRef& center, const VecRef& x);
 // monotone secular equation, bracketed by bisection) the rest. Degenerate shapes use the rank
 // tolerance of Ellipsoid::NormalizedDistance: flat directions count with the semi-axis
 // sqrt(kRankTol l_max); a point set contains its own point, misses what is farther than r and
-// leaves the rest unresolved. Allocates its temporaries (a ContainmentChecker of the set's
-// dimension); a loop that checks a belief per step keeps a ContainmentChecker instead.
+// leaves the rest unresolved. Runs on the calling thread's own ContainmentChecker (as does
+// Ellipsoid::NormalizedDistance), which allocates when the dimension differs from the thread's
+// previous check; a loop that must not allocate per step keeps a ContainmentChecker of its own.
 ContainmentCheck CheckContainment(const Ellipsoid& set, const VecRef& x);
 
 // CheckContainment and Ellipsoid::NormalizedDistance on a workspace sized once: the no-allocation
