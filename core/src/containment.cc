@@ -112,7 +112,9 @@ void ContainmentChecker::Resize(int dim) {
   offset_.resize(n);
   shape_.resize(n, n);
   magnitudes_.resize(n);
-  llt_ = Eigen::LLT<Mat>(n);
+  // Factoring a matrix of the size sizes the factor's storage (assigning a new LLT would copy its
+  // uninitialised status).
+  llt_.compute(Mat::Identity(n, n));
   w_.resize(n);
   g_.resize(n);
   estimate_.resize(n);
