@@ -48,6 +48,8 @@ LoopFixture MakeLoopFixture() {
                   .params = {},
                   .shield = false,
                   .shield_params = {},
+                  .tasks = {},
+                  .estimators = {},
                   .where = "bench"});
   return f;
 }
