@@ -24,8 +24,9 @@ Verifies belief-state estimators under unknown-but-bounded noise: does the set c
 how large is it, how fast is a step.
 
 commands:
-  run       run a suite (scenarios x noise x estimators) and report containment, set sizes and
-            per-step times: beliefbench run suites/default.yaml
+  run       run a suite (scenarios x noise x estimators, or closed loop: tasks x estimators x
+            policies) and report containment, set sizes, per-step times, and in closed loop
+            return and safety cost: beliefbench run suites/default.yaml
   estimate  run one estimator over logged data: beliefbench estimate --model M.yaml --data D.csv
             --estimator sm-ellipsoid --out F.csv
   list      list the estimators, scenarios, noise generators, closed-loop tasks and policies
