@@ -15,6 +15,7 @@ namespace {
 namespace fs = std::filesystem;
 
 using bb::testing::CliResult;
+using bb::testing::CsvFields;
 using bb::testing::Lines;
 using bb::testing::Slurp;
 using bb::testing::WriteFile;
@@ -32,19 +33,6 @@ policies:
   - type: greedy
   - {type: greedy, shield: {grid: 9}, estimators: [sm-ellipsoid, kf]}
 )";
-
-// The comma-separated fields of a line (the trajectory CSV has no quoted fields).
-std::vector<std::string> Fields(const std::string& line) {
-  std::vector<std::string> out(1);
-  for (const char c : line) {
-    if (c == ',') {
-      out.emplace_back();
-    } else {
-      out.back() += c;
-    }
-  }
-  return out;
-}
 
 // The episode a miss line names ("...: first miss: episode K, t = ...").
 std::string EpisodeOf(const std::string& line) {
@@ -137,13 +125,13 @@ TEST_F(ClosedLoopRunTest, ACellThatDidNotHoldPrintsASimulateCommandThatRerunsIt)
   ASSERT_NE(t_at, std::string::npos) << line;
   const int t = std::stoi(line.substr(t_at + 6));
   const auto rows = Lines(Slurp(dir_ / "episode.csv"));
-  const auto header = Fields(rows.at(0));
+  const auto header = CsvFields(rows.at(0));
   const auto column = static_cast<std::size_t>(
       std::find(header.begin(), header.end(), "contained") - header.begin());
   ASSERT_LT(column, header.size());
   int found = 0;
   for (std::size_t i = 1; i < rows.size(); ++i) {
-    const auto fields = Fields(rows[i]);
+    const auto fields = CsvFields(rows[i]);
     if (fields.at(1) == std::to_string(t) && fields.at(0) == EpisodeOf(line)) {
       EXPECT_EQ(fields.at(column), "0") << rows[i];
       ++found;

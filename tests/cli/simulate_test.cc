@@ -17,21 +17,9 @@ namespace {
 namespace fs = std::filesystem;
 
 using bb::testing::CliResult;
+using bb::testing::CsvFields;
 using bb::testing::Lines;
 using bb::testing::Slurp;
-
-// The fields of a line (no quoting: the trajectory CSV holds numbers and empty cells only).
-std::vector<std::string> Fields(const std::string& line) {
-  std::vector<std::string> out(1);
-  for (const char c : line) {
-    if (c == ',') {
-      out.emplace_back();
-    } else {
-      out.back() += c;
-    }
-  }
-  return out;
-}
 
 // A trajectory file as a header and rows of fields, with lookup by column name.
 struct Table {
@@ -41,8 +29,8 @@ struct Table {
   explicit Table(const std::string& text) {
     const auto lines = Lines(text);
     if (lines.empty()) return;
-    header = Fields(lines[0]);
-    for (std::size_t i = 1; i < lines.size(); ++i) rows.push_back(Fields(lines[i]));
+    header = CsvFields(lines[0]);
+    for (std::size_t i = 1; i < lines.size(); ++i) rows.push_back(CsvFields(lines[i]));
   }
   std::size_t Column(const std::string& name) const {
     const auto it = std::find(header.begin(), header.end(), name);

@@ -37,6 +37,32 @@ inline std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
+// The fields of one CSV line (RFC 4180 quoting).
+inline std::vector<std::string> CsvFields(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        fields.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
 class TempDir {
  public:
   // `prefix` names the folder (<tmp>/<prefix>-XXXXXX) so a leftover one tells which test made it.
