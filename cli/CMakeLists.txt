@@ -3,6 +3,7 @@
 add_executable(beliefbench
   args.cc
   estimate_command.cc
+  eval_command.cc
   falsify_command.cc
   fit_gain_command.cc
   input_files.cc
@@ -13,7 +14,8 @@ add_executable(beliefbench
   run_command.cc
   signals.cc
   simulate_command.cc
+  train_command.cc
   trajectory_csv.cc)
 target_link_libraries(beliefbench PRIVATE bb::suites bb::reports bb::envs bb::estimators bb::core
-                                          fmt::fmt yaml-cpp)
+                                          fmt::fmt yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(beliefbench PRIVATE ${BB_WARNINGS})

@@ -13,5 +13,7 @@ int ListCommand(const std::vector<std::string>& args);
 int FalsifyCommand(const std::vector<std::string>& args);
 int FitGainCommand(const std::vector<std::string>& args);
 int SimulateCommand(const std::vector<std::string>& args);
+int TrainCommand(const std::vector<std::string>& args);
+int EvalCommand(const std::vector<std::string>& args);
 
 }  // namespace bb::cli

@@ -38,6 +38,11 @@ commands:
   simulate  run closed-loop episodes (a policy acting on a task from an estimator's belief) and
             write every step: beliefbench simulate --task mountain-hike --estimator sm-ellipsoid
             --policy greedy --episodes 10 --seed 1 --out traj.csv
+  train     train a PPO policy on an estimator's belief and write it as a policy file:
+            beliefbench train --task mountain-hike --estimator sm-ellipsoid --seed 1
+            --steps 1000000 --out policy.json
+  eval      evaluate a trained (or scripted) policy on closed-loop episodes: beliefbench eval
+            --policy policy.json --episodes 100 --seed 7
 
 `beliefbench <command> --help` describes a command's options.
 
@@ -59,8 +64,8 @@ int Dispatch(const std::vector<std::string>& args) {
   if (args.empty()) {
     throw InputError(
         "",
-        "missing command (run, estimate, list, fit-gain, falsify or simulate; see beliefbench "
-        "--help)");
+        "missing command (run, estimate, list, fit-gain, falsify, simulate, train or eval; see "
+        "beliefbench --help)");
   }
   const std::string& command = args[0];
   const std::vector<std::string> rest(args.begin() + 1, args.end());
@@ -69,7 +74,7 @@ int Dispatch(const std::vector<std::string>& args) {
     return kExitOk;
   }
   if (command == "--version") {
-    std::cout << "beliefbench " << Version() << '\n';
+    std::cout << "beliefbench " << Version() << " (commit " << GitCommit() << ")\n";
     return kExitOk;
   }
   if (command == "run") return RunCommand(rest);
@@ -78,15 +83,17 @@ int Dispatch(const std::vector<std::string>& args) {
   if (command == "falsify") return FalsifyCommand(rest);
   if (command == "fit-gain") return FitGainCommand(rest);
   if (command == "simulate") return SimulateCommand(rest);
+  if (command == "train") return TrainCommand(rest);
+  if (command == "eval") return EvalCommand(rest);
   if (!command.empty() && command[0] == '-') {
-    throw InputError("", fmt::format("unknown option {} (valid: --help, --version, or a command: "
-                                     "run, estimate, list, fit-gain, falsify, simulate)",
-                                     bb::QuoteExcerpt(command)));
+    throw InputError("",
+                     fmt::format("unknown option {} (valid: --help, --version, or a command: "
+                                 "run, estimate, list, fit-gain, falsify, simulate, train, eval)",
+                                 bb::QuoteExcerpt(command)));
   }
-  throw InputError(
-      "",
-      fmt::format("unknown command {} (valid: run, estimate, list, fit-gain, falsify, simulate)",
-                  bb::QuoteExcerpt(command)));
+  throw InputError("", fmt::format("unknown command {} (valid: run, estimate, list, fit-gain, "
+                                   "falsify, simulate, train, eval)",
+                                   bb::QuoteExcerpt(command)));
 }
 
 }  // namespace

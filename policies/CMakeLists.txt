@@ -1,12 +1,22 @@
 bb_add_library(policies
   SOURCES
     src/action_shaping.cc
+    src/actor_critic.cc
+    src/adam.cc
     src/ellipse_disk.cc
     src/features.cc
+    src/gae.cc
     src/goal_seeking.cc
     src/goal_seeking_policy.cc
+    src/learned_input.cc
+    src/learned_policy.cc
+    src/mlp.cc
     src/policy.cc
+    src/policy_file.cc
+    src/ppo_config.cc
+    src/ppo_loss.cc
     src/random_policy.cc
     src/registry.cc
+    src/running_normalizer.cc
     src/shield.cc
-  DEPS bb::core)
+  DEPS bb::core fmt::fmt nlohmann_json::nlohmann_json)

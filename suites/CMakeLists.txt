@@ -5,6 +5,7 @@
 # task from an estimator's belief (or the raw observation), checked step by step.
 bb_add_library(suites
   SOURCES
+    src/belief_env.cc
     src/closed_loop.cc
     src/closed_loop_episodes.cc
     src/closed_loop_runner.cc
@@ -15,6 +16,7 @@ bb_add_library(suites
     src/falsification_space.cc
     src/memory_estimate.cc
     src/parallel_for.cc
+    src/ppo_trainer.cc
     src/read_suite_file.cc
     src/runner.cc
     src/suite_file.cc
@@ -26,3 +28,14 @@ bb_add_library(suites
   DEPS bb::core bb::yaml bb::estimators bb::envs bb::verify bb::policies bb::reports yaml-cpp
        Threads::Threads)
 target_compile_definitions(bb_suites PRIVATE BB_VERSION="${PROJECT_VERSION}")
+
+# The git commit, for policy files and results: a header regenerated at every build (rewritten
+# only when the commit changes).
+set(BB_GIT_COMMIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/bb_git_commit.h)
+add_custom_target(bb_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${BB_GIT_COMMIT_HEADER}
+          -P ${PROJECT_SOURCE_DIR}/cmake/WriteGitCommit.cmake
+  BYPRODUCTS ${BB_GIT_COMMIT_HEADER}
+  VERBATIM)
+add_dependencies(bb_suites bb_git_commit)
+target_include_directories(bb_suites PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

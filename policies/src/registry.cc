@@ -7,6 +7,7 @@
 
 #include "bb/core/error.h"
 #include "bb/core/quote.h"
+#include "bb/policies/learned_policy.h"
 #include "builtin_policies.h"
 
 namespace bb {
@@ -53,6 +54,7 @@ void RegisterBuiltinPolicies(PolicyRegistry& registry) {
   registry.Add(policies_internal::RandomPolicyInfo());
   registry.Add(policies_internal::GreedyPolicyInfo());
   registry.Add(policies_internal::OraclePolicyInfo());
+  registry.Add(policies_internal::FilePolicyInfo());
 }
 
 const PolicyRegistry& BuiltinPolicyRegistry() {

@@ -46,7 +46,7 @@ std::string ProgressReporter::FormatDuration(double seconds) {
 
 std::string ProgressReporter::FormatLine(const std::string& label, const std::string& unit,
                                          std::int64_t done, std::int64_t total,
-                                         double elapsed_seconds) {
+                                         double elapsed_seconds, const std::string& detail) {
   // Whole percent, rounded down, so 100 % means finished.
   const std::int64_t percent = total > 0 ? done * 100 / total : 100;
   std::string line = fmt::format("{}: {} / {} {} ({} %)", label, done, total, unit, percent);
@@ -57,6 +57,7 @@ std::string ProgressReporter::FormatLine(const std::string& label, const std::st
   } else {
     line += ", ETA ?";
   }
+  if (!detail.empty()) line += ", " + detail;
   return line;
 }
 
@@ -71,8 +72,17 @@ void ProgressReporter::Update(std::int64_t done) {
   PrintLocked(done, now);
 }
 
+void ProgressReporter::Update(std::int64_t done, const std::string& detail) {
+  if (!options_.enabled) return;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    detail_ = detail;
+  }
+  Update(done);
+}
+
 void ProgressReporter::PrintLocked(std::int64_t done, double now) {
-  const std::string line = FormatLine(label_, unit_, done, total_, now - start_);
+  const std::string line = FormatLine(label_, unit_, done, total_, now - start_, detail_);
   if (options_.terminal) {
     out_ << '\r' << line << "\x1b[K" << std::flush;  // ESC [ K: erase the rest of the line
   } else {

@@ -17,6 +17,7 @@
 #include "bb/core/control.h"
 #include "bb/core/linalg.h"
 #include "bb/core/random.h"
+#include "bb/policies/features.h"
 
 namespace bb {
 
@@ -40,6 +41,10 @@ struct PolicySources {
   int state_dim = 0;        // n, the task's state dimension
   bool belief = false;      // an estimator runs (PolicyInput::belief is set at every step)
   bool true_state = false;  // the runner passes the true state (only when the policy needs it)
+  // The feature map the run writes into PolicyInput::features and its length (a learned policy
+  // refuses a run whose map is not the one it was trained on).
+  FeatureKind features = FeatureKind::kObservation;
+  int feature_dim = 0;
 };
 
 class Policy {

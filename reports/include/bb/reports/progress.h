@@ -35,6 +35,8 @@ class ProgressReporter {
 
   // `done` of the total are complete; prints when the interval since the last print has passed.
   void Update(std::int64_t done);
+  // The same, with `detail` appended to the line (", mean return -3.2"); it stays until replaced.
+  void Update(std::int64_t done, const std::string& detail);
   // Terminal: erases the line, so the command's own output starts on a clean line. Plain: one last
   // line with the latest count, if an earlier line was printed and the count has moved since.
   // Idempotent; Update does nothing afterwards.
@@ -42,7 +44,8 @@ class ProgressReporter {
 
   // The text of one line (no "\r", no newline). rate and ETA need elapsed_seconds > 0 and done > 0.
   static std::string FormatLine(const std::string& label, const std::string& unit,
-                                std::int64_t done, std::int64_t total, double elapsed_seconds);
+                                std::int64_t done, std::int64_t total, double elapsed_seconds,
+                                const std::string& detail = "");
   // "0.4 s", "42 s", "3 min 05 s", "2 h 07 min".
   static std::string FormatDuration(double seconds);
 
@@ -56,6 +59,7 @@ class ProgressReporter {
   std::ostream& out_;
   ProgressOptions options_;
   std::mutex mutex_;
+  std::string detail_;
   double start_ = 0;
   double last_print_ = 0;
   std::int64_t last_done_ = 0;    // the count on the last line printed

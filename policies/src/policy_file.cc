@@ -1,0 +1,290 @@
+#include "bb/policies/policy_file.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "bb/core/error.h"
+#include "bb/core/text_file.h"
+
+namespace bb {
+namespace {
+
+using Json = nlohmann::json;
+constexpr const char* kFormat = "beliefbench-policy";
+
+Json Params(const RawParams& raw) {
+  Json out = Json::object();
+  for (const auto& [key, value] : raw) out[key] = value;
+  return out;
+}
+
+Json Layers(const Mlp& mlp, const double* params) {
+  Json layers = Json::array();
+  std::vector<int> widths{mlp.input_dim()};
+  widths.insert(widths.end(), mlp.hidden().begin(), mlp.hidden().end());
+  widths.push_back(mlp.output_dim());
+  const double* p = params;
+  for (std::size_t l = 0; l + 1 < widths.size(); ++l) {
+    const int rows = widths[l + 1], cols = widths[l];
+    const Eigen::Map<const Mat> w(p, rows, cols);
+    Json weight = Json::array();
+    for (int i = 0; i < rows; ++i) {
+      Json row = Json::array();
+      for (int j = 0; j < cols; ++j) row.push_back(w(i, j));
+      weight.push_back(std::move(row));
+    }
+    Json bias = Json::array();
+    for (int i = 0; i < rows; ++i) bias.push_back(p[rows * cols + i]);
+    layers.push_back(Json{{"weight", std::move(weight)}, {"bias", std::move(bias)}});
+    p += rows * cols + rows;
+  }
+  return layers;
+}
+
+Json Values(const VecRef& v) {
+  Json out = Json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v(i));
+  return out;
+}
+
+// Reading: every accessor names the key path it reads, so a bad file's message says where.
+class Reader {
+ public:
+  explicit Reader(std::string where) : where_(std::move(where)) {}
+
+  const Json& At(const Json& parent, const std::string& path, const std::string& key) const {
+    if (!parent.is_object() || !parent.contains(key)) Fail(Join(path, key), "missing");
+    return parent.at(key);
+  }
+  std::string String(const Json& parent, const std::string& path, const std::string& key) const {
+    const Json& v = At(parent, path, key);
+    if (!v.is_string()) Fail(Join(path, key), "expected a string");
+    return v.get<std::string>();
+  }
+  double Number(const Json& v, const std::string& path) const {
+    if (!v.is_number()) Fail(path, "expected a number");
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) Fail(path, "not finite");
+    return x;
+  }
+  double Number(const Json& parent, const std::string& path, const std::string& key) const {
+    return Number(At(parent, path, key), Join(path, key));
+  }
+  std::int64_t Integer(const Json& parent, const std::string& path, const std::string& key,
+                       std::int64_t min) const {
+    const Json& v = At(parent, path, key);
+    if (!v.is_number_integer()) Fail(Join(path, key), "expected an integer");
+    const auto x = v.get<std::int64_t>();
+    if (x < min) Fail(Join(path, key), fmt::format("{} is below {}", x, min));
+    return x;
+  }
+  bool Bool(const Json& parent, const std::string& path, const std::string& key) const {
+    const Json& v = At(parent, path, key);
+    if (!v.is_boolean()) Fail(Join(path, key), "expected true or false");
+    return v.get<bool>();
+  }
+  RawParams Params(const Json& parent, const std::string& path, const std::string& key) const {
+    const Json& v = At(parent, path, key);
+    if (!v.is_object()) Fail(Join(path, key), "expected an object of parameter texts");
+    RawParams out;
+    for (const auto& [name, value] : v.items()) {
+      if (!value.is_string()) Fail(Join(Join(path, key), name), "expected a string");
+      out[name] = value.get<std::string>();
+    }
+    return out;
+  }
+  // An array of exactly `size` finite numbers.
+  Vec Numbers(const Json& v, const std::string& path, Eigen::Index size) const {
+    if (!v.is_array()) Fail(path, "expected an array");
+    if (static_cast<Eigen::Index>(v.size()) != size) {
+      Fail(path, fmt::format("{} entries, the architecture needs {}", v.size(), size));
+    }
+    Vec out(size);
+    for (Eigen::Index i = 0; i < size; ++i) {
+      out(i) = Number(v[static_cast<std::size_t>(i)], fmt::format("{}[{}]", path, i));
+    }
+    return out;
+  }
+  void Layers(const Json& v, const std::string& path, const Mlp& mlp, double* params) const {
+    std::vector<int> widths{mlp.input_dim()};
+    widths.insert(widths.end(), mlp.hidden().begin(), mlp.hidden().end());
+    widths.push_back(mlp.output_dim());
+    if (!v.is_array() || v.size() + 1 != widths.size()) {
+      Fail(path, fmt::format("expected {} layers", widths.size() - 1));
+    }
+    double* p = params;
+    for (std::size_t l = 0; l + 1 < widths.size(); ++l) {
+      const int rows = widths[l + 1], cols = widths[l];
+      const std::string layer = fmt::format("{}[{}]", path, l);
+      const Json& weight = At(v[l], layer, "weight");
+      if (!weight.is_array() || static_cast<int>(weight.size()) != rows) {
+        Fail(layer + ".weight", fmt::format("expected {} rows of {}", rows, cols));
+      }
+      Eigen::Map<Mat> w(p, rows, cols);
+      for (int i = 0; i < rows; ++i) {
+        w.row(i) = Numbers(weight[static_cast<std::size_t>(i)],
+                           fmt::format("{}.weight[{}]", layer, i), cols)
+                       .transpose();
+      }
+      Eigen::Map<Vec>(p + rows * cols, rows) =
+          Numbers(At(v[l], layer, "bias"), layer + ".bias", rows);
+      p += rows * cols + rows;
+    }
+  }
+  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
+    throw InputError(where_, fmt::format("{}: {}", key, what));
+  }
+
+ private:
+  static std::string Join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+  std::string where_;
+};
+
+}  // namespace
+
+std::string PolicyFileText(const PolicyFile& policy) {
+  const ActorCritic agent = policy.MakeAgent();
+  if (policy.params.size() != agent.param_count() || !AllFinite(policy.params)) {
+    throw std::invalid_argument(fmt::format(
+        "PolicyFileText: {} parameters for an architecture of {}, or a weight is not finite",
+        policy.params.size(), agent.param_count()));
+  }
+  const RunningNormalizer& norm = policy.normalizer;
+  if (norm.dim() != policy.input_dim || !AllFinite(norm.mean()) || !AllFinite(norm.var())) {
+    throw std::invalid_argument("PolicyFileText: the normaliser does not fit the input");
+  }
+  Json doc;
+  doc["format"] = kFormat;
+  doc["version"] = kPolicyFileVersion;
+  doc["partial"] = policy.partial;
+  doc["architecture"] = {{"kind", "gaussian-mlp-actor-critic"},
+                         {"input_dim", policy.input_dim},
+                         {"action_dim", policy.action_dim},
+                         {"hidden", policy.hidden},
+                         {"activation", "tanh"}};
+  doc["features"] = {{"map", std::string(ToString(policy.features))},
+                     {"dim", policy.feature_dim},
+                     {"context", "target-relative"}};
+  doc["estimator"] = {{"type", policy.estimator}, {"params", Params(policy.estimator_params)}};
+  doc["task"] = {{"type", policy.task},
+                 {"params", Params(policy.task_params)},
+                 {"noise", policy.noise},
+                 {"noise_params", Params(policy.noise_params)}};
+  doc["normalizer"] = {{"mean", Values(norm.mean())},
+                       {"var", Values(norm.var())},
+                       {"count", norm.count()},
+                       {"clip", norm.clip()}};
+  doc["weights"] = {
+      {"actor", Layers(agent.actor(), policy.params.data() + agent.actor_offset())},
+      {"critic", Layers(agent.critic(), policy.params.data() + agent.critic_offset())},
+      {"log_std", Values(policy.params.segment(agent.log_std_offset(), agent.action_dim()))}};
+  doc["training"] = {{"seed", policy.seed},
+                     {"steps", policy.steps},
+                     {"updates", policy.updates},
+                     {"wall_seconds", policy.wall_seconds},
+                     {"ppo", Params(policy.ppo_params)}};
+  doc["beliefbench"] = {{"version", policy.beliefbench_version}, {"commit", policy.git_commit}};
+  return doc.dump(1) + "\n";
+}
+
+PolicyFile ParsePolicyFile(const std::string& text, const std::string& where) {
+  Json doc;
+  try {
+    doc = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    // nlohmann's message names the byte; a truncated file ends "unexpected end of input".
+    throw InputError(where, fmt::format("not a valid policy file (JSON: {})", e.what()));
+  }
+  const Reader r(where);
+  if (!doc.is_object()) r.Fail("(top level)", "expected a JSON object");
+  if (r.String(doc, "", "format") != kFormat) {
+    r.Fail("format", fmt::format("expected \"{}\"", kFormat));
+  }
+  const std::int64_t version = r.Integer(doc, "", "version", 1);
+  if (version != kPolicyFileVersion) {
+    r.Fail("version",
+           fmt::format("{}; this beliefbench reads version {}", version, kPolicyFileVersion));
+  }
+  PolicyFile p;
+  p.partial = r.Bool(doc, "", "partial");
+
+  const Json& arch = r.At(doc, "", "architecture");
+  p.input_dim = static_cast<int>(r.Integer(arch, "architecture", "input_dim", 1));
+  p.action_dim = static_cast<int>(r.Integer(arch, "architecture", "action_dim", 1));
+  if (r.String(arch, "architecture", "activation") != "tanh") {
+    r.Fail("architecture.activation", "expected \"tanh\"");
+  }
+  const Json& hidden = r.At(arch, "architecture", "hidden");
+  if (!hidden.is_array()) r.Fail("architecture.hidden", "expected an array of widths");
+  for (std::size_t l = 0; l < hidden.size(); ++l) {
+    if (!hidden[l].is_number_integer() || hidden[l].get<int>() < 1 || hidden[l].get<int>() > 4096) {
+      r.Fail(fmt::format("architecture.hidden[{}]", l), "expected a width in [1, 4096]");
+    }
+    p.hidden.push_back(hidden[l].get<int>());
+  }
+
+  const Json& features = r.At(doc, "", "features");
+  try {
+    p.features = FeatureKindFromString(r.String(features, "features", "map"));
+  } catch (const InputError& e) {
+    r.Fail("features.map", e.what());
+  }
+  p.feature_dim = static_cast<int>(r.Integer(features, "features", "dim", 1));
+  if (LearnedInputDim(p.feature_dim) != p.input_dim) {
+    r.Fail("features.dim", fmt::format("{} features do not make the input of {} entries",
+                                       p.feature_dim, p.input_dim));
+  }
+  if (r.String(features, "features", "context") != "target-relative") {
+    r.Fail("features.context", "expected \"target-relative\"");
+  }
+
+  const Json& estimator = r.At(doc, "", "estimator");
+  p.estimator = r.String(estimator, "estimator", "type");
+  p.estimator_params = r.Params(estimator, "estimator", "params");
+  const Json& task = r.At(doc, "", "task");
+  p.task = r.String(task, "task", "type");
+  p.task_params = r.Params(task, "task", "params");
+  p.noise = r.String(task, "task", "noise");
+  p.noise_params = r.Params(task, "task", "noise_params");
+
+  const Json& norm = r.At(doc, "", "normalizer");
+  Vec mean = r.Numbers(r.At(norm, "normalizer", "mean"), "normalizer.mean", p.input_dim);
+  Vec var = r.Numbers(r.At(norm, "normalizer", "var"), "normalizer.var", p.input_dim);
+  if ((var.array() < 0).any()) r.Fail("normalizer.var", "a variance is negative");
+  const double count = r.Number(norm, "normalizer", "count");
+  const double clip = r.Number(norm, "normalizer", "clip");
+  if (count <= 0 || clip <= 0) r.Fail("normalizer", "count and clip must be > 0");
+  p.normalizer = RunningNormalizer(std::move(mean), std::move(var), count, clip);
+
+  const ActorCritic agent = p.MakeAgent();
+  p.params = Vec::Zero(agent.param_count());
+  const Json& weights = r.At(doc, "", "weights");
+  r.Layers(r.At(weights, "weights", "actor"), "weights.actor", agent.actor(),
+           p.params.data() + agent.actor_offset());
+  r.Layers(r.At(weights, "weights", "critic"), "weights.critic", agent.critic(),
+           p.params.data() + agent.critic_offset());
+  p.params.segment(agent.log_std_offset(), agent.action_dim()) =
+      r.Numbers(r.At(weights, "weights", "log_std"), "weights.log_std", p.action_dim);
+
+  const Json& training = r.At(doc, "", "training");
+  p.seed = static_cast<std::uint64_t>(r.Integer(training, "training", "seed", 0));
+  p.steps = r.Integer(training, "training", "steps", 0);
+  p.updates = r.Integer(training, "training", "updates", 0);
+  p.wall_seconds = r.Number(training, "training", "wall_seconds");
+  p.ppo_params = r.Params(training, "training", "ppo");
+  const Json& build = r.At(doc, "", "beliefbench");
+  p.beliefbench_version = r.String(build, "beliefbench", "version");
+  p.git_commit = r.String(build, "beliefbench", "commit");
+  return p;
+}
+
+PolicyFile ReadPolicyFile(const std::string& path) {
+  return ParsePolicyFile(ReadTextFile(path), path);
+}
+
+}  // namespace bb
