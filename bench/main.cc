@@ -20,14 +20,20 @@ class CollectingReporter : public benchmark::ConsoleReporter {
     for (const Run& run : runs) {
       if (run.run_type != Run::RT_Iteration || run.error_occurred) continue;
       cpu_ns_.emplace_back(run.benchmark_name(), run.GetAdjustedCPUTime());  // unit: ns
+      for (const auto& [counter, value] : run.counters) {
+        counters_.emplace_back(run.benchmark_name() + ":" + counter, value.value);
+      }
     }
     ConsoleReporter::ReportRuns(runs);
   }
   // In the order the benchmarks ran (registration order: by size).
   const std::vector<std::pair<std::string, double>>& cpu_ns() const { return cpu_ns_; }
+  // "benchmark name:counter" -> the counter's final value (rates already divided by the time).
+  const std::vector<std::pair<std::string, double>>& counters() const { return counters_; }
 
  private:
   std::vector<std::pair<std::string, double>> cpu_ns_;
+  std::vector<std::pair<std::string, double>> counters_;
 };
 
 struct RatioTarget {
@@ -89,6 +95,37 @@ int ReportRatios(const std::vector<std::pair<std::string, double>>& ns) {
   return missed;
 }
 
+// PPO's targets: an absolute training throughput (the one target that is not a ratio: it states
+// what a user can expect per core, docs/benchmarks.md) and the update's flop rate as a share of a
+// plain Eigen product of its shape, both from this run.
+constexpr double kMinPpoStepsPerSecond = 10000;
+
+int ReportPpo(const std::vector<std::pair<std::string, double>>& counters) {
+  // By benchmark name and counter; the name may carry a suffix ("/min_time:3.000").
+  const auto find = [&](const std::string& benchmark, const std::string& counter) -> const double* {
+    for (const auto& [name, value] : counters) {
+      const bool named =
+          name.rfind(benchmark, 0) == 0 && name.size() > counter.size() &&
+          name.compare(name.size() - counter.size() - 1, std::string::npos, ":" + counter) == 0;
+      if (named) return &value;
+    }
+    return nullptr;
+  };
+  const double* rate = find("ppo/mountain-hike/sm-ellipsoid", "env_steps_per_s");
+  if (rate == nullptr) return 0;
+  const bool ok = *rate >= kMinPpoStepsPerSecond;
+  std::printf("  %-40s %8.0f   (target >= %.0f env steps/s per core)  %s\n",
+              "ppo/mountain-hike/sm-ellipsoid", *rate, kMinPpoStepsPerSecond, ok ? "ok" : "MISSED");
+  const double* update = find("ppo/mountain-hike/sm-ellipsoid", "update_gflops");
+  const double* gemm = find("ppo/reference-gemm", "gflops");
+  if (update != nullptr && gemm != nullptr && *gemm > 0) {
+    std::printf(
+        "  %-40s %8.2fx  (%.2f of %.2f GFLOP/s of ppo/reference-gemm)  (information only)\n",
+        "ppo update / reference-gemm", *update / *gemm, *update, *gemm);
+  }
+  return ok ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -107,6 +144,6 @@ int main(int argc, char** argv) {
   CollectingReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
-  const int missed = ReportRatios(reporter.cpu_ns());
+  const int missed = ReportRatios(reporter.cpu_ns()) + ReportPpo(reporter.counters());
   return enforce && missed > 0 ? 1 : 0;
 }
