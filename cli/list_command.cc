@@ -13,6 +13,7 @@
 #include "bb/envs/scenario.h"
 #include "bb/envs/task.h"
 #include "bb/estimators/registry.h"
+#include "bb/policies/ppo_config.h"
 #include "bb/policies/registry.h"
 #include "bb/policies/shield.h"
 #include "commands.h"
@@ -25,7 +26,8 @@ constexpr const char* kHelp = R"(usage: beliefbench list
 
 Lists the estimators, scenarios, noise generators, closed-loop tasks and policies (with the shield
 that wraps any of them) with their parameters: name, type, default, range and help. These are the
-names and parameters a suite file and `estimate --param` accept.
+names and parameters a suite file and `estimate --param` accept. Last, the PPO parameters of
+`train --ppo-param`.
 
 options:
   -h, --help   show this help
@@ -126,6 +128,12 @@ int ListCommand(const std::vector<std::string>& args) {
     std::cout << fmt::format("  {}: {}\n", info->name, info->description);
     PrintParams(info->params, policy_widths);
   }
+  // PPO's parameters, as `train --ppo-param` takes them (one section: they belong to no policy).
+  PolicyInfo ppo;
+  ppo.params = PpoParamSpecs();
+  std::cout << "\nPPO training (beliefbench train --ppo-param name=value; defaults: CleanRL's "
+               "ppo_continuous_action.py):\n";
+  PrintParams(ppo.params, Widths(std::vector<const PolicyInfo*>{&ppo}));
   return kExitOk;
 }
 

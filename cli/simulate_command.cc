@@ -55,7 +55,8 @@ options:
   --estimator E                 an estimator from `beliefbench list`, or `none`: the policy reads
                                 the raw observation
   --param name=value            an estimator parameter (repeatable)
-  --policy P                    a policy from `beliefbench list`: random, greedy, oracle
+  --policy P                    a policy from `beliefbench list`: random, greedy, oracle, or
+                                file with --policy-param path=policy.json (beliefbench train)
   --policy-param name=value     a policy parameter (repeatable)
   --shield                      wrap the policy in the safety shield (needs an estimator)
   --shield-param name=value     a shield parameter (repeatable)
