@@ -10,6 +10,8 @@
 #include <tuple>
 
 #include "bb/core/error.h"
+#include "bb/core/quote.h"
+#include "bb/envs/noise.h"
 #include "bb/policies/gae.h"
 #include "bb/policies/learned_policy.h"
 #include "bb/suites/closed_loop.h"
@@ -51,6 +53,64 @@ void Shuffle(std::vector<int>& order, Rng& rng) {
   }
 }
 
+// The setup with every parameter of the task, its noise generator and the estimator spelled out
+// (defaults included), so the policy file says exactly what it was trained on even if a default
+// changes later. Unknown names are left for the builders below to report.
+PpoTrainingSetup Canonical(const PpoTrainingSetup& setup, const Registry& registry) {
+  const auto canonical = [](const std::vector<ParamSpec>& specs, const RawParams& raw,
+                            const std::string& where) {
+    const ParamValues values = ParamValues::Parse(specs, raw, where);
+    RawParams out;
+    for (const auto& [key, value] : values.values()) out[key] = value;
+    return out;
+  };
+  PpoTrainingSetup out = setup;
+  for (const TaskInfo& info : Tasks()) {
+    if (info.name == setup.task.type) {
+      out.task.params =
+          canonical(info.params, setup.task.params, setup.task.where + " " + setup.task.type);
+    }
+  }
+  for (const NoiseGeneratorInfo& info : NoiseGenerators()) {
+    if (info.name == setup.task.noise) {
+      out.task.noise_params = canonical(info.params, setup.task.noise_params,
+                                        setup.task.where + " noise " + setup.task.noise);
+    }
+  }
+  if (setup.estimator.type != kNoEstimator && registry.Contains(setup.estimator.type)) {
+    out.estimator.params =
+        canonical(registry.Info(setup.estimator.type).params, setup.estimator.params,
+                  setup.estimator.where + " " + setup.estimator.type);
+  }
+  return out;
+}
+
+FeatureKind FeaturesOf(const EstimatorEntry& estimator, const Registry& registry) {
+  if (estimator.type == kNoEstimator) return FeatureKind::kObservation;
+  if (!registry.Contains(estimator.type)) {
+    throw InputError(estimator.where, fmt::format("unknown estimator {} (valid: {}, {})",
+                                                  QuoteExcerpt(estimator.type),
+                                                  fmt::join(registry.names(), ", "), kNoEstimator));
+  }
+  return FeaturesFor(registry.Info(estimator.type).belief_form);
+}
+
+std::vector<std::unique_ptr<BeliefEnv>> MakeEnvs(const EstimatorEntry& estimator, const Task& task,
+                                                 FeatureKind features, int count,
+                                                 const Registry& registry) {
+  std::vector<std::unique_ptr<BeliefEnv>> envs;
+  for (int e = 0; e < count; ++e) {
+    std::unique_ptr<Estimator> instance;
+    if (estimator.type != kNoEstimator) {
+      instance = InputErrorAt(estimator.where + " on task " + task.name(), [&] {
+        return registry.Create(estimator.type, task.model(), estimator.params);
+      });
+    }
+    envs.push_back(std::make_unique<BeliefEnv>(task, std::move(instance), features));
+  }
+  return envs;
+}
+
 }  // namespace
 
 std::uint64_t PpoEvaluationSeed(std::uint64_t seed) {
@@ -59,55 +119,36 @@ std::uint64_t PpoEvaluationSeed(std::uint64_t seed) {
 
 PpoTrainer::PpoTrainer(const PpoTrainingSetup& setup, const Registry& registry)
     : registry_(registry),
-      setup_(setup),
+      setup_(Canonical(setup, registry)),
       config_(CheckedConfig(setup, canonical_ppo_)),
-      task_(MakeTaskFromEntry(setup.task)),
-      agent_(1, 1, {1}),
-      adam_(1),
-      actor_ws_(agent_.actor(), 1),
-      critic_ws_(agent_.critic(), 1),
+      task_(MakeTaskFromEntry(setup_.task)),
+      features_(FeaturesOf(setup_.estimator, registry)),
+      envs_(MakeEnvs(setup_.estimator, *task_, features_, config_.num_envs, registry)),
+      agent_(envs_.front()->input_dim(), task_->actions().dim, config_.hidden()),
+      grad_(Vec::Zero(agent_.param_count())),
+      adam_(agent_.param_count()),
+      obs_norm_(agent_.input_dim(), config_.clip_obs),
+      return_norm_(1, config_.clip_reward),
+      total_updates_(setup.steps / config_.batch_size()),
+      episode_seed_(MakeRng(setup.seed, {StableHash("ppo-episodes")})()),
+      eval_seed_(PpoEvaluationSeed(setup.seed)),
+      action_rng_(MakeRng(setup.seed, {StableHash("ppo-actions")})),
+      shuffle_rng_(MakeRng(setup.seed, {StableHash("ppo-minibatches")})),
+      actor_ws_(agent_.actor(), config_.num_envs),
+      critic_ws_(agent_.critic(), config_.num_envs),
       single_ws_(agent_.critic(), 1),
-      loss_ws_(agent_, 1) {
-  const bool baseline = setup.estimator.type == kNoEstimator;
-  if (!baseline)
-    features_ = FeaturesFor(InputErrorAt(setup.estimator.where, [&]() -> BeliefForm {
-      return registry.Info(setup.estimator.type).belief_form;
-    }));
-  const int n = config_.num_envs;
-  for (int e = 0; e < n; ++e) {
-    std::unique_ptr<Estimator> estimator;
-    if (!baseline) {
-      estimator = InputErrorAt(setup.estimator.where + " on task " + task_->name(), [&] {
-        return registry.Create(setup.estimator.type, task_->model(), setup.estimator.params);
-      });
-    }
-    envs_.push_back(std::make_unique<BeliefEnv>(*task_, std::move(estimator), features_));
-  }
-  const int input = envs_.front()->input_dim();
-  const int action = task_->actions().dim;
-  agent_ = ActorCritic(input, action, config_.hidden());
+      loss_ws_(agent_, config_.minibatch_size()) {
   Rng init_rng = MakeRng(setup.seed, {StableHash("ppo-init")});
   agent_.Init(params_, config_.init_log_std, init_rng);
-  grad_ = Vec::Zero(agent_.param_count());
-  adam_ = Adam(agent_.param_count());
-  obs_norm_ = RunningNormalizer(input, config_.clip_obs);
-  return_norm_ = RunningNormalizer(1, config_.clip_reward);
-  total_updates_ = setup.steps / config_.batch_size();
-  episode_seed_ = MakeRng(setup.seed, {StableHash("ppo-episodes")})();
-  eval_seed_ = PpoEvaluationSeed(setup.seed);
-  action_rng_ = MakeRng(setup.seed, {StableHash("ppo-actions")});
-  shuffle_rng_ = MakeRng(setup.seed, {StableHash("ppo-minibatches")});
-
+  const int n = config_.num_envs;
+  const int input = agent_.input_dim();
+  const int action = agent_.action_dim();
   const int batch = config_.batch_size();
   inputs_ = Mat::Zero(input, batch);
   actions_ = Mat::Zero(action, batch);
   log_probs_ = rewards_ = values_ = ends_ = advantages_ = returns_ = Vec::Zero(batch);
   next_values_ = env_returns_ = env_costs_ = discounted_ = Vec::Zero(n);
-  actor_ws_ = Mlp::Workspace(agent_.actor(), n);
-  critic_ws_ = Mlp::Workspace(agent_.critic(), n);
-  single_ws_ = Mlp::Workspace(agent_.critic(), 1);
   const int mb = config_.minibatch_size();
-  loss_ws_ = PpoLossWorkspace(agent_, mb);
   step_inputs_ = Mat::Zero(input, n);
   single_input_ = Mat::Zero(input, 1);
   mb_inputs_ = Mat::Zero(input, mb);

@@ -20,4 +20,4 @@ endfunction()
 # outputs under faults (interrupts, concurrent runs, unwritable or protected paths, replays).
 bb_add_cli_test(cli_test
   SOURCES cli_test.cc closed_loop_run_test.cc fit_gain_test.cc guarantees_cli_test.cc outputs_test.cc
-          simulate_test.cc)
+          policies_suite_test.cc simulate_test.cc)

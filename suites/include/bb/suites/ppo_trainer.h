@@ -102,12 +102,13 @@ class PpoTrainer {
   void Rollout();
   void Update(double learning_rate, LearningCurveRow& row);
 
+  // Initialised in this order: each member's initialiser may read the ones above it.
   const Registry& registry_;
-  PpoTrainingSetup setup_;
+  RawParams canonical_ppo_;  // every PPO parameter as text, defaults included (policy file)
+  PpoTrainingSetup setup_;   // with every parameter of the task, noise and estimator filled in
   PpoConfig config_;
-  RawParams canonical_ppo_;
   std::unique_ptr<Task> task_;
-  FeatureKind features_ = FeatureKind::kObservation;
+  FeatureKind features_;
   std::vector<std::unique_ptr<BeliefEnv>> envs_;
   ActorCritic agent_;
   Vec params_, grad_;
@@ -123,7 +124,7 @@ class PpoTrainer {
   Vec env_returns_, env_costs_, discounted_;      // per env: the running episode's sums
   std::deque<std::pair<double, double>> recent_;  // the last finished episodes' return, cost
   std::int64_t finished_episodes_ = 0;
-  // Workspaces.
+  // Workspaces: rollout batches of num_envs columns, single-state values, minibatches.
   Mlp::Workspace actor_ws_, critic_ws_, single_ws_;
   PpoLossWorkspace loss_ws_;
   Mat step_inputs_, single_input_, mb_inputs_, mb_actions_;
