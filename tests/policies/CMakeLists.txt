@@ -6,6 +6,7 @@ bb_add_test(policies_test
     belief_moments_test.cc
     features_test.cc
     goal_seeking_test.cc
+    ppo_gradient_test.cc
     registry_test.cc
     shield_test.cc
   DEPS bb::policies bb::estimators bb_test_alloc)
