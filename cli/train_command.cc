@@ -172,6 +172,7 @@ int TrainCommand(const std::vector<std::string>& args) {
   setup.estimator.params = ParseParamOption(parsed, "param");
   setup.estimator.where = "--estimator";
   setup.ppo = ParseParamOption(parsed, "ppo-param");
+  setup.ppo_where = "--ppo-param";
   setup.seed = ParseSeedOption("seed", parsed.Required("seed"));
   setup.steps = ParseSteps("steps", parsed.Required("steps"));
   if (parsed.has("eval-every"))

@@ -24,9 +24,9 @@ void LearnedPolicy::DoReset(const ControlContext& context, const PolicySources& 
   const PolicyFile& f = *file_;
   if (sources.features != f.features || sources.feature_dim != f.feature_dim) {
     throw InputError(where_,
-                     fmt::format("trained on {} features of length {} (behind estimator {}), "
-                                 "this run gives {} features of length {}",
-                                 ToString(f.features), f.feature_dim, f.estimator,
+                     fmt::format("trained on {} features of length {} (task {} behind estimator "
+                                 "{}), this run gives {} features of length {}",
+                                 ToString(f.features), f.feature_dim, f.task, f.estimator,
                                  ToString(sources.features), sources.feature_dim));
   }
   if (context.actions.dim != f.action_dim) {

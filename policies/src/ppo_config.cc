@@ -38,8 +38,8 @@ const std::vector<ParamSpec>& PpoParamSpecs() {
   return specs;
 }
 
-PpoConfig ParsePpoConfig(const RawParams& raw, RawParams* canonical) {
-  const ParamValues v = ParamValues::Parse(PpoParamSpecs(), raw, "ppo");
+PpoConfig ParsePpoConfig(const RawParams& raw, RawParams* canonical, const std::string& where) {
+  const ParamValues v = ParamValues::Parse(PpoParamSpecs(), raw, where);
   PpoConfig c;
   c.num_envs = static_cast<int>(v.GetInt("num_envs"));
   c.num_steps = static_cast<int>(v.GetInt("num_steps"));
@@ -66,7 +66,8 @@ PpoConfig ParsePpoConfig(const RawParams& raw, RawParams* canonical) {
   c.cost_penalty = v.GetDouble("cost_penalty");
   const long long batch = static_cast<long long>(c.num_envs) * c.num_steps;
   if (batch > (1 << 24)) {
-    throw InputError("ppo: num_envs", fmt::format("num_envs * num_steps = {} exceeds 2^24", batch));
+    throw InputError(where + ": num_envs",
+                     fmt::format("num_envs * num_steps = {} exceeds 2^24", batch));
   }
   if (batch % c.num_minibatches != 0) {
     throw InputError(

@@ -33,7 +33,7 @@ constexpr std::size_t kRecentEpisodes = 20;
 constexpr double kRewardVarianceFloor = 1e-8;  // Gymnasium's NormalizeReward epsilon
 
 PpoConfig CheckedConfig(const PpoTrainingSetup& setup, RawParams& canonical) {
-  PpoConfig config = ParsePpoConfig(setup.ppo, &canonical);
+  PpoConfig config = ParsePpoConfig(setup.ppo, &canonical, setup.ppo_where);
   if (setup.steps < config.batch_size()) {
     throw InputError("--steps", fmt::format("{} is below one rollout (num_envs * num_steps = {})",
                                             setup.steps, config.batch_size()));

@@ -4,6 +4,7 @@
 // reward normalisation wrappers; hidden_layers x hidden_units is its 2 x 64 tanh network.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "bb/core/params.h"
@@ -39,9 +40,10 @@ struct PpoConfig {
 
 const std::vector<ParamSpec>& PpoParamSpecs();
 
-// Validates `raw` against PpoParamSpecs() (InputError("ppo", ...) naming the parameter) and the
+// Validates `raw` against PpoParamSpecs() (InputError(where, ...) naming the parameter) and the
 // one constraint between them: num_envs * num_steps must be a multiple of num_minibatches.
 // `canonical` receives every value as text, defaults included (for the policy file).
-PpoConfig ParsePpoConfig(const RawParams& raw, RawParams* canonical = nullptr);
+PpoConfig ParsePpoConfig(const RawParams& raw, RawParams* canonical = nullptr,
+                         const std::string& where = "ppo");
 
 }  // namespace bb

@@ -36,6 +36,7 @@ struct PpoTrainingSetup {
   TaskEntry task;
   EstimatorEntry estimator;  // type kNoEstimator: the observation baseline
   RawParams ppo;
+  std::string ppo_where = "ppo";  // names the PPO parameters in messages ("--ppo-param")
   std::uint64_t seed = 0;
   std::int64_t steps = 0;       // env steps; rounded down to whole rollouts (at least one)
   std::int64_t eval_every = 0;  // env steps between deterministic evaluations (0: none)
@@ -73,7 +74,7 @@ struct PpoTimeSplit {
 class PpoTrainer {
  public:
   // Builds the task, the num_envs estimators and the networks. InputError naming the entry or
-  // "ppo: <name>" for any bad name or value, and for steps below one rollout.
+  // "<ppo_where>: <name>" for any bad name or value, and for steps below one rollout.
   PpoTrainer(const PpoTrainingSetup& setup, const Registry& registry = BuiltinRegistry());
   ~PpoTrainer();
 
