@@ -33,18 +33,18 @@ Mlp::Mlp(int input, std::vector<int> hidden, int output) : hidden_(std::move(hid
 
 void Mlp::InitOrthogonal(double* params, double hidden_gain, double output_gain, Rng& rng) const {
   for (int l = 0; l < layers(); ++l) {
-    const int rows = widths_[l + 1], cols = widths_[l];
+    const Eigen::Index rows = widths_[l + 1], cols = widths_[l];
     // Orthonormal columns of a tall Gaussian matrix (or rows of a wide one, via its transpose).
-    const int tall = std::max(rows, cols), wide = std::min(rows, cols);
+    const Eigen::Index tall = std::max(rows, cols), wide = std::min(rows, cols);
     Mat gaussian(tall, wide);
-    for (int j = 0; j < wide; ++j) {
-      for (int i = 0; i < tall; ++i) gaussian(i, j) = StandardNormal(rng);
+    for (Eigen::Index j = 0; j < wide; ++j) {
+      for (Eigen::Index i = 0; i < tall; ++i) gaussian(i, j) = StandardNormal(rng);
     }
     Eigen::HouseholderQR<Mat> qr(gaussian);
     Mat q = qr.householderQ() * Mat::Identity(tall, wide);
     // Fixes the signs so that Q is uniformly (Haar) distributed, as torch's orthogonal_ does.
     const Mat r = qr.matrixQR().topLeftCorner(wide, wide);
-    for (int j = 0; j < wide; ++j) {
+    for (Eigen::Index j = 0; j < wide; ++j) {
       if (r(j, j) < 0) q.col(j) = -q.col(j);
     }
     const double gain = l + 1 == layers() ? output_gain : hidden_gain;
@@ -76,7 +76,7 @@ void Mlp::Forward(const double* params, const MatRef& x, Workspace& ws) const {
                     x.rows(), b, input_dim(), ws.max_batch));
   }
   for (int l = 0; l < layers(); ++l) {
-    const int rows = widths_[l + 1], cols = widths_[l];
+    const Eigen::Index rows = widths_[l + 1], cols = widths_[l];
     const ConstMatMap w(params + offsets_[l], rows, cols);
     const ConstVecMap bias(params + offsets_[l] + rows * cols, rows);
     auto out = l + 1 == layers() ? ws.output.leftCols(b) : ws.activations[l].leftCols(b);
@@ -97,7 +97,7 @@ void Mlp::Backward(const double* params, const MatRef& x, const MatRef& d_output
     throw std::invalid_argument("Mlp::Backward: d_output does not match the forward pass");
   }
   for (int l = layers() - 1; l >= 0; --l) {
-    const int rows = widths_[l + 1], cols = widths_[l];
+    const Eigen::Index rows = widths_[l + 1], cols = widths_[l];
     const ConstMatMap w(params + offsets_[l], rows, cols);
     MatMap dw(grad + offsets_[l], rows, cols);
     VecMap db(grad + offsets_[l] + rows * cols, rows);

@@ -28,7 +28,7 @@ Json Layers(const Mlp& mlp, const double* params) {
   widths.push_back(mlp.output_dim());
   const double* p = params;
   for (std::size_t l = 0; l + 1 < widths.size(); ++l) {
-    const int rows = widths[l + 1], cols = widths[l];
+    const Eigen::Index rows = widths[l + 1], cols = widths[l];
     const Eigen::Map<const Mat> w(p, rows, cols);
     Json weight = Json::array();
     for (int i = 0; i < rows; ++i) {
@@ -117,7 +117,7 @@ class Reader {
     }
     double* p = params;
     for (std::size_t l = 0; l + 1 < widths.size(); ++l) {
-      const int rows = widths[l + 1], cols = widths[l];
+      const Eigen::Index rows = widths[l + 1], cols = widths[l];
       const std::string layer = fmt::format("{}[{}]", path, l);
       const Json& weight = At(v[l], layer, "weight");
       if (!weight.is_array() || static_cast<int>(weight.size()) != rows) {

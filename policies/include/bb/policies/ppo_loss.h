@@ -49,16 +49,13 @@ struct PpoLoss {
   double clip_fraction = 0;  // share of samples with |ratio - 1| > clip
 };
 
-class PpoLossWorkspace {
- public:
+// The storage PpoLossAndGradient works in, sized once for minibatches of up to max_batch samples.
+struct PpoLossWorkspace {
   PpoLossWorkspace(const ActorCritic& agent, int max_batch);
 
- private:
-  friend PpoLoss PpoLossAndGradient(const ActorCritic&, const double*, const PpoMinibatch&,
-                                    const PpoCoefficients&, PpoLossWorkspace&, double*);
-  Mlp::Workspace actor, critic;
-  Mat d_mean, d_value;
-  Vec log_prob, advantages;
+  Mlp::Workspace actor, critic;  // the forward passes, which the backward passes read
+  Mat d_mean, d_value;           // d(loss) / d(network outputs)
+  Vec log_prob, advantages;      // per sample: under the current parameters; normalised
 };
 
 // The loss of `batch` under `params` (agent.param_count() entries); writes its gradient into
