@@ -83,8 +83,9 @@ struct Setup {
 void ApplyPolicyFile(const PolicyFile& file, const ParsedArgs& parsed, Setup& s) {
   s.task.type = parsed.has("task") ? parsed.Required("task") : file.task;
   s.task.params = s.task.type == file.task ? file.task_params : RawParams{};
-  for (const auto& [key, value] : ParseParamOption(parsed, "task-param"))
+  for (const auto& [key, value] : ParseParamOption(parsed, "task-param")) {
     s.task.params[key] = value;
+  }
   if (parsed.has("noise")) {
     s.task.noise = parsed.Required("noise");
     s.task.noise_params = ParseParamOption(parsed, "noise-param");

@@ -175,8 +175,9 @@ int TrainCommand(const std::vector<std::string>& args) {
   setup.ppo_where = "--ppo-param";
   setup.seed = ParseSeedOption("seed", parsed.Required("seed"));
   setup.steps = ParseSteps("steps", parsed.Required("steps"));
-  if (parsed.has("eval-every"))
+  if (parsed.has("eval-every")) {
     setup.eval_every = ParseSteps("eval-every", parsed.Required("eval-every"));
+  }
   if (parsed.has("eval-episodes")) {
     setup.eval_episodes =
         ParseIntOption("eval-episodes", parsed.Required("eval-episodes"), 1, 100000);

@@ -262,7 +262,8 @@ void PpoTrainer::Update(double learning_rate, LearningCurveRow& row) {
     PpoLoss sum;
     for (int m = 0; m < config_.num_minibatches; ++m) {
       for (int j = 0; j < mb; ++j) {
-        const int k = order_[static_cast<std::size_t>(m * mb + j)];
+        const int k = order_[static_cast<std::size_t>(m) * static_cast<std::size_t>(mb) +
+                             static_cast<std::size_t>(j)];
         mb_inputs_.col(j) = inputs_.col(k);
         mb_actions_.col(j) = actions_.col(k);
         mb_log_probs_(j) = log_probs_(k);
