@@ -57,11 +57,11 @@ policies:
   - {name: ppo-s3, type: file, params: {path: docs/results/ppo/mountain-hike/ukf-seed3.json}, tasks: [hike], estimators: [ukf]}
   - {name: ppo-s4, type: file, params: {path: docs/results/ppo/mountain-hike/ukf-seed4.json}, tasks: [hike], estimators: [ukf]}
   - {name: ppo-s5, type: file, params: {path: docs/results/ppo/mountain-hike/ukf-seed5.json}, tasks: [hike], estimators: [ukf]}
-  - {name: ppo-s1, type: file, params: {path: docs/results/ppo/mountain-hike/observation-seed1.json}, tasks: [hike], estimators: [none]}
-  - {name: ppo-s2, type: file, params: {path: docs/results/ppo/mountain-hike/observation-seed2.json}, tasks: [hike], estimators: [none]}
-  - {name: ppo-s3, type: file, params: {path: docs/results/ppo/mountain-hike/observation-seed3.json}, tasks: [hike], estimators: [none]}
-  - {name: ppo-s4, type: file, params: {path: docs/results/ppo/mountain-hike/observation-seed4.json}, tasks: [hike], estimators: [none]}
-  - {name: ppo-s5, type: file, params: {path: docs/results/ppo/mountain-hike/observation-seed5.json}, tasks: [hike], estimators: [none]}
+  - {name: ppo-s1, type: file, params: {path: docs/results/ppo/mountain-hike/observation-seed1.json}, tasks: [hike], estimators: [observation]}
+  - {name: ppo-s2, type: file, params: {path: docs/results/ppo/mountain-hike/observation-seed2.json}, tasks: [hike], estimators: [observation]}
+  - {name: ppo-s3, type: file, params: {path: docs/results/ppo/mountain-hike/observation-seed3.json}, tasks: [hike], estimators: [observation]}
+  - {name: ppo-s4, type: file, params: {path: docs/results/ppo/mountain-hike/observation-seed4.json}, tasks: [hike], estimators: [observation]}
+  - {name: ppo-s5, type: file, params: {path: docs/results/ppo/mountain-hike/observation-seed5.json}, tasks: [hike], estimators: [observation]}
   # mountain-hike-flicker: PPO behind each belief and on the raw observation, 5 seeds
   - {name: ppo-s1, type: file, params: {path: docs/results/ppo/mountain-hike-flicker/sm-ellipsoid-seed1.json}, tasks: [hike-flicker], estimators: [sm-ellipsoid]}
   - {name: ppo-s2, type: file, params: {path: docs/results/ppo/mountain-hike-flicker/sm-ellipsoid-seed2.json}, tasks: [hike-flicker], estimators: [sm-ellipsoid]}
@@ -83,11 +83,11 @@ policies:
   - {name: ppo-s3, type: file, params: {path: docs/results/ppo/mountain-hike-flicker/ukf-seed3.json}, tasks: [hike-flicker], estimators: [ukf]}
   - {name: ppo-s4, type: file, params: {path: docs/results/ppo/mountain-hike-flicker/ukf-seed4.json}, tasks: [hike-flicker], estimators: [ukf]}
   - {name: ppo-s5, type: file, params: {path: docs/results/ppo/mountain-hike-flicker/ukf-seed5.json}, tasks: [hike-flicker], estimators: [ukf]}
-  - {name: ppo-s1, type: file, params: {path: docs/results/ppo/mountain-hike-flicker/observation-seed1.json}, tasks: [hike-flicker], estimators: [none]}
-  - {name: ppo-s2, type: file, params: {path: docs/results/ppo/mountain-hike-flicker/observation-seed2.json}, tasks: [hike-flicker], estimators: [none]}
-  - {name: ppo-s3, type: file, params: {path: docs/results/ppo/mountain-hike-flicker/observation-seed3.json}, tasks: [hike-flicker], estimators: [none]}
-  - {name: ppo-s4, type: file, params: {path: docs/results/ppo/mountain-hike-flicker/observation-seed4.json}, tasks: [hike-flicker], estimators: [none]}
-  - {name: ppo-s5, type: file, params: {path: docs/results/ppo/mountain-hike-flicker/observation-seed5.json}, tasks: [hike-flicker], estimators: [none]}
+  - {name: ppo-s1, type: file, params: {path: docs/results/ppo/mountain-hike-flicker/observation-seed1.json}, tasks: [hike-flicker], estimators: [observation]}
+  - {name: ppo-s2, type: file, params: {path: docs/results/ppo/mountain-hike-flicker/observation-seed2.json}, tasks: [hike-flicker], estimators: [observation]}
+  - {name: ppo-s3, type: file, params: {path: docs/results/ppo/mountain-hike-flicker/observation-seed3.json}, tasks: [hike-flicker], estimators: [observation]}
+  - {name: ppo-s4, type: file, params: {path: docs/results/ppo/mountain-hike-flicker/observation-seed4.json}, tasks: [hike-flicker], estimators: [observation]}
+  - {name: ppo-s5, type: file, params: {path: docs/results/ppo/mountain-hike-flicker/observation-seed5.json}, tasks: [hike-flicker], estimators: [observation]}
   # safe-nav: PPO behind sm-ellipsoid, pf and ukf, without and with the shield, 5 seeds
   - {name: ppo-s1, type: file, params: {path: docs/results/ppo/safe-nav/sm-ellipsoid-seed1.json}, tasks: [safe-nav], estimators: [sm-ellipsoid]}
   - {name: ppo-s1+shield, type: file, params: {path: docs/results/ppo/safe-nav/sm-ellipsoid-seed1.json}, shield: true, tasks: [safe-nav], estimators: [sm-ellipsoid]}

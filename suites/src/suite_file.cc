@@ -14,6 +14,14 @@
 namespace bb {
 namespace {
 
+// Whether two filter lists (empty: every label) admit a common label.
+bool Overlap(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+  if (a.empty() || b.empty()) return true;
+  return std::any_of(a.begin(), a.end(), [&](const std::string& x) {
+    return std::find(b.begin(), b.end(), x) != b.end();
+  });
+}
+
 using yaml::JoinKey;
 using YamlFields = yaml::StrictReader;
 
@@ -257,14 +265,21 @@ Suite ParseSuite(const std::string& yaml_text, const std::string& file) {
 
   if (root["policies"]) {
     const YAML::Node policies = List(fields, root["policies"], "policies");
-    std::set<std::string> policy_names;
     for (std::size_t i = 0; i < policies.size(); ++i) {
       const std::string path = fmt::format("policies[{}]", i);
       PolicyEntry entry = ParsePolicy(fields, policies[i], path, task_labels, names);
-      if (!policy_names.insert(entry.name).second) {
+      // A label names a row of the reports within a (task, estimator) pair, so two entries may
+      // share one only where their task or estimator filters keep them apart (trained
+      // policies: ppo-s1 behind each estimator).
+      const bool clash =
+          std::any_of(suite.policies.begin(), suite.policies.end(), [&](const PolicyEntry& other) {
+            return other.name == entry.name && Overlap(other.tasks, entry.tasks) &&
+                   Overlap(other.estimators, entry.estimators);
+          });
+      if (clash) {
         fields.Fail(policies[i], path,
-                    fmt::format("another policy entry is also named '{}'; give one of them a "
-                                "distinct name",
+                    fmt::format("another policy entry is also named '{}' and runs with the same "
+                                "task and estimator; give one of them a distinct name",
                                 entry.name));
       }
       suite.policies.push_back(std::move(entry));
