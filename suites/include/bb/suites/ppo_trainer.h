@@ -104,8 +104,9 @@ class PpoTrainer {
 
   const Registry& registry_;
   PpoTrainingSetup setup_;
-  PpoConfig config_;
+  // Declared before config_, which the constructor's initialiser list parses into it.
   RawParams canonical_ppo_;
+  PpoConfig config_;
   std::unique_ptr<Task> task_;
   FeatureKind features_ = FeatureKind::kObservation;
   std::vector<std::unique_ptr<BeliefEnv>> envs_;
