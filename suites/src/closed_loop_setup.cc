@@ -22,13 +22,10 @@ std::unique_ptr<Task> MakeTaskFromEntry(const TaskEntry& entry) {
                       [&] { return MakeTask(entry.type, entry.params, noise, entry.where); });
 }
 
-ClosedLoopParts MakeClosedLoopParts(const Task& task, const EstimatorEntry& estimator,
-                                    const PolicyEntry& policy, const Registry& registry,
-                                    const PolicyRegistry& policies) {
-  ClosedLoopParts parts;
+void CheckEstimatorEntry(const EstimatorEntry& estimator, const Registry& registry) {
   const bool baseline = estimator.type == kNoEstimator;
-  // An unknown name is reported at the entry alone (the registries' own messages would repeat
-  // "estimator" / "policy" after it), and the estimators listed include the baseline.
+  // An unknown name is reported at the entry alone (the registry's own message would repeat
+  // "estimator" after it), and the estimators listed include the baseline.
   if (!baseline && !registry.Contains(estimator.type)) {
     std::vector<std::string> valid = registry.names();
     valid.emplace_back(kNoEstimator);
@@ -42,6 +39,15 @@ ClosedLoopParts MakeClosedLoopParts(const Task& task, const EstimatorEntry& esti
                                  "{}",
                                  kNoEstimator, QuoteExcerpt(estimator.params.begin()->first)));
   }
+}
+
+ClosedLoopParts MakeClosedLoopParts(const Task& task, const EstimatorEntry& estimator,
+                                    const PolicyEntry& policy, const Registry& registry,
+                                    const PolicyRegistry& policies) {
+  ClosedLoopParts parts;
+  const bool baseline = estimator.type == kNoEstimator;
+  CheckEstimatorEntry(estimator, registry);
+  // As for the estimator, an unknown policy is reported at the entry alone.
   if (!policies.Contains(policy.type)) {
     throw InputError(policy.where,
                      fmt::format("unknown policy {} (valid: {})", QuoteExcerpt(policy.type),

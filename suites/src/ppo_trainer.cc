@@ -68,11 +68,9 @@ PpoTrainer::PpoTrainer(const PpoTrainingSetup& setup, const Registry& registry)
       critic_ws_(agent_.critic(), 1),
       single_ws_(agent_.critic(), 1),
       loss_ws_(agent_, 1) {
+  CheckEstimatorEntry(setup.estimator, registry);
   const bool baseline = setup.estimator.type == kNoEstimator;
-  if (!baseline)
-    features_ = FeaturesFor(InputErrorAt(setup.estimator.where, [&]() -> BeliefForm {
-      return registry.Info(setup.estimator.type).belief_form;
-    }));
+  if (!baseline) features_ = FeaturesFor(registry.Info(setup.estimator.type).belief_form);
   const int n = config_.num_envs;
   for (int e = 0; e < n; ++e) {
     std::unique_ptr<Estimator> estimator;

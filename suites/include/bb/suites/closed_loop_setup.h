@@ -20,6 +20,10 @@ namespace bb {
 // ".params", ".noise", ".noise.params") for an unknown name or a bad parameter.
 std::unique_ptr<Task> MakeTaskFromEntry(const TaskEntry& entry);
 
+// The checks of an estimator entry that need no task: a known name (or kNoEstimator, which the
+// list of valid names includes) and no parameters for the baseline. InputError at entry.where.
+void CheckEstimatorEntry(const EstimatorEntry& entry, const Registry& registry = BuiltinRegistry());
+
 struct ClosedLoopParts {
   std::unique_ptr<Estimator> estimator;  // null for kNoEstimator: the observation baseline
   std::unique_ptr<Policy> policy;        // a Shield wrapping the entry's policy when entry.shield
