@@ -196,8 +196,9 @@ PolicyFile ParsePolicyFile(const std::string& text, const std::string& where) {
   Json doc;
   try {
     doc = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    // nlohmann's message names the byte; a truncated file ends "unexpected end of input".
+  } catch (const Json::exception& e) {
+    // nlohmann's message names the byte; a truncated file ends "unexpected end of input". Not
+    // only parse_error: a number too large for a double (1e999) is an out_of_range.
     throw InputError(where, fmt::format("not a valid policy file (JSON: {})", e.what()));
   }
   const Reader r(where);
