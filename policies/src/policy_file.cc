@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -14,6 +15,10 @@ namespace {
 
 using Json = nlohmann::json;
 constexpr const char* kFormat = "beliefbench-policy";
+// Far above any policy this project trains (an input of a few dozen entries, 2 x 64 units), and
+// small enough that every size and offset of the networks fits an int.
+constexpr std::int64_t kMaxDim = 1 << 16;
+constexpr std::int64_t kMaxParams = std::int64_t{1} << 26;
 
 Json Params(const RawParams& raw) {
   Json out = Json::object();
@@ -74,11 +79,17 @@ class Reader {
     return Number(At(parent, path, key), Join(path, key));
   }
   std::int64_t Integer(const Json& parent, const std::string& path, const std::string& key,
-                       std::int64_t min) const {
+                       std::int64_t min,
+                       std::int64_t max = std::numeric_limits<std::int64_t>::max()) const {
     const Json& v = At(parent, path, key);
     if (!v.is_number_integer()) Fail(Join(path, key), "expected an integer");
+    // An unsigned number above 2^63 - 1 would wrap negative in get<std::int64_t>.
+    if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(max)) {
+      Fail(Join(path, key), fmt::format("{} is above {}", v.get<std::uint64_t>(), max));
+    }
     const auto x = v.get<std::int64_t>();
     if (x < min) Fail(Join(path, key), fmt::format("{} is below {}", x, min));
+    if (x > max) Fail(Join(path, key), fmt::format("{} is above {}", x, max));
     return x;
   }
   bool Bool(const Json& parent, const std::string& path, const std::string& key) const {
@@ -215,18 +226,34 @@ PolicyFile ParsePolicyFile(const std::string& text, const std::string& where) {
   p.partial = r.Bool(doc, "", "partial");
 
   const Json& arch = r.At(doc, "", "architecture");
-  p.input_dim = static_cast<int>(r.Integer(arch, "architecture", "input_dim", 1));
-  p.action_dim = static_cast<int>(r.Integer(arch, "architecture", "action_dim", 1));
+  p.input_dim = static_cast<int>(r.Integer(arch, "architecture", "input_dim", 1, kMaxDim));
+  p.action_dim = static_cast<int>(r.Integer(arch, "architecture", "action_dim", 1, kMaxDim));
   if (r.String(arch, "architecture", "activation") != "tanh") {
     r.Fail("architecture.activation", "expected \"tanh\"");
   }
   const Json& hidden = r.At(arch, "architecture", "hidden");
   if (!hidden.is_array()) r.Fail("architecture.hidden", "expected an array of widths");
   for (std::size_t l = 0; l < hidden.size(); ++l) {
-    if (!hidden[l].is_number_integer() || hidden[l].get<int>() < 1 || hidden[l].get<int>() > 4096) {
+    // Read as 64 bits: get<int> would wrap 2^32 + 5 to 5.
+    if (!hidden[l].is_number_integer() || hidden[l].get<std::int64_t>() < 1 ||
+        hidden[l].get<std::int64_t>() > 4096) {
       r.Fail(fmt::format("architecture.hidden[{}]", l), "expected a width in [1, 4096]");
     }
-    p.hidden.push_back(hidden[l].get<int>());
+    p.hidden.push_back(static_cast<int>(hidden[l].get<std::int64_t>()));
+  }
+  // Before the networks are built: a corrupt size must not overflow an offset or exhaust memory.
+  std::int64_t param_count = p.action_dim;  // log_std
+  for (const std::int64_t out : {std::int64_t{p.action_dim}, std::int64_t{1}}) {
+    std::int64_t in = p.input_dim;
+    for (const int width : p.hidden) {
+      param_count += (in + 1) * width;
+      in = width;
+    }
+    param_count += (in + 1) * out;
+  }
+  if (param_count > kMaxParams) {
+    r.Fail("architecture",
+           fmt::format("{} parameters; at most {} are read", param_count, kMaxParams));
   }
 
   const Json& features = r.At(doc, "", "features");
@@ -235,7 +262,7 @@ PolicyFile ParsePolicyFile(const std::string& text, const std::string& where) {
   } catch (const InputError& e) {
     r.Fail("features.map", e.what());
   }
-  p.feature_dim = static_cast<int>(r.Integer(features, "features", "dim", 1));
+  p.feature_dim = static_cast<int>(r.Integer(features, "features", "dim", 1, kMaxDim));
   if (LearnedInputDim(p.feature_dim) != p.input_dim) {
     r.Fail("features.dim", fmt::format("{} features do not make the input of {} entries",
                                        p.feature_dim, p.input_dim));
