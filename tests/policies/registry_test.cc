@@ -21,22 +21,26 @@ std::string ErrorOf(const std::function<void()>& f) {
 
 TEST(PolicyRegistryTest, ListsTheBuiltInsWithTheirParameters) {
   const PolicyRegistry& registry = BuiltinPolicyRegistry();
-  EXPECT_EQ(registry.names(), (std::vector<std::string>{"greedy", "oracle", "random"}));
+  EXPECT_EQ(registry.names(), (std::vector<std::string>{"file", "greedy", "oracle", "random"}));
   EXPECT_TRUE(registry.Info("oracle").needs_true_state);
   EXPECT_FALSE(registry.Info("greedy").needs_true_state);
   EXPECT_TRUE(registry.Create("oracle")->needs_true_state());
   EXPECT_EQ(registry.Info("greedy").params.size(), 3u);
   EXPECT_TRUE(registry.Info("random").params.empty());
+  EXPECT_EQ(registry.Info("file").params.size(), 2u);  // path, stochastic
   for (const std::string& name : registry.names()) {
     EXPECT_FALSE(registry.Info(name).description.empty()) << name;
-    EXPECT_EQ(registry.Create(name)->name(), name);
+    // `file` needs a policy file (learned_policy_test.cc makes one).
+    if (name != "file") {
+      EXPECT_EQ(registry.Create(name)->name(), name);
+    }
   }
 }
 
 TEST(PolicyRegistryTest, BadInputGetsOneLineNamingIt) {
   const PolicyRegistry& registry = BuiltinPolicyRegistry();
   EXPECT_EQ(ErrorOf([&] { registry.Create("gredy"); }),
-            "policy: unknown policy 'gredy' (valid: greedy, oracle, random)");
+            "policy: unknown policy 'gredy' (valid: file, greedy, oracle, random)");
   const std::string unknown = ErrorOf([&] { registry.Create("greedy", {{"targte", "1,2"}}); });
   EXPECT_EQ(unknown.rfind("policy greedy", 0), 0u) << unknown;
   EXPECT_NE(unknown.find("targte"), std::string::npos) << unknown;

@@ -107,7 +107,7 @@ TEST(ClosedLoopSetupTest, BadCombinationsNameTheEntry) {
             "s.yaml: estimators[0]: unknown estimator 'kff' (valid: ekf, kf, pf, sbm, "
             "sm-ellipsoid, sm-sdp, ukf, none)");
   EXPECT_EQ(ErrorOf([&] { MakeClosedLoopParts(*task, Estimator("kf"), Policy("gredy")); }),
-            "s.yaml: policies[0]: unknown policy 'gredy' (valid: greedy, oracle, random)");
+            "s.yaml: policies[0]: unknown policy 'gredy' (valid: file, greedy, oracle, random)");
   EstimatorEntry none = Estimator("none");
   none.params = {{"confidence", "0.9"}};
   EXPECT_EQ(ErrorOf([&] { MakeClosedLoopParts(*task, none, Policy("greedy")); }),
