@@ -75,9 +75,13 @@ PpoTrainer::PpoTrainer(const PpoTrainingSetup& setup, const Registry& registry)
   for (int e = 0; e < n; ++e) {
     std::unique_ptr<Estimator> estimator;
     if (!baseline) {
-      estimator = InputErrorAt(setup.estimator.where + " on task " + task_->name(), [&] {
-        return registry.Create(setup.estimator.type, task_->model(), setup.estimator.params);
-      });
+      // As MakeClosedLoopParts: the registry's messages (InputErrors among them, which
+      // InputErrorAt would pass on unchanged) name only the estimator; prefix the option.
+      try {
+        estimator = registry.Create(setup.estimator.type, task_->model(), setup.estimator.params);
+      } catch (const std::exception& e) {
+        throw InputError(setup.estimator.where + " on task " + task_->name(), e.what());
+      }
     }
     envs_.push_back(std::make_unique<BeliefEnv>(*task_, std::move(estimator), features_));
   }
