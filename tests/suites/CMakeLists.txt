@@ -2,7 +2,7 @@
 # falsification space and search against sound and deliberately unsound filters (registered only in
 # the tests' own registry, unsound_estimators.cc); every declared parameter range of the built-ins;
 # and the held-out style list of unsound variants that the falsifier and Monte Carlo must catch.
-# And the closed-loop episode runner.
+# And the closed-loop episode runner, PPO training, and trained policies in closed-loop suites.
 bb_add_test(suites_test
   SOURCES
     closed_loop_episodes_test.cc
@@ -11,8 +11,10 @@ bb_add_test(suites_test
     closed_loop_test.cc
     falsification_space_test.cc
     falsification_test.cc
+    file_policy_suite_test.cc
     parallel_for_test.cc
     param_ranges_test.cc
+    ppo_trainer_test.cc
     runner_guarantee_test.cc
     runner_test.cc
     suite_file_test.cc
