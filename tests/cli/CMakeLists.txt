@@ -17,7 +17,8 @@ endfunction()
 
 # Every command on good and bad input; fit-gain end to end (writes a gain file that estimate and
 # run use); inconsistent data, the ground-truth check, falsify's starts and diverging scenarios;
-# outputs under faults (interrupts, concurrent runs, unwritable or protected paths, replays).
+# outputs under faults (interrupts, concurrent runs, unwritable or protected paths, replays);
+# train and eval on tiny PPO runs.
 bb_add_cli_test(cli_test
   SOURCES cli_test.cc closed_loop_run_test.cc fit_gain_test.cc guarantees_cli_test.cc outputs_test.cc
-          simulate_test.cc)
+          simulate_test.cc train_eval_test.cc)

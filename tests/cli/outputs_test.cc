@@ -141,6 +141,43 @@ class OutputsTest : public bb::testing::CliFixture {
     return false;
   }
 
+  // Waits (up to 60 s) until the started process `pid` has installed its SIGINT handler and used
+  // `cpu_seconds` of processor time: a command that writes nothing before it ends (train) shows
+  // no entry to wait for, and CPU time, unlike a sleep, measures work done on a loaded or
+  // sanitized machine. False when the process ended first.
+  static bool WaitForWork(pid_t pid, double cpu_seconds) {
+    const std::string proc = "/proc/" + std::to_string(pid);
+    const double ticks_per_second = static_cast<double>(::sysconf(_SC_CLK_TCK));
+    const auto start = Clock::now();
+    while (Clock::now() - start < std::chrono::seconds(60)) {
+      // SigCgt: the caught signals, a hexadecimal mask with bit (signal - 1).
+      bool handler = false;
+      for (const std::string& line : Lines(Slurp(proc + "/status"))) {
+        if (line.rfind("SigCgt:", 0) == 0) {
+          handler = (std::stoull(line.substr(7), nullptr, 16) >> (SIGINT - 1) & 1) != 0;
+        }
+      }
+      // /proc/<pid>/stat: "pid (comm) state ... utime stime ...", fields 14 and 15 in clock
+      // ticks; the command name may hold spaces, so count from the closing parenthesis.
+      const std::string stat = Slurp(proc + "/stat");
+      const std::size_t close = stat.rfind(')');
+      if (close == std::string::npos) return false;  // gone
+      std::istringstream fields(stat.substr(close + 2));
+      std::string state;
+      fields >> state;
+      if (state == "Z" || state == "X") return false;  // ended, not yet reaped
+      std::string skip;
+      for (int f = 4; f < 14; ++f) fields >> skip;
+      long long utime = 0, stime = 0;
+      fields >> utime >> stime;
+      if (handler && static_cast<double>(utime + stime) / ticks_per_second >= cpu_seconds) {
+        return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+
   // Temporary folders or files, and lock files, left beside or inside the results.
   std::vector<std::string> Leftovers() const {
     std::vector<std::string> out;
@@ -270,6 +307,48 @@ TEST_F(OutputsTest, SimulateStopsCleanlyOnSignals) {
     EXPECT_EQ(Slurp(dir_ / "traj.csv"), "precious\n");
     EXPECT_EQ(Leftovers(), std::vector<std::string>{});
   }
+}
+
+// SIGINT during a long training: it stops after the update under way and writes the policy so
+// far, marked partial, with its curve (the command polls between updates); exit 130.
+TEST_F(OutputsTest, InterruptedTrainWritesThePartialPolicy) {
+  const pid_t pid = Start(
+      {"train", "--task", "mountain-hike", "--estimator", "sm-ellipsoid", "--seed", "1", "--steps",
+       "2000000", "--ppo-param", "num_steps=256", "--ppo-param", "num_minibatches=4", "--ppo-param",
+       "update_epochs=1", "--ppo-param", "hidden_units=8", "--out", "policy.json"},
+      "train");
+  const KillOnExit guard{pid};
+  // A fraction of a second of work: many updates of this size, and far from the whole run
+  // (seconds in Release, more under the sanitizers).
+  ASSERT_TRUE(WaitForWork(pid, 0.3)) << Slurp(io_ / "train.err");
+  const auto sent = Clock::now();
+  ::kill(pid, SIGINT);
+  const Result r = Wait(pid, "train");
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - sent).count(), 5);
+  EXPECT_EQ(r.status, 130) << r.err;
+  EXPECT_EQ(Lines(r.err).size(), 1u) << r.err;
+  EXPECT_EQ(r.err.rfind("beliefbench: interrupted by SIGINT after ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(" of 1999872 steps; wrote the policy so far (partial)\n"),
+            std::string::npos)
+      << r.err;  // 2e6 rounded down to whole rollouts of 256
+  EXPECT_NE(r.out.find("wrote policy.json (partial) and policy.curve.csv"), std::string::npos)
+      << r.out;
+
+  const nlohmann::json policy = nlohmann::json::parse(Slurp(dir_ / "policy.json"));
+  EXPECT_EQ(policy["partial"], true);
+  const auto updates = policy["training"]["updates"].get<std::int64_t>();
+  EXPECT_GE(updates, 1);
+  EXPECT_LT(updates, 1999872 / 256);
+  EXPECT_EQ(policy["training"]["steps"].get<std::int64_t>(), 256 * updates);
+  const std::vector<std::string> curve = Lines(Slurp(dir_ / "policy.curve.csv"));
+  ASSERT_EQ(curve.size(), static_cast<std::size_t>(updates) + 1);  // the header, one row each
+  for (std::size_t row = 1; row < curve.size(); ++row) {
+    EXPECT_EQ(CsvFields(curve[row]).at(0), std::to_string(256 * row));
+  }
+  EXPECT_EQ(Leftovers(), std::vector<std::string>{});
+  // The partial policy is a policy: eval runs it.
+  const Result eval = Run({"eval", "--policy", "policy.json", "--episodes", "2", "--seed", "1"});
+  EXPECT_EQ(eval.status, 0) << eval.err;
 }
 
 // Two runs into one folder at once: the second is refused at once, the first completes.
