@@ -140,7 +140,7 @@ class Reader {
                            fmt::format("{}.weight[{}]", layer, i), cols)
                        .transpose();
       }
-      Eigen::Map<Vec>(p + rows * cols, rows) =
+      Eigen::Map<Vec>(p + static_cast<std::ptrdiff_t>(rows) * cols, rows) =
           Numbers(At(v[l], layer, "bias"), layer + ".bias", rows);
       p += rows * cols + rows;
     }

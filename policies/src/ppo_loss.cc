@@ -9,18 +9,18 @@
 namespace bb {
 
 PpoLossWorkspace::PpoLossWorkspace(const ActorCritic& agent, int max_batch)
-    : actor(agent.actor(), max_batch),
-      critic(agent.critic(), max_batch),
-      d_mean(Mat::Zero(agent.action_dim(), max_batch)),
-      d_value(Mat::Zero(1, max_batch)),
-      log_prob(Vec::Zero(max_batch)),
-      advantages(Vec::Zero(max_batch)) {}
+    : actor_(agent.actor(), max_batch),
+      critic_(agent.critic(), max_batch),
+      d_mean_(Mat::Zero(agent.action_dim(), max_batch)),
+      d_value_(Mat::Zero(1, max_batch)),
+      log_prob_(Vec::Zero(max_batch)),
+      advantages_(Vec::Zero(max_batch)) {}
 
 PpoLoss PpoLossAndGradient(const ActorCritic& agent, const double* params,
                            const PpoMinibatch& batch, const PpoCoefficients& c,
                            PpoLossWorkspace& ws, double* grad) {
   const Eigen::Index b = batch.inputs.cols();
-  if (b < 1 || b > ws.actor.max_batch || batch.inputs.rows() != agent.input_dim() ||
+  if (b < 1 || b > ws.actor_.max_batch || batch.inputs.rows() != agent.input_dim() ||
       batch.actions.rows() != agent.action_dim() || batch.actions.cols() != b ||
       batch.old_log_prob.size() != b || batch.advantages.size() != b || batch.returns.size() != b ||
       batch.old_values.size() != b) {
@@ -33,14 +33,14 @@ PpoLoss PpoLossAndGradient(const ActorCritic& agent, const double* params,
   Eigen::Map<Vec>(grad, agent.param_count()).setZero();
   const Eigen::Map<const Vec> log_std(params + agent.log_std_offset(), agent.action_dim());
 
-  agent.actor().Forward(params + agent.actor_offset(), batch.inputs, ws.actor);
-  agent.critic().Forward(params + agent.critic_offset(), batch.inputs, ws.critic);
-  const auto means = ws.actor.output.leftCols(b);
-  const auto values = ws.critic.output.leftCols(b);
-  auto log_prob = ws.log_prob.head(b);
+  agent.actor().Forward(params + agent.actor_offset(), batch.inputs, ws.actor_);
+  agent.critic().Forward(params + agent.critic_offset(), batch.inputs, ws.critic_);
+  const auto means = ws.actor_.output.leftCols(b);
+  const auto values = ws.critic_.output.leftCols(b);
+  auto log_prob = ws.log_prob_.head(b);
   ActorCritic::LogProb(batch.actions, means, log_std, log_prob);
 
-  auto advantages = ws.advantages.head(b);
+  auto advantages = ws.advantages_.head(b);
   advantages = batch.advantages;
   if (c.norm_adv && b > 1) {
     const double mean = advantages.mean();
@@ -50,7 +50,7 @@ PpoLoss PpoLossAndGradient(const ActorCritic& agent, const double* params,
 
   PpoLoss loss;
   // The policy term: g_j = d(policy) / d(log_prob_j), then through the Gaussian's log-density.
-  auto d_mean = ws.d_mean.leftCols(b);
+  auto d_mean = ws.d_mean_.leftCols(b);
   Eigen::Map<Vec> d_log_std(grad + agent.log_std_offset(), agent.action_dim());
   for (Eigen::Index j = 0; j < b; ++j) {
     const double log_ratio = log_prob(j) - batch.old_log_prob(j);
@@ -76,7 +76,7 @@ PpoLoss PpoLossAndGradient(const ActorCritic& agent, const double* params,
   loss.entropy = ActorCritic::Entropy(log_std);
   d_log_std.array() -= c.ent_coef;
 
-  auto d_value = ws.d_value.leftCols(b);
+  auto d_value = ws.d_value_.leftCols(b);
   for (Eigen::Index j = 0; j < b; ++j) {
     const double v = values(0, j);
     const double r = batch.returns(j);
@@ -97,9 +97,9 @@ PpoLoss PpoLossAndGradient(const ActorCritic& agent, const double* params,
   }
   loss.value /= n;
 
-  agent.actor().Backward(params + agent.actor_offset(), batch.inputs, d_mean, ws.actor,
+  agent.actor().Backward(params + agent.actor_offset(), batch.inputs, d_mean, ws.actor_,
                          grad + agent.actor_offset());
-  agent.critic().Backward(params + agent.critic_offset(), batch.inputs, d_value, ws.critic,
+  agent.critic().Backward(params + agent.critic_offset(), batch.inputs, d_value, ws.critic_,
                           grad + agent.critic_offset());
   loss.total = loss.policy - c.ent_coef * loss.entropy + c.vf_coef * loss.value;
   return loss;

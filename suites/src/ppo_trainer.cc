@@ -222,8 +222,9 @@ void PpoTrainer::Update(double learning_rate, LearningCurveRow& row) {
     Shuffle(order_, shuffle_rng_);
     PpoLoss sum;
     for (int m = 0; m < config_.num_minibatches; ++m) {
+      const int first = m * mb;
       for (int j = 0; j < mb; ++j) {
-        const int k = order_[static_cast<std::size_t>(m * mb + j)];
+        const int k = order_[static_cast<std::size_t>(first) + static_cast<std::size_t>(j)];
         mb_inputs_.col(j) = inputs_.col(k);
         mb_actions_.col(j) = actions_.col(k);
         mb_log_probs_(j) = log_probs_(k);

@@ -56,9 +56,9 @@ class PpoLossWorkspace {
  private:
   friend PpoLoss PpoLossAndGradient(const ActorCritic&, const double*, const PpoMinibatch&,
                                     const PpoCoefficients&, PpoLossWorkspace&, double*);
-  Mlp::Workspace actor, critic;
-  Mat d_mean, d_value;
-  Vec log_prob, advantages;
+  Mlp::Workspace actor_, critic_;
+  Mat d_mean_, d_value_;
+  Vec log_prob_, advantages_;
 };
 
 // The loss of `batch` under `params` (agent.param_count() entries); writes its gradient into
