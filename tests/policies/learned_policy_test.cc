@@ -35,11 +35,11 @@ Vec ReferenceMeanAction(const PolicyFile& f, const Vec& input) {
   widths.push_back(f.action_dim);
   std::size_t offset = 0;  // the actor's block comes first
   for (std::size_t l = 0; l + 1 < widths.size(); ++l) {
-    const int rows = widths[l + 1], cols = widths[l];
+    const Eigen::Index rows = widths[l + 1], cols = widths[l];
     std::vector<double> out(static_cast<std::size_t>(rows));
-    for (int i = 0; i < rows; ++i) {
+    for (Eigen::Index i = 0; i < rows; ++i) {
       double sum = f.params(static_cast<Eigen::Index>(offset) + rows * cols + i);
-      for (int j = 0; j < cols; ++j) {
+      for (Eigen::Index j = 0; j < cols; ++j) {
         sum += f.params(static_cast<Eigen::Index>(offset) + i + j * rows) *
                z[static_cast<std::size_t>(j)];
       }

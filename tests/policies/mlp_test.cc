@@ -177,8 +177,9 @@ TEST(MlpTest, OrthogonalInitialisationHasTheGainsAndZeroBiases) {
       EXPECT_LT((gram - gain * gain * Mat::Identity(rows, rows)).cwiseAbs().maxCoeff(), 1e-12)
           << "layer " << l;
     }
-    const Eigen::Map<const Vec> bias(
-        params.data() + offsets[static_cast<std::size_t>(l)] + rows * cols, rows);
+    const Eigen::Map<const Vec> bias(params.data() + offsets[static_cast<std::size_t>(l)] +
+                                         static_cast<std::ptrdiff_t>(rows) * cols,
+                                     rows);
     EXPECT_TRUE((bias.array() == 0).all()) << "layer " << l;
   }
   EXPECT_TRUE((params.tail(4).array() == sentinel).all());

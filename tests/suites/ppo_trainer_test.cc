@@ -34,7 +34,7 @@ PpoTrainingSetup SmallSetup(std::uint64_t seed, const std::string& estimator = "
            {"hidden_units", "8"}};
   for (const auto& [key, value] : extra) s.ppo[key] = value;
   s.seed = seed;
-  s.steps = 4 * kRollout;
+  s.steps = std::int64_t{4} * kRollout;
   return s;
 }
 
@@ -151,7 +151,7 @@ TEST(PpoTrainerTest, SeveralEnvironments) {
   // 3 x 64 = 192 samples per rollout in 4 minibatches of 48.
   const RawParams three = {{"num_envs", "3"}};
   PpoTrainingSetup setup = SmallSetup(4, "sm-ellipsoid", three);
-  setup.steps = 2 * 3 * kRollout;
+  setup.steps = std::int64_t{2} * 3 * kRollout;
   PpoTrainer a(setup), b(setup);
   TrainToTheEnd(a);
   TrainToTheEnd(b);
@@ -186,7 +186,7 @@ TEST(PpoTrainerTest, TheObservationBaselineTrains) {
 // 1 and 3; the evaluation is deterministic on its own stream.
 TEST(PpoTrainerTest, EvaluationsFallWhereEvalEveryPutsThem) {
   PpoTrainingSetup setup = SmallSetup(6);
-  setup.eval_every = 2 * kRollout;
+  setup.eval_every = std::int64_t{2} * kRollout;
   setup.eval_episodes = 2;
   PpoTrainer trainer(setup);
   TrainToTheEnd(trainer);
