@@ -67,12 +67,18 @@ const std::string kSmallSuite = bb::testing::SmallSuite(3);
 TEST_F(CliTest, VersionAndHelp) {
   Result r = Run({"--version"});
   EXPECT_EQ(r.status, 0);
-  EXPECT_EQ(r.out, std::string("beliefbench ") + BB_VERSION + "\n");
+  // "beliefbench 0.1.0 (commit 05474eab791e)": the commit is git describe's (or "unknown"
+  // outside a checkout), so only its frame is fixed.
+  const std::string prefix = std::string("beliefbench ") + BB_VERSION + " (commit ";
+  EXPECT_EQ(r.out.rfind(prefix, 0), 0u) << r.out;
+  EXPECT_GT(r.out.size(), prefix.size() + 2) << r.out;
+  EXPECT_EQ(r.out.substr(r.out.size() - 2), ")\n") << r.out;
+  EXPECT_EQ(Lines(r.out).size(), 1u) << r.out;
   r = Run({"--help"});
   EXPECT_EQ(r.status, 0);
   EXPECT_NE(r.out.find("usage: beliefbench <command>"), std::string::npos);
   EXPECT_NE(r.out.find("exit status"), std::string::npos);
-  for (const char* command : {"run", "estimate", "list"}) {
+  for (const char* command : {"run", "estimate", "list", "train", "eval"}) {
     r = Run({command, "--help"});
     EXPECT_EQ(r.status, 0) << command;
     EXPECT_NE(r.out.find(std::string("usage: beliefbench ") + command), std::string::npos)
