@@ -5,6 +5,7 @@
 # And the closed-loop episode runner, PPO training, and trained policies in closed-loop suites.
 bb_add_test(suites_test
   SOURCES
+    belief_env_test.cc
     closed_loop_episodes_test.cc
     closed_loop_setup_test.cc
     closed_loop_suite_test.cc
