@@ -86,12 +86,8 @@ PpoTrainingSetup Canonical(const PpoTrainingSetup& setup, const Registry& regist
 }
 
 FeatureKind FeaturesOf(const EstimatorEntry& estimator, const Registry& registry) {
+  CheckEstimatorEntry(estimator, registry);
   if (estimator.type == kNoEstimator) return FeatureKind::kObservation;
-  if (!registry.Contains(estimator.type)) {
-    throw InputError(estimator.where, fmt::format("unknown estimator {} (valid: {}, {})",
-                                                  QuoteExcerpt(estimator.type),
-                                                  fmt::join(registry.names(), ", "), kNoEstimator));
-  }
   return FeaturesFor(registry.Info(estimator.type).belief_form);
 }
 
@@ -102,9 +98,13 @@ std::vector<std::unique_ptr<BeliefEnv>> MakeEnvs(const EstimatorEntry& estimator
   for (int e = 0; e < count; ++e) {
     std::unique_ptr<Estimator> instance;
     if (estimator.type != kNoEstimator) {
-      instance = InputErrorAt(estimator.where + " on task " + task.name(), [&] {
-        return registry.Create(estimator.type, task.model(), estimator.params);
-      });
+      // As MakeClosedLoopParts: the registry's messages (InputErrors among them, which
+      // InputErrorAt would pass on unchanged) name only the estimator; prefix the entry.
+      try {
+        instance = registry.Create(estimator.type, task.model(), estimator.params);
+      } catch (const std::exception& e) {
+        throw InputError(estimator.where + " on task " + task.name(), e.what());
+      }
     }
     envs.push_back(std::make_unique<BeliefEnv>(task, std::move(instance), features));
   }
