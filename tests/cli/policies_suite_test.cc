@@ -22,7 +22,7 @@ TEST_F(PoliciesSuiteTest, EveryCommittedPolicyLoadsAndEvaluates) {
   const std::filesystem::path source = std::filesystem::path(BB_SOURCE_DIR);
   std::string suite = Slurp(source / "suites" / "policies.yaml");
   // One episode per cell, and the policy paths made absolute (they are relative to the root).
-  suite = std::regex_replace(suite, std::regex(R"(\ntrials: 100\b)"), "\ntrials: 1");
+  suite = std::regex_replace(suite, std::regex(R"(\ntrials: 100\b[^\n]*)"), "\ntrials: 1");
   const std::string root = (source / "").string();
   suite = std::regex_replace(suite, std::regex(R"(path: docs/)"), "path: " + root + "docs/");
   ASSERT_NE(suite.find("trials: 1\n"), std::string::npos) << "the suite's trials line changed";

@@ -201,9 +201,9 @@ TEST_F(TrainEvalTest, EvalRunsScriptedPoliciesAndTheObservationBaseline) {
 
 TEST_F(TrainEvalTest, BadTrainingInputIsNamed) {
   ExpectBadInput(TinyTrain("p.json", "sm-ellipsoid", {"--ppo-param", "learning_rat=1e-3"}),
-                 "ppo: unknown parameter 'learning_rat'");
+                 "--ppo-param: unknown parameter 'learning_rat'");
   ExpectBadInput(TinyTrain("p.json", "sm-ellipsoid", {"--ppo-param", "gamma=2"}),
-                 "ppo: gamma: '2' is outside [0, 1]");
+                 "--ppo-param: gamma: '2' is outside [0, 1]");
   std::vector<std::string> minibatches = TinyTrain("p.json", "sm-ellipsoid");
   *std::find(minibatches.begin(), minibatches.end(), "num_minibatches=4") = "num_minibatches=5";
   ExpectBadInput(minibatches,
@@ -226,8 +226,7 @@ TEST_F(TrainEvalTest, BadTrainingInputIsNamed) {
   ExpectBadInput(TinyTrain("p.json", "none", {"--param", "tolerance=1"}),
                  "--estimator: estimator none (the observation baseline) takes no parameters");
   ExpectBadInput(TinyTrain("p.json", "sm-ellipsoid", {"--param", "tolerence=1"}),
-                 "--estimator on task mountain-hike: estimator sm-ellipsoid: unknown parameter "
-                 "'tolerence'");
+                 "--estimator sm-ellipsoid: unknown parameter 'tolerence'");
 }
 
 TEST_F(TrainEvalTest, BadPolicyFilesAreNamed) {
@@ -247,11 +246,13 @@ TEST_F(TrainEvalTest, BadPolicyFilesAreNamed) {
   ExpectBadInput(eval("half.json"), "half.json: not a valid policy file (JSON: ");
   ExpectBadInput(eval("v2.json"), "v2.json: version: 2; this beliefbench reads version 1");
   ExpectBadInput(eval("policy.json", {"--estimator", "kf"}),
-                 "policy policy.json: trained on set features of length 4 (behind estimator "
+                 "policy policy.json: trained on set features of length 4 (task mountain-hike "
+                 "behind estimator "
                  "sm-ellipsoid), this run gives gaussian features of length 4");
   // safe-nav's state has 4 entries: the set features are 8 long.
   ExpectBadInput(eval("policy.json", {"--task", "safe-nav"}),
-                 "policy policy.json: trained on set features of length 4 (behind estimator "
+                 "policy policy.json: trained on set features of length 4 (task mountain-hike "
+                 "behind estimator "
                  "sm-ellipsoid), this run gives set features of length 8");
   ExpectBadInput(eval("policy.json", {"--policy-param", "x=1"}), "--policy-param");
 }

@@ -166,11 +166,13 @@ TEST_F(LearnedPolicyTest, ResetRefusesARunItWasNotTrainedFor) {
   const std::string where = "policy " + path_ + ": ";
   EXPECT_EQ(error(context_, Sources(FeatureKind::kGaussian, 4)),
             where +
-                "trained on set features of length 4 (behind estimator sm-ellipsoid), this run "
+                "trained on set features of length 4 (task mountain-hike behind estimator "
+                "sm-ellipsoid), this run "
                 "gives gaussian features of length 4");
   EXPECT_EQ(error(context_, Sources(FeatureKind::kSet, 8)),
             where +
-                "trained on set features of length 4 (behind estimator sm-ellipsoid), this run "
+                "trained on set features of length 4 (task mountain-hike behind estimator "
+                "sm-ellipsoid), this run "
                 "gives set features of length 8");
   ControlContext three = context_;
   three.actions.dim = 3;

@@ -78,7 +78,8 @@ void ExpectGradientMatches(const ActorCritic& agent, const Vec& params, const Ba
     Vec plus = params, minus = params;
     plus(k) += kStep;
     minus(k) -= kStep;
-    const double numeric = (Loss(agent, plus, batch, c) - Loss(agent, minus, batch, c)) / (2 * kStep);
+    const double numeric =
+        (Loss(agent, plus, batch, c) - Loss(agent, minus, batch, c)) / (2 * kStep);
     const double error = std::abs(numeric - grad(k)) / std::max(1.0, std::abs(grad(k)));
     largest = std::max(largest, std::abs(grad(k)));
     ASSERT_LT(error, kTolerance) << "parameter " << k << " (actor " << agent.actor_offset()

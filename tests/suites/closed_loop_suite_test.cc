@@ -104,15 +104,18 @@ TEST(ClosedLoopSuiteFile, KeysOfTheWrongKindOfSuite) {
 }
 
 TEST(ClosedLoopSuiteFile, PolicyLabelsAreUniqueWithinATaskAndEstimator) {
-  const std::string shielded = "{type: greedy, shield: {grid: 9}, tasks: [nav], estimators: "
-                               "[sm-ellipsoid]}";
+  const std::string shielded =
+      "{type: greedy, shield: {grid: 9}, tasks: [nav], estimators: "
+      "[sm-ellipsoid]}";
   // The same label behind two estimators (one trained policy per estimator) is two rows.
-  const std::string apart = "{name: mine, type: greedy, estimators: [kf]}\n  - {name: mine, "
-                            "type: random, estimators: [sm-ellipsoid]}";
+  const std::string apart =
+      "{name: mine, type: greedy, estimators: [kf]}\n  - {name: mine, "
+      "type: random, estimators: [sm-ellipsoid]}";
   EXPECT_EQ(ErrorOf(shielded, apart), "(no error)");
   // Where both run with the same task and estimator, the table could not tell them apart.
-  const std::string clash = "{name: mine, type: greedy, estimators: [kf]}\n  - {name: mine, "
-                            "type: random, tasks: [nav]}";
+  const std::string clash =
+      "{name: mine, type: greedy, estimators: [kf]}\n  - {name: mine, "
+      "type: random, tasks: [nav]}";
   EXPECT_TRUE(Contains(ErrorOf(shielded, clash),
                        "suite.yaml: policies[3]: another policy entry is also named 'mine' and "
                        "runs with the same task and estimator"));

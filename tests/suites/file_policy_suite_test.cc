@@ -79,10 +79,11 @@ TEST_F(FilePolicySuiteTest, AnotherFeatureMapIsRefusedWithOneLine) {
     const std::string message = e.what();
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
     // The policy's own message: it names the policy file (the suite entry holds its path).
-    EXPECT_EQ(message.rfind("policy " + path_ +
-                                ": trained on set features of length 4 (behind estimator "
-                                "sm-ellipsoid), this run gives gaussian features of length 4",
-                            0),
+    EXPECT_EQ(message.rfind(
+                  "policy " + path_ +
+                      ": trained on set features of length 4 (task mountain-hike behind estimator "
+                      "sm-ellipsoid), this run gives gaussian features of length 4",
+                  0),
               0u)
         << message;
   }

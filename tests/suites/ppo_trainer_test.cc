@@ -240,7 +240,7 @@ TEST(PpoTrainerTest, BadSetupsNameTheOption) {
   EXPECT_TRUE(StartsWith(ErrorOf(baseline), "--estimator: estimator none"));
   PpoTrainingSetup bad_param = SmallSetup(1);
   bad_param.estimator.params = {{"tolerence", "1e-6"}};
-  EXPECT_TRUE(StartsWith(ErrorOf(bad_param), "--estimator on task mountain-hike: "))
+  EXPECT_TRUE(StartsWith(ErrorOf(bad_param), "--estimator sm-ellipsoid: unknown parameter "))
       << ErrorOf(bad_param);
   PpoTrainingSetup task = SmallSetup(1);
   task.task.type = "mountain-hik";
