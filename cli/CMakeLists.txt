@@ -2,6 +2,7 @@
 # build/bin via CMAKE_RUNTIME_OUTPUT_DIRECTORY.
 add_executable(beliefbench
   args.cc
+  closed_loop_options.cc
   estimate_command.cc
   eval_command.cc
   falsify_command.cc

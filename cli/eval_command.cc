@@ -19,6 +19,7 @@
 #include "bb/suites/closed_loop_setup.h"
 #include "bb/suites/interrupted.h"
 #include "bb/suites/suite_file.h"
+#include "closed_loop_options.h"
 #include "commands.h"
 #include "exit_codes.h"
 #include "param_option.h"
@@ -125,12 +126,8 @@ Setup ParseSetup(const ParsedArgs& parsed) {
     s.policy.name = std::filesystem::path(policy).stem().string();
   } else {
     if (parsed.has("stochastic")) throw InputError("--stochastic", "only for a policy file");
-    s.task.type = parsed.Required("task");
-    s.task.params = ParseParamOption(parsed, "task-param");
-    s.task.noise = parsed.has("noise") ? parsed.Required("noise") : "uniform";
-    s.task.noise_params = ParseParamOption(parsed, "noise-param");
-    s.estimator.type = parsed.Required("estimator");
-    s.estimator.params = ParseParamOption(parsed, "param");
+    s.task = TaskEntryFromOptions(parsed);
+    s.estimator = EstimatorEntryFromOptions(parsed);
     s.policy.type = s.policy.name = policy;
     s.policy.params = ParseParamOption(parsed, "policy-param");
   }
@@ -205,24 +202,18 @@ std::string TextSummary(const Setup& s, const ClosedLoopCellSummary& c) {
 }  // namespace
 
 int EvalCommand(const std::vector<std::string>& args) {
-  const ParsedArgs parsed = ParseArgs(args,
-                                      {{"policy"},
-                                       {"policy-param", /*repeatable=*/true},
-                                       {"task"},
-                                       {"task-param", /*repeatable=*/true},
-                                       {"noise"},
-                                       {"noise-param", /*repeatable=*/true},
-                                       {"estimator"},
-                                       {"param", /*repeatable=*/true},
-                                       {"shield", /*repeatable=*/false, /*flag=*/true},
-                                       {"shield-param", /*repeatable=*/true},
-                                       {"episodes"},
-                                       {"seed"},
-                                       {"stochastic", /*repeatable=*/false, /*flag=*/true},
-                                       {"threads"},
-                                       {"json", /*repeatable=*/false, /*flag=*/true},
-                                       kQuietOption},
-                                      "eval");
+  std::vector<OptionSpec> specs = TaskAndEstimatorOptions();
+  specs.insert(specs.end(), {{"policy"},
+                             {"policy-param", /*repeatable=*/true},
+                             {"shield", /*repeatable=*/false, /*flag=*/true},
+                             {"shield-param", /*repeatable=*/true},
+                             {"episodes"},
+                             {"seed"},
+                             {"stochastic", /*repeatable=*/false, /*flag=*/true},
+                             {"threads"},
+                             {"json", /*repeatable=*/false, /*flag=*/true},
+                             kQuietOption});
+  const ParsedArgs parsed = ParseArgs(args, specs, "eval");
   if (parsed.help) {
     std::cout << kHelp;
     return kExitOk;

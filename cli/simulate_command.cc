@@ -22,6 +22,7 @@
 #include "bb/suites/closed_loop_setup.h"
 #include "bb/suites/interrupted.h"
 #include "bb/suites/suite_file.h"
+#include "closed_loop_options.h"
 #include "commands.h"
 #include "exit_codes.h"
 #include "input_files.h"
@@ -90,14 +91,8 @@ struct Setup {
 
 Setup ParseSetup(const ParsedArgs& parsed) {
   Setup s;
-  s.task.name = s.task.type = parsed.Required("task");
-  s.task.params = ParseParamOption(parsed, "task-param");
-  s.task.noise = parsed.has("noise") ? parsed.Required("noise") : "uniform";
-  s.task.noise_params = ParseParamOption(parsed, "noise-param");
-  s.task.where = "--task";
-  s.estimator.name = s.estimator.type = parsed.Required("estimator");
-  s.estimator.params = ParseParamOption(parsed, "param");
-  s.estimator.where = "--estimator";
+  s.task = TaskEntryFromOptions(parsed);
+  s.estimator = EstimatorEntryFromOptions(parsed);
   s.policy.name = s.policy.type = parsed.Required("policy");
   s.policy.params = ParseParamOption(parsed, "policy-param");
   s.policy.shield = parsed.has("shield");
@@ -196,23 +191,17 @@ std::string Summary(const Setup& setup, const ClosedLoopCellSummary& s, const Cl
 }  // namespace
 
 int SimulateCommand(const std::vector<std::string>& args) {
-  const ParsedArgs parsed = ParseArgs(args,
-                                      {{"task"},
-                                       {"task-param", /*repeatable=*/true},
-                                       {"noise"},
-                                       {"noise-param", /*repeatable=*/true},
-                                       {"estimator"},
-                                       {"param", /*repeatable=*/true},
-                                       {"policy"},
-                                       {"policy-param", /*repeatable=*/true},
-                                       {"shield", /*repeatable=*/false, /*flag=*/true},
-                                       {"shield-param", /*repeatable=*/true},
-                                       {"episodes"},
-                                       {"seed"},
-                                       {"threads"},
-                                       {"out"},
-                                       kQuietOption},
-                                      "simulate");
+  std::vector<OptionSpec> specs = TaskAndEstimatorOptions();
+  specs.insert(specs.end(), {{"policy"},
+                             {"policy-param", /*repeatable=*/true},
+                             {"shield", /*repeatable=*/false, /*flag=*/true},
+                             {"shield-param", /*repeatable=*/true},
+                             {"episodes"},
+                             {"seed"},
+                             {"threads"},
+                             {"out"},
+                             kQuietOption});
+  const ParsedArgs parsed = ParseArgs(args, specs, "simulate");
   if (parsed.help) {
     std::cout << kHelp;
     return kExitOk;

@@ -16,6 +16,7 @@
 #include "bb/reports/output_path.h"
 #include "bb/reports/progress.h"
 #include "bb/suites/ppo_trainer.h"
+#include "closed_loop_options.h"
 #include "commands.h"
 #include "exit_codes.h"
 #include "input_files.h"
@@ -139,21 +140,15 @@ std::string Summary(const PpoTrainer& trainer, const PolicyFile& file,
 }  // namespace
 
 int TrainCommand(const std::vector<std::string>& args) {
-  const ParsedArgs parsed = ParseArgs(args,
-                                      {{"task"},
-                                       {"task-param", /*repeatable=*/true},
-                                       {"noise"},
-                                       {"noise-param", /*repeatable=*/true},
-                                       {"estimator"},
-                                       {"param", /*repeatable=*/true},
-                                       {"seed"},
-                                       {"steps"},
-                                       {"ppo-param", /*repeatable=*/true},
-                                       {"eval-every"},
-                                       {"eval-episodes"},
-                                       {"out"},
-                                       kQuietOption},
-                                      "train");
+  std::vector<OptionSpec> specs = TaskAndEstimatorOptions();
+  specs.insert(specs.end(), {{"seed"},
+                             {"steps"},
+                             {"ppo-param", /*repeatable=*/true},
+                             {"eval-every"},
+                             {"eval-episodes"},
+                             {"out"},
+                             kQuietOption});
+  const ParsedArgs parsed = ParseArgs(args, specs, "train");
   if (parsed.help) {
     std::cout << kHelp;
     return kExitOk;
@@ -163,14 +158,8 @@ int TrainCommand(const std::vector<std::string>& args) {
                      fmt::format("unexpected argument {}", QuoteExcerpt(parsed.positional[0])));
   }
   PpoTrainingSetup setup;
-  setup.task.name = setup.task.type = parsed.Required("task");
-  setup.task.params = ParseParamOption(parsed, "task-param");
-  setup.task.noise = parsed.has("noise") ? parsed.Required("noise") : "uniform";
-  setup.task.noise_params = ParseParamOption(parsed, "noise-param");
-  setup.task.where = "--task";
-  setup.estimator.name = setup.estimator.type = parsed.Required("estimator");
-  setup.estimator.params = ParseParamOption(parsed, "param");
-  setup.estimator.where = "--estimator";
+  setup.task = TaskEntryFromOptions(parsed);
+  setup.estimator = EstimatorEntryFromOptions(parsed);
   setup.ppo = ParseParamOption(parsed, "ppo-param");
   setup.ppo_where = "--ppo-param";
   setup.seed = ParseSeedOption("seed", parsed.Required("seed"));
