@@ -9,6 +9,7 @@
 
 #include "args.h"
 #include "bb/core/error.h"
+#include "bb/core/number_text.h"
 #include "bb/core/quote.h"
 #include "bb/policies/policy_file.h"
 #include "bb/reports/atomic_file.h"
@@ -67,19 +68,9 @@ Exit status: 0 trained; 2 bad input (one error line, nothing written); 1 interna
 
 constexpr std::int64_t kMaxSteps = std::int64_t{1} << 40;
 
+// A whole number of steps, by the project's one number parser (bb/core/number_text.h).
 std::int64_t ParseSteps(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
-  long long value = 0;
-  try {
-    value = std::stoll(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || value < 1 || value > kMaxSteps) {
-    throw InputError("--" + option, fmt::format("expected a whole number from 1 to {}, got {}",
-                                                kMaxSteps, QuoteExcerpt(text)));
-  }
-  return value;
+  return ParseInteger(text, 1, kMaxSteps, "--" + option);
 }
 
 // The curve beside the policy: "dir/name.json" -> "dir/name.curve.csv".

@@ -71,7 +71,7 @@ PpoConfig ParsePpoConfig(const RawParams& raw, RawParams* canonical, const std::
   }
   if (batch % c.num_minibatches != 0) {
     throw InputError(
-        "ppo: num_minibatches",
+        where + ": num_minibatches",
         fmt::format("num_envs * num_steps = {} is not a multiple of {}", batch, c.num_minibatches));
   }
   if (canonical != nullptr) {

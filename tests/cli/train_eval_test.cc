@@ -207,19 +207,24 @@ TEST_F(TrainEvalTest, BadTrainingInputIsNamed) {
   std::vector<std::string> minibatches = TinyTrain("p.json", "sm-ellipsoid");
   *std::find(minibatches.begin(), minibatches.end(), "num_minibatches=4") = "num_minibatches=5";
   ExpectBadInput(minibatches,
-                 "ppo: num_minibatches: num_envs * num_steps = 64 is not a multiple of 5");
+                 "--ppo-param: num_minibatches: num_envs * num_steps = 64 is not a multiple of 5");
   std::vector<std::string> steps = TinyTrain("p.json", "sm-ellipsoid");
   ASSERT_EQ(steps[7], "--steps");
-  for (const char* bad : {"0", "-5", "abc", "1e6", "2e6", "99999999999999999999"}) {
+  // The project's one number parser decides (bb/core/number_text.h).
+  for (const char* bad : {"0", "-5", "99999999999999999999"}) {
     steps[8] = bad;
-    ExpectBadInput(steps, "--steps: expected a whole number from 1 to ");
+    ExpectBadInput(steps, "--steps: '" + std::string(bad) + "' is outside [1, ");
+  }
+  for (const char* bad : {"abc", "1e6", "2e6"}) {
+    steps[8] = bad;
+    ExpectBadInput(steps, "--steps: '" + std::string(bad) + "' is not a whole number");
   }
   steps[8] = "";
   ExpectBadInput(steps, "--steps: empty value");
   steps[8] = "63";
   ExpectBadInput(steps, "--steps: 63 is below one rollout (num_envs * num_steps = 64)");
   ExpectBadInput(TinyTrain("p.json", "sm-ellipsoid", {"--eval-every", "0"}),
-                 "--eval-every: expected a whole number");
+                 "--eval-every: '0' is outside [1, ");
   ExpectBadInput(TinyTrain("nowhere/p.json", "sm-ellipsoid"),
                  "--out nowhere/p.json: its folder does not exist");
   ExpectBadInput(TinyTrain("p.json", "sm-elipsoid"), "--estimator: unknown estimator");
