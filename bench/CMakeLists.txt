@@ -5,6 +5,7 @@ add_executable(bb_bench
   closed_loop_bench.cc
   estimators_bench.cc
   ppo_bench.cc
+  reference_bench.cc
   set_ops_bench.cc
   sets_bench.cc)
 target_link_libraries(bb_bench PRIVATE bb::suites bb::policies bb::estimators bb::envs bb::core benchmark::benchmark fmt::fmt)

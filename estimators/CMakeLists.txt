@@ -22,3 +22,12 @@ bb_add_library(estimators
     src/set_membership/sm_ellipsoid.cc
     src/set_membership/sm_sdp.cc
   DEPS bb::core bb::yaml NLopt::nlopt yaml-cpp SDPA::sdpa)
+
+# The performance gate's injected slowdown (scripts/perf-check shows it has teeth with it): a busy
+# wait of this many nanoseconds in every sm-ellipsoid step. 0, the default, compiles to nothing.
+set(BB_INJECT_STEP_DELAY_NS 0 CACHE STRING "busy wait (ns) added to every sm-ellipsoid step, for testing the performance gate")
+if(NOT BB_INJECT_STEP_DELAY_NS MATCHES "^[0-9]+$")
+  message(FATAL_ERROR "BB_INJECT_STEP_DELAY_NS must be a whole number of nanoseconds, got '${BB_INJECT_STEP_DELAY_NS}'")
+endif()
+set_source_files_properties(src/set_membership/sm_ellipsoid.cc PROPERTIES
+  COMPILE_DEFINITIONS "BB_INJECT_STEP_DELAY_NS=${BB_INJECT_STEP_DELAY_NS}")

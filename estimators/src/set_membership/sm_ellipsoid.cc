@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -20,6 +21,22 @@
 
 namespace bb {
 namespace {
+
+#ifndef BB_INJECT_STEP_DELAY_NS
+#define BB_INJECT_STEP_DELAY_NS 0
+#endif
+
+// The performance gate's teeth (scripts/perf-check): a build configured with
+// -DBB_INJECT_STEP_DELAY_NS=N spins N nanoseconds in every sm-ellipsoid step (the predict), a
+// known slowdown the gate must catch. 0 in every normal build, where this compiles to nothing.
+inline void InjectedDelay() {
+  if constexpr (BB_INJECT_STEP_DELAY_NS > 0) {
+    const auto end =
+        std::chrono::steady_clock::now() + std::chrono::nanoseconds(BB_INJECT_STEP_DELAY_NS);
+    while (std::chrono::steady_clock::now() < end) {
+    }
+  }
+}
 
 // An ellipsoidal observation bound E(0, R) with a singular R is replaced by E(0, R + eps I) with
 // eps = kRegularize * max eigenvalue: a superset (so still sound), 1e-9 relative, and definite as
@@ -88,7 +105,10 @@ class SmEllipsoid final : public Estimator {
     belief_.level = 1.0;
   }
 
-  StepStatus DoPredict(const VecRef& u) override { return predictor_.Predict(belief_.set, u); }
+  StepStatus DoPredict(const VecRef& u) override {
+    InjectedDelay();
+    return predictor_.Predict(belief_.set, u);
+  }
 
   StepStatus DoUpdate(const VecRef& y) override {
     Vec& c = belief_.set.mutable_center();
