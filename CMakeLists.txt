@@ -30,6 +30,7 @@ find_package(fmt 9 REQUIRED)
 find_package(yaml-cpp 0.7 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(SQLite3 3.35 REQUIRED)  # INSERT ... RETURNING
 find_package(NLopt 2.7 REQUIRED CONFIG)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(SDPA REQUIRED)

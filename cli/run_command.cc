@@ -7,11 +7,14 @@
 #include "args.h"
 #include "bb/core/error.h"
 #include "bb/core/quote.h"
+#include "bb/core/text_file.h"
 #include "bb/reports/closed_loop_table.h"
 #include "bb/reports/console_table.h"
 #include "bb/reports/csv_report.h"
+#include "bb/reports/host_info.h"
 #include "bb/reports/json_report.h"
 #include "bb/reports/result_folder.h"
+#include "bb/reports/results_store.h"
 #include "bb/reports/shell_quote.h"
 #include "bb/suites/data_file_text.h"
 #include "bb/suites/interrupted.h"
@@ -34,8 +37,8 @@ constexpr const char* kHelp =
     R"(usage: beliefbench run SUITE.yaml [--out DIR] [--threads N] [--quiet]
 
 Runs every cell of a suite (each scenario entry x each estimator entry) for the suite's trials and
-steps, prints one table row per scenario x noise x estimator, and writes results.json and
-summary.csv under DIR. Every estimator of a trial sees the same simulated data, and the results
+steps, prints one table row per scenario x noise x estimator, and writes results.json,
+summary.csv and the results database results.sqlite under DIR. Every estimator of a trial sees the same simulated data, and the results
 (timings aside) do not depend on the number of threads. For each cell whose verdict is "held NO"
 it prints the first miss and a command that replays that trial, whose data it writes to
 DIR/replays/.
@@ -64,7 +67,7 @@ Suite format: suites/default.yaml and docs/file-formats.md. Exit status: 0 ok, 2
 
 // The top-level entries of a result folder: what a run writes, and all it may find there.
 const std::vector<ResultFolder::Entry> kResultEntries = {
-    {"results.json", false}, {"summary.csv", false}, {"replays", true}};
+    {"results.json", false}, {"summary.csv", false}, {"results.sqlite", false}, {"replays", true}};
 
 // Refuses, before anything runs, a problem that will not fit in memory.
 void CheckMemory(const Suite& suite, int threads) {
@@ -190,9 +193,29 @@ int RunCommand(const std::vector<std::string>& args) {
                    static_cast<std::int64_t>(entries) * static_cast<std::int64_t>(suite.trials));
   options.on_progress = [&](std::int64_t done, std::int64_t) { progress->Update(done); };
   options.stop_requested = StopRequested;
+  // The database lives in the staging folder with the other files, so that it is committed (or
+  // dropped) with them; its experiment row says "running" until the cells are in.
+  ResultsStore store(folder.staging() / "results.sqlite");
+  ExperimentInfo experiment_info;
+  experiment_info.run = MakeSuiteReport(suite, SuiteRun{}).run;
+  experiment_info.run.threads = threads;
+  experiment_info.run.started_at = UtcTimestamp();
+  experiment_info.suite_text = ReadTextFile(suite.file);
+  experiment_info.git_commit = std::string(GitCommit());
+  experiment_info.closed_loop = closed_loop;
+  const std::int64_t experiment = store.BeginExperiment(experiment_info);
+
   const SuiteRun run = RunSuite(suite, options);
   progress->Finish();
   const Report report = MakeSuiteReport(suite, run);
+  for (std::size_t i = 0; i < report.cells.size(); ++i) {
+    store.AddCell(experiment, static_cast<int>(i), report.cells[i]);
+  }
+  for (std::size_t i = 0; i < report.closed_loop_cells.size(); ++i) {
+    store.AddClosedLoopCell(experiment, static_cast<int>(i), report.closed_loop_cells[i]);
+  }
+  store.EndExperiment(experiment, ExperimentStatus::kFinished, UtcTimestamp(), run.wall_seconds);
+  store.Close();
   if (closed_loop) {
     std::cout << FormatClosedLoopTable(report) << '\n' << FormatClosedLoopLegend() << '\n';
   } else {
@@ -217,9 +240,9 @@ int RunCommand(const std::vector<std::string>& args) {
   // A stop that arrives after this point does not interrupt the move into place.
   if (StopRequested()) throw Interrupted();
   folder.Commit();
-  std::cout << fmt::format("{:.2f} s on {} threads; wrote {} and {}\n", run.wall_seconds,
+  std::cout << fmt::format("{:.2f} s on {} threads; wrote {}, {} and {}\n", run.wall_seconds,
                            run.threads, (out / "results.json").string(),
-                           (out / "summary.csv").string());
+                           (out / "summary.csv").string(), (out / "results.sqlite").string());
   for (const std::string& line : replays) std::cout << line << '\n';
 
   std::size_t failed = 0;

@@ -15,6 +15,7 @@ BB_PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libboost-dev libfmt-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libnlopt-dev libnlopt-cxx-dev libsdpa-dev
+  libsqlite3-dev
 )
 
 # bb_install_packages [PACKAGE ...]: installs those of the packages (default: BB_PACKAGES) that

@@ -15,7 +15,7 @@ json Number(double value) {
   return FormatNumber(value);
 }
 
-json Params(const std::vector<ReportParam>& params) {
+json ParamsObject(const std::vector<ReportParam>& params) {
   json out = json::object();
   for (const ReportParam& p : params) {
     switch (p.type) {
@@ -36,6 +36,12 @@ json Params(const std::vector<ReportParam>& params) {
   return out;
 }
 
+}  // namespace
+
+json ReportParamsJson(const std::vector<ReportParam>& params) { return ParamsObject(params); }
+
+namespace {
+
 json FirstMiss(const std::optional<MissLocation>& miss) {
   if (!miss) return nullptr;
   return {{"trial", miss->trial},
@@ -49,13 +55,13 @@ json Cell(const ReportCell& cell) {
   json out = {
       {"scenario", s.scenario},
       {"scenario_type", cell.scenario_type},
-      {"scenario_params", Params(cell.scenario_params)},
+      {"scenario_params", ParamsObject(cell.scenario_params)},
       {"noise", s.noise},
-      {"noise_params", Params(cell.noise_params)},
+      {"noise_params", ParamsObject(cell.noise_params)},
       {"missing_probability", Number(cell.missing_probability)},
       {"estimator", s.estimator},
       {"estimator_type", cell.estimator_type},
-      {"estimator_params", Params(cell.estimator_params)},
+      {"estimator_params", ParamsObject(cell.estimator_params)},
       {"guarantee", std::string(ToString(s.guarantee))},
       {"level", Number(s.level)},
       {"error", cell.error.empty() ? json(nullptr) : json(cell.error)},
@@ -92,17 +98,17 @@ json ClosedLoopCell(const ClosedLoopReportCell& cell) {
   json out = {
       {"task", s.task},
       {"task_type", cell.task_type},
-      {"task_params", Params(cell.task_params)},
+      {"task_params", ParamsObject(cell.task_params)},
       {"noise", s.noise},
-      {"noise_params", Params(cell.noise_params)},
+      {"noise_params", ParamsObject(cell.noise_params)},
       {"estimator", s.estimator},
       {"estimator_type", cell.estimator_type},
-      {"estimator_params", Params(cell.estimator_params)},
+      {"estimator_params", ParamsObject(cell.estimator_params)},
       {"policy", s.policy},
       {"policy_type", cell.policy_type},
-      {"policy_params", Params(cell.policy_params)},
+      {"policy_params", ParamsObject(cell.policy_params)},
       {"shield", cell.shield},
-      {"shield_params", cell.shield ? Params(cell.shield_params) : json(nullptr)},
+      {"shield_params", cell.shield ? ParamsObject(cell.shield_params) : json(nullptr)},
       {"error", cell.error.empty() ? json(nullptr) : json(cell.error)},
   };
   const bool ran = cell.error.empty();

@@ -2,7 +2,7 @@
 # folders.
 function(bb_add_cli_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
-  bb_add_test(${name} SOURCES ${ARG_SOURCES} DEPS nlohmann_json::nlohmann_json)
+  bb_add_test(${name} SOURCES ${ARG_SOURCES} DEPS nlohmann_json::nlohmann_json SQLite::SQLite3)
   add_dependencies(${name} beliefbench)
   target_compile_definitions(${name} PRIVATE
     BB_CLI_PATH="$<TARGET_FILE:beliefbench>"
@@ -21,4 +21,4 @@ endfunction()
 # train and eval on tiny PPO runs.
 bb_add_cli_test(cli_test
   SOURCES cli_test.cc closed_loop_run_test.cc fit_gain_test.cc guarantees_cli_test.cc outputs_test.cc
-          policies_suite_test.cc simulate_test.cc train_eval_test.cc)
+          policies_suite_test.cc results_store_run_test.cc simulate_test.cc train_eval_test.cc)

@@ -9,6 +9,7 @@ bb_add_test(reports_test
     output_path_test.cc
     progress_test.cc
     result_folder_test.cc
+    results_store_test.cc
     sample_report.cc
     shell_quote_test.cc
-  DEPS bb::reports)
+  DEPS bb::reports SQLite::SQLite3)

@@ -42,6 +42,9 @@ inline constexpr int kResultsFormatVersion = 3;
 // and the statistics fields are null.
 nlohmann::ordered_json ResultsJson(const Report& report);
 
+// Parameters as one JSON object, typed as in results.json (also the results database's columns).
+nlohmann::ordered_json ReportParamsJson(const std::vector<ReportParam>& params);
+
 // ResultsJson(report) indented by two spaces, with a final newline.
 std::string FormatResultsJson(const Report& report);
 

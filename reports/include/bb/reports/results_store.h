@@ -1,0 +1,77 @@
+// The SQLite results database (results.sqlite): one experiment row per run, one row per cell with
+// its settings, and the cell's summary as typed columns. The schema is in docs/file-formats.md
+// ("Results database") and versioned through SQLite's user_version (kResultsSchemaVersion).
+//
+// The database is written in place in WAL mode, one transaction per cell, so that a process that
+// dies (even by SIGKILL) leaves a readable database holding every cell it finished. Close() (or
+// the destructor) checkpoints the WAL into the main file and leaves no -wal or -shm file beside
+// it, so a closed database is one self-contained file that can be moved.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "bb/reports/report.h"
+
+struct sqlite3;
+
+namespace bb {
+
+inline constexpr int kResultsSchemaVersion = 1;
+
+// What the experiment row records besides what RunInfo holds. reports/ cannot see suites/, so the
+// caller passes the git commit and the suite file's text in.
+struct ExperimentInfo {
+  RunInfo run;              // suite name and file, seed, threads, version, host, start time
+  std::string suite_text;   // the suite file's contents, as read
+  std::string git_commit;   // bb::GitCommit()
+  bool closed_loop = false;
+};
+
+// How an experiment ended.
+enum class ExperimentStatus { kRunning, kFinished, kInterrupted };
+std::string_view ToString(ExperimentStatus status);
+
+class ResultsStore {
+ public:
+  // Opens `path`, creating it and its schema when it does not exist or is empty. InputError naming
+  // the file when it cannot be opened, is not an SQLite database, or holds a schema version other
+  // than kResultsSchemaVersion (nothing in it is changed then).
+  explicit ResultsStore(const std::filesystem::path& path);
+  ResultsStore(const ResultsStore&) = delete;
+  ResultsStore& operator=(const ResultsStore&) = delete;
+  ~ResultsStore();
+
+  // Inserts the experiment row with status "running"; returns its id.
+  std::int64_t BeginExperiment(const ExperimentInfo& info);
+  // One cell with its summary, in one transaction. `index` is the cell's position in the table.
+  void AddCell(std::int64_t experiment, int index, const ReportCell& cell);
+  void AddClosedLoopCell(std::int64_t experiment, int index, const ClosedLoopReportCell& cell);
+  // Sets the status, the end time (UTC ISO 8601) and the wall time.
+  void EndExperiment(std::int64_t experiment, ExperimentStatus status, std::string_view ended_at,
+                     double wall_seconds);
+
+  // Checkpoints the WAL and closes the database; InputError naming the file when that fails. At
+  // most once; the destructor does it (ignoring errors) otherwise.
+  void Close();
+
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  // Runs `sql` (statements without parameters); InputError naming the file on failure.
+  void Exec(const char* sql);
+
+  std::filesystem::path path_;
+  sqlite3* db_ = nullptr;
+};
+
+// The model name of the first CPU in /proc/cpuinfo; "unknown" where there is none.
+std::string CpuModel();
+
+// The build type (CMAKE_BUILD_TYPE) and the full compiler version (__VERSION__) of this build.
+std::string_view BuildType();
+std::string_view CompilerVersion();
+
+}  // namespace bb

@@ -1,0 +1,473 @@
+#include "bb/reports/results_store.h"
+
+#include <fmt/format.h>
+#include <sqlite3.h>
+
+#include <cmath>
+#include <fstream>
+#include <optional>
+#include <utility>
+
+#include "bb/core/error.h"
+#include "bb/reports/json_report.h"
+
+namespace bb {
+namespace {
+
+// Version 1. Numbers are REAL or INTEGER, booleans INTEGER 0/1, parameters JSON text; a NaN is
+// stored as NULL (SQLite has no NaN). Open- and closed-loop cells share `cell` and
+// `cell_summary` (a closed-loop cell's containment along the loop); `closed_loop_summary` holds
+// what only a closed-loop cell has.
+constexpr const char* kSchema = R"sql(
+CREATE TABLE experiment (
+  id INTEGER PRIMARY KEY,
+  kind TEXT NOT NULL CHECK (kind IN ('open_loop', 'closed_loop')),
+  suite_name TEXT NOT NULL,
+  suite_file TEXT NOT NULL,
+  suite_text TEXT NOT NULL,
+  description TEXT NOT NULL,
+  seed INTEGER NOT NULL,
+  trials INTEGER NOT NULL,
+  steps INTEGER NOT NULL,
+  version TEXT NOT NULL,
+  git_commit TEXT NOT NULL,
+  build_type TEXT NOT NULL,
+  compiler TEXT NOT NULL,
+  host TEXT NOT NULL,
+  os TEXT NOT NULL,
+  cpu_model TEXT NOT NULL,
+  cores INTEGER NOT NULL,
+  threads INTEGER NOT NULL,
+  started_at TEXT NOT NULL,
+  ended_at TEXT,
+  wall_seconds REAL,
+  status TEXT NOT NULL CHECK (status IN ('running', 'finished', 'interrupted'))
+);
+CREATE TABLE cell (
+  id INTEGER PRIMARY KEY,
+  experiment_id INTEGER NOT NULL REFERENCES experiment (id),
+  cell_index INTEGER NOT NULL,
+  kind TEXT NOT NULL CHECK (kind IN ('open_loop', 'closed_loop')),
+  scenario TEXT NOT NULL,
+  scenario_type TEXT NOT NULL,
+  scenario_params TEXT NOT NULL,
+  noise TEXT NOT NULL,
+  noise_params TEXT NOT NULL,
+  missing_probability REAL,
+  estimator TEXT NOT NULL,
+  estimator_type TEXT NOT NULL,
+  estimator_params TEXT NOT NULL,
+  policy TEXT,
+  policy_type TEXT,
+  policy_params TEXT,
+  shield INTEGER,
+  shield_params TEXT,
+  error TEXT,
+  UNIQUE (experiment_id, cell_index)
+);
+CREATE TABLE cell_summary (
+  cell_id INTEGER PRIMARY KEY REFERENCES cell (id),
+  guarantee TEXT NOT NULL,
+  level REAL,
+  trials INTEGER NOT NULL,
+  total_steps INTEGER NOT NULL,
+  misses INTEGER NOT NULL,
+  containment_rate REAL,
+  ci_low REAL,
+  ci_high REAL,
+  max_distance REAL,
+  mean_trace REAL,
+  max_trace REAL,
+  rmse REAL,
+  inconsistent_steps INTEGER NOT NULL,
+  degenerate_steps INTEGER NOT NULL,
+  solver_failed_steps INTEGER NOT NULL,
+  diverged_steps INTEGER NOT NULL,
+  unresolved_steps INTEGER NOT NULL,
+  ns_median REAL,
+  ns_p99 REAL,
+  guarantee_held INTEGER NOT NULL,
+  first_miss_trial INTEGER,
+  first_miss_t INTEGER,
+  first_miss_distance REAL,
+  first_miss_reason TEXT
+);
+CREATE TABLE closed_loop_summary (
+  cell_id INTEGER PRIMARY KEY REFERENCES cell (id),
+  has_estimator INTEGER NOT NULL,
+  episodes INTEGER NOT NULL,
+  total_steps INTEGER NOT NULL,
+  return_mean REAL,
+  return_std REAL,
+  return_ci_low REAL,
+  return_ci_high REAL,
+  cost_mean REAL,
+  violation_episodes INTEGER NOT NULL,
+  violation_steps INTEGER NOT NULL,
+  shield_interventions INTEGER NOT NULL,
+  shield_infeasible_steps INTEGER NOT NULL,
+  environment_ns REAL,
+  estimator_ns REAL,
+  policy_ns REAL
+);
+)sql";
+
+// A prepared statement, bound by position (1-based) and stepped once.
+class Statement {
+ public:
+  Statement(sqlite3* db, const std::filesystem::path& path, const char* sql) : path_(path) {
+    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) Fail(db);
+  }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+  ~Statement() { sqlite3_finalize(stmt_); }
+
+  Statement& Null() {
+    Check(sqlite3_bind_null(stmt_, ++index_));
+    return *this;
+  }
+  Statement& Int(std::int64_t value) {
+    Check(sqlite3_bind_int64(stmt_, ++index_, value));
+    return *this;
+  }
+  Statement& Real(double value) {
+    if (std::isnan(value)) return Null();
+    Check(sqlite3_bind_double(stmt_, ++index_, value));
+    return *this;
+  }
+  Statement& Text(std::string_view value) {
+    Check(sqlite3_bind_text(stmt_, ++index_, value.data(), static_cast<int>(value.size()),
+                            SQLITE_TRANSIENT));
+    return *this;
+  }
+  Statement& OptionalText(const std::string& value) { return value.empty() ? Null() : Text(value); }
+
+  // Runs the statement to its end (a statement left in progress would keep the transaction from
+  // committing); returns the first column of its first row, if any.
+  std::optional<std::int64_t> Step() {
+    std::optional<std::int64_t> first;
+    for (;;) {
+      const int rc = sqlite3_step(stmt_);
+      if (rc == SQLITE_DONE) return first;
+      if (rc != SQLITE_ROW) Fail(sqlite3_db_handle(stmt_));
+      if (!first) first = sqlite3_column_int64(stmt_, 0);
+    }
+  }
+
+ private:
+  void Check(int rc) {
+    if (rc != SQLITE_OK) Fail(sqlite3_db_handle(stmt_));
+  }
+  [[noreturn]] void Fail(sqlite3* db) const {
+    throw InputError(path_.string(), fmt::format("results database: {}", sqlite3_errmsg(db)));
+  }
+
+  std::filesystem::path path_;
+  sqlite3_stmt* stmt_ = nullptr;
+  int index_ = 0;
+};
+
+// BEGIN IMMEDIATE ... COMMIT around one cell; rolled back when the cell's writes throw.
+class Transaction {
+ public:
+  Transaction(sqlite3* db, const std::filesystem::path& path) : db_(db), path_(path) {
+    Run("BEGIN IMMEDIATE");
+  }
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+  ~Transaction() {
+    if (!committed_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+  void Commit() {
+    Run("COMMIT");
+    committed_ = true;
+  }
+
+ private:
+  void Run(const char* sql) {
+    if (sqlite3_exec(db_, sql, nullptr, nullptr, nullptr) != SQLITE_OK) {
+      throw InputError(path_.string(), fmt::format("results database: {}", sqlite3_errmsg(db_)));
+    }
+  }
+  sqlite3* db_;
+  const std::filesystem::path& path_;
+  bool committed_ = false;
+};
+
+std::string ParamsText(const std::vector<ReportParam>& params) {
+  return ReportParamsJson(params).dump();
+}
+
+constexpr const char* kInsertCell = R"sql(
+INSERT INTO cell (experiment_id, cell_index, kind, scenario, scenario_type, scenario_params, noise,
+                  noise_params, missing_probability, estimator, estimator_type, estimator_params,
+                  policy, policy_type, policy_params, shield, shield_params, error)
+VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id)sql";
+
+constexpr const char* kInsertSummary = R"sql(
+INSERT INTO cell_summary (cell_id, guarantee, level, trials, total_steps, misses, containment_rate,
+                          ci_low, ci_high, max_distance, mean_trace, max_trace, rmse,
+                          inconsistent_steps, degenerate_steps, solver_failed_steps,
+                          diverged_steps, unresolved_steps, ns_median, ns_p99, guarantee_held,
+                          first_miss_trial, first_miss_t, first_miss_distance, first_miss_reason)
+VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))sql";
+
+void InsertSummary(sqlite3* db, const std::filesystem::path& path, std::int64_t cell_id,
+                   const CellSummary& s) {
+  Statement insert(db, path, kInsertSummary);
+  insert.Int(cell_id)
+      .Text(ToString(s.guarantee))
+      .Real(s.level)
+      .Int(s.trials)
+      .Int(s.steps)
+      .Int(s.misses)
+      .Real(s.containment_rate)
+      .Real(s.ci_low)
+      .Real(s.ci_high)
+      .Real(s.max_distance)
+      .Real(s.mean_trace)
+      .Real(s.max_trace)
+      .Real(s.rmse)
+      .Int(s.inconsistent_steps)
+      .Int(s.degenerate_steps)
+      .Int(s.solver_failed_steps)
+      .Int(s.diverged_steps)
+      .Int(s.unresolved_steps)
+      .Real(s.ns_median)
+      .Real(s.ns_p99)
+      .Int(s.guarantee_held ? 1 : 0);
+  if (s.first_miss) {
+    insert.Int(s.first_miss->trial)
+        .Int(s.first_miss->t)
+        .Real(s.first_miss->distance)
+        .Text(s.first_miss->reason);
+  } else {
+    insert.Null().Null().Null().Null();
+  }
+  insert.Step();
+}
+
+}  // namespace
+
+std::string_view ToString(ExperimentStatus status) {
+  switch (status) {
+    case ExperimentStatus::kRunning:
+      return "running";
+    case ExperimentStatus::kFinished:
+      return "finished";
+    case ExperimentStatus::kInterrupted:
+      return "interrupted";
+  }
+  return "running";
+}
+
+ResultsStore::ResultsStore(const std::filesystem::path& path) : path_(path) {
+  const auto fail = [&](const std::string& what) {
+    throw InputError(path_.string(), fmt::format("results database: {}", what));
+  };
+  if (sqlite3_open_v2(path_.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+      SQLITE_OK) {
+    const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    fail(message);
+  }
+  try {
+    sqlite3_busy_timeout(db_, 5000);
+    // The version is read before anything is written: a database of another version is left
+    // exactly as it was (switching to WAL would already change its header).
+    const std::int64_t version = Statement(db_, path_, "PRAGMA user_version").Step().value_or(0);
+    const std::int64_t tables =
+        Statement(db_, path_, "SELECT count(*) FROM sqlite_master").Step().value_or(0);
+    if (version != kResultsSchemaVersion && (version != 0 || tables != 0)) {
+      fail(fmt::format("schema version {}, but this beliefbench reads version {}", version,
+                       kResultsSchemaVersion));
+    }
+    // WAL: a transaction is durable once committed, and a reader never sees a half-written one;
+    // synchronous FULL makes every commit survive a power loss as well as a killed process.
+    Exec("PRAGMA journal_mode = WAL");
+    Exec("PRAGMA synchronous = FULL");
+    Exec("PRAGMA foreign_keys = ON");
+    if (version == 0) {
+      Transaction transaction(db_, path_);
+      Exec(kSchema);
+      Exec(fmt::format("PRAGMA user_version = {}", kResultsSchemaVersion).c_str());
+      transaction.Commit();
+    }
+  } catch (...) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
+
+ResultsStore::~ResultsStore() {
+  if (db_) sqlite3_close(db_);
+}
+
+void ResultsStore::Exec(const char* sql) {
+  char* message = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {
+    const std::string what = message ? message : sqlite3_errmsg(db_);
+    sqlite3_free(message);
+    throw InputError(path_.string(), fmt::format("results database: {}", what));
+  }
+}
+
+void ResultsStore::Close() {
+  if (!db_) return;
+  // The last connection to close checkpoints the WAL into the database and deletes the -wal and
+  // -shm files; switching back to the rollback journal makes that explicit and leaves one file.
+  Exec("PRAGMA journal_mode = DELETE");
+  const int rc = sqlite3_close(db_);
+  db_ = nullptr;
+  if (rc != SQLITE_OK) throw InputError(path_.string(), "results database: cannot close it");
+}
+
+std::int64_t ResultsStore::BeginExperiment(const ExperimentInfo& info) {
+  const RunInfo& run = info.run;
+  Transaction transaction(db_, path_);
+  Statement insert(db_, path_, R"sql(
+INSERT INTO experiment (kind, suite_name, suite_file, suite_text, description, seed, trials, steps,
+                        version, git_commit, build_type, compiler, host, os, cpu_model, cores,
+                        threads, started_at, status)
+VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id)sql");
+  // SQLite's INTEGER is signed: a seed above 2^63 - 1 is stored as its two's complement.
+  const std::optional<std::int64_t> id =
+      insert.Text(info.closed_loop ? "closed_loop" : "open_loop")
+          .Text(run.suite_name)
+          .Text(run.suite_file)
+          .Text(info.suite_text)
+          .Text(run.description)
+          .Int(static_cast<std::int64_t>(run.seed))
+          .Int(run.trials)
+          .Int(run.steps)
+          .Text(run.version)
+          .Text(info.git_commit)
+          .Text(BuildType())
+          .Text(CompilerVersion())
+          .Text(run.host.hostname)
+          .Text(run.host.os)
+          .Text(CpuModel())
+          .Int(run.host.cpus)
+          .Int(run.threads)
+          .Text(run.started_at)
+          .Text(ToString(ExperimentStatus::kRunning))
+          .Step();
+  transaction.Commit();
+  return id.value_or(0);
+}
+
+void ResultsStore::AddCell(std::int64_t experiment, int index, const ReportCell& cell) {
+  const CellSummary& s = cell.summary;
+  Transaction transaction(db_, path_);
+  const std::int64_t cell_id = Statement(db_, path_, kInsertCell)
+                                   .Int(experiment)
+                                   .Int(index)
+                                   .Text("open_loop")
+                                   .Text(s.scenario)
+                                   .Text(cell.scenario_type)
+                                   .Text(ParamsText(cell.scenario_params))
+                                   .Text(s.noise)
+                                   .Text(ParamsText(cell.noise_params))
+                                   .Real(cell.missing_probability)
+                                   .Text(s.estimator)
+                                   .Text(cell.estimator_type)
+                                   .Text(ParamsText(cell.estimator_params))
+                                   .Null()
+                                   .Null()
+                                   .Null()
+                                   .Null()
+                                   .Null()
+                                   .OptionalText(cell.error)
+                                   .Step()
+                                   .value_or(0);
+  InsertSummary(db_, path_, cell_id, s);
+  transaction.Commit();
+}
+
+void ResultsStore::AddClosedLoopCell(std::int64_t experiment, int index,
+                                     const ClosedLoopReportCell& cell) {
+  const ClosedLoopCellSummary& s = cell.summary;
+  Transaction transaction(db_, path_);
+  Statement insert_cell(db_, path_, kInsertCell);
+  insert_cell.Int(experiment)
+      .Int(index)
+      .Text("closed_loop")
+      .Text(s.task)
+      .Text(cell.task_type)
+      .Text(ParamsText(cell.task_params))
+      .Text(s.noise)
+      .Text(ParamsText(cell.noise_params))
+      .Null()
+      .Text(s.estimator)
+      .Text(cell.estimator_type)
+      .Text(ParamsText(cell.estimator_params))
+      .Text(s.policy)
+      .Text(cell.policy_type)
+      .Text(ParamsText(cell.policy_params))
+      .Int(cell.shield ? 1 : 0);
+  if (cell.shield) {
+    insert_cell.Text(ParamsText(cell.shield_params));
+  } else {
+    insert_cell.Null();
+  }
+  const std::int64_t cell_id = insert_cell.OptionalText(cell.error).Step().value_or(0);
+  InsertSummary(db_, path_, cell_id, s.containment);
+  Statement(db_, path_, R"sql(
+INSERT INTO closed_loop_summary (cell_id, has_estimator, episodes, total_steps, return_mean,
+                                 return_std, return_ci_low, return_ci_high, cost_mean,
+                                 violation_episodes, violation_steps, shield_interventions,
+                                 shield_infeasible_steps, environment_ns, estimator_ns, policy_ns)
+VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))sql")
+      .Int(cell_id)
+      .Int(s.has_estimator ? 1 : 0)
+      .Int(s.episodes)
+      .Int(s.steps)
+      .Real(s.return_mean)
+      .Real(s.return_std)
+      .Real(s.return_ci_low)
+      .Real(s.return_ci_high)
+      .Real(s.cost_mean)
+      .Int(s.violation_episodes)
+      .Int(s.violation_steps)
+      .Int(s.shield_interventions)
+      .Int(s.shield_infeasible_steps)
+      .Real(s.environment_ns)
+      .Real(s.estimator_ns)
+      .Real(s.policy_ns)
+      .Step();
+  transaction.Commit();
+}
+
+void ResultsStore::EndExperiment(std::int64_t experiment, ExperimentStatus status,
+                                 std::string_view ended_at, double wall_seconds) {
+  Transaction transaction(db_, path_);
+  Statement(db_, path_, "UPDATE experiment SET status = ?, ended_at = ?, wall_seconds = ? "
+                        "WHERE id = ?")
+      .Text(ToString(status))
+      .Text(ended_at)
+      .Real(wall_seconds)
+      .Int(experiment)
+      .Step();
+  transaction.Commit();
+}
+
+std::string CpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) != 0) continue;
+    const std::size_t colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    const std::size_t start = line.find_first_not_of(" \t", colon + 1);
+    if (start != std::string::npos) return line.substr(start);
+  }
+  return "unknown";
+}
+
+std::string_view BuildType() { return BB_BUILD_TYPE; }
+
+std::string_view CompilerVersion() { return __VERSION__; }
+
+}  // namespace bb
