@@ -205,15 +205,17 @@ int RunCommand(const std::vector<std::string>& args) {
   experiment_info.closed_loop = closed_loop;
   const std::int64_t experiment = store.BeginExperiment(experiment_info);
 
+  // Each cell goes into the database as soon as it is done, in its own transaction.
+  int stored_cells = 0;
+  options.on_cell_done = [&](const CellResult& cell) {
+    store.AddCell(experiment, stored_cells++, MakeReportCell(suite, cell));
+  };
+  options.on_closed_loop_cell_done = [&](const ClosedLoopCellResult& cell) {
+    store.AddClosedLoopCell(experiment, stored_cells++, MakeClosedLoopReportCell(suite, cell));
+  };
   const SuiteRun run = RunSuite(suite, options);
   progress->Finish();
   const Report report = MakeSuiteReport(suite, run);
-  for (std::size_t i = 0; i < report.cells.size(); ++i) {
-    store.AddCell(experiment, static_cast<int>(i), report.cells[i]);
-  }
-  for (std::size_t i = 0; i < report.closed_loop_cells.size(); ++i) {
-    store.AddClosedLoopCell(experiment, static_cast<int>(i), report.closed_loop_cells[i]);
-  }
   store.EndExperiment(experiment, ExperimentStatus::kFinished, UtcTimestamp(), run.wall_seconds);
   store.Close();
   if (closed_loop) {

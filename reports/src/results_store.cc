@@ -333,27 +333,26 @@ INSERT INTO experiment (kind, suite_name, suite_file, suite_text, description, s
                         threads, started_at, status)
 VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id)sql");
   // SQLite's INTEGER is signed: a seed above 2^63 - 1 is stored as its two's complement.
-  const std::optional<std::int64_t> id =
-      insert.Text(info.closed_loop ? "closed_loop" : "open_loop")
-          .Text(run.suite_name)
-          .Text(run.suite_file)
-          .Text(info.suite_text)
-          .Text(run.description)
-          .Int(static_cast<std::int64_t>(run.seed))
-          .Int(run.trials)
-          .Int(run.steps)
-          .Text(run.version)
-          .Text(info.git_commit)
-          .Text(BuildType())
-          .Text(CompilerVersion())
-          .Text(run.host.hostname)
-          .Text(run.host.os)
-          .Text(CpuModel())
-          .Int(run.host.cpus)
-          .Int(run.threads)
-          .Text(run.started_at)
-          .Text(ToString(ExperimentStatus::kRunning))
-          .Step();
+  const std::optional<std::int64_t> id = insert.Text(info.closed_loop ? "closed_loop" : "open_loop")
+                                             .Text(run.suite_name)
+                                             .Text(run.suite_file)
+                                             .Text(info.suite_text)
+                                             .Text(run.description)
+                                             .Int(static_cast<std::int64_t>(run.seed))
+                                             .Int(run.trials)
+                                             .Int(run.steps)
+                                             .Text(run.version)
+                                             .Text(info.git_commit)
+                                             .Text(BuildType())
+                                             .Text(CompilerVersion())
+                                             .Text(run.host.hostname)
+                                             .Text(run.host.os)
+                                             .Text(CpuModel())
+                                             .Int(run.host.cpus)
+                                             .Int(run.threads)
+                                             .Text(run.started_at)
+                                             .Text(ToString(ExperimentStatus::kRunning))
+                                             .Step();
   transaction.Commit();
   return id.value_or(0);
 }
@@ -443,8 +442,9 @@ VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))sql")
 void ResultsStore::EndExperiment(std::int64_t experiment, ExperimentStatus status,
                                  std::string_view ended_at, double wall_seconds) {
   Transaction transaction(db_, path_);
-  Statement(db_, path_, "UPDATE experiment SET status = ?, ended_at = ?, wall_seconds = ? "
-                        "WHERE id = ?")
+  Statement(db_, path_,
+            "UPDATE experiment SET status = ?, ended_at = ?, wall_seconds = ? "
+            "WHERE id = ?")
       .Text(ToString(status))
       .Text(ended_at)
       .Real(wall_seconds)
@@ -468,6 +468,13 @@ std::string CpuModel() {
 
 std::string_view BuildType() { return BB_BUILD_TYPE; }
 
-std::string_view CompilerVersion() { return __VERSION__; }
+std::string_view CompilerVersion() {
+  // GCC's __VERSION__ is the bare number ("12.2.0"); Clang's names itself.
+#if defined(__clang__) || !defined(__GNUC__)
+  return __VERSION__;
+#else
+  return "GCC " __VERSION__;
+#endif
+}
 
 }  // namespace bb

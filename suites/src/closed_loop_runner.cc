@@ -146,6 +146,28 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
     }
   };
 
+  // Finishes the cells of task entry t (consecutive in ExpandClosedLoopCells() order), in order.
+  const auto finish_task = [&](std::size_t t) {
+    for (const std::size_t c : cells_of_task[t]) {
+      const ClosedLoopCellSpec& spec = specs[c];
+      const TaskEntry& task = suite.tasks[static_cast<std::size_t>(spec.task)];
+      const EstimatorEntry& estimator = suite.estimators[static_cast<std::size_t>(spec.estimator)];
+      const PolicyEntry& policy = suite.policies[static_cast<std::size_t>(spec.policy)];
+      CellState& cell = cells[c];
+      ClosedLoopCellResult result;
+      result.cell = spec;
+      result.error = std::move(cell.error);
+      result.summary =
+          cell.stats.Finish({task.name, task.noise, estimator.name, cell.guarantee, cell.level},
+                            policy.name, estimator.type != kNoEstimator);
+      run.closed_loop_cells.push_back(std::move(result));
+      if (options.on_closed_loop_cell_done) {
+        options.on_closed_loop_cell_done(run.closed_loop_cells.back());
+      }
+    }
+  };
+  std::size_t finished_tasks = 0;  // task entries whose episodes are all merged
+
   for (std::size_t block_start = 0; block_start < items; block_start += block_items) {
     const std::size_t count = std::min(block_items, items - block_start);
     for (EpisodeOutcome& out : block_outcomes) out = EpisodeOutcome();
@@ -165,22 +187,12 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
                                    "episode");
       }
     }
+    // Items are task-major: a task entry is done once its last episode is merged.
+    while (finished_tasks < task_count && (finished_tasks + 1) * episodes <= block_start + count) {
+      finish_task(finished_tasks++);
+    }
   }
 
-  for (std::size_t c = 0; c < specs.size(); ++c) {
-    const ClosedLoopCellSpec& spec = specs[c];
-    const TaskEntry& task = suite.tasks[static_cast<std::size_t>(spec.task)];
-    const EstimatorEntry& estimator = suite.estimators[static_cast<std::size_t>(spec.estimator)];
-    const PolicyEntry& policy = suite.policies[static_cast<std::size_t>(spec.policy)];
-    CellState& cell = cells[c];
-    ClosedLoopCellResult result;
-    result.cell = spec;
-    result.error = std::move(cell.error);
-    result.summary =
-        cell.stats.Finish({task.name, task.noise, estimator.name, cell.guarantee, cell.level},
-                          policy.name, estimator.type != kNoEstimator);
-    run.closed_loop_cells.push_back(std::move(result));
-  }
   run.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return run;

@@ -149,6 +149,23 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
     }
   };
 
+  // Finishes the cells of scenario entry s (consecutive in ExpandCells() order), in order.
+  const auto finish_scenario = [&](std::size_t s) {
+    const ScenarioEntry& scenario = suite.scenarios[s];
+    for (std::size_t e = 0; e < estimator_count; ++e) {
+      const EstimatorEntry& estimator = suite.estimators[e];
+      CellState& cell = cells[s * estimator_count + e];
+      CellResult result;
+      result.cell = {static_cast<int>(s), static_cast<int>(e)};
+      result.error = std::move(cell.error);
+      result.summary = cell.stats.Finish(
+          {scenario.name, scenario.noise, estimator.name, cell.guarantee, cell.level});
+      run.cells.push_back(std::move(result));
+      if (options.on_cell_done) options.on_cell_done(run.cells.back());
+    }
+  };
+  std::size_t finished_scenarios = 0;  // scenario entries whose trials are all merged
+
   for (std::size_t block_start = 0; block_start < items; block_start += block_items) {
     const std::size_t count = std::min(block_items, items - block_start);
     for (TrialOutcome& out : block_outcomes) out = TrialOutcome();
@@ -167,20 +184,13 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
         suites_internal::MergeItem(cells[s * estimator_count + e], out, k, "trial");
       }
     }
+    // Items are scenario-major: a scenario entry is done once its last trial is merged.
+    while (finished_scenarios < scenario_count &&
+           (finished_scenarios + 1) * trials <= block_start + count) {
+      finish_scenario(finished_scenarios++);
+    }
   }
 
-  for (const CellSpec& spec : ExpandCells(suite)) {
-    const ScenarioEntry& scenario = suite.scenarios[static_cast<std::size_t>(spec.scenario)];
-    const EstimatorEntry& estimator = suite.estimators[static_cast<std::size_t>(spec.estimator)];
-    CellState& cell = cells[static_cast<std::size_t>(spec.scenario) * estimator_count +
-                            static_cast<std::size_t>(spec.estimator)];
-    CellResult result;
-    result.cell = spec;
-    result.error = std::move(cell.error);
-    result.summary = cell.stats.Finish(
-        {scenario.name, scenario.noise, estimator.name, cell.guarantee, cell.level});
-    run.cells.push_back(std::move(result));
-  }
   run.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return run;

@@ -39,6 +39,44 @@ std::vector<ReportParam> ToReportParams(const std::vector<ParamSpec>& specs,
   return out;
 }
 
+ReportCell MakeReportCell(const Suite& suite, const CellResult& result, const Registry& registry) {
+  const ScenarioEntry& s = suite.scenarios[static_cast<std::size_t>(result.cell.scenario)];
+  const EstimatorEntry& e = suite.estimators[static_cast<std::size_t>(result.cell.estimator)];
+  ReportCell cell;
+  cell.summary = result.summary;
+  cell.error = result.error;
+  cell.scenario_type = s.type;
+  cell.scenario_params = Resolve(SpecsOf(Scenarios(), s.type), s.params, s.where);
+  cell.noise_params = Resolve(SpecsOf(NoiseGenerators(), s.noise), s.noise_params, s.where);
+  cell.missing_probability = s.missing_probability;
+  cell.estimator_type = e.type;
+  cell.estimator_params = Resolve(registry.Info(e.type).params, e.params, e.where);
+  return cell;
+}
+
+ClosedLoopReportCell MakeClosedLoopReportCell(const Suite& suite,
+                                              const ClosedLoopCellResult& result,
+                                              const Registry& registry) {
+  const TaskEntry& t = suite.tasks[static_cast<std::size_t>(result.cell.task)];
+  const EstimatorEntry& e = suite.estimators[static_cast<std::size_t>(result.cell.estimator)];
+  const PolicyEntry& p = suite.policies[static_cast<std::size_t>(result.cell.policy)];
+  ClosedLoopReportCell cell;
+  cell.summary = result.summary;
+  cell.error = result.error;
+  cell.task_type = t.type;
+  cell.task_params = Resolve(SpecsOf(Tasks(), t.type), t.params, t.where);
+  cell.noise_params = Resolve(SpecsOf(NoiseGenerators(), t.noise), t.noise_params, t.where);
+  cell.estimator_type = e.type;
+  if (e.type != kNoEstimator) {
+    cell.estimator_params = Resolve(registry.Info(e.type).params, e.params, e.where);
+  }
+  cell.policy_type = p.type;
+  cell.policy_params = Resolve(BuiltinPolicyRegistry().Info(p.type).params, p.params, p.where);
+  cell.shield = p.shield;
+  if (p.shield) cell.shield_params = Resolve(ShieldParams(), p.shield_params, p.where);
+  return cell;
+}
+
 Report MakeSuiteReport(const Suite& suite, const SuiteRun& run, const Registry& registry) {
   Report report;
   RunInfo& info = report.run;
@@ -55,38 +93,10 @@ Report MakeSuiteReport(const Suite& suite, const SuiteRun& run, const Registry& 
   info.wall_seconds = run.wall_seconds;
 
   for (const ClosedLoopCellResult& result : run.closed_loop_cells) {
-    const TaskEntry& t = suite.tasks[static_cast<std::size_t>(result.cell.task)];
-    const EstimatorEntry& e = suite.estimators[static_cast<std::size_t>(result.cell.estimator)];
-    const PolicyEntry& p = suite.policies[static_cast<std::size_t>(result.cell.policy)];
-    ClosedLoopReportCell cell;
-    cell.summary = result.summary;
-    cell.error = result.error;
-    cell.task_type = t.type;
-    cell.task_params = Resolve(SpecsOf(Tasks(), t.type), t.params, t.where);
-    cell.noise_params = Resolve(SpecsOf(NoiseGenerators(), t.noise), t.noise_params, t.where);
-    cell.estimator_type = e.type;
-    if (e.type != kNoEstimator) {
-      cell.estimator_params = Resolve(registry.Info(e.type).params, e.params, e.where);
-    }
-    cell.policy_type = p.type;
-    cell.policy_params = Resolve(BuiltinPolicyRegistry().Info(p.type).params, p.params, p.where);
-    cell.shield = p.shield;
-    if (p.shield) cell.shield_params = Resolve(ShieldParams(), p.shield_params, p.where);
-    report.closed_loop_cells.push_back(std::move(cell));
+    report.closed_loop_cells.push_back(MakeClosedLoopReportCell(suite, result, registry));
   }
   for (const CellResult& result : run.cells) {
-    const ScenarioEntry& s = suite.scenarios[static_cast<std::size_t>(result.cell.scenario)];
-    const EstimatorEntry& e = suite.estimators[static_cast<std::size_t>(result.cell.estimator)];
-    ReportCell cell;
-    cell.summary = result.summary;
-    cell.error = result.error;
-    cell.scenario_type = s.type;
-    cell.scenario_params = Resolve(SpecsOf(Scenarios(), s.type), s.params, s.where);
-    cell.noise_params = Resolve(SpecsOf(NoiseGenerators(), s.noise), s.noise_params, s.where);
-    cell.missing_probability = s.missing_probability;
-    cell.estimator_type = e.type;
-    cell.estimator_params = Resolve(registry.Info(e.type).params, e.params, e.where);
-    report.cells.push_back(std::move(cell));
+    report.cells.push_back(MakeReportCell(suite, result, registry));
   }
   return report;
 }

@@ -88,8 +88,9 @@ TEST_F(ResultsStoreRunTest, OpenLoopCellsMatchSummaryCsv) {
   EXPECT_EQ(Query(db, "PRAGMA user_version"), (std::vector<std::vector<std::string>>{{"1"}}));
 
   const auto experiment =
-      Query(db, "SELECT kind, suite_name, seed, trials, steps, threads, status, suite_text, "
-                "ended_at IS NOT NULL FROM experiment");
+      Query(db,
+            "SELECT kind, suite_name, seed, trials, steps, threads, status, suite_text, "
+            "ended_at IS NOT NULL FROM experiment");
   ASSERT_EQ(experiment.size(), 1u);
   EXPECT_EQ(experiment[0], (std::vector<std::string>{"open_loop", "small", "3", "3", "20", "2",
                                                      "finished", bb::testing::SmallSuite(3), "1"}));
@@ -101,10 +102,12 @@ TEST_F(ResultsStoreRunTest, OpenLoopCellsMatchSummaryCsv) {
                            "JOIN cell_summary s ON s.cell_id = c.id ORDER BY c.cell_index");
   ASSERT_EQ(cells.size(), csv.rows.size());
   ASSERT_EQ(cells.size(), 4u);
-  const auto rates = Reals(db, "SELECT s.containment_rate FROM cell c JOIN cell_summary s ON "
-                               "s.cell_id = c.id ORDER BY c.cell_index");
-  const auto traces = Reals(db, "SELECT s.max_trace FROM cell c JOIN cell_summary s ON "
-                                "s.cell_id = c.id ORDER BY c.cell_index");
+  const auto rates = Reals(db,
+                           "SELECT s.containment_rate FROM cell c JOIN cell_summary s ON "
+                           "s.cell_id = c.id ORDER BY c.cell_index");
+  const auto traces = Reals(db,
+                            "SELECT s.max_trace FROM cell c JOIN cell_summary s ON "
+                            "s.cell_id = c.id ORDER BY c.cell_index");
   for (std::size_t i = 0; i < cells.size(); ++i) {
     EXPECT_EQ(cells[i][0], csv.At(i, "scenario"));
     EXPECT_EQ(cells[i][1], csv.At(i, "noise"));
@@ -113,7 +116,8 @@ TEST_F(ResultsStoreRunTest, OpenLoopCellsMatchSummaryCsv) {
     EXPECT_EQ(cells[i][4], csv.At(i, "trials"));
     EXPECT_EQ(cells[i][5], csv.At(i, "total_steps"));
     EXPECT_EQ(cells[i][6], csv.At(i, "misses"));
-    EXPECT_EQ(cells[i][7] == "1", csv.At(i, "guarantee_held") == "true") << csv.At(i, "guarantee_held");
+    EXPECT_EQ(cells[i][7] == "1", csv.At(i, "guarantee_held") == "true")
+        << csv.At(i, "guarantee_held");
     EXPECT_EQ(cells[i][8], csv.At(i, "guarantee"));
     // summary.csv writes doubles round-trip exact: they parse back to the stored double.
     EXPECT_EQ(rates.at(i), std::stod(csv.At(i, "containment_rate")));
@@ -144,13 +148,15 @@ policies:
   const fs::path db = dir_ / "out" / "results.sqlite";
   const Csv csv = ReadCsv(dir_ / "out" / "summary.csv");
   const auto cells =
-      Query(db, "SELECT c.kind, c.scenario, c.estimator, c.policy, c.shield, l.episodes, "
-                "l.total_steps, l.shield_interventions FROM cell c JOIN closed_loop_summary l ON "
-                "l.cell_id = c.id ORDER BY c.cell_index");
+      Query(db,
+            "SELECT c.kind, c.scenario, c.estimator, c.policy, c.shield, l.episodes, "
+            "l.total_steps, l.shield_interventions FROM cell c JOIN closed_loop_summary l ON "
+            "l.cell_id = c.id ORDER BY c.cell_index");
   ASSERT_EQ(cells.size(), csv.rows.size());
   ASSERT_EQ(cells.size(), 3u);
-  const auto returns = Reals(db, "SELECT l.return_mean FROM cell c JOIN closed_loop_summary l ON "
-                                 "l.cell_id = c.id ORDER BY c.cell_index");
+  const auto returns = Reals(db,
+                             "SELECT l.return_mean FROM cell c JOIN closed_loop_summary l ON "
+                             "l.cell_id = c.id ORDER BY c.cell_index");
   for (std::size_t i = 0; i < cells.size(); ++i) {
     EXPECT_EQ(cells[i][0], "closed_loop");
     EXPECT_EQ(cells[i][1], csv.At(i, "task"));

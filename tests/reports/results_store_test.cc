@@ -168,8 +168,7 @@ TEST(ResultsStoreTest, StoresTheExperimentAndEachCellWithExactNumbers) {
   EXPECT_EQ(reader.Text("SELECT git_commit FROM experiment"), "0123456789ab");
   EXPECT_EQ(reader.Text("SELECT suite_text FROM experiment"), "name: unit\n");
   // The largest seed comes back as its two's complement.
-  EXPECT_EQ(static_cast<std::uint64_t>(reader.Int("SELECT seed FROM experiment")),
-            report.run.seed);
+  EXPECT_EQ(static_cast<std::uint64_t>(reader.Int("SELECT seed FROM experiment")), report.run.seed);
   EXPECT_EQ(reader.Type("SELECT cores FROM experiment"), SQLITE_INTEGER);
   EXPECT_NE(reader.Text("SELECT compiler FROM experiment"), "");
 

@@ -168,6 +168,26 @@ TEST(ClosedLoopSuiteValidate, NamesTheEntryOfABadCell) {
   EXPECT_TRUE(Contains(ErrorOf("shield: {grid: 9}", "shield: {gird: 9}"), "gird"));
 }
 
+// Every cell is handed over once, in table order, with the figures the run returns.
+TEST(ClosedLoopSuiteRun, ReportsEachCellWhenDone) {
+  const Suite suite = Parsed();
+  std::vector<ClosedLoopCellResult> reported;
+  RunOptions options;
+  options.threads = 2;
+  options.on_closed_loop_cell_done = [&](const ClosedLoopCellResult& cell) {
+    reported.push_back(cell);
+  };
+  const SuiteRun run = RunSuite(suite, options);
+  ASSERT_EQ(reported.size(), run.closed_loop_cells.size());
+  for (std::size_t c = 0; c < reported.size(); ++c) {
+    EXPECT_EQ(reported[c].cell.task, run.closed_loop_cells[c].cell.task) << c;
+    EXPECT_EQ(reported[c].cell.policy, run.closed_loop_cells[c].cell.policy) << c;
+    EXPECT_EQ(reported[c].summary.policy, run.closed_loop_cells[c].summary.policy) << c;
+    EXPECT_EQ(reported[c].summary.steps, run.closed_loop_cells[c].summary.steps) << c;
+    EXPECT_EQ(reported[c].summary.return_mean, run.closed_loop_cells[c].summary.return_mean) << c;
+  }
+}
+
 TEST(ClosedLoopSuiteRun, IdenticalForAnyThreadCount) {
   const Suite suite = Parsed();
   const SuiteRun one = RunSuite(suite, {.threads = 1});

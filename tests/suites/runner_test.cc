@@ -278,6 +278,31 @@ TEST(RunSuite, ReportsProgressForEveryWorkItem) {
   EXPECT_EQ(seen, expected);
 }
 
+// Each cell is handed over once its scenario entry's last trial is merged, in table order: for 3
+// entries x 6 trials on one thread (blocks of RunBlockItems(1) = 4 items) after items 8, 12, 18.
+TEST(RunSuite, ReportsEachCellAsSoonAsItIsDone) {
+  const Suite suite = LoadSuite(kSuite);
+  ASSERT_EQ(RunBlockItems(1), 4u);
+  std::int64_t items_done = 0;
+  std::vector<CellResult> reported;
+  std::vector<std::int64_t> reported_after;
+  RunOptions options;
+  options.threads = 1;
+  options.on_progress = [&](std::int64_t done, std::int64_t) { items_done = done; };
+  options.on_cell_done = [&](const CellResult& cell) {
+    reported.push_back(cell);
+    reported_after.push_back(items_done);
+  };
+  const SuiteRun run = RunSuite(suite, options);
+  ASSERT_EQ(reported.size(), run.cells.size());
+  for (std::size_t i = 0; i < run.cells.size(); ++i) {
+    EXPECT_EQ(reported[i].cell.scenario, run.cells[i].cell.scenario);
+    EXPECT_EQ(reported[i].cell.estimator, run.cells[i].cell.estimator);
+    ExpectSameSummary(reported[i].summary, run.cells[i].summary);
+  }
+  EXPECT_EQ(reported_after, (std::vector<std::int64_t>{8, 8, 8, 12, 12, 12, 18, 18, 18}));
+}
+
 TEST(RunSuite, StopsWhenAsked) {
   const Suite suite = LoadSuite(kSuite);
   std::atomic<int> polls{0};

@@ -24,9 +24,9 @@ inline constexpr int kResultsSchemaVersion = 1;
 // What the experiment row records besides what RunInfo holds. reports/ cannot see suites/, so the
 // caller passes the git commit and the suite file's text in.
 struct ExperimentInfo {
-  RunInfo run;              // suite name and file, seed, threads, version, host, start time
-  std::string suite_text;   // the suite file's contents, as read
-  std::string git_commit;   // bb::GitCommit()
+  RunInfo run;             // suite name and file, seed, threads, version, host, start time
+  std::string suite_text;  // the suite file's contents, as read
+  std::string git_commit;  // bb::GitCommit()
   bool closed_loop = false;
 };
 

@@ -35,6 +35,9 @@ struct ClosedLoopCellSpec {
 // with `tasks` or `estimators` lists appears only with those entries.
 std::vector<ClosedLoopCellSpec> ExpandClosedLoopCells(const Suite& suite);
 
+struct CellResult;
+struct ClosedLoopCellResult;
+
 struct RunOptions {
   // Worker threads; overrides suite.threads; neither: std::thread::hardware_concurrency().
   std::optional<int> threads;
@@ -46,6 +49,12 @@ struct RunOptions {
   // Polled before each work item and every kStopPollSteps steps of a trial; once it returns true
   // the workers stop and RunSuite throws Interrupted (interrupted.h). Empty: never stops early.
   std::function<bool()> stop_requested = nullptr;
+  // Called with each cell as soon as its last trial (episode) is merged, in table order, on the
+  // thread that called RunSuite, between blocks (the workers wait meanwhile): results.sqlite
+  // stores each finished cell at once, so a killed run keeps the cells it finished. An exception
+  // it throws ends the run. Empty: none.
+  std::function<void(const CellResult&)> on_cell_done = nullptr;
+  std::function<void(const ClosedLoopCellResult&)> on_closed_loop_cell_done = nullptr;
 };
 
 inline constexpr int kStopPollSteps = 256;

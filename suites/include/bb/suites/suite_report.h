@@ -14,6 +14,13 @@ namespace bb {
 Report MakeSuiteReport(const Suite& suite, const SuiteRun& run,
                        const Registry& registry = BuiltinRegistry());
 
+// One cell of the report, as MakeSuiteReport makes it: for writing a cell as soon as it is done.
+ReportCell MakeReportCell(const Suite& suite, const CellResult& result,
+                          const Registry& registry = BuiltinRegistry());
+ClosedLoopReportCell MakeClosedLoopReportCell(const Suite& suite,
+                                              const ClosedLoopCellResult& result,
+                                              const Registry& registry = BuiltinRegistry());
+
 // Every declared parameter with its canonical value, in declaration order.
 std::vector<ReportParam> ToReportParams(const std::vector<ParamSpec>& specs,
                                         const ParamValues& values);
