@@ -185,7 +185,7 @@ TEST_F(CliTest, RunWritesTableJsonAndCsv) {
   EXPECT_EQ(Entries(),
             (std::vector<std::string>{"data.csv", "model.yaml", "res", "res/replays",
                                       "res/replays/cell-1-trial-0.csv", "res/results.json",
-                                      "res/summary.csv", "small.yaml"}));
+                                      "res/results.sqlite", "res/summary.csv", "small.yaml"}));
 }
 
 TEST_F(CliTest, RunDefaultsToResultsSuiteName) {

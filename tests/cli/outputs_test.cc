@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -352,6 +353,69 @@ TEST_F(OutputsTest, InterruptedTrainWritesThePartialPolicy) {
 }
 
 // Two runs into one folder at once: the second is refused at once, the first completes.
+// The first column of the first row of `sql` on the database at `path` as text ("" when the
+// database or the row is not there yet), through a read-only connection.
+std::string QueryOne(const fs::path& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  std::string value;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_busy_timeout(db, 1000);
+    sqlite3_stmt* stmt = nullptr;
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt, nullptr) == SQLITE_OK &&
+        sqlite3_step(stmt) == SQLITE_ROW && sqlite3_column_text(stmt, 0) != nullptr) {
+      value = reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0));
+    }
+    sqlite3_finalize(stmt);
+  }
+  sqlite3_close(db);
+  return value;
+}
+
+// SIGKILL in the middle of a run: the staging folder's results.sqlite holds every cell finished
+// before the kill, whole (settings and summary), with the experiment still "running"; the result
+// folder itself is not created.
+TEST_F(OutputsTest, AKilledRunLeavesItsFinishedCellsReadable) {
+  // 400 scenario entries of about 0.1 s each: the kill always comes long before the end.
+  std::string suite = "name: many\nseed: 1\ntrials: 300\nsteps: 200\nscenarios:\n";
+  for (int i = 0; i < 400; ++i) {
+    suite += "  - {name: cv" + std::to_string(i) + ", type: constant-velocity, noise: uniform}\n";
+  }
+  suite += "estimators:\n  - type: sm-ellipsoid\n  - type: kf\n";
+  WriteFile(dir_ / "many.yaml", suite);
+  const pid_t pid = Start({"run", "many.yaml", "--out", "out", "--quiet"}, "killed");
+  KillOnExit guard{pid};
+  ASSERT_TRUE(WaitForEntry(".out.tmp-"));
+  fs::path db;
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    if (e.path().filename().string().rfind(".out.tmp-", 0) == 0) db = e.path() / "results.sqlite";
+  }
+  const auto stored_cells = [&] {
+    const std::string count = QueryOne(db, "SELECT count(*) FROM cell");
+    return count.empty() ? 0 : std::stoi(count);
+  };
+  const auto start = Clock::now();
+  while (stored_cells() < 4 && Clock::now() - start < std::chrono::seconds(60)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  const Result r = Wait(pid, "killed");
+  ASSERT_EQ(r.signal, SIGKILL) << r.err;
+
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  const int cells = stored_cells();
+  EXPECT_GE(cells, 4);
+  EXPECT_LT(cells, 800);
+  EXPECT_EQ(QueryOne(db,
+                     "SELECT count(*) FROM cell c JOIN cell_summary s ON s.cell_id = c.id "
+                     "WHERE s.trials = 300 AND s.total_steps = 60000"),
+            std::to_string(cells));
+  EXPECT_EQ(QueryOne(db, "SELECT status FROM experiment"), "running");
+  EXPECT_EQ(QueryOne(db, "SELECT max(cell_index) + 1 FROM cell"), std::to_string(cells));
+  // The next run into the folder deletes the leftovers, as for any interrupted run.
+  ASSERT_EQ(Run({"run", "small3.yaml", "--out", "out", "--quiet"}).status, 0);
+  EXPECT_TRUE(Leftovers().empty());
+}
+
 TEST_F(OutputsTest, ASecondRunIntoAFolderInUseIsRefused) {
   const pid_t first = Start({"run", "long.yaml", "--out", "res", "--threads", "1"}, "first");
   const KillOnExit guard{first};
