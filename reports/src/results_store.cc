@@ -381,7 +381,8 @@ void ResultsStore::AddCell(std::int64_t experiment, int index, const ReportCell&
                                    .OptionalText(cell.error)
                                    .Step()
                                    .value_or(0);
-  InsertSummary(db_, path_, cell_id, s);
+  // A failed cell's statistics mean nothing (summary.csv leaves them empty): no summary row.
+  if (cell.error.empty()) InsertSummary(db_, path_, cell_id, s);
   transaction.Commit();
 }
 
@@ -412,7 +413,12 @@ void ResultsStore::AddClosedLoopCell(std::int64_t experiment, int index,
     insert_cell.Null();
   }
   const std::int64_t cell_id = insert_cell.OptionalText(cell.error).Step().value_or(0);
-  InsertSummary(db_, path_, cell_id, s.containment);
+  // No summary rows for a failed cell; no containment without an estimator (`none`).
+  if (!cell.error.empty()) {
+    transaction.Commit();
+    return;
+  }
+  if (s.has_estimator) InsertSummary(db_, path_, cell_id, s.containment);
   Statement(db_, path_, R"sql(
 INSERT INTO closed_loop_summary (cell_id, has_estimator, episodes, total_steps, return_mean,
                                  return_std, return_ci_low, return_ci_high, cost_mean,

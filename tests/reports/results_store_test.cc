@@ -177,6 +177,16 @@ TEST(ResultsStoreTest, StoresTheExperimentAndEachCellWithExactNumbers) {
   for (std::size_t i = 0; i < report.cells.size(); ++i) {
     const ReportCell& cell = report.cells[i];
     const CellSummary& s = cell.summary;
+    if (!cell.error.empty()) {
+      // A failed cell: its settings and error, no statistics.
+      const std::string where = " FROM cell WHERE cell_index = " + std::to_string(i);
+      EXPECT_EQ(reader.Text("SELECT error" + where), cell.error);
+      EXPECT_EQ(reader.Text("SELECT estimator" + where), s.estimator);
+      EXPECT_EQ(
+          reader.Int("SELECT count(*) FROM cell_summary WHERE cell_id = (SELECT id" + where + ")"),
+          0);
+      continue;
+    }
     const std::string row =
         "SELECT c.scenario, c.estimator, c.estimator_type, s.trials, s.total_steps, s.misses, "
         "s.containment_rate, s.ci_low, s.max_distance, s.mean_trace, s.rmse, s.ns_p99, "
@@ -205,7 +215,7 @@ TEST(ResultsStoreTest, StoresTheExperimentAndEachCellWithExactNumbers) {
     EXPECT_EQ(reader.Real(row, 11), s.ns_p99);
     EXPECT_EQ(reader.Int(row, 12), s.guarantee_held ? 1 : 0);
     EXPECT_EQ(reader.Text(row, 13), std::string(ToString(s.guarantee)));
-    EXPECT_EQ(reader.Text(row, 14), cell.error.empty() ? "NULL" : cell.error);
+    EXPECT_EQ(reader.Text(row, 14), "NULL");
     EXPECT_EQ(reader.Real(row, 15), cell.missing_probability);
     EXPECT_EQ(reader.Text(row, 16), ReportParamsJson(cell.scenario_params).dump());
     EXPECT_EQ(reader.Type(row, 3), SQLITE_INTEGER);
@@ -268,6 +278,26 @@ TEST(ResultsStoreTest, StoresAClosedLoopCell) {
   EXPECT_EQ(reader.Real(row, 11), 0.75);
   EXPECT_EQ(reader.Text(row, 12), R"({"horizon":40})");
   EXPECT_EQ(reader.Type(row, 13), SQLITE_NULL);
+
+  // Without an estimator there is no containment; a failed cell has no statistics at all.
+  {
+    ResultsStore store(path);
+    ClosedLoopReportCell none = cell;
+    none.summary.has_estimator = false;
+    none.estimator_type = "none";
+    store.AddClosedLoopCell(1, 1, none);
+    ClosedLoopReportCell failed = cell;
+    failed.error = "episode 3: boom";
+    store.AddClosedLoopCell(1, 2, failed);
+    store.Close();
+  }
+  Reader after(path);
+  EXPECT_EQ(after.Int("SELECT count(*) FROM closed_loop_summary"), 2);
+  EXPECT_EQ(after.Int("SELECT count(*) FROM cell_summary"), 1);
+  EXPECT_EQ(after.Int("SELECT l.has_estimator FROM closed_loop_summary l JOIN cell c ON c.id = "
+                      "l.cell_id WHERE c.cell_index = 1"),
+            0);
+  EXPECT_EQ(after.Text("SELECT error FROM cell WHERE cell_index = 2"), "episode 3: boom");
 }
 
 }  // namespace
