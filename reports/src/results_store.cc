@@ -283,10 +283,12 @@ ResultsStore::ResultsStore(const std::filesystem::path& path) : path_(path) {
       fail(fmt::format("schema version {}, but this beliefbench reads version {}", version,
                        kResultsSchemaVersion));
     }
-    // WAL: a transaction is durable once committed, and a reader never sees a half-written one;
-    // synchronous FULL makes every commit survive a power loss as well as a killed process.
+    // WAL: a reader never sees a half-written transaction, and a committed one is in the WAL file
+    // at once, so it survives a killed process. synchronous = NORMAL syncs only at checkpoints
+    // (and at Close): a power loss may lose the last cells, but a commit costs no fsync (FULL made
+    // 400 tiny cells take 1.3 s instead of 0.1 s).
     Exec("PRAGMA journal_mode = WAL");
-    Exec("PRAGMA synchronous = FULL");
+    Exec("PRAGMA synchronous = NORMAL");
     Exec("PRAGMA foreign_keys = ON");
     if (version == 0) {
       Transaction transaction(db_, path_);
