@@ -154,8 +154,9 @@ TEST(RunSuite, ARowDoesNotDependOnTheOtherEntries) {
   const SuiteRun full = RunSuite(LoadSuite(kSuite), {.threads = 1});
   const SuiteRun part = RunSuite(LoadSuite(alone), {.threads = 1});
   ASSERT_EQ(part.cells.size(), 3u);
-  for (std::size_t e = 0; e < 3; ++e)
+  for (std::size_t e = 0; e < 3; ++e) {
     ExpectSameSummary(full.cells[6 + e].summary, part.cells[e].summary);
+  }
 }
 
 TEST(RunSuite, SeedChangesTheData) {
