@@ -152,7 +152,16 @@ TEST(Falsify, FindsNothingAboveOneForTheGuaranteedBuiltins) {
     for (const std::string& scenario_name : SweepScenarios()) {
       const auto scenario = MakeScenario(scenario_name, {});
       if (!scenario->model().is_linear() && !info.accepts_nonlinear) continue;
-      const FalsificationOptions options = SweepPlan(*scenario, registry, name);
+      FalsificationOptions options = SweepPlan(*scenario, registry, name);
+      const bool idle_check = name == "sm-ellipsoid" && scenario->model().is_linear();
+      if (idle_check) {
+        // The check below needs the whole default search, not the share of it that a loaded
+        // machine's timing of the probe allows (under load the plan fell to the minimum budget
+        // and found 0.96); at a microsecond per step the full search costs nothing.
+        const FalsificationOptions defaults;
+        options.budget = std::max(options.budget, defaults.budget);
+        options.generator_starts = std::max(options.generator_starts, defaults.generator_starts);
+      }
       const FalsificationResult r = Falsify(*scenario, registry, name, {}, options);
       ++cells;
       EXPECT_FALSE(r.guarantee_broken)
@@ -160,7 +169,7 @@ TEST(Falsify, FindsNothingAboveOneForTheGuaranteedBuiltins) {
           << " (horizon " << options.horizon << ", budget " << options.budget << ")";
       EXPECT_LE(r.value, 1 + kContainmentTol) << name << " on " << scenario_name;
       EXPECT_GE(r.value, r.generator_value);
-      if (name == "sm-ellipsoid" && scenario->model().is_linear()) {
+      if (idle_check) {
         // The search is not idle: sm-ellipsoid's update touches the truth at a vertex of the
         // data (x_0 on the initial boundary, v_0 on its bound gives distance 1 at t = 0).
         EXPECT_GE(r.value, 1 - 1e-6) << scenario_name;
