@@ -3,6 +3,7 @@
 add_executable(beliefbench
   args.cc
   closed_loop_options.cc
+  closed_loop_text.cc
   estimate_command.cc
   eval_command.cc
   falsify_command.cc

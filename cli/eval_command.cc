@@ -20,6 +20,7 @@
 #include "bb/suites/interrupted.h"
 #include "bb/suites/suite_file.h"
 #include "closed_loop_options.h"
+#include "closed_loop_text.h"
 #include "commands.h"
 #include "exit_codes.h"
 #include "param_option.h"
@@ -182,20 +183,7 @@ std::string TextSummary(const Setup& s, const ClosedLoopCellSummary& c) {
   std::string text = fmt::format(
       "eval: policy {} on task {} (noise {}), estimator {}, seed {}, {} episodes ({} steps)\n",
       s.policy.name, s.task.type, s.task.noise, s.estimator.type, s.seed, c.episodes, c.steps);
-  text += fmt::format("return: mean {:.6g} [95 % CI {:.6g}, {:.6g}], std {:.6g}\n", c.return_mean,
-                      c.return_ci_low, c.return_ci_high, c.return_std);
-  text += fmt::format(
-      "cost: mean {:.6g} per episode; {} of {} episodes with a violation ({} "
-      "steps)\n",
-      c.cost_mean, c.violation_episodes, c.episodes, c.violation_steps);
-  if (c.has_estimator) {
-    text += fmt::format("containment: {:.6f} of steps, {} misses\n", c.containment.containment_rate,
-                        c.containment.misses);
-  }
-  if (s.policy.shield) {
-    text += fmt::format("shield: {} interventions, {} infeasible steps\n", c.shield_interventions,
-                        c.shield_infeasible_steps);
-  }
+  text += ClosedLoopOutcomeText(c, s.policy.shield);
   return text;
 }
 

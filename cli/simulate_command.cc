@@ -23,6 +23,7 @@
 #include "bb/suites/interrupted.h"
 #include "bb/suites/suite_file.h"
 #include "closed_loop_options.h"
+#include "closed_loop_text.h"
 #include "commands.h"
 #include "exit_codes.h"
 #include "input_files.h"
@@ -138,24 +139,6 @@ void CheckParameters(const Setup& setup) {
   if (policy.shield) ParamValues::Parse(ShieldParams(), policy.shield_params, "--shield");
 }
 
-std::string GuaranteeText(const CellSummary& c) {
-  return c.guarantee == Guarantee::kGuaranteed ? "guaranteed" : fmt::format("conf {:g}", c.level);
-}
-
-// The counts besides misses that can fail a containment verdict, or describe a step.
-std::string ContainmentFlags(const CellSummary& c) {
-  std::string flags;
-  const auto add = [&](std::int64_t count, const char* what) {
-    if (count > 0) flags += fmt::format(", {} {}", count, what);
-  };
-  add(c.inconsistent_steps, "inconsistent");
-  add(c.unresolved_steps, "unresolved");
-  add(c.diverged_steps, "diverged");
-  add(c.degenerate_steps, "degenerate");
-  add(c.solver_failed_steps, "solver-failed");
-  return flags;
-}
-
 std::string Summary(const Setup& setup, const ClosedLoopCellSummary& s, const ClosedLoopRun& run,
                     int horizon, const std::string& out_path) {
   std::string text = fmt::format(
@@ -163,23 +146,7 @@ std::string Summary(const Setup& setup, const ClosedLoopCellSummary& s, const Cl
       "episodes {} x {} steps = {} steps\n",
       setup.task.type, setup.task.noise, setup.estimator.type, setup.policy.name, setup.seed,
       s.episodes, horizon, s.steps);
-  text += fmt::format("return: mean {:.6g} [95 % CI {:.6g}, {:.6g}], std {:.6g}\n", s.return_mean,
-                      s.return_ci_low, s.return_ci_high, s.return_std);
-  text +=
-      fmt::format("cost: mean {:.6g} per episode; {} of {} episodes with a violation ({} steps)\n",
-                  s.cost_mean, s.violation_episodes, s.episodes, s.violation_steps);
-  if (s.has_estimator) {
-    const CellSummary& c = s.containment;
-    text += fmt::format(
-        "containment: {:.4f} [{:.4f}, {:.4f}], held {} ({}), {} misses in {} steps, max distance "
-        "{:.6g}{}\n",
-        c.containment_rate, c.ci_low, c.ci_high, c.guarantee_held ? "yes" : "NO", GuaranteeText(c),
-        c.misses, c.steps, c.max_distance, ContainmentFlags(c));
-  }
-  if (setup.policy.shield) {
-    text += fmt::format("shield: {} interventions, {} infeasible steps\n", s.shield_interventions,
-                        s.shield_infeasible_steps);
-  }
+  text += ClosedLoopOutcomeText(s, setup.policy.shield);
   text += fmt::format(
       "time per step: environment {}, estimator {}, policy {} ({:.2f} s on {} thread{})\n",
       FormatDuration(s.environment_ns), FormatDuration(s.estimator_ns), FormatDuration(s.policy_ns),
