@@ -3,6 +3,7 @@
 add_executable(bb_bench
   main.cc
   closed_loop_bench.cc
+  constant_velocity_bench.cc
   estimators_bench.cc
   ppo_bench.cc
   reference_bench.cc
