@@ -13,8 +13,9 @@ namespace bb::cli {
 inline const OptionSpec kQuietOption = {"quiet", /*repeatable=*/false, /*flag=*/true};
 
 // A reporter on std::cerr: off with --quiet, in place when stderr is a terminal, plain lines
-// otherwise.
+// otherwise. `already_done`: work an interrupted run finished (ProgressOptions::already_done).
 std::unique_ptr<ProgressReporter> MakeProgress(const ParsedArgs& parsed, const std::string& label,
-                                               const std::string& unit, std::int64_t total);
+                                               const std::string& unit, std::int64_t total,
+                                               std::int64_t already_done = 0);
 
 }  // namespace bb::cli

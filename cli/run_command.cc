@@ -208,10 +208,11 @@ int RunCommand(const std::vector<std::string>& args) {
   // Each cell goes into the database as soon as it is done, in its own transaction.
   int stored_cells = 0;
   options.on_cell_done = [&](const CellResult& cell) {
-    store.AddCell(experiment, stored_cells++, MakeReportCell(suite, cell));
+    store.AddCell(experiment, stored_cells++, MakeReportCell(suite, cell), cell.records);
   };
   options.on_closed_loop_cell_done = [&](const ClosedLoopCellResult& cell) {
-    store.AddClosedLoopCell(experiment, stored_cells++, MakeClosedLoopReportCell(suite, cell));
+    store.AddClosedLoopCell(experiment, stored_cells++, MakeClosedLoopReportCell(suite, cell),
+                            cell.records);
   };
   const SuiteRun run = RunSuite(suite, options);
   progress->Finish();

@@ -13,6 +13,7 @@ name: closed-loop
 description: six estimators and the raw observation under random, greedy, oracle and shielded policies
 seed: 20261223
 trials: 200                    # episodes per cell
+record_steps: 5                # the steps of episodes 0-4 of every cell go into results.sqlite
 
 tasks:
   - {name: hike, type: mountain-hike, noise: uniform}

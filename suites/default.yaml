@@ -11,6 +11,7 @@ description: sm-ellipsoid vs kf on constant-velocity and random-stable (n = 4) u
 seed: 20240501
 trials: 500
 steps: 200
+record_steps: 10   # the steps of trials 0-9 of every cell go into results.sqlite's step table
 
 scenarios:
   # 2-D point, state [px, py, vx, vy], position measured; box bounds.

@@ -29,6 +29,7 @@ ProgressReporter::ProgressReporter(std::string label, std::string unit, std::int
       options_(std::move(options)) {
   start_ = Now();
   last_print_ = start_;
+  last_done_ = latest_done_ = options_.already_done;
 }
 
 ProgressReporter::~ProgressReporter() { Finish(); }
@@ -46,12 +47,13 @@ std::string ProgressReporter::FormatDuration(double seconds) {
 
 std::string ProgressReporter::FormatLine(const std::string& label, const std::string& unit,
                                          std::int64_t done, std::int64_t total,
-                                         double elapsed_seconds, const std::string& detail) {
+                                         double elapsed_seconds, const std::string& detail,
+                                         std::int64_t already_done) {
   // Whole percent, rounded down, so 100 % means finished.
   const std::int64_t percent = total > 0 ? done * 100 / total : 100;
   std::string line = fmt::format("{}: {} / {} {} ({} %)", label, done, total, unit, percent);
-  if (elapsed_seconds > 0 && done > 0) {
-    const double rate = static_cast<double>(done) / elapsed_seconds;
+  if (elapsed_seconds > 0 && done > already_done) {
+    const double rate = static_cast<double>(done - already_done) / elapsed_seconds;
     line += fmt::format(", {} {}/s, ETA {}", Rate(rate), unit,
                         FormatDuration(static_cast<double>(total - done) / rate));
   } else {
@@ -82,7 +84,8 @@ void ProgressReporter::Update(std::int64_t done, const std::string& detail) {
 }
 
 void ProgressReporter::PrintLocked(std::int64_t done, double now) {
-  const std::string line = FormatLine(label_, unit_, done, total_, now - start_, detail_);
+  const std::string line =
+      FormatLine(label_, unit_, done, total_, now - start_, detail_, options_.already_done);
   if (options_.terminal) {
     out_ << '\r' << line << "\x1b[K" << std::flush;  // ESC [ K: erase the rest of the line
   } else {

@@ -10,14 +10,16 @@
 
 #include "bb/core/error.h"
 #include "bb/reports/json_report.h"
+#include "sqlite_statement.h"
 
 namespace bb {
 namespace {
 
-// Version 1. Numbers are REAL or INTEGER, booleans INTEGER 0/1, parameters JSON text; a NaN is
+// Version 2. Numbers are REAL or INTEGER, booleans INTEGER 0/1, parameters JSON text; a NaN is
 // stored as NULL (SQLite has no NaN). Open- and closed-loop cells share `cell` and
 // `cell_summary` (a closed-loop cell's containment along the loop); `closed_loop_summary` holds
-// what only a closed-loop cell has.
+// what only a closed-loop cell has. `trial` has one row per trial (episode) of a cell that ran,
+// `step` one per step of the trials the suite records (record_steps).
 constexpr const char* kSchema = R"sql(
 CREATE TABLE experiment (
   id INTEGER PRIMARY KEY,
@@ -41,7 +43,8 @@ CREATE TABLE experiment (
   started_at TEXT NOT NULL,
   ended_at TEXT,
   wall_seconds REAL,
-  status TEXT NOT NULL CHECK (status IN ('running', 'finished', 'interrupted'))
+  status TEXT NOT NULL CHECK (status IN ('running', 'finished', 'interrupted')),
+  resumed_count INTEGER NOT NULL DEFAULT 0
 );
 CREATE TABLE cell (
   id INTEGER PRIMARY KEY,
@@ -63,6 +66,8 @@ CREATE TABLE cell (
   shield INTEGER,
   shield_params TEXT,
   error TEXT,
+  state_dim INTEGER,
+  obs_dim INTEGER,
   UNIQUE (experiment_id, cell_index)
 );
 CREATE TABLE cell_summary (
@@ -110,89 +115,41 @@ CREATE TABLE closed_loop_summary (
   estimator_ns REAL,
   policy_ns REAL
 );
+CREATE TABLE trial (
+  cell_id INTEGER NOT NULL REFERENCES cell (id),
+  trial INTEGER NOT NULL,
+  steps INTEGER NOT NULL,
+  misses INTEGER,
+  inconsistent_steps INTEGER,
+  unresolved_steps INTEGER,
+  diverged_steps INTEGER,
+  max_distance REAL,
+  mean_trace REAL,
+  rmse REAL,
+  ns_mean REAL,
+  return REAL,
+  cost REAL,
+  violation_steps INTEGER,
+  shield_interventions INTEGER,
+  PRIMARY KEY (cell_id, trial)
+);
+CREATE TABLE step (
+  cell_id INTEGER NOT NULL REFERENCES cell (id),
+  trial INTEGER NOT NULL,
+  t INTEGER NOT NULL,
+  trace REAL,
+  distance REAL,
+  contained INTEGER,
+  error_norm REAL,
+  ns REAL,
+  reward REAL,
+  cost REAL,
+  PRIMARY KEY (cell_id, trial, t)
+);
 )sql";
 
-// A prepared statement, bound by position (1-based) and stepped once.
-class Statement {
- public:
-  Statement(sqlite3* db, const std::filesystem::path& path, const char* sql) : path_(path) {
-    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) Fail(db);
-  }
-  Statement(const Statement&) = delete;
-  Statement& operator=(const Statement&) = delete;
-  ~Statement() { sqlite3_finalize(stmt_); }
-
-  Statement& Null() {
-    Check(sqlite3_bind_null(stmt_, ++index_));
-    return *this;
-  }
-  Statement& Int(std::int64_t value) {
-    Check(sqlite3_bind_int64(stmt_, ++index_, value));
-    return *this;
-  }
-  Statement& Real(double value) {
-    if (std::isnan(value)) return Null();
-    Check(sqlite3_bind_double(stmt_, ++index_, value));
-    return *this;
-  }
-  Statement& Text(std::string_view value) {
-    Check(sqlite3_bind_text(stmt_, ++index_, value.data(), static_cast<int>(value.size()),
-                            SQLITE_TRANSIENT));
-    return *this;
-  }
-  Statement& OptionalText(const std::string& value) { return value.empty() ? Null() : Text(value); }
-
-  // Runs the statement to its end (a statement left in progress would keep the transaction from
-  // committing); returns the first column of its first row, if any.
-  std::optional<std::int64_t> Step() {
-    std::optional<std::int64_t> first;
-    for (;;) {
-      const int rc = sqlite3_step(stmt_);
-      if (rc == SQLITE_DONE) return first;
-      if (rc != SQLITE_ROW) Fail(sqlite3_db_handle(stmt_));
-      if (!first) first = sqlite3_column_int64(stmt_, 0);
-    }
-  }
-
- private:
-  void Check(int rc) {
-    if (rc != SQLITE_OK) Fail(sqlite3_db_handle(stmt_));
-  }
-  [[noreturn]] void Fail(sqlite3* db) const {
-    throw InputError(path_.string(), fmt::format("results database: {}", sqlite3_errmsg(db)));
-  }
-
-  std::filesystem::path path_;
-  sqlite3_stmt* stmt_ = nullptr;
-  int index_ = 0;
-};
-
-// BEGIN IMMEDIATE ... COMMIT around one cell; rolled back when the cell's writes throw.
-class Transaction {
- public:
-  Transaction(sqlite3* db, const std::filesystem::path& path) : db_(db), path_(path) {
-    Run("BEGIN IMMEDIATE");
-  }
-  Transaction(const Transaction&) = delete;
-  Transaction& operator=(const Transaction&) = delete;
-  ~Transaction() {
-    if (!committed_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-  }
-  void Commit() {
-    Run("COMMIT");
-    committed_ = true;
-  }
-
- private:
-  void Run(const char* sql) {
-    if (sqlite3_exec(db_, sql, nullptr, nullptr, nullptr) != SQLITE_OK) {
-      throw InputError(path_.string(), fmt::format("results database: {}", sqlite3_errmsg(db_)));
-    }
-  }
-  sqlite3* db_;
-  const std::filesystem::path& path_;
-  bool committed_ = false;
-};
+using reports_internal::Statement;
+using reports_internal::Transaction;
 
 std::string ParamsText(const std::vector<ReportParam>& params) {
   return ReportParamsJson(params).dump();
@@ -201,8 +158,18 @@ std::string ParamsText(const std::vector<ReportParam>& params) {
 constexpr const char* kInsertCell = R"sql(
 INSERT INTO cell (experiment_id, cell_index, kind, scenario, scenario_type, scenario_params, noise,
                   noise_params, missing_probability, estimator, estimator_type, estimator_params,
-                  policy, policy_type, policy_params, shield, shield_params, error)
-VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id)sql";
+                  policy, policy_type, policy_params, shield, shield_params, error, state_dim,
+                  obs_dim)
+VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id)sql";
+
+// A dimension, NULL when unknown (0: the scenario or task could not be built).
+void BindDimension(Statement& insert, int dim) {
+  if (dim > 0) {
+    insert.Int(dim);
+  } else {
+    insert.Null();
+  }
+}
 
 constexpr const char* kInsertSummary = R"sql(
 INSERT INTO cell_summary (cell_id, guarantee, level, trials, total_steps, misses, containment_rate,
@@ -245,6 +212,58 @@ void InsertSummary(sqlite3* db, const std::filesystem::path& path, std::int64_t 
     insert.Null().Null().Null().Null();
   }
   insert.Step();
+}
+
+// The cell's trial rows and step rows, in the cell's transaction. `closed_loop`: the return,
+// cost, violation and shield columns and the steps' reward and cost are filled (NULL otherwise).
+void InsertRecords(sqlite3* db, const std::filesystem::path& path, std::int64_t cell_id,
+                   const CellRecords& records, bool closed_loop) {
+  Statement trial(db, path, R"sql(
+INSERT INTO trial (cell_id, trial, steps, misses, inconsistent_steps, unresolved_steps,
+                   diverged_steps, max_distance, mean_trace, rmse, ns_mean, return, cost,
+                   violation_steps, shield_interventions)
+VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))sql");
+  for (const TrialFigures& f : records.trials) {
+    trial.Reset();
+    trial.Int(cell_id).Int(f.trial).Int(f.steps);
+    if (f.has_containment) {
+      trial.Int(f.misses)
+          .Int(f.inconsistent_steps)
+          .Int(f.unresolved_steps)
+          .Int(f.diverged_steps)
+          .Real(f.max_distance)
+          .Real(f.mean_trace)
+          .Real(f.rmse)
+          .Real(f.ns_mean);
+    } else {
+      trial.Null().Null().Null().Null().Null().Null().Null().Null();
+    }
+    if (closed_loop) {
+      trial.Real(f.total_return).Real(f.cost).Int(f.violation_steps).Int(f.shield_interventions);
+    } else {
+      trial.Null().Null().Null().Null();
+    }
+    trial.Step();
+  }
+  Statement step(db, path, R"sql(
+INSERT INTO step (cell_id, trial, t, trace, distance, contained, error_norm, ns, reward, cost)
+VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?))sql");
+  for (const StepFigures& r : records.steps) {
+    step.Reset();
+    step.Int(cell_id).Int(r.trial).Int(r.t).Real(r.trace).Real(r.distance);
+    if (r.contained >= 0) {
+      step.Int(r.contained);
+    } else {
+      step.Null();
+    }
+    step.Real(r.error_norm).Real(r.ns);
+    if (closed_loop) {
+      step.Real(r.reward).Real(r.cost);
+    } else {
+      step.Null().Null();
+    }
+    step.Step();
+  }
 }
 
 }  // namespace
@@ -359,37 +378,44 @@ VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id)sq
   return id.value_or(0);
 }
 
-void ResultsStore::AddCell(std::int64_t experiment, int index, const ReportCell& cell) {
+void ResultsStore::AddCell(std::int64_t experiment, int index, const ReportCell& cell,
+                           const CellRecords& records) {
   const CellSummary& s = cell.summary;
   Transaction transaction(db_, path_);
-  const std::int64_t cell_id = Statement(db_, path_, kInsertCell)
-                                   .Int(experiment)
-                                   .Int(index)
-                                   .Text("open_loop")
-                                   .Text(s.scenario)
-                                   .Text(cell.scenario_type)
-                                   .Text(ParamsText(cell.scenario_params))
-                                   .Text(s.noise)
-                                   .Text(ParamsText(cell.noise_params))
-                                   .Real(cell.missing_probability)
-                                   .Text(s.estimator)
-                                   .Text(cell.estimator_type)
-                                   .Text(ParamsText(cell.estimator_params))
-                                   .Null()
-                                   .Null()
-                                   .Null()
-                                   .Null()
-                                   .Null()
-                                   .OptionalText(cell.error)
-                                   .Step()
-                                   .value_or(0);
-  // A failed cell's statistics mean nothing (summary.csv leaves them empty): no summary row.
-  if (cell.error.empty()) InsertSummary(db_, path_, cell_id, s);
+  Statement insert_cell(db_, path_, kInsertCell);
+  insert_cell.Int(experiment)
+      .Int(index)
+      .Text("open_loop")
+      .Text(s.scenario)
+      .Text(cell.scenario_type)
+      .Text(ParamsText(cell.scenario_params))
+      .Text(s.noise)
+      .Text(ParamsText(cell.noise_params))
+      .Real(cell.missing_probability)
+      .Text(s.estimator)
+      .Text(cell.estimator_type)
+      .Text(ParamsText(cell.estimator_params))
+      .Null()
+      .Null()
+      .Null()
+      .Null()
+      .Null()
+      .OptionalText(cell.error);
+  BindDimension(insert_cell, records.state_dim);
+  BindDimension(insert_cell, records.obs_dim);
+  const std::int64_t cell_id = insert_cell.Step().value_or(0);
+  // A failed cell's statistics mean nothing (summary.csv leaves them empty): no summary row, no
+  // trial or step rows.
+  if (cell.error.empty()) {
+    InsertSummary(db_, path_, cell_id, s);
+    InsertRecords(db_, path_, cell_id, records, /*closed_loop=*/false);
+  }
   transaction.Commit();
 }
 
 void ResultsStore::AddClosedLoopCell(std::int64_t experiment, int index,
-                                     const ClosedLoopReportCell& cell) {
+                                     const ClosedLoopReportCell& cell,
+                                     const CellRecords& records) {
   const ClosedLoopCellSummary& s = cell.summary;
   Transaction transaction(db_, path_);
   Statement insert_cell(db_, path_, kInsertCell);
@@ -414,7 +440,10 @@ void ResultsStore::AddClosedLoopCell(std::int64_t experiment, int index,
   } else {
     insert_cell.Null();
   }
-  const std::int64_t cell_id = insert_cell.OptionalText(cell.error).Step().value_or(0);
+  insert_cell.OptionalText(cell.error);
+  BindDimension(insert_cell, records.state_dim);
+  BindDimension(insert_cell, records.obs_dim);
+  const std::int64_t cell_id = insert_cell.Step().value_or(0);
   // No summary rows for a failed cell; no containment without an estimator (`none`).
   if (!cell.error.empty()) {
     transaction.Commit();
@@ -444,6 +473,7 @@ VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))sql")
       .Real(s.estimator_ns)
       .Real(s.policy_ns)
       .Step();
+  InsertRecords(db_, path_, cell_id, records, /*closed_loop=*/true);
   transaction.Commit();
 }
 
@@ -458,6 +488,35 @@ void ResultsStore::EndExperiment(std::int64_t experiment, ExperimentStatus statu
       .Real(wall_seconds)
       .Int(experiment)
       .Step();
+  transaction.Commit();
+}
+
+void ResultsStore::ResumeExperiment(std::int64_t experiment) {
+  Transaction transaction(db_, path_);
+  Statement(db_, path_,
+            "UPDATE experiment SET status = ?, ended_at = NULL, wall_seconds = NULL, "
+            "resumed_count = resumed_count + 1 WHERE id = ?")
+      .Text(ToString(ExperimentStatus::kRunning))
+      .Int(experiment)
+      .Step();
+  transaction.Commit();
+}
+
+void ResultsStore::DeleteCells(std::int64_t experiment, const std::vector<int>& indices) {
+  if (indices.empty()) return;
+  Transaction transaction(db_, path_);
+  Statement find(db_, path_, "SELECT id FROM cell WHERE experiment_id = ? AND cell_index = ?");
+  for (const int index : indices) {
+    find.Reset();
+    const std::optional<std::int64_t> id = find.Int(experiment).Int(index).Step();
+    if (!id) continue;
+    for (const char* sql :
+         {"DELETE FROM step WHERE cell_id = ?", "DELETE FROM trial WHERE cell_id = ?",
+          "DELETE FROM closed_loop_summary WHERE cell_id = ?",
+          "DELETE FROM cell_summary WHERE cell_id = ?", "DELETE FROM cell WHERE id = ?"}) {
+      Statement(db_, path_, sql).Int(*id).Step();
+    }
+  }
   transaction.Commit();
 }
 

@@ -82,12 +82,21 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
   const std::size_t task_count = suite.tasks.size();
   const auto episodes = static_cast<std::size_t>(suite.trials);
   const std::size_t items = task_count * episodes;
-  const std::size_t block_items = std::min(items, RunBlockItems(run.threads));
   // The cells of each task entry, as indices into specs (ascending).
   std::vector<std::vector<std::size_t>> cells_of_task(task_count);
   for (std::size_t c = 0; c < specs.size(); ++c) {
     cells_of_task[static_cast<std::size_t>(specs[c].task)].push_back(c);
   }
+  // Entries an interrupted run finished are not run again; the others' items, in order, are.
+  std::vector<bool> resumed(task_count, false);
+  std::vector<std::size_t> run_items;
+  for (std::size_t t = 0; t < task_count; ++t) {
+    resumed[t] = std::all_of(cells_of_task[t].begin(), cells_of_task[t].end(), [&](std::size_t c) {
+      return options.resumed_closed_loop_cells.count(c) > 0;
+    });
+    for (std::size_t k = 0; k < episodes && !resumed[t]; ++k) run_items.push_back(t * episodes + k);
+  }
+  const std::size_t block_items = std::min(run_items.size(), RunBlockItems(run.threads));
   std::size_t width = 0;  // the most cells any task has: a block slot's share of outcomes
   for (const auto& cells : cells_of_task) width = std::max(width, cells.size());
 
@@ -96,7 +105,7 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
   // work item only, read after the block's join.
   std::vector<EpisodeOutcome> block_outcomes(block_items * width);
   std::vector<WorkerCache> caches(static_cast<std::size_t>(run.threads));
-  std::atomic<std::int64_t> done{0};
+  std::atomic<std::int64_t> done{static_cast<std::int64_t>(items - run_items.size())};
   const auto stop = [&] { return options.stop_requested && options.stop_requested(); };
 
   const auto cell_on = [&](WorkerCache& cache, std::size_t c) -> WorkerCell& {
@@ -131,16 +140,36 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
     const auto k = static_cast<int>(item % episodes);
     WorkerCache& cache = caches[static_cast<std::size_t>(worker)];
     const std::vector<std::size_t>& task_cells = cells_of_task[t];
+    const bool record_steps = k < suite.record_steps;
     for (std::size_t j = 0; j < task_cells.size(); ++j) {
       if (stop()) throw Interrupted();
       EpisodeOutcome& out = block_outcomes[slot * width + j];
       try {
         WorkerCell& cell = cell_on(cache, task_cells[j]);
-        out.stats = RunAccumulatedEpisode(*cell.runner, suite.seed, k);
+        const Task& task = *cache.tasks[t];
+        out.records.state_dim = task.state_dim();
+        out.records.obs_dim = task.obs_dim();
+        // Only a recorded episode has an observer: it costs the others nothing.
+        ClosedLoopObserver observer = nullptr;
+        if (record_steps) {
+          observer = [&](const ClosedLoopStep& step) {
+            StepFigures row;
+            if (step.record != nullptr) row = MakeStepFigures(*step.record, k);
+            row.trial = k;
+            row.t = step.t;
+            row.reward = step.outcome.reward;
+            row.cost = step.outcome.cost;
+            out.records.steps.push_back(row);
+          };
+        }
+        out.stats = RunAccumulatedEpisode(*cell.runner, suite.seed, k, observer);
+        out.records.trials.push_back(out.stats.AsEpisode(k, cell.parts.estimator != nullptr));
         out.guarantee = cell.guarantee;
         out.level = cell.level;
       } catch (...) {
         out.stats = ClosedLoopAccumulator();
+        out.records.trials.clear();
+        out.records.steps.clear();
         out.error = ExceptionMessage(std::current_exception());
       }
     }
@@ -149,6 +178,10 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
   // Finishes the cells of task entry t (consecutive in ExpandClosedLoopCells() order), in order.
   const auto finish_task = [&](std::size_t t) {
     for (const std::size_t c : cells_of_task[t]) {
+      if (resumed[t]) {
+        run.closed_loop_cells.push_back(options.resumed_closed_loop_cells.at(c));
+        continue;
+      }
       const ClosedLoopCellSpec& spec = specs[c];
       const TaskEntry& task = suite.tasks[static_cast<std::size_t>(spec.task)];
       const EstimatorEntry& estimator = suite.estimators[static_cast<std::size_t>(spec.estimator)];
@@ -160,25 +193,35 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
       result.summary =
           cell.stats.Finish({task.name, task.noise, estimator.name, cell.guarantee, cell.level},
                             policy.name, estimator.type != kNoEstimator);
+      result.records = std::move(cell.records);
       run.closed_loop_cells.push_back(std::move(result));
       if (options.on_closed_loop_cell_done) {
         options.on_closed_loop_cell_done(run.closed_loop_cells.back());
       }
     }
   };
+  std::vector<std::size_t> merged(task_count, 0);  // episodes merged, by task entry
   std::size_t finished_tasks = 0;  // task entries whose episodes are all merged
+  // Entries finish in table order: a resumed one as soon as those before it have.
+  const auto finish_ready = [&] {
+    while (finished_tasks < task_count &&
+           (resumed[finished_tasks] || merged[finished_tasks] == episodes)) {
+      finish_task(finished_tasks++);
+    }
+  };
+  finish_ready();
 
-  for (std::size_t block_start = 0; block_start < items; block_start += block_items) {
-    const std::size_t count = std::min(block_items, items - block_start);
+  for (std::size_t block_start = 0; block_start < run_items.size(); block_start += block_items) {
+    const std::size_t count = std::min(block_items, run_items.size() - block_start);
     for (EpisodeOutcome& out : block_outcomes) out = EpisodeOutcome();
     ParallelFor(count, run.threads, [&](std::size_t slot, int worker) {
-      run_item(block_start + slot, slot, worker);
+      run_item(run_items[block_start + slot], slot, worker);
       const std::int64_t finished = done.fetch_add(1) + 1;
       if (options.on_progress) options.on_progress(finished, static_cast<std::int64_t>(items));
     });
     // Merge in item order: (task, episode) ascending, so each cell sees its episodes in order.
     for (std::size_t slot = 0; slot < count; ++slot) {
-      const std::size_t item = block_start + slot;
+      const std::size_t item = run_items[block_start + slot];
       const std::size_t t = item / episodes;
       const std::size_t k = item % episodes;
       const std::vector<std::size_t>& task_cells = cells_of_task[t];
@@ -186,11 +229,9 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
         suites_internal::MergeItem(cells[task_cells[j]], block_outcomes[slot * width + j], k,
                                    "episode");
       }
+      ++merged[t];
     }
-    // Items are task-major: a task entry is done once its last episode is merged.
-    while (finished_tasks < task_count && (finished_tasks + 1) * episodes <= block_start + count) {
-      finish_task(finished_tasks++);
-    }
+    finish_ready();
   }
 
   run.wall_seconds =

@@ -80,6 +80,18 @@ ClosedLoopCellSummary ClosedLoopAccumulator::Finish(const CellLabels& labels,
   return s;
 }
 
+TrialFigures ClosedLoopAccumulator::AsEpisode(std::int64_t episode, bool has_estimator) const {
+  TrialFigures f = has_estimator ? containment_.AsTrial(episode) : TrialFigures();
+  f.trial = episode;
+  f.steps = steps_;
+  f.has_containment = has_estimator;
+  f.total_return = return_mean_;  // the mean of one episode is its return
+  f.cost = cost_sum_;
+  f.violation_steps = violation_steps_;
+  f.shield_interventions = shield_interventions_;
+  return f;
+}
+
 ClosedLoopAccumulator RunAccumulatedEpisode(ClosedLoopEpisodeRunner& runner, std::uint64_t seed,
                                             int episode, const ClosedLoopObserver& observer) {
   CellAccumulator containment;

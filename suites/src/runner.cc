@@ -81,14 +81,24 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
   const std::size_t estimator_count = suite.estimators.size();
   const auto trials = static_cast<std::size_t>(suite.trials);
   const std::size_t items = scenario_count * trials;
-  const std::size_t block_items = std::min(items, RunBlockItems(run.threads));
+  // Entries an interrupted run finished are not run again; the others' items, in order, are.
+  std::vector<bool> resumed(scenario_count, false);
+  std::vector<std::size_t> run_items;
+  for (std::size_t s = 0; s < scenario_count; ++s) {
+    resumed[s] = true;
+    for (std::size_t e = 0; e < estimator_count; ++e) {
+      resumed[s] = resumed[s] && options.resumed_cells.count(s * estimator_count + e) > 0;
+    }
+    for (std::size_t k = 0; k < trials && !resumed[s]; ++k) run_items.push_back(s * trials + k);
+  }
+  const std::size_t block_items = std::min(run_items.size(), RunBlockItems(run.threads));
   // The cells in ExpandCells() order, filled block by block; cell (s, e) at s * E + e.
   std::vector<CellState> cells(scenario_count * estimator_count);
   // block_outcomes[(item - block_start) * E + e]: written by exactly one work item of the block,
   // read after the block's join.
   std::vector<TrialOutcome> block_outcomes(block_items * estimator_count);
   std::vector<WorkerCache> caches(static_cast<std::size_t>(run.threads));
-  std::atomic<std::int64_t> done{0};
+  std::atomic<std::int64_t> done{static_cast<std::int64_t>(items - run_items.size())};
   const auto stop = [&] { return options.stop_requested && options.stop_requested(); };
 
   const auto run_item = [&](std::size_t item, std::size_t slot, int worker) {
@@ -112,6 +122,10 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
         cache.noises[s] = MakeNoiseGenerator(entry.noise, entry.noise_params, entry.where);
       }
       scenario = cache.scenarios[s].get();
+      for (std::size_t e = 0; e < estimator_count; ++e) {
+        outcome(e).records.state_dim = scenario->model().state_dim();
+        outcome(e).records.obs_dim = scenario->model().obs_dim();
+      }
       trajectory = SimulateSuiteTrial(suite, s, k, *scenario, *cache.noises[s]);
     } catch (...) {
       const std::string message =
@@ -119,6 +133,7 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
       for (std::size_t e = 0; e < estimator_count; ++e) outcome(e).error = message;
       return;
     }
+    const bool record_steps = k < suite.record_steps;
     for (std::size_t e = 0; e < estimator_count; ++e) {
       const EstimatorEntry& est_entry = suite.estimators[e];
       TrialOutcome& out = outcome(e);
@@ -128,13 +143,17 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
         // The estimator's own stream (pf) is keyed like the trajectory's, plus the entry's name:
         // the same for any thread count, and independent of the other entries.
         estimator->SetSeed(SuiteEstimatorSeed(suite, entry, est_entry, k));
-        // Each record goes straight into the trial's accumulator: memory independent of the
-        // number of steps. Inside a long trial the stop callback is polled every kStopPollSteps.
+        // Each record goes straight into the trial's accumulator (and, for a recorded trial, into
+        // its step rows): memory independent of the number of steps otherwise. Inside a long
+        // trial the stop callback is polled every kStopPollSteps.
+        if (record_steps) out.records.steps.reserve(static_cast<std::size_t>(suite.steps));
         ForEachStep(*estimator, trajectory, scenario->model().initial_set(),
                     [&](const StepRecord& record, const Estimator&) {
                       out.stats.AddStep(record);
+                      if (record_steps) out.records.steps.push_back(MakeStepFigures(record, k));
                       if ((record.t + 1) % kStopPollSteps == 0 && stop()) throw Interrupted();
                     });
+        out.records.trials.push_back(out.stats.AsTrial(k));
         // The verdict is on the guarantee the estimator declares in the registry (what it
         // promises), not on what its belief says about itself; the level is the belief's (a
         // confidence estimator's parameter), 1 for a guarantee.
@@ -144,6 +163,8 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
         throw;
       } catch (...) {
         out.stats = CellAccumulator();
+        out.records.trials.clear();
+        out.records.steps.clear();
         out.error = ExceptionMessage(std::current_exception());
       }
     }
@@ -153,42 +174,54 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
   const auto finish_scenario = [&](std::size_t s) {
     const ScenarioEntry& scenario = suite.scenarios[s];
     for (std::size_t e = 0; e < estimator_count; ++e) {
+      const std::size_t index = s * estimator_count + e;
+      if (resumed[s]) {
+        run.cells.push_back(options.resumed_cells.at(index));
+        continue;
+      }
       const EstimatorEntry& estimator = suite.estimators[e];
-      CellState& cell = cells[s * estimator_count + e];
+      CellState& cell = cells[index];
       CellResult result;
       result.cell = {static_cast<int>(s), static_cast<int>(e)};
       result.error = std::move(cell.error);
       result.summary = cell.stats.Finish(
           {scenario.name, scenario.noise, estimator.name, cell.guarantee, cell.level});
+      result.records = std::move(cell.records);
       run.cells.push_back(std::move(result));
       if (options.on_cell_done) options.on_cell_done(run.cells.back());
     }
   };
+  std::vector<std::size_t> merged(scenario_count, 0);  // trials merged, by scenario entry
   std::size_t finished_scenarios = 0;  // scenario entries whose trials are all merged
+  // Entries finish in table order: a resumed one as soon as those before it have.
+  const auto finish_ready = [&] {
+    while (finished_scenarios < scenario_count &&
+           (resumed[finished_scenarios] || merged[finished_scenarios] == trials)) {
+      finish_scenario(finished_scenarios++);
+    }
+  };
+  finish_ready();
 
-  for (std::size_t block_start = 0; block_start < items; block_start += block_items) {
-    const std::size_t count = std::min(block_items, items - block_start);
+  for (std::size_t block_start = 0; block_start < run_items.size(); block_start += block_items) {
+    const std::size_t count = std::min(block_items, run_items.size() - block_start);
     for (TrialOutcome& out : block_outcomes) out = TrialOutcome();
     ParallelFor(count, run.threads, [&](std::size_t slot, int worker) {
-      run_item(block_start + slot, slot, worker);
+      run_item(run_items[block_start + slot], slot, worker);
       const std::int64_t finished = done.fetch_add(1) + 1;
       if (options.on_progress) options.on_progress(finished, static_cast<std::int64_t>(items));
     });
     // Merge in item order: (scenario, trial) ascending, so each cell sees its trials in order.
     for (std::size_t slot = 0; slot < count; ++slot) {
-      const std::size_t item = block_start + slot;
+      const std::size_t item = run_items[block_start + slot];
       const std::size_t s = item / trials;
       const std::size_t k = item % trials;
       for (std::size_t e = 0; e < estimator_count; ++e) {
         const TrialOutcome& out = block_outcomes[slot * estimator_count + e];
         suites_internal::MergeItem(cells[s * estimator_count + e], out, k, "trial");
       }
+      ++merged[s];
     }
-    // Items are scenario-major: a scenario entry is done once its last trial is merged.
-    while (finished_scenarios < scenario_count &&
-           (finished_scenarios + 1) * trials <= block_start + count) {
-      finish_scenario(finished_scenarios++);
-    }
+    finish_ready();
   }
 
   run.wall_seconds =

@@ -43,7 +43,7 @@ std::string Label(const YamlFields& fields, const YAML::Node& node, const std::s
 
 const std::vector<std::string> kTopKeys = {"name",       "description", "seed",      "trials",
                                            "steps",      "threads",     "scenarios", "tasks",
-                                           "estimators", "policies"};
+                                           "estimators", "policies",    "record_steps"};
 const std::vector<std::string> kScenarioKeys = {"name", "type", "params", "noise",
                                                 "missing_probability"};
 const std::vector<std::string> kNoiseKeys = {"type", "params"};
@@ -216,6 +216,23 @@ Suite ParseSuite(const std::string& yaml_text, const std::string& file) {
   }
   if (root["threads"]) {
     suite.threads = static_cast<int>(fields.Integer(root["threads"], "threads", 1, kMaxThreads));
+  }
+  if (const YAML::Node record = root["record_steps"]) {
+    // true: every trial; false: none; N: the first N (a count above `trials` is every trial).
+    if (record.IsScalar() && (record.Scalar() == "true" || record.Scalar() == "false")) {
+      suite.record_steps = fields.Boolean(record, "record_steps") ? suite.trials : 0;
+    } else if (record.IsScalar() && !record.Scalar().empty() &&
+               std::all_of(record.Scalar().begin(), record.Scalar().end(),
+                           [](char c) { return c >= '0' && c <= '9'; })) {
+      suite.record_steps = static_cast<int>(
+          std::min<std::int64_t>(fields.Integer(record, "record_steps", 1, kMaxTrials),
+                                 suite.trials));
+    } else {
+      fields.Fail(record, "record_steps",
+                  fmt::format("expected true, false or a positive whole number of trials, got {}",
+                              record.IsScalar() ? QuoteExcerpt(record.Scalar())
+                                                : yaml::Describe(record)));
+    }
   }
 
   std::set<std::pair<std::string, std::string>> rows;

@@ -85,7 +85,7 @@ TEST_F(ResultsStoreRunTest, OpenLoopCellsMatchSummaryCsv) {
   const fs::path db = dir_ / "out" / "results.sqlite";
   ASSERT_TRUE(fs::exists(db)) << r.out;
   EXPECT_FALSE(fs::exists(db.string() + "-wal"));
-  EXPECT_EQ(Query(db, "PRAGMA user_version"), (std::vector<std::vector<std::string>>{{"1"}}));
+  EXPECT_EQ(Query(db, "PRAGMA user_version"), (std::vector<std::vector<std::string>>{{"2"}}));
 
   const auto experiment =
       Query(db,

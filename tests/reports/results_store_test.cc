@@ -116,7 +116,7 @@ TEST(ResultsStoreTest, WritesInWalModeWhileOpen) {
 
 TEST(ResultsStoreTest, RefusesAnotherSchemaVersionNamingTheFile) {
   testing::TempDir dir("bb-store");
-  for (const int version : {0, 2, 7}) {
+  for (const int version : {0, 1, 7}) {
     const fs::path path = dir.path() / ("v" + std::to_string(version) + ".sqlite");
     WriteForeignDatabase(path, version);
     const std::string before = testing::Slurp(path);
@@ -157,7 +157,7 @@ TEST(ResultsStoreTest, StoresTheExperimentAndEachCellWithExactNumbers) {
     ResultsStore store(path);
     const std::int64_t id = store.BeginExperiment(SampleExperiment());
     for (std::size_t i = 0; i < report.cells.size(); ++i) {
-      store.AddCell(id, static_cast<int>(i), report.cells[i]);
+      store.AddCell(id, static_cast<int>(i), report.cells[i], {});
     }
     store.EndExperiment(id, ExperimentStatus::kFinished, "2024-05-01T12:00:01Z", 0.25);
     store.Close();
@@ -254,7 +254,7 @@ TEST(ResultsStoreTest, StoresAClosedLoopCell) {
     info.closed_loop = true;
     ResultsStore store(path);
     const std::int64_t id = store.BeginExperiment(info);
-    store.AddClosedLoopCell(id, 0, cell);
+    store.AddClosedLoopCell(id, 0, cell, {});
     store.Close();
   }
   Reader reader(path);
@@ -285,10 +285,10 @@ TEST(ResultsStoreTest, StoresAClosedLoopCell) {
     ClosedLoopReportCell none = cell;
     none.summary.has_estimator = false;
     none.estimator_type = "none";
-    store.AddClosedLoopCell(1, 1, none);
+    store.AddClosedLoopCell(1, 1, none, {});
     ClosedLoopReportCell failed = cell;
     failed.error = "episode 3: boom";
-    store.AddClosedLoopCell(1, 2, failed);
+    store.AddClosedLoopCell(1, 2, failed, {});
     store.Close();
   }
   Reader after(path);

@@ -325,10 +325,12 @@ TEST(RunSuite, StopsWhenAsked) {
   EXPECT_LE(polls.load(), 3);
 }
 
-// Memory does not grow with the number of trials: before the blocks, every (cell, trial) kept
-// its outcome until the end (for 40 000 trials, 40 000 outcomes and their timings, about 10 MB at
-// once); now the heap in use while the run goes on stays within 1 MB of its size before the run.
-// mallinfo2 sees only glibc's heap, which a sanitizer replaces: skipped there.
+// Memory grows with the number of trials only by the cell's per-trial rows (TrialFigures, for
+// results.sqlite's `trial` table): before the blocks, every (cell, trial) kept its outcome and its
+// timings until the end (for 40 000 trials, about 10 MB at once); now the heap in use while the
+// run goes on stays within 1 MB of its size before the run, plus those rows (a vector's capacity
+// is at most twice its size). mallinfo2 sees only glibc's heap, which a sanitizer replaces:
+// skipped there.
 TEST(RunSuite, MemoryDoesNotGrowWithTrials) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "mallinfo2 does not see the sanitizer's allocator";
@@ -354,7 +356,8 @@ estimators:
   RunSuite(suite, {.threads = 1, .on_progress = [&](std::int64_t, std::int64_t) {
                      peak = std::max(peak, in_use());
                    }});
-  EXPECT_LT(peak, before + (1u << 20)) << "before " << before << ", peak " << peak;
+  const std::size_t trial_rows = 2 * 40000 * sizeof(TrialFigures);
+  EXPECT_LT(peak, before + (1u << 20) + trial_rows) << "before " << before << ", peak " << peak;
 #endif
 }
 

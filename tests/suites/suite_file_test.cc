@@ -104,7 +104,7 @@ TEST(ParseSuite, UnknownKeysNameThePathAndTheValidKeys) {
             "missing_probability)");
   EXPECT_EQ(ErrorOf(Good("trials: 3", "trails: 3")),
             "suite.yaml: trails: unknown key (valid: name, description, seed, trials, steps, "
-            "threads, scenarios, tasks, estimators, policies)");
+            "threads, scenarios, tasks, estimators, policies, record_steps)");
   EXPECT_EQ(ErrorOf(Good("{type: boundary}", "{type: boundary, parms: {}}")),
             "suite.yaml: scenarios[2].noise.parms: unknown key (valid: type, params)");
   EXPECT_EQ(ErrorOf(Good("  - type: sm-ellipsoid", "  - type: sm-ellipsoid\n    label: x")),

@@ -79,6 +79,7 @@ void CellAccumulator::AddStep(const StepRecord& r) {
     }
   }
   nanoseconds_.Add(r.nanoseconds);
+  nanoseconds_sum_ += r.nanoseconds;
 }
 
 void CellAccumulator::Merge(const CellAccumulator& other) {
@@ -102,6 +103,7 @@ void CellAccumulator::Merge(const CellAccumulator& other) {
   max_trace_ = std::max(max_trace_, other.max_trace_);
   squared_error_sum_ += other.squared_error_sum_;
   nanoseconds_.Merge(other.nanoseconds_);
+  nanoseconds_sum_ += other.nanoseconds_sum_;
 }
 
 CellSummary CellAccumulator::Finish(const CellLabels& labels) const {
@@ -145,6 +147,24 @@ CellSummary CellAccumulator::Finish(const CellLabels& labels) const {
     s.first_miss = Earliest({&first_.unresolved, &first_.diverged});
   }
   return s;
+}
+
+TrialFigures CellAccumulator::AsTrial(std::int64_t trial) const {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  TrialFigures f;
+  f.trial = trial;
+  f.steps = steps_;
+  f.misses = misses_;
+  f.inconsistent_steps = inconsistent_;
+  f.unresolved_steps = unresolved_;
+  f.diverged_steps = diverged_;
+  f.max_distance = max_distance_;
+  f.mean_trace = finite_steps_ == 0 ? kNaN : trace_sum_ / static_cast<double>(finite_steps_);
+  f.rmse =
+      truth_steps_ == 0 ? kNaN : std::sqrt(squared_error_sum_ / static_cast<double>(truth_steps_));
+  f.ns_mean =
+      steps_ == 0 ? kNaN : static_cast<double>(nanoseconds_sum_) / static_cast<double>(steps_);
+  return f;
 }
 
 CellSummary Summarize(const CellLabels& labels, std::int64_t trials,

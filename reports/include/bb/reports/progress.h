@@ -21,6 +21,9 @@ struct ProgressOptions {
   double plain_interval = 10.0;
   // Seconds since an arbitrary fixed origin; steady_clock when empty (tests pass their own).
   std::function<double()> clock = nullptr;
+  // Work finished before this process started (a resumed run): part of `done` from the start, but
+  // left out of the rate, so the ETA covers only what this process does.
+  std::int64_t already_done = 0;
 };
 
 // Thread-safe: workers may call Update concurrently.
@@ -42,10 +45,11 @@ class ProgressReporter {
   // Idempotent; Update does nothing afterwards.
   void Finish();
 
-  // The text of one line (no "\r", no newline). rate and ETA need elapsed_seconds > 0 and done > 0.
+  // The text of one line (no "\r", no newline). rate and ETA need elapsed_seconds > 0 and
+  // done > already_done; the rate counts only what was done since the start (done - already_done).
   static std::string FormatLine(const std::string& label, const std::string& unit,
                                 std::int64_t done, std::int64_t total, double elapsed_seconds,
-                                const std::string& detail = "");
+                                const std::string& detail = "", std::int64_t already_done = 0);
   // "0.4 s", "42 s", "3 min 05 s", "2 h 07 min".
   static std::string FormatDuration(double seconds);
 

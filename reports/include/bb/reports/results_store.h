@@ -1,5 +1,6 @@
 // The SQLite results database (results.sqlite): one experiment row per run, one row per cell with
-// its settings, and the cell's summary as typed columns. The schema is in docs/file-formats.md
+// its settings, the cell's summary as typed columns, one row per trial (episode) and, for the
+// trials the suite records, one row per step. The schema is in docs/file-formats.md
 // ("Results database") and versioned through SQLite's user_version (kResultsSchemaVersion).
 //
 // The database is written in place in WAL mode, one transaction per cell, so that a process that
@@ -12,14 +13,16 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "bb/core/trial_records.h"
 #include "bb/reports/report.h"
 
 struct sqlite3;
 
 namespace bb {
 
-inline constexpr int kResultsSchemaVersion = 1;
+inline constexpr int kResultsSchemaVersion = 2;
 
 // What the experiment row records besides what RunInfo holds. reports/ cannot see suites/, so the
 // caller passes the git commit and the suite file's text in.
@@ -46,12 +49,21 @@ class ResultsStore {
 
   // Inserts the experiment row with status "running"; returns its id.
   std::int64_t BeginExperiment(const ExperimentInfo& info);
-  // One cell with its summary, in one transaction. `index` is the cell's position in the table.
-  void AddCell(std::int64_t experiment, int index, const ReportCell& cell);
-  void AddClosedLoopCell(std::int64_t experiment, int index, const ClosedLoopReportCell& cell);
+  // One cell with its summary, its trial rows and its step rows, in one transaction. `index` is
+  // the cell's position in the table. A failed cell (error set) gets its cell row only.
+  void AddCell(std::int64_t experiment, int index, const ReportCell& cell,
+               const CellRecords& records);
+  void AddClosedLoopCell(std::int64_t experiment, int index, const ClosedLoopReportCell& cell,
+                         const CellRecords& records);
   // Sets the status, the end time (UTC ISO 8601) and the wall time.
   void EndExperiment(std::int64_t experiment, ExperimentStatus status, std::string_view ended_at,
                      double wall_seconds);
+  // Resuming an interrupted experiment: its status back to "running" (no end time yet) and its
+  // resumed_count up by one.
+  void ResumeExperiment(std::int64_t experiment);
+  // Deletes the cells at these table indices with all their rows (summaries, trials, steps), in
+  // one transaction; indices without a stored cell are skipped.
+  void DeleteCells(std::int64_t experiment, const std::vector<int>& indices);
 
   // Checkpoints the WAL and closes the database; InputError naming the file when that fails. At
   // most once; the destructor does it (ignoring errors) otherwise.

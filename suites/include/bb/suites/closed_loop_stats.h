@@ -29,6 +29,11 @@ class ClosedLoopAccumulator {
   ClosedLoopCellSummary Finish(const CellLabels& labels, const std::string& policy,
                                bool has_estimator) const;
 
+  // An accumulator of one episode as the figures of episode `episode`: its return, cost,
+  // violation steps and shield interventions, and (with an estimator) its containment figures
+  // (CellAccumulator::AsTrial).
+  TrialFigures AsEpisode(std::int64_t episode, bool has_estimator) const;
+
  private:
   std::int64_t episodes_ = 0;
   std::int64_t steps_ = 0;

@@ -4,11 +4,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "bb/core/records.h"
+#include "bb/core/trial_records.h"
 #include "bb/estimators/registry.h"
 #include "bb/suites/closed_loop_stats.h"
 #include "bb/suites/suite.h"
@@ -35,8 +37,23 @@ struct ClosedLoopCellSpec {
 // with `tasks` or `estimators` lists appears only with those entries.
 std::vector<ClosedLoopCellSpec> ExpandClosedLoopCells(const Suite& suite);
 
-struct CellResult;
-struct ClosedLoopCellResult;
+struct CellResult {
+  CellSpec cell;
+  CellSummary summary;  // statistics meaningless when error is set
+  // The per-trial rows and the recorded trials' step rows (Suite::record_steps), in trial order;
+  // empty when error is set.
+  CellRecords records;
+  // Empty when every trial ran; otherwise "trial K: <what()>" for the lowest failing trial K.
+  std::string error;
+};
+
+struct ClosedLoopCellResult {
+  ClosedLoopCellSpec cell;
+  ClosedLoopCellSummary summary;  // statistics meaningless when error is set
+  CellRecords records;            // as CellResult's, by episode
+  // Empty when every episode ran; otherwise "episode K: <what()>" for the lowest failing K.
+  std::string error;
+};
 
 struct RunOptions {
   // Worker threads; overrides suite.threads; neither: std::thread::hardware_concurrency().
@@ -55,23 +72,15 @@ struct RunOptions {
   // it throws ends the run. Empty: none.
   std::function<void(const CellResult&)> on_cell_done = nullptr;
   std::function<void(const ClosedLoopCellResult&)> on_closed_loop_cell_done = nullptr;
+  // Resuming an interrupted run: cells an earlier run finished, by their index in ExpandCells()
+  // (ExpandClosedLoopCells()) order. A scenario (task) entry all of whose cells are here is not
+  // run: its cells are taken from here, in table order, on_cell_done is not called for them, and
+  // its work items count as done for on_progress. Entries with only some cells here run in full.
+  std::map<std::size_t, CellResult> resumed_cells = {};
+  std::map<std::size_t, ClosedLoopCellResult> resumed_closed_loop_cells = {};
 };
 
 inline constexpr int kStopPollSteps = 256;
-
-struct CellResult {
-  CellSpec cell;
-  CellSummary summary;  // statistics meaningless when error is set
-  // Empty when every trial ran; otherwise "trial K: <what()>" for the lowest failing trial K.
-  std::string error;
-};
-
-struct ClosedLoopCellResult {
-  ClosedLoopCellSpec cell;
-  ClosedLoopCellSummary summary;  // statistics meaningless when error is set
-  // Empty when every episode ran; otherwise "episode K: <what()>" for the lowest failing K.
-  std::string error;
-};
 
 struct SuiteRun {
   std::vector<CellResult> cells;  // ExpandCells() order; empty for a closed-loop suite

@@ -69,6 +69,8 @@ struct Suite {
   int trials = 1;
   int steps = 1;
   std::optional<int> threads;  // absent: the command line or the hardware decides
+  // Trials (episodes) 0 .. record_steps - 1 have their steps stored in results.sqlite; 0: none.
+  int record_steps = 0;
   std::vector<ScenarioEntry> scenarios;
   std::vector<EstimatorEntry> estimators;
   // Closed loop: a suite has scenarios or tasks, never both. With tasks, `trials` counts episodes

@@ -11,6 +11,8 @@
 //   trials: 100                  # required; integer in [1, kMaxTrials]
 //   steps: 200                   # required; integer in [1, kMaxSteps]
 //   threads: 2                   # optional; integer in [1, kMaxThreads]; --threads overrides
+//   record_steps: 10             # optional; true (every trial), false (none, the default) or N:
+//                                # the first N trials' steps go into results.sqlite's `step` table
 //   scenarios:                   # required; a non-empty list of
 //     - name: cv-boundary        #   optional label, defaults to the type; same character set
 //       type: constant-velocity  #   required; a scenario (beliefbench list)

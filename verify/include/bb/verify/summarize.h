@@ -8,6 +8,7 @@
 
 #include "bb/core/belief.h"
 #include "bb/core/records.h"
+#include "bb/core/trial_records.h"
 #include "bb/verify/timing_histogram.h"
 
 namespace bb {
@@ -69,6 +70,11 @@ class CellAccumulator {
   //  - first_miss: see CellSummary.
   CellSummary Finish(const CellLabels& labels) const;
 
+  // Everything accumulated so far as the figures of trial `trial` (meant for an accumulator of
+  // one trial: the runner's per-trial rows), with Finish()'s definitions; ns_mean is the mean
+  // wall time per step (NaN without steps).
+  TrialFigures AsTrial(std::int64_t trial) const;
+
  private:
   // The first step of each kind that can fail a verdict, in (trial, t) order.
   struct FirstSteps {
@@ -91,6 +97,7 @@ class CellAccumulator {
   double max_trace_ = 0;
   double squared_error_sum_ = 0;
   TimingHistogram nanoseconds_;
+  std::int64_t nanoseconds_sum_ = 0;  // exact, for AsTrial's mean
   FirstSteps first_;
 };
 
