@@ -13,6 +13,7 @@ add_executable(beliefbench
   main.cc
   param_option.cc
   progress_option.cc
+  resume_plan.cc
   run_command.cc
   signals.cc
   simulate_command.cc

@@ -1,8 +1,10 @@
 // beliefbench run SUITE.yaml [--out DIR] [--threads N]
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "args.h"
 #include "bb/core/error.h"
@@ -28,13 +30,14 @@
 #include "exit_codes.h"
 #include "input_files.h"
 #include "progress_option.h"
+#include "resume_plan.h"
 #include "signals.h"
 
 namespace bb::cli {
 namespace {
 
 constexpr const char* kHelp =
-    R"(usage: beliefbench run SUITE.yaml [--out DIR] [--threads N] [--quiet]
+    R"(usage: beliefbench run SUITE.yaml [--out DIR] [--threads N] [--quiet] [--resume]
 
 Runs every cell of a suite (each scenario entry x each estimator entry) for the suite's trials and
 steps, prints one table row per scenario x noise x estimator, and writes results.json,
@@ -56,14 +59,21 @@ options:
   --threads N    worker threads, 1 to 1024 (default: the suite's `threads`, else one per
                  hardware thread)
   --quiet        no progress line on stderr
+  --resume       continue the interrupted (or killed) run of this suite into DIR: the cells it
+                 finished are kept, the rest run, and the files come out as an uninterrupted
+                 run's (timings aside); refused when there is none or the suite file changed
   -h, --help     show this help
 
 A run that would not fit in memory is refused before it starts. SIGINT (Ctrl-C) or SIGTERM stops
-the workers and leaves DIR as it was (exit status 130 or 143).
+the workers and leaves DIR as it was (exit status 130 or 143); the cells finished so far stay in
+the staging folder's results.sqlite beside DIR, for --resume. A run without --resume deletes what
+interrupted runs left.
 
 Suite format: suites/default.yaml and docs/file-formats.md. Exit status: 0 ok, 2 bad input
 (nothing written), 3 some cells failed (results written, errors in the table), 1 internal error.
 )";
+
+constexpr const char* kDatabaseName = "results.sqlite";
 
 // The top-level entries of a result folder: what a run writes, and all it may find there.
 const std::vector<ResultFolder::Entry> kResultEntries = {
@@ -158,7 +168,8 @@ std::string Heading(const Suite& suite, int threads) {
 }  // namespace
 
 int RunCommand(const std::vector<std::string>& args) {
-  const ParsedArgs parsed = ParseArgs(args, {{"out"}, {"threads"}, kQuietOption}, "run");
+  const ParsedArgs parsed = ParseArgs(
+      args, {{"out"}, {"threads"}, kQuietOption, {"resume", false, /*flag=*/true}}, "run");
   if (parsed.help) {
     std::cout << kHelp;
     return kExitOk;
@@ -172,53 +183,113 @@ int RunCommand(const std::vector<std::string>& args) {
   if (parsed.has("threads")) {
     options.threads = ParseIntOption("threads", parsed.Required("threads"), 1, kMaxThreads);
   }
+  const bool resume = parsed.has("resume");
 
   // Everything that can be wrong with the input or the output folder is checked, and the folder
   // locked, before anything runs.
   const Suite suite = ReadSuiteFile(parsed.positional[0]);
+  const std::string suite_text = ReadTextFile(suite.file);
   const std::filesystem::path out = parsed.has("out")
                                         ? std::filesystem::path(parsed.Required("out"))
                                         : std::filesystem::path("results") / suite.name;
   const int threads = ResolveThreads(suite, options);
   CheckMemory(suite, threads);
-  ResultFolder folder(out, kResultEntries, SuiteInputFiles(suite), "--out");
+  ResultFolder folder(out, kResultEntries, SuiteInputFiles(suite), "--out",
+                      resume ? ResultFolder::Leftovers::kAdopt : ResultFolder::Leftovers::kDelete,
+                      kDatabaseName);
+  if (resume && !folder.adopted()) {
+    throw InputError("--resume", fmt::format("no interrupted run of suite '{}' in {} (no "
+                                             "leftover {} beside it); run without --resume",
+                                             suite.name, out.string(), kDatabaseName));
+  }
+  const std::filesystem::path database = folder.staging() / kDatabaseName;
+  // The database lives in the staging folder with the other files, so that it is committed (or
+  // dropped) with them; its experiment row says "running" until the cells are in. A resumed run
+  // reads what the interrupted one stored (refusing a database of another suite, version or
+  // schema before anything changes) and continues its experiment row.
+  std::optional<ResumePlan> plan;
+  if (resume) plan = PlanResume(suite, suite_text, database);
+  ResultsStore store(database);
+  const bool closed_loop = !suite.tasks.empty();
+  std::int64_t experiment = 0;
+  if (plan) {
+    folder.ClearAdoptedExcept(kDatabaseName);  // files written after the cells, if any
+    store.DeleteCells(plan->experiment, plan->stale);
+    store.ResumeExperiment(plan->experiment);
+    experiment = plan->experiment;
+    options.resumed_cells = std::move(plan->cells);
+    options.resumed_closed_loop_cells = std::move(plan->closed_loop_cells);
+  } else {
+    ExperimentInfo experiment_info;
+    experiment_info.run = MakeSuiteReport(suite, SuiteRun{}).run;
+    experiment_info.run.threads = threads;
+    experiment_info.run.started_at = UtcTimestamp();
+    experiment_info.suite_text = suite_text;
+    experiment_info.git_commit = std::string(GitCommit());
+    experiment_info.closed_loop = closed_loop;
+    experiment = store.BeginExperiment(experiment_info);
+  }
 
   std::cout << Heading(suite, threads);
+  const std::size_t cell_count =
+      closed_loop ? ExpandClosedLoopCells(suite).size() : ExpandCells(suite).size();
+  const std::size_t entries = closed_loop ? suite.tasks.size() : suite.scenarios.size();
+  const std::int64_t items =
+      static_cast<std::int64_t>(entries) * static_cast<std::int64_t>(suite.trials);
+  if (plan) {
+    const std::size_t resumed_cells =
+        options.resumed_cells.size() + options.resumed_closed_loop_cells.size();
+    std::cout << fmt::format(
+        "resuming: {} of {} cells were finished by the interrupted run; {} of {} {} left\n\n",
+        resumed_cells, cell_count, items - plan->items_done, items,
+        closed_loop ? "episodes" : "trials");
+  }
   std::cout.flush();
 
-  const bool closed_loop = !suite.tasks.empty();
-  const std::size_t entries = closed_loop ? suite.tasks.size() : suite.scenarios.size();
   const std::unique_ptr<ProgressReporter> progress =
-      MakeProgress(parsed, "run", closed_loop ? "episodes" : "trials",
-                   static_cast<std::int64_t>(entries) * static_cast<std::int64_t>(suite.trials));
+      MakeProgress(parsed, "run", closed_loop ? "episodes" : "trials", items,
+                   plan ? plan->items_done : 0);
   options.on_progress = [&](std::int64_t done, std::int64_t) { progress->Update(done); };
   options.stop_requested = StopRequested;
-  // The database lives in the staging folder with the other files, so that it is committed (or
-  // dropped) with them; its experiment row says "running" until the cells are in.
-  ResultsStore store(folder.staging() / "results.sqlite");
-  ExperimentInfo experiment_info;
-  experiment_info.run = MakeSuiteReport(suite, SuiteRun{}).run;
-  experiment_info.run.threads = threads;
-  experiment_info.run.started_at = UtcTimestamp();
-  experiment_info.suite_text = ReadTextFile(suite.file);
-  experiment_info.git_commit = std::string(GitCommit());
-  experiment_info.closed_loop = closed_loop;
-  const std::int64_t experiment = store.BeginExperiment(experiment_info);
 
-  // Each cell goes into the database as soon as it is done, in its own transaction.
-  int stored_cells = 0;
+  // Each cell goes into the database as soon as it is done, in its own transaction, under its
+  // table index.
+  const std::vector<ClosedLoopCellSpec> closed_loop_specs = ExpandClosedLoopCells(suite);
   options.on_cell_done = [&](const CellResult& cell) {
-    store.AddCell(experiment, stored_cells++, MakeReportCell(suite, cell), cell.records);
+    const int index = cell.cell.scenario * static_cast<int>(suite.estimators.size()) +
+                      cell.cell.estimator;
+    store.AddCell(experiment, index, MakeReportCell(suite, cell), cell.records);
   };
   options.on_closed_loop_cell_done = [&](const ClosedLoopCellResult& cell) {
-    store.AddClosedLoopCell(experiment, stored_cells++, MakeClosedLoopReportCell(suite, cell),
-                            cell.records);
+    const auto spec = std::find_if(
+        closed_loop_specs.begin(), closed_loop_specs.end(), [&](const ClosedLoopCellSpec& c) {
+          return c.task == cell.cell.task && c.estimator == cell.cell.estimator &&
+                 c.policy == cell.cell.policy;
+        });
+    store.AddClosedLoopCell(experiment, static_cast<int>(spec - closed_loop_specs.begin()),
+                            MakeClosedLoopReportCell(suite, cell), cell.records);
   };
-  const SuiteRun run = RunSuite(suite, options);
+  // A stop keeps the staging folder with its database, marked interrupted, for --resume.
+  const auto interrupted = [&] {
+    progress->Finish();
+    store.EndExperiment(experiment, ExperimentStatus::kInterrupted, UtcTimestamp(), 0);
+    store.Close();
+    folder.Keep();
+    std::cerr << fmt::format(
+        "beliefbench: interrupted by {}; the finished cells are kept in {}: continue with "
+        "beliefbench run {} --out {} --resume\n",
+        SignalName(StopSignal()), database.string(), ShellQuote(suite.file),
+        ShellQuote(out.string()));
+    return ExitStatusForSignal(StopSignal());
+  };
+  SuiteRun run;
+  try {
+    run = RunSuite(suite, options);
+  } catch (const Interrupted&) {
+    return interrupted();
+  }
   progress->Finish();
   const Report report = MakeSuiteReport(suite, run);
-  store.EndExperiment(experiment, ExperimentStatus::kFinished, UtcTimestamp(), run.wall_seconds);
-  store.Close();
   if (closed_loop) {
     std::cout << FormatClosedLoopTable(report) << '\n' << FormatClosedLoopLegend() << '\n';
   } else {
@@ -241,7 +312,9 @@ int RunCommand(const std::vector<std::string>& args) {
   folder.Write("results.json", FormatResultsJson(report));
   folder.Write("summary.csv", FormatSummaryCsv(report));
   // A stop that arrives after this point does not interrupt the move into place.
-  if (StopRequested()) throw Interrupted();
+  if (StopRequested()) return interrupted();
+  store.EndExperiment(experiment, ExperimentStatus::kFinished, UtcTimestamp(), run.wall_seconds);
+  store.Close();
   folder.Commit();
   std::cout << fmt::format("{:.2f} s on {} threads; wrote {}, {} and {}\n", run.wall_seconds,
                            run.threads, (out / "results.json").string(),

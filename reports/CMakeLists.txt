@@ -14,6 +14,7 @@ bb_add_library(reports
     src/progress.cc
     src/result_folder.cc
     src/results_store.cc
+    src/results_store_reader.cc
     src/shell_quote.cc
     src/text_table.cc
   DEPS bb::core fmt::fmt nlohmann_json::nlohmann_json SQLite::SQLite3)

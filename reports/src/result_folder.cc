@@ -51,7 +51,8 @@ bool IsLeftover(const std::string& entry, const std::string& name) {
 }  // namespace
 
 ResultFolder::ResultFolder(const fs::path& target, const std::vector<Entry>& allowed,
-                           const std::vector<fs::path>& inputs, const std::string& option)
+                           const std::vector<fs::path>& inputs, const std::string& option,
+                           Leftovers leftovers, const std::string& adopt_file)
     : option_(option) {
   if (target.empty()) throw InputError(option, "is empty; give a folder name");
   if (target == "-") {
@@ -99,6 +100,27 @@ ResultFolder::ResultFolder(const fs::path& target, const std::vector<Entry>& all
   Lock(where);
   // From here on Release() must run on failure: the lock is held.
   try {
+    if (leftovers == Leftovers::kAdopt) {
+      // Under the lock no other run owns a staging folder of this target: the newest one with
+      // the file is what the last interrupted run left.
+      fs::file_time_type newest{};
+      for (const auto& entry : fs::directory_iterator(parent, ec)) {
+        const std::string entry_name = entry.path().filename().string();
+        if (!IsLeftover(entry_name, name) || entry_name.rfind("." + name + ".tmp-", 0) != 0) {
+          continue;
+        }
+        const fs::path file = entry.path() / adopt_file;
+        if (!fs::is_regular_file(file, ec)) continue;
+        const fs::file_time_type written = fs::last_write_time(file, ec);
+        if (ec) continue;
+        if (staging_.empty() || written > newest) {
+          staging_ = entry.path();
+          newest = written;
+        }
+      }
+      adopted_ = !staging_.empty();
+      return;
+    }
     // Under the lock no other run owns a staging folder of this target: what is left is garbage.
     for (const auto& entry : fs::directory_iterator(parent, ec)) {
       if (IsLeftover(entry.path().filename().string(), name)) fs::remove_all(entry.path(), ec);
@@ -152,8 +174,22 @@ void ResultFolder::Lock(const std::string& where) {
 
 ResultFolder::~ResultFolder() { Release(); }
 
+void ResultFolder::ClearAdoptedExcept(const std::string& kept_prefix) {
+  if (!adopted_) throw std::logic_error("ResultFolder::ClearAdoptedExcept: nothing adopted");
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(staging_, ec)) {
+    if (entry.path().filename().string().rfind(kept_prefix, 0) != 0) {
+      fs::remove_all(entry.path(), ec);
+      if (ec) {
+        throw InputError(entry.path().string(), "cannot delete the file: " + ec.message());
+      }
+    }
+  }
+  if (ec) throw InputError(staging_.string(), "cannot list the folder: " + ec.message());
+}
+
 void ResultFolder::Release() {
-  if (!committed_ && !staging_.empty()) {
+  if (!committed_ && !staging_.empty() && !keep_ && !adopted_) {
     std::error_code ignored;
     fs::remove_all(staging_, ignored);
     staging_.clear();
@@ -222,6 +258,14 @@ void ResultFolder::Commit() {
   }
   committed_ = true;
   staging_.clear();
+  if (adopted_) {
+    // The resumed run is in place: any older leftover is garbage now.
+    std::error_code ignored;
+    const std::string name = target_.filename().string();
+    for (const auto& entry : fs::directory_iterator(parent, ignored)) {
+      if (IsLeftover(entry.path().filename().string(), name)) fs::remove_all(entry.path(), ignored);
+    }
+  }
   SyncFolder(parent);
 }
 

@@ -13,8 +13,12 @@
 //    step (renameat2 RENAME_EXCHANGE, Linux), and the old files, now under the staging name, are
 //    deleted. Where the exchange is not supported, DIR is first renamed aside: a reader may then
 //    briefly find no DIR, never a mixed one.
-//  - Anything else ends without a commit: the destructor deletes the staging folder. After a crash
-//    (SIGKILL, power loss) the next run into DIR deletes the leftovers under the lock.
+//  - Anything else ends without a commit: the destructor deletes the staging folder, unless Keep()
+//    was called (an interrupted run keeps its results database there, to be resumed). After a
+//    crash (SIGKILL, power loss) the next run into DIR deletes the leftovers under the lock.
+//  - Resuming (Leftovers::kAdopt): instead of deleting the leftovers, the newest staging folder
+//    that holds a file named `adopt_file` becomes the staging folder, and is kept unless committed;
+//    once committed, the other leftovers are deleted.
 // Because the commit replaces DIR, a DIR holding anything other than result files (an input, a
 // user's notes) is refused before any work.
 #pragma once
@@ -32,6 +36,8 @@ class ResultFolder {
     std::string name;
     bool folder = false;
   };
+  // What to do with the staging folders that interrupted or killed runs left beside the target.
+  enum class Leftovers { kDelete, kAdopt };
 
   // Resolves `target` (a symbolic link to a folder is written through), creates its parent
   // folders, takes the lock, deletes the leftovers of interrupted runs and creates the staging
@@ -39,12 +45,24 @@ class ResultFolder {
   // and is not a folder, a folder holding anything but `allowed` entries, a folder that contains
   // one of `inputs` (the commit would delete it), a lock held by another process, and any folder
   // or file that cannot be created.
+  // With Leftovers::kAdopt nothing is deleted and no staging folder is created: the newest
+  // leftover staging folder holding `adopt_file` is adopted (adopted() says whether there was one;
+  // without one, staging() is empty and nothing may be written).
   ResultFolder(const std::filesystem::path& target, const std::vector<Entry>& allowed,
-               const std::vector<std::filesystem::path>& inputs, const std::string& option);
+               const std::vector<std::filesystem::path>& inputs, const std::string& option,
+               Leftovers leftovers = Leftovers::kDelete, const std::string& adopt_file = "");
   ResultFolder(const ResultFolder&) = delete;
   ResultFolder& operator=(const ResultFolder&) = delete;
-  // Without a commit: deletes the staging folder. Releases the lock.
+  // Without a commit: deletes the staging folder (unless kept or adopted). Releases the lock.
   ~ResultFolder();
+
+  bool adopted() const { return adopted_; }
+  // The staging folder outlives this object (an interrupted run's database, to be resumed).
+  void Keep() { keep_ = true; }
+  // Deletes everything in an adopted staging folder except the entries whose names start with
+  // `kept_prefix` (the database and its -wal and -shm files), so that the files can be written
+  // afresh.
+  void ClearAdoptedExcept(const std::string& kept_prefix);
 
   // Where the files will be once committed (resolved, absolute).
   const std::filesystem::path& target() const { return target_; }
@@ -70,6 +88,8 @@ class ResultFolder {
   std::filesystem::path lock_path_;
   int lock_fd_ = -1;
   bool committed_ = false;
+  bool adopted_ = false;
+  bool keep_ = false;
 };
 
 }  // namespace bb
