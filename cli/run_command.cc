@@ -213,7 +213,7 @@ int RunCommand(const std::vector<std::string>& args) {
   const bool closed_loop = !suite.tasks.empty();
   std::int64_t experiment = 0;
   if (plan) {
-    folder.ClearAdoptedExcept(kDatabaseName);  // files written after the cells, if any
+    folder.ClearStagingExcept(kDatabaseName);  // files written after the cells, if any
     store.DeleteCells(plan->experiment, plan->stale);
     store.ResumeExperiment(plan->experiment);
     experiment = plan->experiment;
@@ -274,6 +274,7 @@ int RunCommand(const std::vector<std::string>& args) {
     progress->Finish();
     store.EndExperiment(experiment, ExperimentStatus::kInterrupted, UtcTimestamp(), 0);
     store.Close();
+    folder.ClearStagingExcept(kDatabaseName);  // replays or files written before the stop
     folder.Keep();
     std::cerr << fmt::format(
         "beliefbench: interrupted by {}; the finished cells are kept in {}: continue with "

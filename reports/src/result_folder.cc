@@ -174,8 +174,8 @@ void ResultFolder::Lock(const std::string& where) {
 
 ResultFolder::~ResultFolder() { Release(); }
 
-void ResultFolder::ClearAdoptedExcept(const std::string& kept_prefix) {
-  if (!adopted_) throw std::logic_error("ResultFolder::ClearAdoptedExcept: nothing adopted");
+void ResultFolder::ClearStagingExcept(const std::string& kept_prefix) {
+  if (staging_.empty()) throw std::logic_error("ResultFolder::ClearStagingExcept: no staging");
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(staging_, ec)) {
     if (entry.path().filename().string().rfind(kept_prefix, 0) != 0) {

@@ -192,6 +192,22 @@ class OutputsTest : public bb::testing::CliFixture {
     return out;
   }
 
+  // The leftovers apart from what an interrupted `run` keeps for --resume: at most one staging
+  // folder holding results.sqlite alone (its entry and the database's are left out).
+  std::vector<std::string> LeftoversBesidesAResumableRun() const {
+    std::vector<std::string> out;
+    int kept = 0;
+    for (const std::string& e : Leftovers()) {
+      const fs::path path = dir_ / e;
+      const bool resumable =
+          fs::is_directory(path) && fs::exists(path / "results.sqlite") &&
+          std::distance(fs::directory_iterator(path), fs::directory_iterator()) == 1;
+      if (resumable && ++kept == 1) continue;
+      out.push_back(e);
+    }
+    return out;
+  }
+
   // Checks that `folder` holds a complete set from one run, or does not exist; returns the
   // trials of that run (0 for none).
   int CheckOneRun(const fs::path& folder) const {
@@ -249,7 +265,8 @@ TEST_F(OutputsTest, InterruptAtRandomMomentsNeverLeavesAMix) {
       ASSERT_EQ(r.status, 130) << r.err;
       ++interrupted;
     }
-    EXPECT_EQ(Leftovers(), std::vector<std::string>{}) << "after try " << i;
+    // An interrupted run keeps its database for --resume (the next run deletes it), nothing else.
+    EXPECT_EQ(LeftoversBesidesAResumableRun(), std::vector<std::string>{}) << "after try " << i;
     const int trials = CheckOneRun(dir_ / "res");
     if (r.status == 0) {
       EXPECT_EQ(trials, i % 2 == 0 ? 3 : 4);
@@ -274,12 +291,15 @@ TEST_F(OutputsTest, SigintAndSigtermStopALongRunCleanly) {
     const double seconds = std::chrono::duration<double>(Clock::now() - sent).count();
     EXPECT_EQ(r.status, 128 + signal) << r.err;
     EXPECT_LT(seconds, 5) << "the workers did not stop";
-    EXPECT_NE(r.err.find(signal == SIGINT ? "interrupted by SIGINT; nothing written"
-                                          : "interrupted by SIGTERM; nothing written"),
+    EXPECT_NE(r.err.find(signal == SIGINT ? "interrupted by SIGINT; the finished cells are kept"
+                                          : "interrupted by SIGTERM; the finished cells are kept"),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("continue with beliefbench run long.yaml --out res --resume"),
               std::string::npos)
         << r.err;
     EXPECT_EQ(Slurp(dir_ / "res" / "results.json"), before);  // the earlier run's, untouched
-    EXPECT_EQ(Leftovers(), std::vector<std::string>{});
+    EXPECT_EQ(LeftoversBesidesAResumableRun(), std::vector<std::string>{});
   }
 }
 
@@ -430,7 +450,7 @@ TEST_F(OutputsTest, ASecondRunIntoAFolderInUseIsRefused) {
   ::kill(first, SIGINT);
   EXPECT_EQ(Wait(first, "first").status, 130);
   EXPECT_FALSE(fs::exists(dir_ / "res"));
-  EXPECT_EQ(Leftovers(), std::vector<std::string>{});
+  EXPECT_EQ(LeftoversBesidesAResumableRun(), std::vector<std::string>{});
 }
 
 // Small runs started together, many times: each ends with a complete set of one of them, and a

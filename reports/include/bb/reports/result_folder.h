@@ -59,10 +59,10 @@ class ResultFolder {
   bool adopted() const { return adopted_; }
   // The staging folder outlives this object (an interrupted run's database, to be resumed).
   void Keep() { keep_ = true; }
-  // Deletes everything in an adopted staging folder except the entries whose names start with
-  // `kept_prefix` (the database and its -wal and -shm files), so that the files can be written
-  // afresh.
-  void ClearAdoptedExcept(const std::string& kept_prefix);
+  // Deletes everything in the staging folder except the entries whose names start with
+  // `kept_prefix` (the database and its -wal and -shm files): before an adopted folder's files are
+  // written afresh, and when an interrupted run keeps only its database.
+  void ClearStagingExcept(const std::string& kept_prefix);
 
   // Where the files will be once committed (resolved, absolute).
   const std::filesystem::path& target() const { return target_; }
