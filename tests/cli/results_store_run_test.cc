@@ -1,7 +1,6 @@
 // results.sqlite as `beliefbench run` writes it: one experiment, one row per cell with the same
 // numbers as summary.csv, for an open-loop and a closed-loop suite, and replaced with the folder.
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -9,6 +8,7 @@
 #include <vector>
 
 #include "cli/small_suite.h"
+#include "cli/sqlite_rows.h"
 #include "support/cli_harness.h"
 
 namespace {
@@ -20,39 +20,8 @@ using bb::testing::Lines;
 using bb::testing::Slurp;
 using bb::testing::WriteFile;
 
-// The rows of `sql` as text (NULL as "NULL"), read with a read-only connection.
-std::vector<std::vector<std::string>> Query(const fs::path& db_path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  EXPECT_EQ(sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-  sqlite3_stmt* stmt = nullptr;
-  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt, nullptr), SQLITE_OK)
-      << sql << ": " << sqlite3_errmsg(db);
-  std::vector<std::vector<std::string>> rows;
-  while (sqlite3_step(stmt) == SQLITE_ROW) {
-    std::vector<std::string> row;
-    for (int c = 0; c < sqlite3_column_count(stmt); ++c) {
-      const unsigned char* text = sqlite3_column_text(stmt, c);
-      row.emplace_back(text ? reinterpret_cast<const char*>(text) : "NULL");
-    }
-    rows.push_back(row);
-  }
-  sqlite3_finalize(stmt);
-  sqlite3_close(db);
-  return rows;
-}
-
-// The doubles of the database, read back as doubles (a REAL's text form may round).
-std::vector<double> Reals(const fs::path& db_path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  EXPECT_EQ(sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-  sqlite3_stmt* stmt = nullptr;
-  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt, nullptr), SQLITE_OK) << sql;
-  std::vector<double> values;
-  while (sqlite3_step(stmt) == SQLITE_ROW) values.push_back(sqlite3_column_double(stmt, 0));
-  sqlite3_finalize(stmt);
-  sqlite3_close(db);
-  return values;
-}
+using bb::testing::Query;
+using bb::testing::Reals;
 
 // summary.csv as rows of named fields.
 struct Csv {

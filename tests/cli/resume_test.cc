@@ -1,0 +1,382 @@
+// `beliefbench run --resume`: a run killed (SIGKILL) or stopped (SIGINT) part-way leaves a
+// database with the cells it finished; --resume continues it into files that equal an
+// uninterrupted run's (timings aside) without redoing a finished entry, and refuses a database
+// it cannot continue with one line naming the file.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli/small_suite.h"
+#include "cli/sqlite_rows.h"
+#include "support/cli_harness.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+using bb::testing::CsvFields;
+using bb::testing::ExactRows;
+using bb::testing::Lines;
+using bb::testing::Query;
+using bb::testing::Slurp;
+using bb::testing::WriteFile;
+
+// 16 scenario entries x 2 estimators, long enough (a few seconds) to be stopped after a few
+// entries; kf misses on the boundary noise of the first entry, so replays/ has a file.
+std::string ResumeSuite() {
+  std::string suite = R"(name: resume
+seed: 11
+trials: 200
+steps: 200
+record_steps: 2
+scenarios:
+  - type: scalar
+    noise: boundary
+)";
+  for (int i = 0; i < 15; ++i) {
+    suite += "  - {name: cv" + std::to_string(i) +
+             ", type: constant-velocity, noise: uniform, missing_probability: 0.1}\n";
+  }
+  return suite + "estimators:\n  - type: sm-ellipsoid\n  - type: kf\n";
+}
+
+// The keys of results.json that are timings (or the time a run started): all that may differ.
+const std::set<std::string> kTimingKeys = {"ns_median",    "ns_p99",       "wall_seconds",
+                                           "started_at",   "environment_ns", "estimator_ns",
+                                           "policy_ns"};
+
+nlohmann::json WithoutTimings(const nlohmann::json& value) {
+  if (value.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (const auto& [key, item] : value.items()) {
+      if (!kTimingKeys.count(key)) out[key] = WithoutTimings(item);
+    }
+    return out;
+  }
+  if (value.is_array()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& item : value) out.push_back(WithoutTimings(item));
+    return out;
+  }
+  return value;
+}
+
+// summary.csv without its timing columns (ns_median, ns_p99; *_ns closed loop).
+std::vector<std::vector<std::string>> CsvWithoutTimings(const fs::path& path) {
+  const std::vector<std::string> lines = Lines(Slurp(path));
+  const std::vector<std::string> header = CsvFields(lines.at(0));
+  std::vector<std::vector<std::string>> rows;
+  for (const std::string& line : lines) {
+    const std::vector<std::string> fields = CsvFields(line);
+    std::vector<std::string> kept;
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      const std::string& name = header.at(i);
+      const bool timing = name.rfind("ns_", 0) == 0 ||
+                          (name.size() > 3 && name.compare(name.size() - 3, 3, "_ns") == 0);
+      if (!timing) kept.push_back(fields[i]);
+    }
+    rows.push_back(kept);
+  }
+  return rows;
+}
+
+// The database's figures apart from timings and row ids, by cell index.
+std::vector<std::vector<std::vector<std::string>>> StoredFigures(const fs::path& db) {
+  return {
+      ExactRows(db,
+                "SELECT cell_index, kind, scenario, scenario_type, scenario_params, noise, "
+                "noise_params, missing_probability, estimator, estimator_type, estimator_params, "
+                "error, state_dim, obs_dim FROM cell ORDER BY cell_index"),
+      ExactRows(db,
+                "SELECT c.cell_index, s.guarantee, s.level, s.trials, s.total_steps, s.misses, "
+                "s.containment_rate, s.ci_low, s.ci_high, s.max_distance, s.mean_trace, "
+                "s.max_trace, s.rmse, s.inconsistent_steps, s.unresolved_steps, s.diverged_steps, "
+                "s.guarantee_held, s.first_miss_trial, s.first_miss_t, s.first_miss_distance "
+                "FROM cell c JOIN cell_summary s ON s.cell_id = c.id ORDER BY c.cell_index"),
+      ExactRows(db,
+                "SELECT c.cell_index, t.trial, t.steps, t.misses, t.max_distance, t.mean_trace, "
+                "t.rmse FROM trial t JOIN cell c ON c.id = t.cell_id "
+                "ORDER BY c.cell_index, t.trial"),
+      ExactRows(db,
+                "SELECT c.cell_index, s.trial, s.t, s.trace, s.distance, s.contained, "
+                "s.error_norm FROM step s JOIN cell c ON c.id = s.cell_id "
+                "ORDER BY c.cell_index, s.trial, s.t"),
+  };
+}
+
+// cell_index -> id of the stored cells.
+std::map<std::string, std::string> CellIds(const fs::path& db) {
+  std::map<std::string, std::string> ids;
+  for (const auto& row : Query(db, "SELECT cell_index, id FROM cell")) ids[row[0]] = row[1];
+  return ids;
+}
+
+struct Ended {
+  int status = -1;  // exit status; -1 when ended by a signal
+  int signal = 0;
+  std::string out;
+  std::string err;
+};
+
+class ResumeTest : public bb::testing::CliFixture {
+ protected:
+  ResumeTest() : CliFixture("bb-resume") {}
+
+  void SetUp() override { WriteFile(dir_ / "resume.yaml", ResumeSuite()); }
+
+  // Starts beliefbench in dir_ with stdout and stderr to io_/<tag>.out and .err.
+  pid_t Start(const std::vector<std::string>& args, const std::string& tag) const {
+    const std::string out = (io_ / (tag + ".out")).string();
+    const std::string err = (io_ / (tag + ".err")).string();
+    std::vector<std::string> argv_storage = {BB_CLI_PATH};
+    argv_storage.insert(argv_storage.end(), args.begin(), args.end());
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      if (::chdir(dir_.c_str()) != 0) ::_exit(120);
+      const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (o < 0 || e < 0) ::_exit(121);
+      ::dup2(o, STDOUT_FILENO);
+      ::dup2(e, STDERR_FILENO);
+      std::vector<char*> argv;
+      for (std::string& a : argv_storage) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(argv[0], argv.data());
+      ::_exit(122);
+    }
+    return pid;
+  }
+
+  Ended Wait(pid_t pid, const std::string& tag) const {
+    int raw = 0;
+    ::waitpid(pid, &raw, 0);
+    Ended r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.signal = WIFSIGNALED(raw) ? WTERMSIG(raw) : 0;
+    r.out = Slurp(io_ / (tag + ".out"));
+    r.err = Slurp(io_ / (tag + ".err"));
+    return r;
+  }
+
+  // The staging folder of a run into `out` (empty when there is none).
+  fs::path Staging(const std::string& out) const {
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      if (e.path().filename().string().rfind("." + out + ".tmp-", 0) == 0) return e.path();
+    }
+    return {};
+  }
+
+  // Starts a run into `out`, waits until its database holds at least `cells` cells (polled with
+  // the SQLite C API, as any reader would), then sends `signal`; returns how it ended.
+  Ended StopAfterCells(const std::string& out, int cells, int signal) const {
+    const pid_t pid = Start({"run", "resume.yaml", "--out", out, "--threads", "2"}, "stopped");
+    const auto start = Clock::now();
+    bool enough = false;
+    while (!enough && Clock::now() - start < std::chrono::seconds(60)) {
+      const fs::path staging = Staging(out);
+      if (!staging.empty() && fs::exists(staging / "results.sqlite")) {
+        sqlite3* db = nullptr;
+        if (sqlite3_open_v2((staging / "results.sqlite").c_str(), &db, SQLITE_OPEN_READONLY,
+                            nullptr) == SQLITE_OK) {
+          sqlite3_stmt* stmt = nullptr;
+          if (sqlite3_prepare_v2(db, "SELECT count(*) FROM cell", -1, &stmt, nullptr) ==
+                  SQLITE_OK &&
+              sqlite3_step(stmt) == SQLITE_ROW) {
+            enough = sqlite3_column_int(stmt, 0) >= cells;
+          }
+          sqlite3_finalize(stmt);
+        }
+        sqlite3_close(db);
+      }
+      if (!enough) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ::kill(pid, signal);
+    return Wait(pid, "stopped");
+  }
+
+  // `out` holds what the uninterrupted run into `reference` holds, timings aside.
+  void ExpectSameAsReference(const std::string& out, const std::string& reference) const {
+    const fs::path a = dir_ / reference;
+    const fs::path b = dir_ / out;
+    const nlohmann::json ja = nlohmann::json::parse(Slurp(a / "results.json"));
+    const nlohmann::json jb = nlohmann::json::parse(Slurp(b / "results.json"));
+    EXPECT_EQ(WithoutTimings(ja), WithoutTimings(jb));
+    EXPECT_EQ(jb["cells"].size(), 32u);
+    EXPECT_EQ(CsvWithoutTimings(a / "summary.csv"), CsvWithoutTimings(b / "summary.csv"));
+    std::vector<std::string> replays;
+    for (const auto& e : fs::directory_iterator(a / "replays")) {
+      replays.push_back(e.path().filename().string());
+      EXPECT_EQ(Slurp(e.path()), Slurp(b / "replays" / e.path().filename())) << e.path();
+    }
+    EXPECT_FALSE(replays.empty());
+    EXPECT_EQ(std::distance(fs::directory_iterator(b / "replays"), fs::directory_iterator()),
+              static_cast<std::ptrdiff_t>(replays.size()));
+    EXPECT_EQ(StoredFigures(a / "results.sqlite"), StoredFigures(b / "results.sqlite"));
+  }
+
+  // The cell indices of the entries (pairs of cells) all of whose cells `db` holds.
+  static std::vector<std::string> CompleteEntryCells(const fs::path& db) {
+    const std::map<std::string, std::string> ids = CellIds(db);
+    std::vector<std::string> cells;
+    for (int s = 0; s < 16; ++s) {
+      const std::string a = std::to_string(2 * s);
+      const std::string b = std::to_string(2 * s + 1);
+      if (ids.count(a) && ids.count(b)) cells.insert(cells.end(), {a, b});
+    }
+    return cells;
+  }
+
+  // Resumes the run into `out` whose staging database is `db` and checks it against
+  // `reference`: the same files, the finished entries' cells not written again.
+  void ResumeAndCompare(const fs::path& db, const std::string& out,
+                        const std::string& reference) const {
+    const std::vector<std::string> complete = CompleteEntryCells(db);
+    const std::map<std::string, std::string> ids_before = CellIds(db);
+    ASSERT_FALSE(complete.empty());
+    ASSERT_LT(complete.size(), 32u) << "the run was not stopped part-way";
+    const Ended r = Wait(
+        Start({"run", "resume.yaml", "--out", out, "--threads", "2", "--resume"}, "resumed"),
+        "resumed");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("resuming: " + std::to_string(complete.size()) +
+                         " of 32 cells were finished by the interrupted run; " +
+                         std::to_string(3200 - complete.size() / 2 * 200) + " of 3200 trials left"),
+              std::string::npos)
+        << r.out;
+    ExpectSameAsReference(out, reference);
+    const fs::path stored = dir_ / out / "results.sqlite";
+    // The finished entries' cells are the rows the interrupted run wrote (same ids): not redone.
+    const std::map<std::string, std::string> ids_after = CellIds(stored);
+    for (const std::string& cell : complete) EXPECT_EQ(ids_after.at(cell), ids_before.at(cell));
+    EXPECT_EQ(Query(stored, "SELECT status, resumed_count, count(*) FROM experiment"),
+              (std::vector<std::vector<std::string>>{{"finished", "1", "1"}}));
+    EXPECT_TRUE(Staging(out).empty());
+  }
+};
+
+// SIGKILL part-way: the database opens and holds every cell finished before the kill, each as the
+// complete run has it; --resume then completes the run as if it never stopped.
+TEST_F(ResumeTest, AKilledRunKeepsItsCellsAndResumesToTheSameResults) {
+  ASSERT_EQ(Run({"run", "resume.yaml", "--out", "ref", "--threads", "2", "--quiet"}).status, 0);
+  const Ended killed = StopAfterCells("out", 3, SIGKILL);
+  ASSERT_EQ(killed.signal, SIGKILL) << killed.err;
+  const fs::path db = Staging("out") / "results.sqlite";
+  ASSERT_TRUE(fs::exists(db));
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  EXPECT_EQ(Query(db, "SELECT status FROM experiment"),
+            (std::vector<std::vector<std::string>>{{"running"}}));
+  // Every stored cell equals the complete run's cell of the same index, with its trials and steps.
+  const auto stored = StoredFigures(db);
+  const auto complete = StoredFigures(dir_ / "ref" / "results.sqlite");
+  ASSERT_GE(stored[0].size(), 3u);
+  for (std::size_t table = 0; table < stored.size(); ++table) {
+    std::set<std::string> cells;
+    for (const auto& row : stored[0]) cells.insert(row[0]);
+    std::vector<std::vector<std::string>> expected;
+    for (const auto& row : complete[table]) {
+      if (cells.count(row[0])) expected.push_back(row);
+    }
+    EXPECT_EQ(stored[table], expected) << "table " << table;
+  }
+  ResumeAndCompare(db, "out", "ref");
+}
+
+// SIGINT part-way: exit 130, the database kept (status interrupted) with a line saying how to go
+// on; --resume completes the run as if it never stopped.
+TEST_F(ResumeTest, AnInterruptedRunResumesToTheSameResults) {
+  ASSERT_EQ(Run({"run", "resume.yaml", "--out", "ref", "--threads", "2", "--quiet"}).status, 0);
+  const Ended stopped = StopAfterCells("out", 3, SIGINT);
+  ASSERT_EQ(stopped.status, 130) << stopped.err;
+  EXPECT_NE(stopped.err.find("interrupted by SIGINT; the finished cells are kept in "),
+            std::string::npos)
+      << stopped.err;
+  EXPECT_NE(stopped.err.find("continue with beliefbench run resume.yaml --out out --resume"),
+            std::string::npos)
+      << stopped.err;
+  const fs::path staging = Staging("out");
+  ASSERT_FALSE(staging.empty());
+  // Only the database, closed (no -wal or -shm), marked interrupted.
+  EXPECT_EQ(std::distance(fs::directory_iterator(staging), fs::directory_iterator()), 1);
+  const fs::path db = staging / "results.sqlite";
+  EXPECT_EQ(Query(db, "SELECT status, resumed_count FROM experiment"),
+            (std::vector<std::vector<std::string>>{{"interrupted", "0"}}));
+  ResumeAndCompare(db, "out", "ref");
+}
+
+// A leftover database that holds every cell: --resume runs nothing and writes the same files.
+TEST_F(ResumeTest, ResumingACompleteDatabaseRunsNothing) {
+  WriteFile(dir_ / "small.yaml", bb::testing::SmallSuite(3));
+  ASSERT_EQ(Run({"run", "small.yaml", "--out", "ref", "--quiet"}).status, 0);
+  fs::create_directory(dir_ / ".out.tmp-abc123");
+  fs::copy_file(dir_ / "ref" / "results.sqlite", dir_ / ".out.tmp-abc123" / "results.sqlite");
+  const bb::testing::CliResult r = Run({"run", "small.yaml", "--out", "out", "--resume"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("resuming: 4 of 4 cells were finished by the interrupted run; 0 of 6 "
+                       "trials left"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(WithoutTimings(nlohmann::json::parse(Slurp(dir_ / "ref" / "results.json"))),
+            WithoutTimings(nlohmann::json::parse(Slurp(dir_ / "out" / "results.json"))));
+  EXPECT_EQ(Slurp(dir_ / "ref" / "summary.csv"), Slurp(dir_ / "out" / "summary.csv"));
+  EXPECT_FALSE(fs::exists(dir_ / ".out.tmp-abc123"));
+}
+
+// Bad input: one line naming the file, exit 2, nothing changed (the leftover included).
+TEST_F(ResumeTest, RefusesWithoutALeftoverDatabase) {
+  ExpectBadInput({"run", "resume.yaml", "--out", "out", "--resume"},
+                 "--resume: no interrupted run of suite 'resume' in out");
+}
+
+TEST_F(ResumeTest, RefusesADatabaseOfAnotherSuiteText) {
+  WriteFile(dir_ / "small.yaml", bb::testing::SmallSuite(3));
+  ASSERT_EQ(Run({"run", "small.yaml", "--out", "ref", "--quiet"}).status, 0);
+  fs::create_directory(dir_ / ".out.tmp-abc123");
+  const fs::path db = dir_ / ".out.tmp-abc123" / "results.sqlite";
+  fs::copy_file(dir_ / "ref" / "results.sqlite", db);
+  WriteFile(dir_ / "small.yaml", bb::testing::SmallSuite(4));
+  const std::string before = Slurp(db);
+  ExpectBadInput({"run", "small.yaml", "--out", "out", "--resume"},
+                 ".out.tmp-abc123/results.sqlite: --resume: the suite file small.yaml has changed");
+  EXPECT_EQ(Slurp(db), before);
+}
+
+TEST_F(ResumeTest, RefusesACorruptDatabase) {
+  fs::create_directory(dir_ / ".out.tmp-abc123");
+  const fs::path db = dir_ / ".out.tmp-abc123" / "results.sqlite";
+  std::string garbage;
+  for (int i = 0; i < 400; ++i) garbage += "not a database, just bytes ";
+  WriteFile(db, garbage);
+  ExpectBadInput({"run", "resume.yaml", "--out", "out", "--resume"},
+                 ".out.tmp-abc123/results.sqlite: results database: file is not a database");
+  EXPECT_EQ(Slurp(db), garbage);
+}
+
+TEST_F(ResumeTest, RefusesADatabaseOfSchemaVersionOne) {
+  fs::create_directory(dir_ / ".out.tmp-abc123");
+  const fs::path db = dir_ / ".out.tmp-abc123" / "results.sqlite";
+  sqlite3* handle = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &handle), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(handle, "CREATE TABLE experiment (id INTEGER); PRAGMA user_version = 1;",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(handle);
+  const std::string before = Slurp(db);
+  ExpectBadInput({"run", "resume.yaml", "--out", "out", "--resume"},
+                 ".out.tmp-abc123/results.sqlite: results database: schema version 1");
+  EXPECT_EQ(Slurp(db), before);
+}
+
+}  // namespace
