@@ -334,6 +334,64 @@ TEST_F(ResumeTest, ResumingACompleteDatabaseRunsNothing) {
   EXPECT_FALSE(fs::exists(dir_ / ".out.tmp-abc123"));
 }
 
+// Closed loop, from a database whose first task entry lost a cell (as a kill between two cells of
+// an entry leaves it): that entry runs again, its other stored cells are replaced, the second
+// entry's cells are kept, and the files equal the complete run's, timings aside.
+TEST_F(ResumeTest, AClosedLoopRunResumesFromAPartialEntry) {
+  WriteFile(dir_ / "loop.yaml", R"(name: loop
+seed: 7
+trials: 3
+record_steps: 1
+tasks:
+  - {name: nav, type: safe-nav, params: {horizon: 40}, noise: boundary}
+  - {name: hike, type: mountain-hike, params: {horizon: 12, distractors: 4}, noise: uniform}
+estimators:
+  - type: kf
+  - type: none
+policies:
+  - type: greedy
+  - {type: greedy, shield: {grid: 9}, estimators: [kf]}
+)");
+  ASSERT_EQ(Run({"run", "loop.yaml", "--out", "ref", "--quiet"}).status, 0);
+  fs::create_directory(dir_ / ".out.tmp-abc123");
+  const fs::path db = dir_ / ".out.tmp-abc123" / "results.sqlite";
+  fs::copy_file(dir_ / "ref" / "results.sqlite", db);
+  sqlite3* handle = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &handle), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(handle, R"sql(
+DELETE FROM step WHERE cell_id IN (SELECT id FROM cell WHERE cell_index = 1);
+DELETE FROM trial WHERE cell_id IN (SELECT id FROM cell WHERE cell_index = 1);
+DELETE FROM cell_summary WHERE cell_id IN (SELECT id FROM cell WHERE cell_index = 1);
+DELETE FROM closed_loop_summary WHERE cell_id IN (SELECT id FROM cell WHERE cell_index = 1);
+DELETE FROM cell WHERE cell_index = 1;
+UPDATE experiment SET status = 'interrupted';)sql",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(handle);
+  const std::map<std::string, std::string> before = CellIds(db);
+  const bb::testing::CliResult r = Run({"run", "loop.yaml", "--out", "out", "--resume"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  // Cells 0-2 are nav's (kf x 2 policies, none x 1), 3-5 hike's.
+  EXPECT_NE(r.out.find("resuming: 3 of 6 cells were finished by the interrupted run; 3 of 6 "
+                       "episodes left"),
+            std::string::npos)
+      << r.out;
+  const fs::path stored = dir_ / "out" / "results.sqlite";
+  const std::map<std::string, std::string> after = CellIds(stored);
+  for (const std::string cell : {"3", "4", "5"}) EXPECT_EQ(after.at(cell), before.at(cell));
+  EXPECT_NE(after.at("0"), before.at("0"));  // run again
+  EXPECT_EQ(WithoutTimings(nlohmann::json::parse(Slurp(dir_ / "ref" / "results.json"))),
+            WithoutTimings(nlohmann::json::parse(Slurp(dir_ / "out" / "results.json"))));
+  EXPECT_EQ(CsvWithoutTimings(dir_ / "ref" / "summary.csv"),
+            CsvWithoutTimings(dir_ / "out" / "summary.csv"));
+  const std::string rows =
+      "SELECT c.cell_index, t.trial, t.steps, t.misses, t.return, t.cost, t.violation_steps, "
+      "(SELECT count(*) FROM step s WHERE s.cell_id = c.id) FROM trial t JOIN cell c ON c.id = "
+      "t.cell_id ORDER BY c.cell_index, t.trial";
+  EXPECT_EQ(ExactRows(dir_ / "ref" / "results.sqlite", rows), ExactRows(stored, rows));
+  EXPECT_EQ(ExactRows(stored, rows).size(), 18u);
+}
+
 // Bad input: one line naming the file, exit 2, nothing changed (the leftover included).
 TEST_F(ResumeTest, RefusesWithoutALeftoverDatabase) {
   ExpectBadInput({"run", "resume.yaml", "--out", "out", "--resume"},

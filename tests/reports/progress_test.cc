@@ -60,6 +60,25 @@ TEST(ProgressReporter, PlainLinesAtMostOncePerInterval) {
             "run: 45 / 100 trials (45 %), 2.14 trials/s, ETA 26 s\n");
 }
 
+// A resumed run: the work done before counts from the start, but not in the rate, so the ETA is
+// that of what is left at this process's pace.
+TEST(ProgressReporter, AlreadyDoneWorkIsLeftOutOfTheRate) {
+  EXPECT_EQ(ProgressReporter::FormatLine("run", "trials", 70, 100, 10.0, "", 60),
+            "run: 70 / 100 trials (70 %), 1 trials/s, ETA 30 s");
+  EXPECT_EQ(ProgressReporter::FormatLine("run", "trials", 60, 100, 10.0, "", 60),
+            "run: 60 / 100 trials (60 %), ETA ?");
+  FakeClock clock;
+  std::ostringstream out;
+  {
+    ProgressOptions options{.terminal = false, .plain_interval = 10, .clock = clock.Function()};
+    options.already_done = 60;
+    ProgressReporter progress("run", "trials", 100, out, options);
+    clock.now += 10;
+    progress.Update(80);
+  }
+  EXPECT_EQ(out.str(), "run: 80 / 100 trials (80 %), 2 trials/s, ETA 10 s\n");
+}
+
 TEST(ProgressReporter, ShortCommandsStaySilentInPlainMode) {
   FakeClock clock;
   std::ostringstream out;

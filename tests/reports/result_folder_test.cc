@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <fstream>
 #include <sstream>
 
@@ -105,6 +106,62 @@ TEST(ResultFolder, LeftoversOfACrashAreRemovedUnderTheLock) {
   fs::create_directories(dir.path() / ".res.tmp-abc123.tmp-keepme");  // another target's
   Publish(dir.path() / "res", "run");
   EXPECT_EQ(dir.Entries(), (std::vector<std::string>{".res.tmp-abc123.tmp-keepme", "res"}));
+}
+
+// Resuming: the newest staging folder with the database is adopted (nothing deleted before the
+// commit, and nothing when the run ends without one); after the commit the other leftovers go.
+TEST(ResultFolder, AdoptsTheNewestLeftoverWithTheFileAndKeepsIt) {
+  TempDir dir;
+  const fs::path older = dir.path() / ".res.tmp-aaaaaa";
+  const fs::path newer = dir.path() / ".res.tmp-bbbbbb";
+  fs::create_directories(older);
+  fs::create_directories(newer);
+  fs::create_directories(dir.path() / ".res.tmp-cccccc");  // newest, but without the database
+  WriteFile(older / "results.sqlite", "older");
+  WriteFile(newer / "results.sqlite", "newer");
+  WriteFile(newer / "results.json", "written before the stop");
+  fs::last_write_time(older / "results.sqlite",
+                      fs::last_write_time(newer / "results.sqlite") - std::chrono::hours(1));
+  const std::vector<ResultFolder::Entry> entries = {{"results.json", false},
+                                                    {"results.sqlite", false}};
+  {
+    ResultFolder folder(dir.path() / "res", entries, {}, "--out", ResultFolder::Leftovers::kAdopt,
+                        "results.sqlite");
+    ASSERT_TRUE(folder.adopted());
+    EXPECT_EQ(folder.staging(), newer);
+  }  // no commit: the adopted folder stays as it was
+  EXPECT_EQ(Slurp(newer / "results.json"), "written before the stop");
+  EXPECT_TRUE(fs::exists(older));
+  {
+    ResultFolder folder(dir.path() / "res", entries, {}, "--out", ResultFolder::Leftovers::kAdopt,
+                        "results.sqlite");
+    folder.ClearStagingExcept("results.sqlite");
+    EXPECT_FALSE(fs::exists(newer / "results.json"));
+    folder.Write("results.json", "resumed");
+    folder.Commit();
+  }
+  EXPECT_EQ(Slurp(dir.path() / "res" / "results.sqlite"), "newer");
+  EXPECT_EQ(Slurp(dir.path() / "res" / "results.json"), "resumed");
+  EXPECT_EQ(dir.Entries(), std::vector<std::string>{"res"});
+}
+
+TEST(ResultFolder, AdoptsNothingWithoutALeftoverAndKeepKeepsAStagingFolder) {
+  TempDir dir;
+  {
+    ResultFolder folder(dir.path() / "res", kEntries, {}, "--out",
+                        ResultFolder::Leftovers::kAdopt, "results.sqlite");
+    EXPECT_FALSE(folder.adopted());
+    EXPECT_TRUE(folder.staging().empty());
+  }
+  EXPECT_EQ(dir.Entries(), std::vector<std::string>{});
+  fs::path staging;
+  {
+    ResultFolder folder(dir.path() / "res", kEntries, {}, "--out");
+    folder.Write("results.json", "partial");
+    staging = folder.staging();
+    folder.Keep();  // an interrupted run keeping its database
+  }
+  EXPECT_EQ(Slurp(staging / "results.json"), "partial");
 }
 
 TEST(ResultFolder, RefusesFoldersItWouldSpoil) {

@@ -227,6 +227,46 @@ TEST(ClosedLoopSuiteRun, IdenticalForAnyThreadCount) {
   EXPECT_EQ(j1.dump(), j3.dump());
 }
 
+// Resuming a closed-loop suite: the cells of a task entry given as resumed are taken as given and
+// not reported again; the other task's cells come out as in a run that never stopped, with one
+// trial row per episode.
+TEST(ClosedLoopSuiteRun, ResumedTaskEntriesAreNotRunAgain) {
+  const Suite suite = Parsed();
+  const SuiteRun full = RunSuite(suite, {.threads = 2});
+  ASSERT_EQ(full.closed_loop_cells.size(), 13U);
+  RunOptions options;
+  options.threads = 2;
+  std::size_t hike_cells = 0;
+  for (std::size_t c = 0; c < full.closed_loop_cells.size(); ++c) {
+    if (full.closed_loop_cells[c].cell.task == 0) {
+      options.resumed_closed_loop_cells[c] = full.closed_loop_cells[c];
+      ++hike_cells;
+    }
+  }
+  ASSERT_EQ(hike_cells, 6U);
+  options.resumed_closed_loop_cells[0].summary.violation_steps = 12345;  // a marker
+  std::size_t reported = 0;
+  options.on_closed_loop_cell_done = [&](const ClosedLoopCellResult& cell) {
+    EXPECT_EQ(cell.cell.task, 1);
+    EXPECT_EQ(cell.records.trials.size(), 6U);
+    ++reported;
+  };
+  const SuiteRun resumed = RunSuite(suite, options);
+  ASSERT_EQ(resumed.closed_loop_cells.size(), 13U);
+  EXPECT_EQ(reported, 7U);
+  EXPECT_EQ(resumed.closed_loop_cells[0].summary.violation_steps, 12345);
+  for (std::size_t c = 1; c < resumed.closed_loop_cells.size(); ++c) {
+    const ClosedLoopCellSummary& a = resumed.closed_loop_cells[c].summary;
+    const ClosedLoopCellSummary& b = full.closed_loop_cells[c].summary;
+    EXPECT_EQ(a.return_mean, b.return_mean) << c;
+    EXPECT_EQ(a.return_std, b.return_std) << c;
+    EXPECT_EQ(a.violation_steps, b.violation_steps) << c;
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(a.containment.mean_trace),
+              std::bit_cast<std::uint64_t>(b.containment.mean_trace))
+        << c;
+  }
+}
+
 // Common random numbers: a policy whose actions do not read the belief (random) drives the same
 // true trajectory under every estimator, so the returns agree exactly; and, the task being
 // linear, the estimation error does not depend on the inputs, so sm-ellipsoid's containment

@@ -111,6 +111,43 @@ TEST(RunSuite, IdenticalForAnyThreadCount) {
   }
 }
 
+// Resuming: an entry all of whose cells are given is not run (its cells are taken as given, not
+// handed to on_cell_done, and its items count as done from the first progress call); an entry
+// with only some of its cells given runs in full; the other cells are those of a run that never
+// stopped, with their per-trial rows.
+TEST(RunSuite, ResumedEntriesAreNotRunAgain) {
+  const Suite suite = LoadSuite(kSuite);  // 3 scenario entries x 3 estimators, 6 trials
+  const SuiteRun full = RunSuite(suite, {.threads = 2});
+  ASSERT_EQ(full.cells.size(), 9u);
+  RunOptions options;
+  options.threads = 2;
+  for (const std::size_t c : {0u, 1u, 2u, 4u}) options.resumed_cells[c] = full.cells[c];
+  options.resumed_cells[0].summary.misses = 12345;  // a marker: taken as given
+  std::vector<std::size_t> done_cells;
+  options.on_cell_done = [&](const CellResult& cell) {
+    done_cells.push_back(static_cast<std::size_t>(cell.cell.scenario * 3 + cell.cell.estimator));
+  };
+  std::atomic<std::int64_t> first_done{-1};
+  options.on_progress = [&](std::int64_t done, std::int64_t total) {
+    EXPECT_EQ(total, 18);
+    std::int64_t none = -1;
+    first_done.compare_exchange_strong(none, done);
+  };
+  const SuiteRun resumed = RunSuite(suite, options);
+  ASSERT_EQ(resumed.cells.size(), 9u);
+  EXPECT_EQ(resumed.cells[0].summary.misses, 12345);
+  EXPECT_EQ(done_cells, (std::vector<std::size_t>{3, 4, 5, 6, 7, 8}));
+  EXPECT_GT(first_done.load(), 6);  // entry 0's 6 trials were done before the first item here
+  for (std::size_t c = 1; c < 9; ++c) {
+    ExpectSameSummary(resumed.cells[c].summary, full.cells[c].summary);
+  }
+  for (std::size_t c = 3; c < 9; ++c) {
+    EXPECT_EQ(resumed.cells[c].records.trials.size(), 6u) << c;
+    EXPECT_EQ(resumed.cells[c].records.trials.back().misses,
+              full.cells[c].records.trials.back().misses);
+  }
+}
+
 TEST(ResolveThreads, OptionOverSuiteOverHardwareAtMostOnePerItem) {
   Suite suite = LoadSuite(kSuite);  // 3 scenario entries x 6 trials = 18 work items
   EXPECT_EQ(ResolveThreads(suite, {.threads = 4}), 4);
