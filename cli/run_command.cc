@@ -246,9 +246,8 @@ int RunCommand(const std::vector<std::string>& args) {
   }
   std::cout.flush();
 
-  const std::unique_ptr<ProgressReporter> progress =
-      MakeProgress(parsed, "run", closed_loop ? "episodes" : "trials", items,
-                   plan ? plan->items_done : 0);
+  const std::unique_ptr<ProgressReporter> progress = MakeProgress(
+      parsed, "run", closed_loop ? "episodes" : "trials", items, plan ? plan->items_done : 0);
   options.on_progress = [&](std::int64_t done, std::int64_t) { progress->Update(done); };
   options.stop_requested = StopRequested;
 
@@ -256,8 +255,8 @@ int RunCommand(const std::vector<std::string>& args) {
   // table index.
   const std::vector<ClosedLoopCellSpec> closed_loop_specs = ExpandClosedLoopCells(suite);
   options.on_cell_done = [&](const CellResult& cell) {
-    const int index = cell.cell.scenario * static_cast<int>(suite.estimators.size()) +
-                      cell.cell.estimator;
+    const int index =
+        cell.cell.scenario * static_cast<int>(suite.estimators.size()) + cell.cell.estimator;
     store.AddCell(experiment, index, MakeReportCell(suite, cell), cell.records);
   };
   options.on_closed_loop_cell_done = [&](const ClosedLoopCellResult& cell) {

@@ -414,8 +414,7 @@ void ResultsStore::AddCell(std::int64_t experiment, int index, const ReportCell&
 }
 
 void ResultsStore::AddClosedLoopCell(std::int64_t experiment, int index,
-                                     const ClosedLoopReportCell& cell,
-                                     const CellRecords& records) {
+                                     const ClosedLoopReportCell& cell, const CellRecords& records) {
   const ClosedLoopCellSummary& s = cell.summary;
   Transaction transaction(db_, path_);
   Statement insert_cell(db_, path_, kInsertCell);

@@ -201,7 +201,7 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
     }
   };
   std::vector<std::size_t> merged(task_count, 0);  // episodes merged, by task entry
-  std::size_t finished_tasks = 0;  // task entries whose episodes are all merged
+  std::size_t finished_tasks = 0;                  // task entries whose episodes are all merged
   // Entries finish in table order: a resumed one as soon as those before it have.
   const auto finish_ready = [&] {
     while (finished_tasks < task_count &&

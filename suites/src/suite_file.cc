@@ -41,8 +41,8 @@ std::string Label(const YamlFields& fields, const YAML::Node& node, const std::s
   return text;
 }
 
-const std::vector<std::string> kTopKeys = {"name",       "description", "seed",      "trials",
-                                           "steps",      "threads",     "scenarios", "tasks",
+const std::vector<std::string> kTopKeys = {"name",       "description", "seed",        "trials",
+                                           "steps",      "threads",     "scenarios",   "tasks",
                                            "estimators", "policies",    "record_steps"};
 const std::vector<std::string> kScenarioKeys = {"name", "type", "params", "noise",
                                                 "missing_probability"};
@@ -224,14 +224,13 @@ Suite ParseSuite(const std::string& yaml_text, const std::string& file) {
     } else if (record.IsScalar() && !record.Scalar().empty() &&
                std::all_of(record.Scalar().begin(), record.Scalar().end(),
                            [](char c) { return c >= '0' && c <= '9'; })) {
-      suite.record_steps = static_cast<int>(
-          std::min<std::int64_t>(fields.Integer(record, "record_steps", 1, kMaxTrials),
-                                 suite.trials));
+      suite.record_steps = static_cast<int>(std::min<std::int64_t>(
+          fields.Integer(record, "record_steps", 1, kMaxTrials), suite.trials));
     } else {
-      fields.Fail(record, "record_steps",
-                  fmt::format("expected true, false or a positive whole number of trials, got {}",
-                              record.IsScalar() ? QuoteExcerpt(record.Scalar())
-                                                : yaml::Describe(record)));
+      fields.Fail(
+          record, "record_steps",
+          fmt::format("expected true, false or a positive whole number of trials, got {}",
+                      record.IsScalar() ? QuoteExcerpt(record.Scalar()) : yaml::Describe(record)));
     }
   }
 

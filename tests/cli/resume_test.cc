@@ -54,8 +54,8 @@ scenarios:
 }
 
 // The keys of results.json that are timings (or the time a run started): all that may differ.
-const std::set<std::string> kTimingKeys = {"ns_median",    "ns_p99",       "wall_seconds",
-                                           "started_at",   "environment_ns", "estimator_ns",
+const std::set<std::string> kTimingKeys = {"ns_median",  "ns_p99",         "wall_seconds",
+                                           "started_at", "environment_ns", "estimator_ns",
                                            "policy_ns"};
 
 nlohmann::json WithoutTimings(const nlohmann::json& value) {
@@ -247,9 +247,9 @@ class ResumeTest : public bb::testing::CliFixture {
     const std::map<std::string, std::string> ids_before = CellIds(db);
     ASSERT_FALSE(complete.empty());
     ASSERT_LT(complete.size(), 32u) << "the run was not stopped part-way";
-    const Ended r = Wait(
-        Start({"run", "resume.yaml", "--out", out, "--threads", "2", "--resume"}, "resumed"),
-        "resumed");
+    const Ended r =
+        Wait(Start({"run", "resume.yaml", "--out", out, "--threads", "2", "--resume"}, "resumed"),
+             "resumed");
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("resuming: " + std::to_string(complete.size()) +
                          " of 32 cells were finished by the interrupted run; " +

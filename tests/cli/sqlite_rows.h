@@ -12,7 +12,8 @@
 namespace bb::testing {
 
 // The rows of `sql` as text (NULL as "NULL"), read with a read-only connection.
-inline std::vector<std::vector<std::string>> Query(const std::filesystem::path& db_path, const std::string& sql) {
+inline std::vector<std::vector<std::string>> Query(const std::filesystem::path& db_path,
+                                                   const std::string& sql) {
   sqlite3* db = nullptr;
   EXPECT_EQ(sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
   sqlite3_stmt* stmt = nullptr;
@@ -60,8 +61,8 @@ inline std::vector<std::vector<std::string>> ExactRows(const std::filesystem::pa
     for (int c = 0; c < sqlite3_column_count(stmt); ++c) {
       if (sqlite3_column_type(stmt, c) == SQLITE_FLOAT) {
         char buffer[64];
-        const auto end = std::to_chars(buffer, buffer + sizeof buffer,
-                                       sqlite3_column_double(stmt, c)).ptr;
+        const auto end =
+            std::to_chars(buffer, buffer + sizeof buffer, sqlite3_column_double(stmt, c)).ptr;
         row.emplace_back(buffer, end);
       } else {
         const unsigned char* text = sqlite3_column_text(stmt, c);

@@ -62,13 +62,14 @@ std::string One(const fs::path& db, const std::string& sql) {
 TEST_F(StoreTablesTest, TrialAndStepRowsMatchTheTrialsAndRecordSteps) {
   WriteFile(dir_ / "tables.yaml", kSuite);
   const fs::path db = RunInto("out", "2");
-  EXPECT_EQ(One(db, "SELECT count(*) FROM trial"), "20");         // 4 cells x 5 trials
-  EXPECT_EQ(One(db, "SELECT count(*) FROM step"), "160");         // 4 cells x 2 trials x 20
-  EXPECT_EQ(One(db, "SELECT max(trial) FROM step"), "1");         // trials 0 and 1 only
+  EXPECT_EQ(One(db, "SELECT count(*) FROM trial"), "20");  // 4 cells x 5 trials
+  EXPECT_EQ(One(db, "SELECT count(*) FROM step"), "160");  // 4 cells x 2 trials x 20
+  EXPECT_EQ(One(db, "SELECT max(trial) FROM step"), "1");  // trials 0 and 1 only
   EXPECT_EQ(One(db, "SELECT count(*) FROM trial WHERE steps = 20"), "20");
   // The dimensions of the scalar (1, 1) and constant-velocity (4, 2) scenarios.
-  EXPECT_EQ(Query(db, "SELECT state_dim, obs_dim FROM cell ORDER BY cell_index"),
-            (std::vector<std::vector<std::string>>{{"1", "1"}, {"1", "1"}, {"4", "2"}, {"4", "2"}}));
+  EXPECT_EQ(
+      Query(db, "SELECT state_dim, obs_dim FROM cell ORDER BY cell_index"),
+      (std::vector<std::vector<std::string>>{{"1", "1"}, {"1", "1"}, {"4", "2"}, {"4", "2"}}));
   // Per-trial counts add up to the cell's; the largest per-trial distance is the cell's.
   const auto sums = Query(db, R"sql(
 SELECT s.misses, sum(t.misses), s.unresolved_steps, sum(t.unresolved_steps), s.diverged_steps,
@@ -108,8 +109,7 @@ TEST_F(StoreTablesTest, StepRowsMatchEstimateOnTheTrialsData) {
   const std::vector<std::string> lines = Lines(Slurp(dir_ / "est.csv"));
   const std::vector<std::string> header = CsvFields(lines.at(0));
   const auto column = [&](const std::string& name) {
-    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) -
-                                    header.begin());
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
   };
   const auto steps = ExactRows(db,
                                "SELECT s.t, s.trace, s.distance, s.contained FROM step s JOIN cell "

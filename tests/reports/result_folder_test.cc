@@ -148,8 +148,8 @@ TEST(ResultFolder, AdoptsTheNewestLeftoverWithTheFileAndKeepsIt) {
 TEST(ResultFolder, AdoptsNothingWithoutALeftoverAndKeepKeepsAStagingFolder) {
   TempDir dir;
   {
-    ResultFolder folder(dir.path() / "res", kEntries, {}, "--out",
-                        ResultFolder::Leftovers::kAdopt, "results.sqlite");
+    ResultFolder folder(dir.path() / "res", kEntries, {}, "--out", ResultFolder::Leftovers::kAdopt,
+                        "results.sqlite");
     EXPECT_FALSE(folder.adopted());
     EXPECT_TRUE(folder.staging().empty());
   }
