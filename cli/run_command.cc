@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -269,9 +270,12 @@ int RunCommand(const std::vector<std::string>& args) {
                             MakeClosedLoopReportCell(suite, cell), cell.records);
   };
   // A stop keeps the staging folder with its database, marked interrupted, for --resume.
+  const auto started = std::chrono::steady_clock::now();
   const auto interrupted = [&] {
     progress->Finish();
-    store.EndExperiment(experiment, ExperimentStatus::kInterrupted, UtcTimestamp(), 0);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    store.EndExperiment(experiment, ExperimentStatus::kInterrupted, UtcTimestamp(), seconds);
     store.Close();
     folder.ClearStagingExcept(kDatabaseName);  // replays or files written before the stop
     folder.Keep();

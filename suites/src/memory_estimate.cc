@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "bb/core/records.h"
+#include "bb/core/trial_records.h"
 #include "bb/envs/scenario.h"
 #include "bb/suites/closed_loop_setup.h"
 #include "bb/suites/runner.h"
@@ -73,6 +74,13 @@ std::string FormatBytes(std::uint64_t bytes) {
 
 namespace {
 
+// The rows each cell keeps until the run ends (CellRecords): one per trial, and one per recorded
+// step; twice their size, as a growing vector may hold.
+std::uint64_t RowBytes(std::uint64_t cells, int trials, std::uint64_t recorded_steps) {
+  return 2 * (cells * static_cast<std::uint64_t>(trials) * sizeof(TrialFigures) +
+              recorded_steps * sizeof(StepFigures));
+}
+
 // A closed loop keeps no trajectory: each worker holds every cell's estimator, policy and runner
 // and each task's noise for one episode (n + p draws and a flicker draw per step).
 MemoryEstimate EstimateClosedLoopMemory(const Suite& suite, int threads, const Registry& registry) {
@@ -83,6 +91,7 @@ MemoryEstimate EstimateClosedLoopMemory(const Suite& suite, int threads, const R
   }
   const std::vector<ClosedLoopCellSpec> cells = ExpandClosedLoopCells(suite);
   std::uint64_t per_worker = 0;
+  std::uint64_t recorded_steps = 0;  // step rows over all cells
   for (std::size_t t = 0; t < suite.tasks.size(); ++t) {
     const std::unique_ptr<Task> task = MakeTaskFromEntry(suite.tasks[t]);
     const auto n = static_cast<std::uint64_t>(task->state_dim());
@@ -95,14 +104,16 @@ MemoryEstimate EstimateClosedLoopMemory(const Suite& suite, int threads, const R
     const std::uint64_t workspace =
         (kWorkspaceMatrices * (n + p) * (n + p) + 4 * n * particles) * kDouble;
     per_worker += task_cells * (episode + workspace);
+    recorded_steps += task_cells * static_cast<std::uint64_t>(suite.record_steps) * horizon;
   }
   const std::uint64_t accumulators =
       (RunBlockItems(threads) + 1) * cells.size() * kAccumulatorBytes;
+  const std::uint64_t rows = RowBytes(cells.size(), suite.trials, recorded_steps);
   MemoryEstimate estimate;
-  estimate.bytes = kBaseBytes + workers * per_worker + accumulators;
-  estimate.breakdown =
-      fmt::format("{} threads x {} for {} cells, accumulators {}", workers, FormatBytes(per_worker),
-                  cells.size(), FormatBytes(accumulators));
+  estimate.bytes = kBaseBytes + workers * per_worker + accumulators + rows;
+  estimate.breakdown = fmt::format(
+      "{} threads x {} for {} cells, accumulators {}, results.sqlite rows {}", workers,
+      FormatBytes(per_worker), cells.size(), FormatBytes(accumulators), FormatBytes(rows));
   return estimate;
 }
 
@@ -142,11 +153,15 @@ MemoryEstimate EstimateRunMemory(const Suite& suite, int threads, const Registry
   // keeps one accumulator.
   const std::uint64_t block = RunBlockItems(threads) * estimators * kAccumulatorBytes;
   const std::uint64_t cells = suite.scenarios.size() * estimators * kAccumulatorBytes;
+  const std::uint64_t cell_count = suite.scenarios.size() * estimators;
+  const std::uint64_t rows =
+      RowBytes(cell_count, suite.trials,
+               cell_count * static_cast<std::uint64_t>(suite.record_steps) * steps);
   MemoryEstimate estimate;
-  estimate.bytes = kBaseBytes + workers * (worst_item + models) + block + cells;
-  estimate.breakdown =
-      fmt::format("{} threads x ({}), accumulators {} per block and {} for the cells", workers,
-                  worst, FormatBytes(block), FormatBytes(cells));
+  estimate.bytes = kBaseBytes + workers * (worst_item + models) + block + cells + rows;
+  estimate.breakdown = fmt::format(
+      "{} threads x ({}), accumulators {} per block and {} for the cells, results.sqlite rows {}",
+      workers, worst, FormatBytes(block), FormatBytes(cells), FormatBytes(rows));
   return estimate;
 }
 

@@ -152,6 +152,7 @@ class ResumeTest : public bb::testing::CliFixture {
       ::dup2(o, STDOUT_FILENO);
       ::dup2(e, STDERR_FILENO);
       std::vector<char*> argv;
+      argv.reserve(argv_storage.size() + 1);
       for (std::string& a : argv_storage) argv.push_back(a.data());
       argv.push_back(nullptr);
       ::execv(argv[0], argv.data());

@@ -393,7 +393,7 @@ estimators:
   RunSuite(suite, {.threads = 1, .on_progress = [&](std::int64_t, std::int64_t) {
                      peak = std::max(peak, in_use());
                    }});
-  const std::size_t trial_rows = 2 * 40000 * sizeof(TrialFigures);
+  const std::size_t trial_rows = std::size_t{2} * 40000 * sizeof(TrialFigures);
   EXPECT_LT(peak, before + (1u << 20) + trial_rows) << "before " << before << ", peak " << peak;
 #endif
 }
