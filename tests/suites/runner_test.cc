@@ -451,10 +451,17 @@ TEST(ReplayCommand, QuotesEveryWordThatNeedsIt) {
 TEST(EstimateRunMemory, GrowsWithThreadsAndStepsNotTrials) {
   const Suite suite = LoadSuite(kSuite);  // 3 scenario entries x 3 estimators, 6 trials x 30 steps
   const std::uint64_t base = EstimateRunMemory(suite, 2, BuiltinRegistry()).bytes;
-  // More trials add nothing: the records stream into bounded accumulators.
+  // More trials add only their per-trial rows (results.sqlite's trial table, twice their size):
+  // the records stream into bounded accumulators.
   Suite more_trials = suite;
   more_trials.trials *= 1000;
-  EXPECT_EQ(EstimateRunMemory(more_trials, 2, BuiltinRegistry()).bytes, base);
+  const std::uint64_t trial_rows = 2 * 9 * (6000 - 6) * sizeof(TrialFigures);
+  EXPECT_EQ(EstimateRunMemory(more_trials, 2, BuiltinRegistry()).bytes, base + trial_rows);
+  // Recorded trials add their step rows: 9 cells x 2 trials x 30 steps.
+  Suite recorded = suite;
+  recorded.record_steps = 2;
+  EXPECT_EQ(EstimateRunMemory(recorded, 2, BuiltinRegistry()).bytes,
+            base + 2 * 9 * 2 * 30 * sizeof(StepFigures));
   Suite more_steps = suite;
   more_steps.steps *= 1000;
   EXPECT_GT(EstimateRunMemory(more_steps, 2, BuiltinRegistry()).bytes, base + 30000ull * 8 * 5);
