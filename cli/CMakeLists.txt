@@ -7,6 +7,7 @@ add_executable(beliefbench
   estimate_command.cc
   eval_command.cc
   falsify_command.cc
+  falsify_results.cc
   fit_gain_command.cc
   input_files.cc
   list_command.cc

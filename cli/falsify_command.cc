@@ -1,10 +1,12 @@
 // beliefbench falsify --scenario S [--scenario-param k=v ...] --estimator NAME [--param k=v ...]
 //                     [--horizon T] [--budget N] [--starts N] [--seed K] [--out F.csv]
+//                     [--results DIR]
 #include <fmt/format.h>
 
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <memory>
 
 #include "args.h"
 #include "bb/core/ellipsoid.h"
@@ -13,13 +15,16 @@
 #include "bb/envs/scenario.h"
 #include "bb/estimators/registry.h"
 #include "bb/reports/atomic_file.h"
+#include "bb/reports/host_info.h"
 #include "bb/reports/output_path.h"
+#include "bb/reports/result_folder.h"
 #include "bb/suites/data_file_text.h"
 #include "bb/suites/falsification.h"
 #include "bb/suites/interrupted.h"
 #include "bb/suites/suite_trial.h"
 #include "commands.h"
 #include "exit_codes.h"
+#include "falsify_results.h"
 #include "input_files.h"
 #include "param_option.h"
 #include "progress_option.h"
@@ -32,6 +37,7 @@ constexpr const char* kHelp =
     R"(usage: beliefbench falsify --scenario S [--scenario-param name=value ...] --estimator NAME
                            [--param name=value ...] [--horizon T] [--budget N]
                            [--starts N] [--seed K] [--out counterexample.csv]
+                           [--results DIR]
 
 Searches the admissible trajectories of a scenario (every noise sequence inside its bounds, every
 initial state inside the initial set) for the one that puts the true state farthest outside the
@@ -54,6 +60,11 @@ options:
                                 state (docs/file-formats.md); `beliefbench estimate --scenario S
                                 --data F.csv --estimator NAME --out out.csv` replays it (the
                                 printed replay command is quoted for the shell)
+  --results DIR                 also write the search into the result folder DIR (as `run
+                                --out DIR` does: replaced as a whole, locked while in use):
+                                DIR/results.sqlite, an experiment of kind falsify with its
+                                settings and findings in the `falsification` table, and
+                                DIR/counterexample.csv, the worst trajectory found
   --quiet                       no progress line on stderr
   -h, --help                    show this help
 
@@ -106,6 +117,7 @@ int FalsifyCommand(const std::vector<std::string>& args) {
                                        {"starts"},
                                        {"seed"},
                                        {"out"},
+                                       {"results"},
                                        kQuietOption},
                                       "falsify");
   if (parsed.help) {
@@ -147,6 +159,17 @@ int FalsifyCommand(const std::vector<std::string>& args) {
 
   const std::unique_ptr<Scenario> scenario =
       MakeScenario(scenario_name, scenario_params, "--scenario");
+  // The result folder is locked and checked before the search; a stopped search commits nothing.
+  std::unique_ptr<ResultFolder> results;
+  if (parsed.has("results")) {
+    std::vector<std::filesystem::path> inputs;
+    AddInputFiles(scenario_params, inputs);
+    AddInputFiles(estimator_params, inputs);
+    if (!out_file.empty()) inputs.push_back(out_file);
+    results = std::make_unique<ResultFolder>(parsed.Required("results"), FalsifyResultEntries(),
+                                             inputs, "--results");
+  }
+  const std::string started_at = UtcTimestamp();
   // The best point so far, for a search stopped by SIGINT or SIGTERM.
   std::int64_t evaluations = 0;
   double best_value = -std::numeric_limits<double>::infinity();
@@ -172,6 +195,17 @@ int FalsifyCommand(const std::vector<std::string>& args) {
   }
   progress->Finish();
   if (!out_path.empty()) WriteFileAtomically(out_file, DataFileText(r.trajectory));
+  if (results) {
+    WriteFalsifyResults(*results,
+                        {.command = args,
+                         .scenario = scenario_name,
+                         .scenario_params = scenario_params,
+                         .estimator = estimator_name,
+                         .estimator_params = estimator_params,
+                         .options = options,
+                         .started_at = started_at},
+                        r);
+  }
 
   std::cout << fmt::format(
       "falsify {} on {}: horizon {}, budget {}, seed {}, {} decision variables\n", estimator_name,
@@ -213,6 +247,12 @@ int FalsifyCommand(const std::vector<std::string>& args) {
                                             .data = out_path,
                                             .estimator = estimator_name,
                                             .estimator_params = estimator_params}));
+  }
+  if (results) {
+    std::cout << fmt::format(
+        "wrote {} and {}\n",
+        (std::filesystem::path(parsed.Required("results")) / "results.sqlite").string(),
+        (std::filesystem::path(parsed.Required("results")) / "counterexample.csv").string());
   }
   return r.guarantee_broken ? kExitGuaranteeBroken : kExitOk;
 }

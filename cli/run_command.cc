@@ -227,7 +227,7 @@ int RunCommand(const std::vector<std::string>& args) {
     experiment_info.run.started_at = UtcTimestamp();
     experiment_info.suite_text = suite_text;
     experiment_info.git_commit = std::string(GitCommit());
-    experiment_info.closed_loop = closed_loop;
+    experiment_info.kind = closed_loop ? ExperimentKind::kClosedLoop : ExperimentKind::kOpenLoop;
     experiment = store.BeginExperiment(experiment_info);
   }
 

@@ -23,7 +23,7 @@ namespace {
 constexpr const char* kSchema = R"sql(
 CREATE TABLE experiment (
   id INTEGER PRIMARY KEY,
-  kind TEXT NOT NULL CHECK (kind IN ('open_loop', 'closed_loop')),
+  kind TEXT NOT NULL CHECK (kind IN ('open_loop', 'closed_loop', 'falsify')),
   suite_name TEXT NOT NULL,
   suite_file TEXT NOT NULL,
   suite_text TEXT NOT NULL,
@@ -145,6 +145,28 @@ CREATE TABLE step (
   reward REAL,
   cost REAL,
   PRIMARY KEY (cell_id, trial, t)
+);
+CREATE TABLE falsification (
+  experiment_id INTEGER PRIMARY KEY REFERENCES experiment (id),
+  scenario TEXT NOT NULL,
+  scenario_params TEXT NOT NULL,
+  estimator TEXT NOT NULL,
+  estimator_params TEXT NOT NULL,
+  horizon INTEGER NOT NULL,
+  budget INTEGER NOT NULL,
+  seed INTEGER NOT NULL,
+  starts INTEGER NOT NULL,
+  dim INTEGER NOT NULL,
+  evaluations INTEGER NOT NULL,
+  nan_evaluations INTEGER NOT NULL,
+  value REAL,
+  step INTEGER,
+  generator_value REAL,
+  guarantee TEXT NOT NULL,
+  level REAL,
+  guarantee_broken INTEGER NOT NULL,
+  seconds REAL,
+  counterexample TEXT NOT NULL
 );
 )sql";
 
@@ -268,6 +290,18 @@ VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?))sql");
 
 }  // namespace
 
+std::string_view ToString(ExperimentKind kind) {
+  switch (kind) {
+    case ExperimentKind::kOpenLoop:
+      return "open_loop";
+    case ExperimentKind::kClosedLoop:
+      return "closed_loop";
+    case ExperimentKind::kFalsify:
+      return "falsify";
+  }
+  return "open_loop";
+}
+
 std::string_view ToString(ExperimentStatus status) {
   switch (status) {
     case ExperimentStatus::kRunning:
@@ -354,7 +388,7 @@ INSERT INTO experiment (kind, suite_name, suite_file, suite_text, description, s
                         threads, started_at, status)
 VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id)sql");
   // SQLite's INTEGER is signed: a seed above 2^63 - 1 is stored as its two's complement.
-  const std::optional<std::int64_t> id = insert.Text(info.closed_loop ? "closed_loop" : "open_loop")
+  const std::optional<std::int64_t> id = insert.Text(ToString(info.kind))
                                              .Text(run.suite_name)
                                              .Text(run.suite_file)
                                              .Text(info.suite_text)
@@ -486,6 +520,47 @@ void ResultsStore::EndExperiment(std::int64_t experiment, ExperimentStatus statu
       .Text(ended_at)
       .Real(wall_seconds)
       .Int(experiment)
+      .Step();
+  transaction.Commit();
+}
+
+void ResultsStore::AddFalsification(std::int64_t experiment, const FalsificationRow& row) {
+  const auto params = [](const std::map<std::string, std::string>& values) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::object();
+    for (const auto& [name, value] : values) out[name] = value;
+    return out.dump();
+  };
+  Transaction transaction(db_, path_);
+  Statement insert(db_, path_, R"sql(
+INSERT INTO falsification (experiment_id, scenario, scenario_params, estimator, estimator_params,
+                           horizon, budget, seed, starts, dim, evaluations, nan_evaluations, value,
+                           step, generator_value, guarantee, level, guarantee_broken, seconds,
+                           counterexample)
+VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))sql");
+  insert.Int(experiment)
+      .Text(row.scenario)
+      .Text(params(row.scenario_params))
+      .Text(row.estimator)
+      .Text(params(row.estimator_params))
+      .Int(row.horizon)
+      .Int(row.budget)
+      .Int(static_cast<std::int64_t>(row.seed))
+      .Int(row.starts)
+      .Int(row.dim)
+      .Int(row.evaluations)
+      .Int(row.nan_evaluations)
+      .Real(row.value);
+  if (row.step >= 0) {
+    insert.Int(row.step);
+  } else {
+    insert.Null();
+  }
+  insert.Real(row.generator_value)
+      .Text(ToString(row.guarantee))
+      .Real(row.level)
+      .Int(row.guarantee_broken ? 1 : 0)
+      .Real(row.seconds)
+      .Text(row.counterexample)
       .Step();
   transaction.Commit();
 }

@@ -22,4 +22,4 @@ endfunction()
 bb_add_cli_test(cli_test
   SOURCES cli_test.cc closed_loop_run_test.cc fit_gain_test.cc guarantees_cli_test.cc outputs_test.cc
           policies_suite_test.cc results_store_run_test.cc resume_test.cc simulate_test.cc
-          store_tables_test.cc train_eval_test.cc)
+          store_tables_test.cc falsify_results_test.cc train_eval_test.cc)

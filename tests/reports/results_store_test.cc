@@ -251,7 +251,7 @@ TEST(ResultsStoreTest, StoresAClosedLoopCell) {
   cell.shield_params = {{"margin", "0.5", ParamType::kDouble}};
   {
     ExperimentInfo info = SampleExperiment();
-    info.closed_loop = true;
+    info.kind = ExperimentKind::kClosedLoop;
     ResultsStore store(path);
     const std::int64_t id = store.BeginExperiment(info);
     store.AddClosedLoopCell(id, 0, cell, {});

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -24,13 +25,41 @@ namespace bb {
 
 inline constexpr int kResultsSchemaVersion = 2;
 
+// What an experiment is: a suite run (open or closed loop), or a falsification search.
+enum class ExperimentKind { kOpenLoop, kClosedLoop, kFalsify };
+std::string_view ToString(ExperimentKind kind);
+
 // What the experiment row records besides what RunInfo holds. reports/ cannot see suites/, so the
 // caller passes the git commit and the suite file's text in.
 struct ExperimentInfo {
   RunInfo run;             // suite name and file, seed, threads, version, host, start time
-  std::string suite_text;  // the suite file's contents, as read
+  std::string suite_text;  // the suite file's contents, as read (falsify: its command line)
   std::string git_commit;  // bb::GitCommit()
-  bool closed_loop = false;
+  ExperimentKind kind = ExperimentKind::kOpenLoop;
+};
+
+// One falsification search (`beliefbench falsify --results DIR`): what was searched, with which
+// settings, and what the search found (suites/falsification.h's FalsificationResult).
+struct FalsificationRow {
+  std::string scenario;  // registry names, and the parameters as given on the command line
+  std::map<std::string, std::string> scenario_params;
+  std::string estimator;
+  std::map<std::string, std::string> estimator_params;
+  int horizon = 0;
+  int budget = 0;
+  std::uint64_t seed = 0;
+  int starts = 0;  // generator starts used
+  int dim = 0;     // decision variables
+  int evaluations = 0;
+  int nan_evaluations = 0;
+  double value = 0;            // the largest normalised distance found
+  int step = -1;               // where
+  double generator_value = 0;  // the generator starts' largest (-infinity without starts)
+  Guarantee guarantee = Guarantee::kGuaranteed;
+  double level = 1;
+  bool guarantee_broken = false;
+  double seconds = 0;
+  std::string counterexample;  // the worst trajectory as a data file (docs/file-formats.md)
 };
 
 // How an experiment ended.
@@ -58,6 +87,8 @@ class ResultsStore {
   // Sets the status, the end time (UTC ISO 8601) and the wall time.
   void EndExperiment(std::int64_t experiment, ExperimentStatus status, std::string_view ended_at,
                      double wall_seconds);
+  // The search of a falsify experiment, in one transaction.
+  void AddFalsification(std::int64_t experiment, const FalsificationRow& row);
   // Resuming an interrupted experiment: its status back to "running" (no end time yet) and its
   // resumed_count up by one.
   void ResumeExperiment(std::int64_t experiment);
