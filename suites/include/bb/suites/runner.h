@@ -98,8 +98,9 @@ int ResolveThreads(const Suite& suite, const RunOptions& options);
 // (SimulateSuiteTrial, suite_trial.h) and runs every estimator (a fresh instance per trial) on that
 // same trajectory: common random numbers, so estimators are compared on identical data, and a
 // row's numbers do not change when other entries are added, removed or reordered. Each (cell,
-// trial) is reduced to a CellAccumulator on its worker (the step records are dropped after the
-// trial). Items run in consecutive blocks of RunBlockItems(threads); after each block its
+// trial) is reduced to a CellAccumulator on its worker, and to the trial's row of figures
+// (TrialFigures; CellResult::records); the step records are dropped after the trial, except, as
+// step rows, those of the first Suite::record_steps trials. Items run in consecutive blocks of RunBlockItems(threads); after each block its
 // accumulators are merged into the cells' in trial order and dropped, so memory does not grow
 // with the number of trials, and every summary field except the timings (ns_median, ns_p99) is
 // bit-identical for any thread count (the merge order never depends on it). A cell's guarantee is
