@@ -7,12 +7,14 @@ add_executable(beliefbench
   estimate_command.cc
   eval_command.cc
   falsify_command.cc
+  falsify_results.cc
   fit_gain_command.cc
   input_files.cc
   list_command.cc
   main.cc
   param_option.cc
   progress_option.cc
+  resume_plan.cc
   run_command.cc
   signals.cc
   simulate_command.cc

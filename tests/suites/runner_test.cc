@@ -111,6 +111,43 @@ TEST(RunSuite, IdenticalForAnyThreadCount) {
   }
 }
 
+// Resuming: an entry all of whose cells are given is not run (its cells are taken as given, not
+// handed to on_cell_done, and its items count as done from the first progress call); an entry
+// with only some of its cells given runs in full; the other cells are those of a run that never
+// stopped, with their per-trial rows.
+TEST(RunSuite, ResumedEntriesAreNotRunAgain) {
+  const Suite suite = LoadSuite(kSuite);  // 3 scenario entries x 3 estimators, 6 trials
+  const SuiteRun full = RunSuite(suite, {.threads = 2});
+  ASSERT_EQ(full.cells.size(), 9u);
+  RunOptions options;
+  options.threads = 2;
+  for (const std::size_t c : {0u, 1u, 2u, 4u}) options.resumed_cells[c] = full.cells[c];
+  options.resumed_cells[0].summary.misses = 12345;  // a marker: taken as given
+  std::vector<std::size_t> done_cells;
+  options.on_cell_done = [&](const CellResult& cell) {
+    done_cells.push_back(static_cast<std::size_t>(cell.cell.scenario * 3 + cell.cell.estimator));
+  };
+  std::atomic<std::int64_t> first_done{-1};
+  options.on_progress = [&](std::int64_t done, std::int64_t total) {
+    EXPECT_EQ(total, 18);
+    std::int64_t none = -1;
+    first_done.compare_exchange_strong(none, done);
+  };
+  const SuiteRun resumed = RunSuite(suite, options);
+  ASSERT_EQ(resumed.cells.size(), 9u);
+  EXPECT_EQ(resumed.cells[0].summary.misses, 12345);
+  EXPECT_EQ(done_cells, (std::vector<std::size_t>{3, 4, 5, 6, 7, 8}));
+  EXPECT_GT(first_done.load(), 6);  // entry 0's 6 trials were done before the first item here
+  for (std::size_t c = 1; c < 9; ++c) {
+    ExpectSameSummary(resumed.cells[c].summary, full.cells[c].summary);
+  }
+  for (std::size_t c = 3; c < 9; ++c) {
+    EXPECT_EQ(resumed.cells[c].records.trials.size(), 6u) << c;
+    EXPECT_EQ(resumed.cells[c].records.trials.back().misses,
+              full.cells[c].records.trials.back().misses);
+  }
+}
+
 TEST(ResolveThreads, OptionOverSuiteOverHardwareAtMostOnePerItem) {
   Suite suite = LoadSuite(kSuite);  // 3 scenario entries x 6 trials = 18 work items
   EXPECT_EQ(ResolveThreads(suite, {.threads = 4}), 4);
@@ -325,10 +362,12 @@ TEST(RunSuite, StopsWhenAsked) {
   EXPECT_LE(polls.load(), 3);
 }
 
-// Memory does not grow with the number of trials: before the blocks, every (cell, trial) kept
-// its outcome until the end (for 40 000 trials, 40 000 outcomes and their timings, about 10 MB at
-// once); now the heap in use while the run goes on stays within 1 MB of its size before the run.
-// mallinfo2 sees only glibc's heap, which a sanitizer replaces: skipped there.
+// Memory grows with the number of trials only by the cell's per-trial rows (TrialFigures, for
+// results.sqlite's `trial` table): before the blocks, every (cell, trial) kept its outcome and its
+// timings until the end (for 40 000 trials, about 10 MB at once); now the heap in use while the
+// run goes on stays within 1 MB of its size before the run, plus those rows (a vector's capacity
+// is at most twice its size). mallinfo2 sees only glibc's heap, which a sanitizer replaces:
+// skipped there.
 TEST(RunSuite, MemoryDoesNotGrowWithTrials) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "mallinfo2 does not see the sanitizer's allocator";
@@ -354,7 +393,8 @@ estimators:
   RunSuite(suite, {.threads = 1, .on_progress = [&](std::int64_t, std::int64_t) {
                      peak = std::max(peak, in_use());
                    }});
-  EXPECT_LT(peak, before + (1u << 20)) << "before " << before << ", peak " << peak;
+  const std::size_t trial_rows = std::size_t{2} * 40000 * sizeof(TrialFigures);
+  EXPECT_LT(peak, before + (1u << 20) + trial_rows) << "before " << before << ", peak " << peak;
 #endif
 }
 
@@ -411,10 +451,17 @@ TEST(ReplayCommand, QuotesEveryWordThatNeedsIt) {
 TEST(EstimateRunMemory, GrowsWithThreadsAndStepsNotTrials) {
   const Suite suite = LoadSuite(kSuite);  // 3 scenario entries x 3 estimators, 6 trials x 30 steps
   const std::uint64_t base = EstimateRunMemory(suite, 2, BuiltinRegistry()).bytes;
-  // More trials add nothing: the records stream into bounded accumulators.
+  // More trials add only their per-trial rows (results.sqlite's trial table, twice their size):
+  // the records stream into bounded accumulators.
   Suite more_trials = suite;
   more_trials.trials *= 1000;
-  EXPECT_EQ(EstimateRunMemory(more_trials, 2, BuiltinRegistry()).bytes, base);
+  const std::uint64_t trial_rows = 2 * 9 * (6000 - 6) * sizeof(TrialFigures);
+  EXPECT_EQ(EstimateRunMemory(more_trials, 2, BuiltinRegistry()).bytes, base + trial_rows);
+  // Recorded trials add their step rows: 9 cells x 2 trials x 30 steps.
+  Suite recorded = suite;
+  recorded.record_steps = 2;
+  EXPECT_EQ(EstimateRunMemory(recorded, 2, BuiltinRegistry()).bytes,
+            base + 2 * 9 * 2 * 30 * sizeof(StepFigures));
   Suite more_steps = suite;
   more_steps.steps *= 1000;
   EXPECT_GT(EstimateRunMemory(more_steps, 2, BuiltinRegistry()).bytes, base + 30000ull * 8 * 5);
