@@ -13,6 +13,7 @@ add_executable(beliefbench
   main.cc
   param_option.cc
   progress_option.cc
+  report_command.cc
   run_command.cc
   signals.cc
   simulate_command.cc

@@ -15,5 +15,6 @@ int FitGainCommand(const std::vector<std::string>& args);
 int SimulateCommand(const std::vector<std::string>& args);
 int TrainCommand(const std::vector<std::string>& args);
 int EvalCommand(const std::vector<std::string>& args);
+int ReportCommand(const std::vector<std::string>& args);
 
 }  // namespace bb::cli

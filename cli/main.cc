@@ -43,6 +43,9 @@ commands:
             --steps 1000000 --out policy.json
   eval      evaluate a trained (or scripted) policy on closed-loop episodes: beliefbench eval
             --policy policy.json --episodes 100 --seed 7
+  report    write report.html (charts, one self-contained page) and report.md from the results
+            of runs; a second results folder is compared with the first:
+            beliefbench report results/default [results/other] [--out DIR]
 
 `beliefbench <command> --help` describes a command's options.
 
@@ -64,7 +67,8 @@ int Dispatch(const std::vector<std::string>& args) {
   if (args.empty()) {
     throw InputError(
         "",
-        "missing command (run, estimate, list, fit-gain, falsify, simulate, train or eval; see "
+        "missing command (run, estimate, list, fit-gain, falsify, simulate, train, eval or report; "
+        "see "
         "beliefbench --help)");
   }
   const std::string& command = args[0];
@@ -85,14 +89,15 @@ int Dispatch(const std::vector<std::string>& args) {
   if (command == "simulate") return SimulateCommand(rest);
   if (command == "train") return TrainCommand(rest);
   if (command == "eval") return EvalCommand(rest);
+  if (command == "report") return ReportCommand(rest);
   if (!command.empty() && command[0] == '-') {
-    throw InputError("",
-                     fmt::format("unknown option {} (valid: --help, --version, or a command: "
-                                 "run, estimate, list, fit-gain, falsify, simulate, train, eval)",
-                                 bb::QuoteExcerpt(command)));
+    throw InputError(
+        "", fmt::format("unknown option {} (valid: --help, --version, or a command: "
+                        "run, estimate, list, fit-gain, falsify, simulate, train, eval, report)",
+                        bb::QuoteExcerpt(command)));
   }
   throw InputError("", fmt::format("unknown command {} (valid: run, estimate, list, fit-gain, "
-                                   "falsify, simulate, train, eval)",
+                                   "falsify, simulate, train, eval, report)",
                                    bb::QuoteExcerpt(command)));
 }
 

@@ -65,9 +65,11 @@ Suite format: suites/default.yaml and docs/file-formats.md. Exit status: 0 ok, 2
 (nothing written), 3 some cells failed (results written, errors in the table), 1 internal error.
 )";
 
-// The top-level entries of a result folder: what a run writes, and all it may find there.
+// The top-level entries of a result folder: what a run writes, and all it may find there (with
+// what `beliefbench report` writes into it by default, which a new run replaces with the rest).
 const std::vector<ResultFolder::Entry> kResultEntries = {
-    {"results.json", false}, {"summary.csv", false}, {"results.sqlite", false}, {"replays", true}};
+    {"results.json", false}, {"summary.csv", false}, {"results.sqlite", false},
+    {"replays", true},       {"report.html", false}, {"report.md", false}};
 
 // Refuses, before anything runs, a problem that will not fit in memory.
 void CheckMemory(const Suite& suite, int threads) {
