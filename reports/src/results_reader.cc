@@ -14,6 +14,11 @@
 #include "bb/reports/results_store.h"
 
 namespace bb {
+
+// A database this beliefbench writes must be one it can report on.
+static_assert(kResultsSchemaVersion >= kOldestReadableSchemaVersion &&
+              kResultsSchemaVersion <= kNewestReadableSchemaVersion);
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -234,7 +239,7 @@ ResultsDatabase ReadResultsDatabase(const std::filesystem::path& path) {
   const std::int64_t version = SingleInt(db, "PRAGMA user_version");
   const std::set<std::string> tables = TableNames(db);
   if (version == 0 && tables.empty()) db.Fail("is empty (no results tables)");
-  if (version < kOldestReadableSchemaVersion || version > kResultsSchemaVersion) {
+  if (version < kOldestReadableSchemaVersion || version > kNewestReadableSchemaVersion) {
     db.Fail(fmt::format("schema version {}, but this beliefbench reads versions {} to {}", version,
                         kOldestReadableSchemaVersion, kResultsSchemaVersion));
   }

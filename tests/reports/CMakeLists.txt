@@ -8,7 +8,9 @@ bb_add_test(reports_test
     number_format_test.cc
     output_path_test.cc
     progress_test.cc
+    report_page_test.cc
     result_folder_test.cc
+    results_reader_test.cc
     results_store_test.cc
     sample_report.cc
     shell_quote_test.cc

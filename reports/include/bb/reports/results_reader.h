@@ -12,8 +12,10 @@
 
 namespace bb {
 
-// The oldest schema version the reader understands; the newest is kResultsSchemaVersion.
+// The schema versions the reader understands: 1, and 2 with the state dimensions and the `trial`
+// and `step` tables.
 inline constexpr int kOldestReadableSchemaVersion = 1;
+inline constexpr int kNewestReadableSchemaVersion = 2;
 
 // One column of the experiment row, as SQLite's text of it (a REAL in its shortest round-trip
 // form); `null` for a NULL.
@@ -126,7 +128,7 @@ struct ResultsDatabase {
 std::filesystem::path ResultsDatabasePath(const std::filesystem::path& input);
 
 // Reads the whole database. InputError naming the file when it cannot be opened, is not an SQLite
-// database, holds a schema version outside [kOldestReadableSchemaVersion, kResultsSchemaVersion],
+// database, holds a schema version outside [kOldestReadableSchemaVersion, kNewestReadableSchemaVersion],
 // lacks a table of that version, or holds no experiment row.
 ResultsDatabase ReadResultsDatabase(const std::filesystem::path& path);
 
