@@ -154,6 +154,16 @@
     },
   };
 
+  // Legend entries as filled circles, whatever shape a dataset's first point has (a cross marks
+  // a broken verdict, not the estimator).
+  function circleLabels(chart) {
+    return Chart.defaults.plugins.legend.labels.generateLabels(chart).map(function (item) {
+      item.pointStyle = 'circle';
+      item.lineWidth = 1;
+      return item;
+    });
+  }
+
   function addChart(parent, title, config, height) {
     const box = el('figure', {className: 'chart'}, [el('figcaption', {text: title})]);
     const holder = el('div', {className: 'canvas-holder', style: 'height:' + (height || 320) + 'px'});
@@ -203,12 +213,23 @@
         },
       },
     };
+    // The axis spans the intervals, not only the points (Chart.js would fit the points alone).
+    const ends = [];
+    for (const r of rows) {
+      for (const v of [r.y, r.low, r.high]) {
+        if (isNum(v)) ends.push(v);
+      }
+    }
+    const lowest = Math.min.apply(null, ends);
+    const highest = Math.max.apply(null, ends);
+    const pad = 0.05 * (highest - lowest || Math.abs(highest) || 1);
+    const yAxis = Object.assign({suggestedMin: lowest - pad, suggestedMax: highest + pad}, yOptions || {});
     addChart(parent, title, {
       type: 'scatter',
       data: {datasets: datasets},
       options: {
         layout: {padding: {top: 10}},
-        plugins: {tooltip: tooltip, legend: {position: 'top'}},
+        plugins: {tooltip: tooltip, legend: {position: 'top', labels: {usePointStyle: true, boxWidth: 8, boxHeight: 8, generateLabels: circleLabels}}},
         scales: {
           x: axis('', {
             type: 'linear',
@@ -224,7 +245,7 @@
               callback: (value) => categories[value] !== undefined ? categories[value] : '',
             },
           }),
-          y: axis(yTitle, yOptions || {}),
+          y: axis(yTitle, yAxis),
         },
       },
     }, height);
@@ -285,7 +306,8 @@
     }));
     let lowest = 1;
     for (const r of rows) lowest = Math.min(lowest, isNum(r.low) ? r.low : r.y);
-    const min = Math.max(0, Math.floor((lowest - 0.02) * 20) / 20);
+    // A round lower end (a multiple of 0.1) keeps the tick labels distinct.
+    const min = Math.max(0, Math.floor((lowest - 0.01) * 10) / 10);
     const categories = distinct(rows, (r) => r.category);
     intervalChart(node, 'Containment rate per estimator (95 % Clopper-Pearson interval)', rows,
                   'containment rate (contained steps / steps)', {min: min, max: 1},
@@ -385,6 +407,7 @@
         borderColor: colour(estimator),
         backgroundColor: faded(colour(estimator), 0.7),
         pointRadius: 5,
+        pointStyle: 'circle',
         showLine: false,
       };
     });
@@ -392,7 +415,7 @@
       type: 'scatter',
       data: {datasets: datasets},
       options: {
-        plugins: {tooltip: {callbacks: {label: (item) => {
+        plugins: {legend: {labels: {usePointStyle: true, boxWidth: 8, boxHeight: 8}}, tooltip: {callbacks: {label: (item) => {
           const c = item.raw.cell;
           return item.dataset.label + ' on ' + groupLabel(c) + ': n = ' + c.state_dim + ', ' + duration(c.containment.ns_median);
         }}}},
