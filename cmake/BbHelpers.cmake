@@ -21,14 +21,24 @@ function(bb_add_library name)
   target_compile_options(bb_${name} PRIVATE ${BB_WARNINGS})
 endfunction()
 
-# bb_add_test(NAME SOURCES ... DEPS ...): a GoogleTest executable, warnings as errors, each case
-# registered with ctest through gtest_discover_tests.
+# bb_add_test(NAME SOURCES ... DEPS ... [LABELLED PATTERN LABEL]): a GoogleTest executable,
+# warnings as errors, each case registered with ctest through gtest_discover_tests. With LABELLED,
+# the cases matching the gtest filter PATTERN carry the ctest label LABEL (`ctest -L LABEL` runs
+# them, `ctest -LE LABEL` leaves them out).
 function(bb_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELLED" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_options(${name} PRIVATE ${BB_WARNINGS} -Werror)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(ARG_LABELLED)
+    list(GET ARG_LABELLED 0 pattern)
+    list(GET ARG_LABELLED 1 label)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${pattern}" PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${pattern}"
+                         PROPERTIES TIMEOUT 600 LABELS ${label})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()

@@ -177,6 +177,21 @@
     charts.push(new Chart(canvas, config));
   }
 
+  // Tick labels of a logarithmic axis: the powers of ten when the axis spans more than a decade,
+  // else also 2 and 5 times them; short forms ("1e-6") far from 1, so labels never crowd.
+  function logTick(value, index, ticks) {
+    const low = ticks[0].value;
+    const high = ticks[ticks.length - 1].value;
+    const mantissa = Number((value / Math.pow(10, Math.floor(Math.log10(value) + 1e-9))).toPrecision(2));
+    const wide = high / low > 20;
+    if (!(mantissa === 1 || (!wide && (mantissa === 2 || mantissa === 5)))) return '';
+    // Over many decades, every k-th power only (about eight labels).
+    const every = Math.max(1, Math.ceil(Math.log10(high / low) / 8));
+    if (mantissa === 1 && Math.round(Math.log10(value)) % every !== 0) return '';
+    if (value >= 1e-3 && value < 1e5) return String(Number(value.toPrecision(3)));
+    return value.toExponential(0);
+  }
+
   function axis(title, extra) {
     return Object.assign({title: {display: true, text: title}}, extra || {});
   }
@@ -374,7 +389,7 @@
           plugins: {legend: {labels: {filter: (item, chartData) => !chartData.datasets[item.datasetIndex].bbBand}}},
           scales: {
             x: axis('step t', {type: 'linear'}),
-            y: axis('trace of shape matrix (median, IQR)', {type: 'logarithmic'}),
+            y: axis('trace of shape matrix (median, IQR)', {type: 'logarithmic', ticks: {callback: logTick}}),
           },
         },
       }, 280);
@@ -422,7 +437,7 @@
         scales: {
           x: axis('state dimension n', {type: 'logarithmic', min: low, max: high,
                                         ticks: {callback: (v) => (Math.log2(v) % 1 === 0 ? String(v) : '')}}),
-          y: axis('median time per step (ns)', {type: 'logarithmic'}),
+          y: axis('median time per step (ns)', {type: 'logarithmic', ticks: {callback: logTick}}),
         },
       },
     }, 340);

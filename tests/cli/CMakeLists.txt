@@ -1,8 +1,9 @@
 # End-to-end tests that run the built beliefbench executable on good and bad input in temporary
 # folders.
 function(bb_add_cli_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
-  bb_add_test(${name} SOURCES ${ARG_SOURCES} DEPS nlohmann_json::nlohmann_json SQLite::SQLite3)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LABELLED" ${ARGN})
+  bb_add_test(${name} SOURCES ${ARG_SOURCES} DEPS nlohmann_json::nlohmann_json SQLite::SQLite3
+              LABELLED ${ARG_LABELLED})
   add_dependencies(${name} beliefbench)
   target_compile_definitions(${name} PRIVATE
     BB_CLI_PATH="$<TARGET_FILE:beliefbench>"
@@ -18,7 +19,10 @@ endfunction()
 # Every command on good and bad input; fit-gain end to end (writes a gain file that estimate and
 # run use); inconsistent data, the ground-truth check, falsify's starts and diverging scenarios;
 # outputs under faults (interrupts, concurrent runs, unwritable or protected paths, replays);
-# train and eval on tiny PPO runs.
+# train and eval on tiny PPO runs; report on good and bad input, and its page in headless Chromium
+# (ReportBrowserTest.*, label `browser`: `ctest -L browser`; skipped where Chromium is missing).
 bb_add_cli_test(cli_test
   SOURCES cli_test.cc closed_loop_run_test.cc fit_gain_test.cc guarantees_cli_test.cc outputs_test.cc
-          policies_suite_test.cc results_store_run_test.cc simulate_test.cc train_eval_test.cc)
+          policies_suite_test.cc report_browser_test.cc report_cli_test.cc results_store_run_test.cc
+          simulate_test.cc train_eval_test.cc
+  LABELLED "ReportBrowserTest.*" browser)
