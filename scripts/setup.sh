@@ -16,6 +16,9 @@ BB_PACKAGES=(
   libeigen3-dev libboost-dev libfmt-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libnlopt-dev libnlopt-cxx-dev libsdpa-dev
   libsqlite3-dev
+  # `beliefbench report` inlines Chart.js into its page; its browser test opens the page in
+  # headless Chromium.
+  libjs-chart.js chromium
 )
 
 # bb_install_packages [PACKAGE ...]: installs those of the packages (default: BB_PACKAGES) that

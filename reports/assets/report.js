@@ -414,6 +414,10 @@
     const dims = withDim.map((c) => c.state_dim);
     const low = Math.pow(2, Math.floor(Math.log2(Math.min.apply(null, dims))) - 1);
     const high = Math.pow(2, Math.ceil(Math.log2(Math.max.apply(null, dims))) + 1);
+    // Whole decades around the times, so no point sits on the frame.
+    const times = withDim.map((c) => c.containment.ns_median);
+    const nsLow = Math.pow(10, Math.floor(Math.log10(Math.min.apply(null, times)) - 0.05));
+    const nsHigh = Math.pow(10, Math.ceil(Math.log10(Math.max.apply(null, times)) + 0.05));
     const datasets = estimators.map((estimator) => {
       const mine = withDim.filter((c) => c.estimator === estimator);
       return {
@@ -437,7 +441,8 @@
         scales: {
           x: axis('state dimension n', {type: 'logarithmic', min: low, max: high,
                                         ticks: {callback: (v) => (Math.log2(v) % 1 === 0 ? String(v) : '')}}),
-          y: axis('median time per step (ns)', {type: 'logarithmic', ticks: {callback: logTick}}),
+          y: axis('median time per step (ns)', {type: 'logarithmic', min: nsLow, max: nsHigh,
+                                                ticks: {callback: logTick}}),
         },
       },
     }, 340);
