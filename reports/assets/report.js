@@ -189,7 +189,7 @@
     const every = Math.max(1, Math.ceil(Math.log10(high / low) / 8));
     if (mantissa === 1 && Math.round(Math.log10(value)) % every !== 0) return '';
     if (value >= 1e-3 && value < 1e5) return String(Number(value.toPrecision(3)));
-    return value.toExponential(0);
+    return value.toExponential(0).replace('e+', 'e');
   }
 
   function axis(title, extra) {

@@ -94,7 +94,8 @@ TEST_F(ReportCliTest, BadInputIsOneLineAndWritesNothing) {
   ExpectBadInput({"report"}, "missing RESULTS");
 
   WriteFile(dir_ / "text.sqlite", "not a database at all, just some words in a file\n");
-  ExpectBadInput({"report", "text.sqlite"}, "text.sqlite: results database: file is not a database");
+  ExpectBadInput({"report", "text.sqlite"},
+                 "text.sqlite: results database: file is not a database");
 
   fs::copy_file(dir_ / "a" / "results.sqlite", dir_ / "future.sqlite");
   sqlite3* db = nullptr;

@@ -1,5 +1,7 @@
 // The pieces of `beliefbench report`: belief-size bands, cell matching, colours, the page and the
 // Markdown, on the fixture database (support/results_fixture.h).
+#include "bb/reports/report_page.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 #include "bb/reports/cell_comparison.h"
 #include "bb/reports/report_data.h"
 #include "bb/reports/report_markdown.h"
-#include "bb/reports/report_page.h"
 #include "bb/reports/trace_series.h"
 #include "support/results_fixture.h"
 #include "support/temp_dir.h"
@@ -67,7 +68,7 @@ TEST(CellComparisonTest, MatchesByLabelsAndCountsTheRest) {
   TempDir dir("bb-page");
   const ResultsDatabase a = Fixture(dir, 2, "a.sqlite");
   ResultsDatabase b = Fixture(dir, 2, "b.sqlite");
-  b.cells[1].estimator = "ukf";  // no longer matches a's kf
+  b.cells[1].estimator = "ukf";   // no longer matches a's kf
   b.cells.push_back(b.cells[0]);  // a repeated row has no partner
   const CellComparison c = CompareCells(a, b);
   ASSERT_EQ(c.pairs.size(), 3u);
@@ -159,8 +160,9 @@ TEST(ReportMarkdownTest, SummarisesMetadataTablesAndComparison) {
   EXPECT_TRUE(Has(md, "# beliefbench report: fixture")) << md;
   EXPECT_TRUE(Has(md, "- seed 7, 2 trials x 3 steps")) << md;
   EXPECT_TRUE(Has(md, "CPU CPU X, 2 cores, 1 threads")) << md;
-  EXPECT_TRUE(Has(md, "| scalar | uniform | - | sm-ellipsoid | guaranteed | yes | 1.0000 "
-                      "[0.5400, 1.0000] | 0 / 6 |"))
+  EXPECT_TRUE(Has(md,
+                  "| scalar | uniform | - | sm-ellipsoid | guaranteed | yes | 1.0000 "
+                  "[0.5400, 1.0000] | 0 / 6 |"))
       << md;
   EXPECT_TRUE(Has(md, "| scalar | uniform | - | kf | conf 0.99 | **no** | 0.6666 [0.2000, 0.9500]"))
       << md;

@@ -128,8 +128,8 @@ struct ResultsDatabase {
 std::filesystem::path ResultsDatabasePath(const std::filesystem::path& input);
 
 // Reads the whole database. InputError naming the file when it cannot be opened, is not an SQLite
-// database, holds a schema version outside [kOldestReadableSchemaVersion, kNewestReadableSchemaVersion],
-// lacks a table of that version, or holds no experiment row.
+// database, holds a schema version outside [kOldestReadableSchemaVersion,
+// kNewestReadableSchemaVersion], lacks a table of that version, or holds no experiment row.
 ResultsDatabase ReadResultsDatabase(const std::filesystem::path& path);
 
 }  // namespace bb
