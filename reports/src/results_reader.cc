@@ -221,7 +221,7 @@ std::filesystem::path ResultsDatabasePath(const std::filesystem::path& input) {
     throw InputError(input.string(), "no such file or folder");
   }
   if (std::filesystem::is_directory(status)) {
-    const std::filesystem::path database = input / "results.sqlite";
+    std::filesystem::path database = input / "results.sqlite";
     if (!std::filesystem::is_regular_file(database, ec)) {
       throw InputError(input.string(),
                        "holds no results.sqlite (not a `beliefbench run --out` folder)");
