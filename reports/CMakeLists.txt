@@ -11,6 +11,7 @@ bb_add_library(reports
     src/csv_report.cc
     src/host_info.cc
     src/json_report.cc
+    src/learning_curves.cc
     src/number_format.cc
     src/output_path.cc
     src/progress.cc

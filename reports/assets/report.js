@@ -488,6 +488,7 @@
         }, 300);
       }
     }
+    learningCurves(node, results);
     const rows = cells.filter((c) => c.closed_loop).map((c) => [
       c.scenario, c.noise, c.policy, c.estimator,
       fixed1(c.closed_loop.return_mean) + ' [' + fixed1(c.closed_loop.return_ci_low) + ', ' + fixed1(c.closed_loop.return_ci_high) + ']',
@@ -499,6 +500,42 @@
     const wrap = table(node, ['task', 'noise', 'policy', 'estimator', 'return [95 % CI]', 'cost',
                               'violation episodes', 'shield interventions', 'contained'], rows);
     wrap.classList.add('scroll');
+  }
+
+  // The learning curves of the trained policies (their curve files beside the policy files),
+  // one chart per task: the training return (line) and the evaluations (dashed, with points).
+  function learningCurves(node, results) {
+    const curves = results.learning_curves || [];
+    if (curves.length === 0) return;
+    node.appendChild(el('h3', {text: 'Learning curves of the trained policies'}));
+    node.appendChild(el('p', {className: 'intro', text: 'From each policy file\'s curve ' +
+        '(<policy>.curve.csv beside it): the mean return of the last training episodes and the ' +
+        'evaluated return, against environment steps; coloured by the estimator the policy acts on.'}));
+    const grid = el('div', {className: 'grid'});
+    node.appendChild(grid);
+    for (const task of distinct(curves, (c) => c.task)) {
+      const datasets = [];
+      for (const curve of curves.filter((c) => c.task === task)) {
+        const c = colour(curve.estimator);
+        const points = (values) => curve.steps.map((x, i) => ({x: x, y: values[i]}));
+        datasets.push({label: curve.policy + ' (training)', data: points(curve.mean_return),
+                       borderColor: faded(c, 0.55), backgroundColor: c, borderWidth: 1.5,
+                       pointRadius: 0, spanGaps: true});
+        if (curve.eval_return.some(isNum)) {
+          datasets.push({label: curve.policy + ' (evaluated)', data: points(curve.eval_return),
+                         borderColor: c, backgroundColor: c, borderWidth: 2, borderDash: [5, 3],
+                         pointRadius: 2.5, spanGaps: true});
+        }
+      }
+      addChart(grid, task + ': learning curves', {
+        type: 'line',
+        data: {datasets: datasets},
+        options: {
+          scales: {x: axis('environment steps', {type: 'linear'}), y: axis('episode return')},
+          plugins: {legend: {labels: {boxWidth: 14}}},
+        },
+      }, 340);
+    }
   }
 
   // Every cell, sortable by any column (click its header; again to reverse).

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "bb/reports/cell_comparison.h"
+#include "bb/reports/learning_curves.h"
 #include "bb/reports/trace_series.h"
 
 namespace bb {
@@ -116,6 +117,26 @@ json TraceGroupsJson(const ResultsDatabase& results) {
   return groups;
 }
 
+json LearningCurvesJson(const ResultsDatabase& results) {
+  json curves = json::array();
+  for (const LearningCurve& curve : ReadLearningCurves(results, kMaxSeriesPoints)) {
+    json mean_return = json::array();
+    json eval_return = json::array();
+    for (std::size_t i = 0; i < curve.steps.size(); ++i) {
+      mean_return.push_back(Number(curve.mean_return[i]));
+      eval_return.push_back(Number(curve.eval_return[i]));
+    }
+    curves.push_back({{"task", curve.task},
+                      {"policy", curve.policy},
+                      {"estimator", curve.estimator},
+                      {"path", curve.path.string()},
+                      {"steps", curve.steps},
+                      {"mean_return", mean_return},
+                      {"eval_return", eval_return}});
+  }
+  return curves;
+}
+
 json ResultsJson(const ResultsDatabase& results) {
   json columns = json::array();
   for (const ExperimentColumn& column : results.experiment.columns) {
@@ -132,7 +153,8 @@ json ResultsJson(const ResultsDatabase& results) {
             {"description", results.experiment.description},
             {"columns", columns}}},
           {"cells", cells},
-          {"trace_groups", TraceGroupsJson(results)}};
+          {"trace_groups", TraceGroupsJson(results)},
+          {"learning_curves", LearningCurvesJson(results)}};
 }
 
 // The figures of one side of a comparison.

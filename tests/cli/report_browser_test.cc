@@ -121,16 +121,17 @@ TEST_F(ReportBrowserTest, EveryChartOfAnOpenLoopComparisonDraws) {
 }
 
 TEST_F(ReportBrowserTest, EveryChartOfAClosedLoopRunDraws) {
-  RunSuite("c", bb::testing::ReportClosedLoopSuite());
+  RunSuite("c", bb::testing::ReportClosedLoopSuite(bb::testing::CommittedHikePolicy()));
   const auto r = Run({"report", "c"});
   ASSERT_EQ(r.status, 0) << r.err;
   const auto status = StatusAttributes(Chromium(dir_ / "c" / "report.html", "--dump-dom"));
   ASSERT_EQ(status.count("data-status"), 1u);
   EXPECT_EQ(status.at("data-errors"), "0");
-  // Containment; belief size for each task x policy (the raw observation has no set); time per
-  // step; the return of each task; the safety cost of safe-nav (Mountain Hike has none).
-  EXPECT_EQ(status.at("data-charts"), "9");
-  EXPECT_EQ(status.at("data-charts-drawn"), "9");
+  // Containment; belief size for each of the 5 task x policy pairs (the raw observation has no
+  // set); time per step; the return of each task; the safety cost of safe-nav (Mountain Hike has
+  // none); the PPO policy's learning curve on Mountain Hike.
+  EXPECT_EQ(status.at("data-charts"), "11");
+  EXPECT_EQ(status.at("data-charts-drawn"), "11");
 }
 
 }  // namespace

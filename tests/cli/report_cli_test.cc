@@ -76,7 +76,7 @@ TEST_F(ReportCliTest, ComparesASecondRunAndWritesWhereToldFromADatabaseFile) {
 }
 
 TEST_F(ReportCliTest, ClosedLoopSummary) {
-  WriteFile(dir_ / "c.yaml", bb::testing::ReportClosedLoopSuite());
+  WriteFile(dir_ / "c.yaml", bb::testing::ReportClosedLoopSuite(bb::testing::CommittedHikePolicy()));
   ASSERT_EQ(Run({"run", "c.yaml", "--out", "c", "--quiet"}).status, 0);
   const auto r = Run({"report", "c"});
   ASSERT_EQ(r.status, 0) << r.err;
@@ -84,6 +84,11 @@ TEST_F(ReportCliTest, ClosedLoopSummary) {
   EXPECT_TRUE(Has(md, "## Closed loop")) << md;
   EXPECT_TRUE(Has(md, "| safe-nav | uniform | greedy | observation | ")) << md;
   EXPECT_TRUE(Has(md, "3 episodes")) << md;
+  EXPECT_TRUE(Has(md, "| hike | uniform | ppo | sm-ellipsoid | ")) << md;
+  // The PPO policy's learning curve, read from beside the policy file, is in the page's data.
+  const std::string page = Slurp(dir_ / "c" / "report.html");
+  EXPECT_TRUE(Has(page, "\"learning_curves\":[{\"estimator\":\"sm-ellipsoid\""));
+  EXPECT_TRUE(Has(page, "sm-ellipsoid-seed1.curve.csv"));
 }
 
 TEST_F(ReportCliTest, BadInputIsOneLineAndWritesNothing) {

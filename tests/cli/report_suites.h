@@ -25,8 +25,9 @@ estimators:
 }
 
 // Two tasks (one with a safety cost) x two estimators and the raw observation x two policies,
-// 3 episodes, the first two recorded.
-inline std::string ReportClosedLoopSuite() {
+// and on Mountain Hike with sm-ellipsoid the PPO policy file `policy` (whose learning curve lies
+// beside it); 3 episodes, the first two recorded.
+inline std::string ReportClosedLoopSuite(const std::string& policy) {
   return R"(name: report-closed
 seed: 5
 trials: 3
@@ -41,7 +42,14 @@ estimators:
 policies:
   - type: random
   - type: greedy
+  - {name: ppo, type: file, params: {path: ')" +
+         policy + R"('}, tasks: [hike], estimators: [sm-ellipsoid]}
 )";
+}
+
+// A committed PPO policy for Mountain Hike on sm-ellipsoid, with its curve file.
+inline std::string CommittedHikePolicy() {
+  return std::string(BB_SOURCE_DIR) + "/docs/results/ppo/mountain-hike/sm-ellipsoid-seed1.json";
 }
 
 }  // namespace bb::testing

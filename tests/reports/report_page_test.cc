@@ -10,6 +10,7 @@
 
 #include "bb/core/error.h"
 #include "bb/reports/cell_comparison.h"
+#include "bb/reports/learning_curves.h"
 #include "bb/reports/report_data.h"
 #include "bb/reports/report_markdown.h"
 #include "bb/reports/trace_series.h"
@@ -111,6 +112,51 @@ TEST(ReportDataTest, HoldsCellsBandsAndComparisons) {
   EXPECT_DOUBLE_EQ(rows[0]["ratio"]["containment_rate"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(rows[3]["ratio"]["return_mean"].get<double>(), 1.0);
   EXPECT_TRUE(rows[2]["ratio"]["mean_trace"].is_null());  // the failed cell has none
+}
+
+TEST(LearningCurvesTest, ReadsTheCurveBesideEachPolicyFileOnce) {
+  TempDir dir("bb-page");
+  const auto db = dir.path() / "r.sqlite";
+  WriteFixtureDatabase(db, 2);
+  const auto policy = dir.path() / "hike.json";
+  EXPECT_EQ(CurvePathOf(policy), dir.path() / "hike.curve.csv");
+  testing::WriteFile(dir.path() / "hike.curve.csv",
+                     "steps,wall_seconds,mean_return,eval_return,eval_cost\n"
+                     "100,0.1,,,\n200,0.2,-300.5,,\n300,0.3,-250,-240,0\n400,0.4,-200,,\n");
+  sqlite3* handle = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &handle), SQLITE_OK);
+  // Two cells on the same policy file: one curve. A file policy without a curve: none.
+  testing::ExecSql(handle, "UPDATE cell SET policy_type = 'file', policy = 'ppo', policy_params = "
+                           "'{\"path\":\"" + policy.string() + "\"}' WHERE id = 13; "
+                           "INSERT INTO cell (id, experiment_id, cell_index, kind, scenario, "
+                           "scenario_type, scenario_params, noise, noise_params, estimator, "
+                           "estimator_type, estimator_params, policy, policy_type, policy_params) "
+                           "SELECT 14, 1, 4, kind, scenario, scenario_type, scenario_params, "
+                           "'boundary', noise_params, estimator, estimator_type, estimator_params, "
+                           "policy, policy_type, policy_params FROM cell WHERE id = 13; "
+                           "INSERT INTO cell (id, experiment_id, cell_index, kind, scenario, "
+                           "scenario_type, scenario_params, noise, noise_params, estimator, "
+                           "estimator_type, estimator_params, policy, policy_type, policy_params) "
+                           "VALUES (15, 1, 5, 'closed_loop', 'hike', 'mountain-hike', '{}', "
+                           "'uniform', '{}', 'kf', 'kf', '{}', 'lost', 'file', "
+                           "'{\"path\":\"/nonexistent/lost.json\"}')");
+  sqlite3_close(handle);
+  const ResultsDatabase r = ReadResultsDatabase(db);
+  const std::vector<LearningCurve> curves = ReadLearningCurves(r, 300);
+  ASSERT_EQ(curves.size(), 1u);
+  EXPECT_EQ(curves[0].task, "hike");
+  EXPECT_EQ(curves[0].policy, "ppo");
+  EXPECT_EQ(curves[0].estimator, "kf");
+  ASSERT_EQ(curves[0].steps.size(), 4u);
+  EXPECT_DOUBLE_EQ(curves[0].steps[3], 400);
+  EXPECT_TRUE(std::isnan(curves[0].mean_return[0]));
+  EXPECT_DOUBLE_EQ(curves[0].mean_return[1], -300.5);
+  EXPECT_DOUBLE_EQ(curves[0].eval_return[2], -240);
+  EXPECT_TRUE(std::isnan(curves[0].eval_return[3]));
+  // Thinned to 2 rows: the first, the evaluated one and the last are kept.
+  const std::vector<LearningCurve> thin = ReadLearningCurves(r, 2);
+  ASSERT_EQ(thin.size(), 1u);
+  EXPECT_EQ(thin[0].steps, (std::vector<double>{100, 300, 400}));
 }
 
 TEST(ReportPageTest, InlinesEverythingAndEscapesScriptEnds) {
