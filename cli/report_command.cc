@@ -30,7 +30,8 @@ results database of a run (results.sqlite). RESULTS is a folder written by `beli
 or a results.sqlite file. The page shows for the first RESULTS: containment per estimator and
 scenario with its Clopper-Pearson interval and verdict, the belief size over time (from the steps
 a suite's record_steps recorded), the time per step against the state dimension, return and safety
-cost of closed-loop cells, a sortable table of every cell and the experiment's metadata. Each
+cost of closed-loop cells with the learning curves of trained policies (the policy.curve.csv beside
+each policy file), a sortable table of every cell and the experiment's metadata. Each
 further RESULTS is compared with the first, cell by cell (matched by scenario or task, noise,
 estimator and policy). Prints the path of the page.
 

@@ -48,8 +48,9 @@ bool ReadCurve(LearningCurve& curve, std::size_t max_points) {
   while (std::getline(in, line)) {
     if (!line.empty()) rows.push_back(SplitCommas(line));
   }
-  const std::size_t stride =
-      max_points < 2 || rows.size() <= max_points ? 1 : (rows.size() + max_points - 2) / (max_points - 1);
+  const std::size_t stride = max_points < 2 || rows.size() <= max_points
+                                 ? 1
+                                 : (rows.size() + max_points - 2) / (max_points - 1);
   const auto at = [](const std::vector<std::string>& row, int i) {
     return static_cast<std::size_t>(i) < row.size() ? Number(row[static_cast<std::size_t>(i)])
                                                     : std::numeric_limits<double>::quiet_NaN();

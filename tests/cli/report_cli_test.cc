@@ -76,7 +76,8 @@ TEST_F(ReportCliTest, ComparesASecondRunAndWritesWhereToldFromADatabaseFile) {
 }
 
 TEST_F(ReportCliTest, ClosedLoopSummary) {
-  WriteFile(dir_ / "c.yaml", bb::testing::ReportClosedLoopSuite(bb::testing::CommittedHikePolicy()));
+  WriteFile(dir_ / "c.yaml",
+            bb::testing::ReportClosedLoopSuite(bb::testing::CommittedHikePolicy()));
   ASSERT_EQ(Run({"run", "c.yaml", "--out", "c", "--quiet"}).status, 0);
   const auto r = Run({"report", "c"});
   ASSERT_EQ(r.status, 0) << r.err;

@@ -126,20 +126,23 @@ TEST(LearningCurvesTest, ReadsTheCurveBesideEachPolicyFileOnce) {
   sqlite3* handle = nullptr;
   ASSERT_EQ(sqlite3_open(db.c_str(), &handle), SQLITE_OK);
   // Two cells on the same policy file: one curve. A file policy without a curve: none.
-  testing::ExecSql(handle, "UPDATE cell SET policy_type = 'file', policy = 'ppo', policy_params = "
-                           "'{\"path\":\"" + policy.string() + "\"}' WHERE id = 13; "
-                           "INSERT INTO cell (id, experiment_id, cell_index, kind, scenario, "
-                           "scenario_type, scenario_params, noise, noise_params, estimator, "
-                           "estimator_type, estimator_params, policy, policy_type, policy_params) "
-                           "SELECT 14, 1, 4, kind, scenario, scenario_type, scenario_params, "
-                           "'boundary', noise_params, estimator, estimator_type, estimator_params, "
-                           "policy, policy_type, policy_params FROM cell WHERE id = 13; "
-                           "INSERT INTO cell (id, experiment_id, cell_index, kind, scenario, "
-                           "scenario_type, scenario_params, noise, noise_params, estimator, "
-                           "estimator_type, estimator_params, policy, policy_type, policy_params) "
-                           "VALUES (15, 1, 5, 'closed_loop', 'hike', 'mountain-hike', '{}', "
-                           "'uniform', '{}', 'kf', 'kf', '{}', 'lost', 'file', "
-                           "'{\"path\":\"/nonexistent/lost.json\"}')");
+  testing::ExecSql(handle,
+                   "UPDATE cell SET policy_type = 'file', policy = 'ppo', policy_params = "
+                   "'{\"path\":\"" +
+                       policy.string() +
+                       "\"}' WHERE id = 13; "
+                       "INSERT INTO cell (id, experiment_id, cell_index, kind, scenario, "
+                       "scenario_type, scenario_params, noise, noise_params, estimator, "
+                       "estimator_type, estimator_params, policy, policy_type, policy_params) "
+                       "SELECT 14, 1, 4, kind, scenario, scenario_type, scenario_params, "
+                       "'boundary', noise_params, estimator, estimator_type, estimator_params, "
+                       "policy, policy_type, policy_params FROM cell WHERE id = 13; "
+                       "INSERT INTO cell (id, experiment_id, cell_index, kind, scenario, "
+                       "scenario_type, scenario_params, noise, noise_params, estimator, "
+                       "estimator_type, estimator_params, policy, policy_type, policy_params) "
+                       "VALUES (15, 1, 5, 'closed_loop', 'hike', 'mountain-hike', '{}', "
+                       "'uniform', '{}', 'kf', 'kf', '{}', 'lost', 'file', "
+                       "'{\"path\":\"/nonexistent/lost.json\"}')");
   sqlite3_close(handle);
   const ResultsDatabase r = ReadResultsDatabase(db);
   const std::vector<LearningCurve> curves = ReadLearningCurves(r, 300);

@@ -13,9 +13,9 @@
 namespace bb {
 
 struct LearningCurve {
-  std::string task;       // the first cell's task label that uses the policy
-  std::string policy;     // the policy's label in the suite
-  std::string estimator;  // the estimator it acts on
+  std::string task;            // the first cell's task label that uses the policy
+  std::string policy;          // the policy's label in the suite
+  std::string estimator;       // the estimator it acts on
   std::filesystem::path path;  // the curve file
   std::vector<double> steps;
   std::vector<double> mean_return;  // training episodes; NaN before the first ends
