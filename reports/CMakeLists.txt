@@ -21,6 +21,7 @@ bb_add_library(reports
     src/result_folder.cc
     src/results_reader.cc
     src/results_store.cc
+    src/results_store_reader.cc
     src/shell_quote.cc
     src/text_table.cc
     src/trace_series.cc
