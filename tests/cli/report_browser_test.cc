@@ -4,6 +4,7 @@
 // closed-loop run. Also saves a screenshot (report-browser-test.png in the test's working folder).
 // Skipped, with a message, only where no Chromium is installed (scripts/setup.sh installs it).
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -97,12 +98,47 @@ class ReportBrowserTest : public bb::testing::CliFixture {
   mutable int calls_ = 0;
 };
 
+// Clicks the cell table's "contained" header once and twice, and writes the first row's value
+// after each click into #report-status (data-sort-ascending, data-sort-descending).
+constexpr const char* kSortProbe = R"(<script>
+(function () {
+  const status = document.getElementById('report-status');
+  const headers = Array.from(document.querySelectorAll('#cell-table th'));
+  const column = headers.findIndex((th) => th.textContent === 'contained');
+  const first = () => document.querySelector('#cell-table tbody tr').children[column].textContent;
+  headers[column].click();
+  status.setAttribute('data-sort-ascending', first());
+  headers[column].click();
+  status.setAttribute('data-sort-descending', first());
+})();
+</script>
+)";
+
+// The value of the single-row, single-column query `sql` on the database `db`, as text.
+std::string QueryText(const fs::path& db, const std::string& sql) {
+  sqlite3* handle = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &handle, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* stmt = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(handle, sql.c_str(), -1, &stmt, nullptr), SQLITE_OK) << sql;
+  std::string text;
+  if (sqlite3_step(stmt) == SQLITE_ROW) {
+    text = reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0));
+  }
+  sqlite3_finalize(stmt);
+  sqlite3_close(handle);
+  return text;
+}
+
 TEST_F(ReportBrowserTest, EveryChartOfAnOpenLoopComparisonDraws) {
   RunSuite("a", bb::testing::ReportOpenLoopSuite(1));
   RunSuite("b", bb::testing::ReportOpenLoopSuite(2));
   const auto r = Run({"report", "a", "b"});
   ASSERT_EQ(r.status, 0) << r.err;
-  const std::string dom = Chromium(dir_ / "a" / "report.html", "--dump-dom");
+  // The page as written, with the sort probe run after the page's own script.
+  std::string page = Slurp(dir_ / "a" / "report.html");
+  page.insert(page.rfind("</body>"), kSortProbe);
+  WriteFile(io_ / "probe.html", page);
+  const std::string dom = Chromium(io_ / "probe.html", "--dump-dom");
   const auto status = StatusAttributes(dom);
   ASSERT_EQ(status.count("data-status"), 1u) << dom.substr(0, 2000);
   EXPECT_EQ(status.at("data-status"), "done");
@@ -112,6 +148,12 @@ TEST_F(ReportBrowserTest, EveryChartOfAnOpenLoopComparisonDraws) {
   EXPECT_EQ(status.at("data-charts-drawn"), "4");
   EXPECT_EQ(TableRows(dom, "cell-table"), 1 + 4);
   EXPECT_NE(dom.find("id=\"comparison-1\""), std::string::npos);
+  // A click on a header sorts by that column, a second click reverses the order.
+  const fs::path db = dir_ / "a" / "results.sqlite";
+  EXPECT_EQ(status.at("data-sort-ascending"),
+            QueryText(db, "SELECT printf('%.4f', min(containment_rate)) FROM cell_summary"));
+  EXPECT_EQ(status.at("data-sort-descending"),
+            QueryText(db, "SELECT printf('%.4f', max(containment_rate)) FROM cell_summary"));
 
   const fs::path shot = fs::current_path() / "report-browser-test.png";
   Chromium(dir_ / "a" / "report.html", "--screenshot=" + ShellQuote(shot.string()));

@@ -8,6 +8,7 @@
 
 #include "cli/report_suites.h"
 #include "support/cli_harness.h"
+#include "support/results_fixture.h"
 
 namespace {
 
@@ -90,6 +91,15 @@ TEST_F(ReportCliTest, ClosedLoopSummary) {
   const std::string page = Slurp(dir_ / "c" / "report.html");
   EXPECT_TRUE(Has(page, "\"learning_curves\":[{\"estimator\":\"sm-ellipsoid\""));
   EXPECT_TRUE(Has(page, "sm-ellipsoid-seed1.curve.csv"));
+}
+
+TEST_F(ReportCliTest, ReadsAVersion1Database) {
+  bb::testing::WriteFixtureDatabase(dir_ / "v1.sqlite", 1);
+  const auto r = Run({"report", "v1.sqlite", "--out", "v1"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string md = Slurp(dir_ / "v1" / "report.md");
+  EXPECT_TRUE(Has(md, "(schema version 1)")) << md;
+  EXPECT_TRUE(Has(md, "| scalar | boundary | - | pf | - | failed | pf: exploded |")) << md;
 }
 
 TEST_F(ReportCliTest, BadInputIsOneLineAndWritesNothing) {
