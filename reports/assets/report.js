@@ -84,7 +84,7 @@
   const rate = (v) => (isNum(v) ? v.toFixed(4) : '–');
   const sig = (v) => (isNum(v) ? String(Number(v.toPrecision(4))) : '–');
   const fixed1 = (v) => (isNum(v) ? v.toFixed(1) : '–');
-  const ratio = (v) => (isNum(v) ? Number(v.toPrecision(3)) + '×' : '–');
+  const ratio = (v) => (isNum(v) ? v.toPrecision(4) + '×' : '–');
   function duration(ns) {
     if (!isNum(ns)) return '–';
     const units = [['s', 1e9], ['ms', 1e6], ['µs', 1e3]];
@@ -642,6 +642,8 @@
         'scenario (task), noise, estimator and policy; ' + comparison.only_base + ' only in A, ' +
         comparison.only_other + ' only in B. Ratios are B / A. Containment shows both intervals; ' +
         'the time ratio compares two medians from different runs and is noisy (load, machine).');
+    // The policy and return columns only where closed-loop cells were matched.
+    const closed = comparison.rows.some((row) => row.kind === 'closed_loop');
     const rows = comparison.rows.map((row) => [
       row.scenario, row.noise, row.policy || '–', row.estimator,
       isNum(row.a.containment_rate) ? rate(row.a.containment_rate) + ' ' + interval(row.a.ci_low, row.a.ci_high) : '–',
@@ -653,9 +655,11 @@
       isNum(row.b.return_mean) ? fixed1(row.b.return_mean) + ' [' + fixed1(row.b.return_ci_low) + ', ' + fixed1(row.b.return_ci_high) + ']' : '–',
       ratio(row.ratio.return_mean),
     ]);
-    const wrap = table(node, ['scenario', 'noise', 'policy', 'estimator', 'contained A [CI]',
-                              'contained B [CI]', 'B / A', 'mean trace B / A', 'ns median B / A (noisy)',
-                              'return A [CI]', 'return B [CI]', 'return B / A'], rows);
+    const headers = ['scenario', 'noise', 'policy', 'estimator', 'contained A [CI]',
+                     'contained B [CI]', 'B / A', 'mean trace B / A', 'ns median B / A (noisy)',
+                     'return A [CI]', 'return B [CI]', 'return B / A'];
+    const keep = (row) => (closed ? row : row.filter((cell, i) => i !== 2 && i < 9));
+    const wrap = table(node, keep(headers), rows.map(keep));
     wrap.classList.add('scroll');
   }
 

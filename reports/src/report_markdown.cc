@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "bb/reports/cell_comparison.h"
 #include "bb/reports/number_format.h"
@@ -23,8 +25,8 @@ std::string ReturnWithInterval(const ClosedLoopRecord& s) {
   return fmt::format("{:.1f} [{:.1f}, {:.1f}]", s.return_mean, s.return_ci_low, s.return_ci_high);
 }
 std::string Duration(double ns) { return std::isfinite(ns) ? FormatDuration(ns) : "-"; }
-std::string Ratio3(double value) {
-  return std::isfinite(value) ? fmt::format("{:.3g}x", value) : "-";
+std::string Ratio4(double value) {
+  return std::isfinite(value) ? fmt::format("{:#.4g}x", value) : "-";
 }
 
 // A table cell: a "|" would split the cell and a newline the row.
@@ -120,10 +122,19 @@ void ComparisonTable(const ResultsDatabase& a, const ResultsDatabase& b, std::st
       "B. Ratios are B / A; the time ratio compares two runs' medians and is noisy (other load, "
       "another machine).\n\n",
       comparison.pairs.size(), comparison.only_base, comparison.only_other);
-  md +=
-      "| scenario | noise | policy | estimator | contained A [CI] | contained B [CI] | ratio | "
-      "mean trace B / A | ns median B / A | return A [CI] | return B [CI] | return B / A |\n";
-  md += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  // The policy and return columns only where closed-loop cells were matched.
+  bool closed = false;
+  for (const CellPair& pair : comparison.pairs) closed = closed || pair.base->closed_loop;
+  const auto row = [&](std::vector<std::string> cells) {
+    if (!closed)
+      cells = {cells[0], cells[1], cells[3], cells[4], cells[5], cells[6], cells[7], cells[8]};
+    std::string line = "|";
+    for (const std::string& cell : cells) line += " " + cell + " |";
+    md += line + "\n";
+  };
+  row({"scenario", "noise", "policy", "estimator", "contained A [CI]", "contained B [CI]", "ratio",
+       "mean trace B / A", "ns median B / A", "return A [CI]", "return B [CI]", "return B / A"});
+  row(std::vector<std::string>(12, "---"));
   for (const CellPair& pair : comparison.pairs) {
     const CellRecord& x = *pair.base;
     const CellRecord& y = *pair.other;
@@ -133,19 +144,18 @@ void ComparisonTable(const ResultsDatabase& a, const ResultsDatabase& b, std::st
     const auto ret = [](const CellRecord& c) {
       return c.closed_loop_summary ? c.closed_loop_summary->return_mean : std::nan("");
     };
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-                      Cell(x.scenario), Cell(x.noise), Cell(x.policy), Cell(x.estimator),
-                      x.containment ? RateWithInterval(*x.containment) : "-",
-                      y.containment ? RateWithInterval(*y.containment) : "-",
-                      Ratio3(Ratio(field(x, &ContainmentRecord::containment_rate),
-                                   field(y, &ContainmentRecord::containment_rate))),
-                      Ratio3(Ratio(field(x, &ContainmentRecord::mean_trace),
-                                   field(y, &ContainmentRecord::mean_trace))),
-                      Ratio3(Ratio(field(x, &ContainmentRecord::ns_median),
-                                   field(y, &ContainmentRecord::ns_median))),
-                      x.closed_loop_summary ? ReturnWithInterval(*x.closed_loop_summary) : "-",
-                      y.closed_loop_summary ? ReturnWithInterval(*y.closed_loop_summary) : "-",
-                      Ratio3(Ratio(ret(x), ret(y))));
+    row({Cell(x.scenario), Cell(x.noise), Cell(x.policy), Cell(x.estimator),
+         x.containment ? RateWithInterval(*x.containment) : "-",
+         y.containment ? RateWithInterval(*y.containment) : "-",
+         Ratio4(Ratio(field(x, &ContainmentRecord::containment_rate),
+                      field(y, &ContainmentRecord::containment_rate))),
+         Ratio4(Ratio(field(x, &ContainmentRecord::mean_trace),
+                      field(y, &ContainmentRecord::mean_trace))),
+         Ratio4(Ratio(field(x, &ContainmentRecord::ns_median),
+                      field(y, &ContainmentRecord::ns_median))),
+         x.closed_loop_summary ? ReturnWithInterval(*x.closed_loop_summary) : "-",
+         y.closed_loop_summary ? ReturnWithInterval(*y.closed_loop_summary) : "-",
+         Ratio4(Ratio(ret(x), ret(y)))});
   }
 }
 

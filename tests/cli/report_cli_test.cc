@@ -66,8 +66,10 @@ TEST_F(ReportCliTest, ComparesASecondRunAndWritesWhereToldFromADatabaseFile) {
       << md;
   EXPECT_TRUE(Has(md, "4 cells matched")) << md;
   EXPECT_TRUE(Has(md, "0 only in A, 0 only in B")) << md;
-  // Guaranteed sets on both sides: containment ratio 1.
-  EXPECT_TRUE(Has(md, "| scalar | boundary | - | sm-ellipsoid | 1.0000 [")) << md;
+  // Guaranteed sets on both sides: containment ratio 1. Open loop: no policy or return columns.
+  EXPECT_TRUE(Has(md, "| scalar | boundary | sm-ellipsoid | 1.0000 [")) << md;
+  EXPECT_TRUE(Has(md, "] | 1.000x | ")) << md;
+  EXPECT_FALSE(Has(md, "return A")) << md;
   EXPECT_FALSE(fs::exists(dir_ / "a" / "report.html"));
 
   // A report from a .sqlite file alone goes beside it.

@@ -221,7 +221,10 @@ TEST(ReportMarkdownTest, SummarisesMetadataTablesAndComparison) {
       << md;
   EXPECT_TRUE(Has(md, "## Comparison: B = ")) << md;
   EXPECT_TRUE(Has(md, "4 cells matched")) << md;
-  EXPECT_TRUE(Has(md, "| 1x | 1x | 1x |")) << md;
+  EXPECT_TRUE(Has(
+      md,
+      "| 1.000x | 1.000x | 1.000x | -150.5 [-240.3, -60.7] | -150.5 [-240.3, -60.7] | 1.000x |"))
+      << md;
 }
 
 }  // namespace
