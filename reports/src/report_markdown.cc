@@ -126,8 +126,9 @@ void ComparisonTable(const ResultsDatabase& a, const ResultsDatabase& b, std::st
   bool closed = false;
   for (const CellPair& pair : comparison.pairs) closed = closed || pair.base->closed_loop;
   const auto row = [&](std::vector<std::string> cells) {
-    if (!closed)
+    if (!closed) {
       cells = {cells[0], cells[1], cells[3], cells[4], cells[5], cells[6], cells[7], cells[8]};
+    }
     std::string line = "|";
     for (const std::string& cell : cells) line += " " + cell + " |";
     md += line + "\n";
