@@ -611,6 +611,23 @@
     render();
   }
 
+  // A falsification search (beliefbench falsify --results): its settings and findings.
+  function falsificationSection(results) {
+    const node = section('falsification', 'Falsification',
+        'The search for the noise (inside its bounds) that puts the truth farthest outside the ' +
+        'estimator\'s set: every column of its falsification row. value is the largest normalised ' +
+        'distance found, at step; guarantee_broken says whether that breaks what the estimator declares.');
+    const rows = results.falsification.filter(([column]) => column !== 'counterexample');
+    table(node, ['column', 'value'], rows.map(([column, v]) => [column, v === null ? 'NULL' : v]),
+          'metadata');
+    const trajectory = results.falsification.find(([column]) => column === 'counterexample');
+    if (trajectory && trajectory[1] !== null) {
+      node.appendChild(el('details', null, [
+        el('summary', {text: 'counterexample (the worst trajectory found, as a data file)'}),
+        el('pre', {text: trajectory[1]})]));
+    }
+  }
+
   function metadataSection() {
     const node = section('metadata', 'Experiment', 'Every column of the experiment row of each ' +
                          'results database.');
@@ -666,9 +683,15 @@
   function header(results) {
     const title = 'beliefbench report: ' + results.experiment.suite_name;
     document.title = title;
-    const sections = [['containment', 'containment'], ['trace', 'belief size'], ['runtime', 'time per step']];
-    if (results.cells.some((c) => c.closed_loop)) sections.push(['closed-loop', 'closed loop']);
-    sections.push(['cells', 'every cell'], ['metadata', 'experiment']);
+    const sections = [];
+    if (results.experiment.kind === 'falsify') {
+      sections.push(['falsification', 'falsification']);
+    } else {
+      sections.push(['containment', 'containment'], ['trace', 'belief size'], ['runtime', 'time per step']);
+      if (results.cells.some((c) => c.closed_loop)) sections.push(['closed-loop', 'closed loop']);
+      sections.push(['cells', 'every cell']);
+    }
+    sections.push(['metadata', 'experiment']);
     for (const comparison of data.comparisons) sections.push(['comparison-' + comparison.other, 'comparison']);
     main.appendChild(el('header', null, [
       el('h1', {text: title}),
@@ -699,11 +722,15 @@
     Chart.defaults.color = '#222';
     const results = data.results[0];
     guarded(() => header(results));
-    guarded(() => containmentSection(results));
-    guarded(() => traceSection(results));
-    guarded(() => runtimeSection(results));
-    guarded(() => closedLoopSection(results));
-    guarded(() => cellTableSection(results));
+    if (results.experiment.kind === 'falsify') {
+      guarded(() => falsificationSection(results));
+    } else {
+      guarded(() => containmentSection(results));
+      guarded(() => traceSection(results));
+      guarded(() => runtimeSection(results));
+      guarded(() => closedLoopSection(results));
+      guarded(() => cellTableSection(results));
+    }
     guarded(() => metadataSection());
     for (const comparison of data.comparisons) guarded(() => comparisonSection(comparison));
   }

@@ -142,6 +142,10 @@ json ResultsJson(const ResultsDatabase& results) {
   for (const ExperimentColumn& column : results.experiment.columns) {
     columns.push_back({column.name, column.null ? json(nullptr) : json(column.value)});
   }
+  json falsification = json::array();
+  for (const ExperimentColumn& column : results.falsification) {
+    falsification.push_back({column.name, column.null ? json(nullptr) : json(column.value)});
+  }
   json cells = json::array();
   for (const CellRecord& cell : results.cells) cells.push_back(CellJson(cell));
   return {{"source", results.path.string()},
@@ -152,6 +156,7 @@ json ResultsJson(const ResultsDatabase& results) {
             {"suite_name", results.experiment.suite_name},
             {"description", results.experiment.description},
             {"columns", columns}}},
+          {"falsification", falsification},
           {"cells", cells},
           {"trace_groups", TraceGroupsJson(results)},
           {"learning_curves", LearningCurvesJson(results)}};

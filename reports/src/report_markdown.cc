@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -52,11 +53,18 @@ std::string Guarantee(const ContainmentRecord& s) {
 void Metadata(const ResultsDatabase& r, std::string& md) {
   const ExperimentRecord& e = r.experiment;
   md += fmt::format("- results: `{}` (schema version {})\n", r.path.string(), r.schema_version);
-  md += fmt::format("- suite: {} (`{}`), {}; {}\n", Cell(e.suite_name), e.Value("suite_file"),
-                    e.kind == "closed_loop" ? "closed loop" : "open loop", Cell(e.description));
-  md += fmt::format("- seed {}, {} {}{}\n", e.Value("seed"), e.Value("trials"),
-                    e.kind == "closed_loop" ? "episodes" : "trials",
-                    e.kind == "closed_loop" ? "" : fmt::format(" x {} steps", e.Value("steps")));
+  const std::string kind = e.kind == "closed_loop" ? "closed loop"
+                           : e.kind == "falsify"   ? "falsification search"
+                                                   : "open loop";
+  md += fmt::format(
+      "- suite: {}{}, {}; {}\n", Cell(e.suite_name),
+      e.Value("suite_file").empty() ? "" : fmt::format(" (`{}`)", e.Value("suite_file")), kind,
+      Cell(e.description));
+  if (e.kind != "falsify") {
+    md += fmt::format("- seed {}, {} {}{}\n", e.Value("seed"), e.Value("trials"),
+                      e.kind == "closed_loop" ? "episodes" : "trials",
+                      e.kind == "closed_loop" ? "" : fmt::format(" x {} steps", e.Value("steps")));
+  }
   md += fmt::format("- beliefbench {} (commit {}), build {}, compiler {}\n", e.Value("version"),
                     e.Value("git_commit"), e.Value("build_type"), Cell(e.Value("compiler")));
   md +=
@@ -176,8 +184,23 @@ std::string BuildReportMarkdown(const std::vector<ResultsDatabase>& results,
     Metadata(results[i], md);
     md += "\n";
   }
-  ContainmentTable(first, md);
-  ClosedLoopTable(first, md);
+  if (first.experiment.kind == "falsify") {
+    // A search, not a table of cells: its settings and findings, column by column.
+    md += "\n## Falsification\n\n| column | value |\n|---|---|\n";
+    for (const ExperimentColumn& column : first.falsification) {
+      // The counterexample is a whole data file: its size here, its rows in the page.
+      const std::string value =
+          column.null ? "NULL"
+          : column.name == "counterexample"
+              ? fmt::format("{} lines of CSV (in report.html)",
+                            std::count(column.value.begin(), column.value.end(), '\n'))
+              : Cell(column.value);
+      md += fmt::format("| {} | {} |\n", column.name, value);
+    }
+  } else {
+    ContainmentTable(first, md);
+    ClosedLoopTable(first, md);
+  }
   for (std::size_t i = 1; i < results.size(); ++i) ComparisonTable(first, results[i], md);
   return md;
 }

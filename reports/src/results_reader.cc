@@ -257,6 +257,15 @@ ResultsDatabase ReadResultsDatabase(const std::filesystem::path& path) {
   results.has_step_table = version >= 2;
 
   results.experiment = ReadExperiment(db);
+  if (tables.count("falsification") != 0) {
+    Query query(
+        db, "SELECT * FROM falsification WHERE experiment_id = " + results.experiment.Value("id"));
+    if (query.Next()) {
+      for (int c = 0; c < query.ColumnCount(); ++c) {
+        results.falsification.push_back({query.ColumnName(c), query.TextAt(c), query.IsNull(c)});
+      }
+    }
+  }
   results.cells = ReadCells(db);
   std::map<std::int64_t, CellRecord*> by_id;
   for (CellRecord& cell : results.cells) by_id[cell.id] = &cell;

@@ -104,6 +104,22 @@ TEST_F(ReportCliTest, ReadsAVersion1Database) {
   EXPECT_TRUE(Has(md, "| scalar | boundary | - | pf | - | failed | pf: exploded |")) << md;
 }
 
+TEST_F(ReportCliTest, FalsificationSearch) {
+  const auto search = Run({"falsify", "--scenario", "scalar", "--estimator", "kf", "--budget",
+                           "100", "--results", "f", "--quiet"});
+  ASSERT_EQ(search.status, 0) << search.err;
+  const auto r = Run({"report", "f"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string md = Slurp(dir_ / "f" / "report.md");
+  EXPECT_TRUE(Has(md, "falsification search")) << md;
+  EXPECT_TRUE(Has(md, "## Falsification")) << md;
+  EXPECT_TRUE(Has(md, "| estimator | kf |")) << md;
+  EXPECT_TRUE(Has(md, "| budget | 100 |")) << md;
+  EXPECT_TRUE(Has(md, "lines of CSV (in report.html)")) << md;
+  EXPECT_FALSE(Has(md, "## Containment")) << md;
+  EXPECT_TRUE(Has(Slurp(dir_ / "f" / "report.html"), "\"falsification\":[[\"experiment_id\""));
+}
+
 TEST_F(ReportCliTest, BadInputIsOneLineAndWritesNothing) {
   RunSuite("a", 1);
   fs::create_directory(dir_ / "empty");

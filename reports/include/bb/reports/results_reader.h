@@ -27,7 +27,7 @@ struct ExperimentColumn {
 
 struct ExperimentRecord {
   std::vector<ExperimentColumn> columns;  // every column, in table order
-  std::string kind;                       // open_loop or closed_loop
+  std::string kind;                       // open_loop, closed_loop or falsify
   std::string suite_name;
   std::string description;
 
@@ -120,6 +120,9 @@ struct ResultsDatabase {
   ExperimentRecord experiment;
   std::vector<CellRecord> cells;  // by cell_index
   bool has_step_table = false;    // schema 2: whether steps could have been recorded at all
+  // An experiment of kind `falsify` (`beliefbench falsify --results`): every column of its
+  // `falsification` row, as text; empty for a run.
+  std::vector<ExperimentColumn> falsification;
 };
 
 // Where the database of `input` is: `input` itself when it is a file, `input`/results.sqlite when
