@@ -12,9 +12,12 @@
 
 namespace bb::cli {
 
+// With what `beliefbench report` writes into the folder by default, which a new search replaces.
 const std::vector<ResultFolder::Entry>& FalsifyResultEntries() {
   static const std::vector<ResultFolder::Entry> entries = {{"results.sqlite", false},
-                                                           {"counterexample.csv", false}};
+                                                           {"counterexample.csv", false},
+                                                           {"report.html", false},
+                                                           {"report.md", false}};
   return entries;
 }
 

@@ -118,6 +118,11 @@ TEST_F(ReportCliTest, FalsificationSearch) {
   EXPECT_TRUE(Has(md, "lines of CSV (in report.html)")) << md;
   EXPECT_FALSE(Has(md, "## Containment")) << md;
   EXPECT_TRUE(Has(Slurp(dir_ / "f" / "report.html"), "\"falsification\":[[\"experiment_id\""));
+  // A new search into the folder replaces it, the report included.
+  const auto again = Run({"falsify", "--scenario", "scalar", "--estimator", "kf", "--budget", "100",
+                          "--results", "f", "--quiet"});
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_FALSE(fs::exists(dir_ / "f" / "report.html"));
 }
 
 TEST_F(ReportCliTest, BadInputIsOneLineAndWritesNothing) {
