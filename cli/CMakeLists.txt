@@ -14,6 +14,7 @@ add_executable(beliefbench
   main.cc
   param_option.cc
   progress_option.cc
+  report_command.cc
   resume_plan.cc
   run_command.cc
   signals.cc
