@@ -100,12 +100,13 @@ int ResolveThreads(const Suite& suite, const RunOptions& options);
 // row's numbers do not change when other entries are added, removed or reordered. Each (cell,
 // trial) is reduced to a CellAccumulator on its worker, and to the trial's row of figures
 // (TrialFigures; CellResult::records); the step records are dropped after the trial, except, as
-// step rows, those of the first Suite::record_steps trials. Items run in consecutive blocks of RunBlockItems(threads); after each block its
-// accumulators are merged into the cells' in trial order and dropped, so memory does not grow
-// with the number of trials, and every summary field except the timings (ns_median, ns_p99) is
-// bit-identical for any thread count (the merge order never depends on it). A cell's guarantee is
-// the one its estimator declares in the registry (EstimatorInfo::guarantee; the level, for a
-// confidence set, is the belief's), and guarantee_held is CellAccumulator::Finish's verdict on it.
+// step rows, those of the first Suite::record_steps trials. Items run in consecutive blocks of
+// RunBlockItems(threads); after each block its accumulators are merged into the cells' in trial
+// order and dropped, so memory does not grow with the number of trials, and every summary field
+// except the timings (ns_median, ns_p99) is bit-identical for any thread count (the merge order
+// never depends on it). A cell's guarantee is the one its estimator declares in the registry
+// (EstimatorInfo::guarantee; the level, for a confidence set, is the belief's), and guarantee_held
+// is CellAccumulator::Finish's verdict on it.
 //
 // A failure inside a cell (an exception from the simulation or the estimator) does not stop the
 // run: the cell carries the error and the other cells complete. The suite must have passed
