@@ -124,53 +124,13 @@ std::map<std::string, std::string> CellIds(const fs::path& db) {
   return ids;
 }
 
-struct Ended {
-  int status = -1;  // exit status; -1 when ended by a signal
-  int signal = 0;
-  std::string out;
-  std::string err;
-};
+using Ended = bb::testing::BackgroundResult;
 
 class ResumeTest : public bb::testing::CliFixture {
  protected:
   ResumeTest() : CliFixture("bb-resume") {}
 
   void SetUp() override { WriteFile(dir_ / "resume.yaml", ResumeSuite()); }
-
-  // Starts beliefbench in dir_ with stdout and stderr to io_/<tag>.out and .err.
-  pid_t Start(const std::vector<std::string>& args, const std::string& tag) const {
-    const std::string out = (io_ / (tag + ".out")).string();
-    const std::string err = (io_ / (tag + ".err")).string();
-    std::vector<std::string> argv_storage = {BB_CLI_PATH};
-    argv_storage.insert(argv_storage.end(), args.begin(), args.end());
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      if (::chdir(dir_.c_str()) != 0) ::_exit(120);
-      const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (o < 0 || e < 0) ::_exit(121);
-      ::dup2(o, STDOUT_FILENO);
-      ::dup2(e, STDERR_FILENO);
-      std::vector<char*> argv;
-      argv.reserve(argv_storage.size() + 1);
-      for (std::string& a : argv_storage) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(122);
-    }
-    return pid;
-  }
-
-  Ended Wait(pid_t pid, const std::string& tag) const {
-    int raw = 0;
-    ::waitpid(pid, &raw, 0);
-    Ended r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.signal = WIFSIGNALED(raw) ? WTERMSIG(raw) : 0;
-    r.out = Slurp(io_ / (tag + ".out"));
-    r.err = Slurp(io_ / (tag + ".err"));
-    return r;
-  }
 
   // The staging folder of a run into `out` (empty when there is none).
   fs::path Staging(const std::string& out) const {

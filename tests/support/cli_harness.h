@@ -4,8 +4,10 @@
 // and BB_SOURCE_DIR.
 #pragma once
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -82,6 +84,52 @@ class CliFolders {
 };
 
 // A test fixture over CliFolders: Run, Entries and ExpectBadInput in dir_.
+// How a process started in the background ended.
+struct BackgroundResult {
+  int status = -1;  // exit status; -1 when ended by a signal
+  int signal = 0;   // the signal that ended it, if one did
+  std::string out;
+  std::string err;
+};
+
+// Starts beliefbench with `args` in `dir`, stdout and stderr to `io`/<tag>.out and .err, without
+// waiting for it (so a test can signal or kill it); WaitBackground collects it.
+inline pid_t StartBackground(const std::filesystem::path& dir, const std::filesystem::path& io,
+                             const std::vector<std::string>& args, const std::string& tag) {
+  const std::string out = (io / (tag + ".out")).string();
+  const std::string err = (io / (tag + ".err")).string();
+  std::vector<std::string> argv_storage = {BB_CLI_PATH};
+  argv_storage.insert(argv_storage.end(), args.begin(), args.end());
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::chdir(dir.c_str()) != 0) ::_exit(120);
+    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (o < 0 || e < 0) ::_exit(121);
+    ::dup2(o, STDOUT_FILENO);
+    ::dup2(e, STDERR_FILENO);
+    std::vector<char*> argv;
+    argv.reserve(argv_storage.size() + 1);
+    for (std::string& a : argv_storage) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(122);
+  }
+  return pid;
+}
+
+inline BackgroundResult WaitBackground(pid_t pid, const std::filesystem::path& io,
+                                       const std::string& tag) {
+  int raw = 0;
+  ::waitpid(pid, &raw, 0);
+  BackgroundResult r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.signal = WIFSIGNALED(raw) ? WTERMSIG(raw) : 0;
+  r.out = Slurp(io / (tag + ".out"));
+  r.err = Slurp(io / (tag + ".err"));
+  return r;
+}
+
 class CliFixture : public ::testing::Test {
  protected:
   explicit CliFixture(const std::string& prefix) : folders_(prefix) {}
@@ -94,6 +142,13 @@ class CliFixture : public ::testing::Test {
   // Copies the worked example's file `name` into dir_.
   void CopyExample(const std::string& name) const {
     std::filesystem::copy_file(ExampleFile(name), dir_ / name);
+  }
+  // Starts beliefbench in dir_ in the background, its output to io_/<tag>.out and .err.
+  pid_t Start(const std::vector<std::string>& args, const std::string& tag) const {
+    return StartBackground(dir_, io_, args, tag);
+  }
+  BackgroundResult Wait(pid_t pid, const std::string& tag) const {
+    return WaitBackground(pid, io_, tag);
   }
 
   CliFolders folders_;
