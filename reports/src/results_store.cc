@@ -514,7 +514,8 @@ void ResultsStore::EndExperiment(std::int64_t experiment, ExperimentStatus statu
                                  std::string_view ended_at, double wall_seconds) {
   Transaction transaction(db_, path_);
   Statement(db_, path_,
-            "UPDATE experiment SET status = ?, ended_at = ?, wall_seconds = ? "
+            "UPDATE experiment SET status = ?, ended_at = ?, "
+            "wall_seconds = COALESCE(wall_seconds, 0) + ? "
             "WHERE id = ?")
       .Text(ToString(status))
       .Text(ended_at)
@@ -568,7 +569,7 @@ VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))sql");
 void ResultsStore::ResumeExperiment(std::int64_t experiment) {
   Transaction transaction(db_, path_);
   Statement(db_, path_,
-            "UPDATE experiment SET status = ?, ended_at = NULL, wall_seconds = NULL, "
+            "UPDATE experiment SET status = ?, ended_at = NULL, "
             "resumed_count = resumed_count + 1 WHERE id = ?")
       .Text(ToString(ExperimentStatus::kRunning))
       .Int(experiment)

@@ -96,6 +96,8 @@ StoredRun ReadStoredRun(const std::filesystem::path& path) {
   sqlite3* db = connection.db;
   sqlite3_busy_timeout(db, 5000);
   const std::int64_t version = Statement(db, path, "PRAGMA user_version").Step().value_or(0);
+  // Version 0 is an empty file: a run stopped before its database had a schema.
+  if (version == 0) fail("holds no results (its run stopped before it stored any)");
   if (version != kResultsSchemaVersion) {
     fail(fmt::format("schema version {}, but this beliefbench reads version {}", version,
                      kResultsSchemaVersion));

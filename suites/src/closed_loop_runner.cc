@@ -197,6 +197,7 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
       run.closed_loop_cells.push_back(std::move(result));
       if (options.on_closed_loop_cell_done) {
         options.on_closed_loop_cell_done(run.closed_loop_cells.back());
+        ReleaseStepRows(run.closed_loop_cells.back().records);
       }
     }
   };

@@ -188,7 +188,10 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
           {scenario.name, scenario.noise, estimator.name, cell.guarantee, cell.level});
       result.records = std::move(cell.records);
       run.cells.push_back(std::move(result));
-      if (options.on_cell_done) options.on_cell_done(run.cells.back());
+      if (options.on_cell_done) {
+        options.on_cell_done(run.cells.back());
+        ReleaseStepRows(run.cells.back().records);
+      }
     }
   };
   std::vector<std::size_t> merged(scenario_count, 0);  // trials merged, by scenario entry

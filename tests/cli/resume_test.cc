@@ -31,6 +31,7 @@ using bb::testing::CsvFields;
 using bb::testing::ExactRows;
 using bb::testing::Lines;
 using bb::testing::Query;
+using bb::testing::Reals;
 using bb::testing::Slurp;
 using bb::testing::WriteFile;
 
@@ -274,7 +275,15 @@ TEST_F(ResumeTest, AnInterruptedRunResumesToTheSameResults) {
   const fs::path db = staging / "results.sqlite";
   EXPECT_EQ(Query(db, "SELECT status, resumed_count FROM experiment"),
             (std::vector<std::vector<std::string>>{{"interrupted", "0"}}));
+  const std::vector<double> first_part = Reals(db, "SELECT wall_seconds FROM experiment");
+  ASSERT_EQ(first_part.size(), 1u);
+  EXPECT_GT(first_part[0], 0.0);
   ResumeAndCompare(db, "out", "ref");
+  // The experiment's wall time covers both parts.
+  const std::vector<double> total =
+      Reals(dir_ / "out" / "results.sqlite", "SELECT wall_seconds FROM experiment");
+  ASSERT_EQ(total.size(), 1u);
+  EXPECT_GT(total[0], first_part[0]);
 }
 
 // A leftover database that holds every cell: --resume runs nothing and writes the same files.
@@ -381,6 +390,16 @@ TEST_F(ResumeTest, RefusesACorruptDatabase) {
   ExpectBadInput({"run", "resume.yaml", "--out", "out", "--resume"},
                  ".out.tmp-abc123/results.sqlite: results database: file is not a database");
   EXPECT_EQ(Slurp(db), garbage);
+}
+
+// A run killed before its database had a schema leaves an empty file.
+TEST_F(ResumeTest, RefusesAnEmptyDatabase) {
+  fs::create_directory(dir_ / ".out.tmp-abc123");
+  const fs::path db = dir_ / ".out.tmp-abc123" / "results.sqlite";
+  WriteFile(db, "");
+  ExpectBadInput({"run", "resume.yaml", "--out", "out", "--resume"},
+                 ".out.tmp-abc123/results.sqlite: results database: holds no results");
+  EXPECT_TRUE(fs::exists(db));
 }
 
 TEST_F(ResumeTest, RefusesADatabaseOfSchemaVersionOne) {

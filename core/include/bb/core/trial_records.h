@@ -57,6 +57,11 @@ struct CellRecords {
   std::vector<StepFigures> steps;  // only the recorded trials'
 };
 
+// Frees the step rows' memory once they are stored (clear() alone keeps the capacity).
+inline void ReleaseStepRows(CellRecords& records) {
+  std::vector<StepFigures>().swap(records.steps);
+}
+
 // The step row of `record` in trial `trial` (reward and cost left for the closed loop to fill).
 inline StepFigures MakeStepFigures(const StepRecord& record, std::int64_t trial) {
   StepFigures row;

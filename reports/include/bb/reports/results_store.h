@@ -84,7 +84,8 @@ class ResultsStore {
                const CellRecords& records);
   void AddClosedLoopCell(std::int64_t experiment, int index, const ClosedLoopReportCell& cell,
                          const CellRecords& records);
-  // Sets the status, the end time (UTC ISO 8601) and the wall time.
+  // Sets the status and the end time (UTC ISO 8601), and adds `wall_seconds` to the experiment's
+  // wall time (a resumed run's is the sum of its parts).
   void EndExperiment(std::int64_t experiment, ExperimentStatus status, std::string_view ended_at,
                      double wall_seconds);
   // The search of a falsify experiment, in one transaction.

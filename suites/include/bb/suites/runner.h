@@ -41,7 +41,8 @@ struct CellResult {
   CellSpec cell;
   CellSummary summary;  // statistics meaningless when error is set
   // The per-trial rows and the recorded trials' step rows (Suite::record_steps), in trial order;
-  // empty when error is set.
+  // empty when error is set. The step rows go to RunOptions::on_cell_done and are released after
+  // it returns (they are most of a recording run's memory); without that callback they stay.
   CellRecords records;
   // Empty when every trial ran; otherwise "trial K: <what()>" for the lowest failing trial K.
   std::string error;
@@ -50,7 +51,7 @@ struct CellResult {
 struct ClosedLoopCellResult {
   ClosedLoopCellSpec cell;
   ClosedLoopCellSummary summary;  // statistics meaningless when error is set
-  CellRecords records;            // as CellResult's, by episode
+  CellRecords records;            // as CellResult's, by episode (on_closed_loop_cell_done)
   // Empty when every episode ran; otherwise "episode K: <what()>" for the lowest failing K.
   std::string error;
 };
