@@ -188,7 +188,7 @@
     // Over many decades, every k-th power only (about eight labels).
     const every = Math.max(1, Math.ceil(Math.log10(high / low) / 8));
     if (mantissa === 1 && Math.round(Math.log10(value)) % every !== 0) return '';
-    if (value >= 1e-3 && value < 1e5) return String(Number(value.toPrecision(3)));
+    if (value >= 1e-3 && value < 1e4) return String(Number(value.toPrecision(3)));
     return value.toExponential(0).replace('e+', 'e');
   }
 
@@ -419,15 +419,20 @@
     const nsLow = Math.pow(10, Math.floor(Math.log10(Math.min.apply(null, times)) - 0.05));
     const nsHigh = Math.pow(10, Math.ceil(Math.log10(Math.max.apply(null, times)) + 0.05));
     const datasets = estimators.map((estimator) => {
-      const mine = withDim.filter((c) => c.estimator === estimator);
+      const mine = withDim.filter((c) => c.estimator === estimator)
+          .sort((a, b) => a.state_dim - b.state_dim);
+      // A line shows the growth with n where the estimator has one cell per dimension; several
+      // cells at one n (scenarios or noises) stay points, a line would zigzag between them.
+      const oneCellPerDim = distinct(mine, (c) => c.state_dim).length === mine.length;
       return {
         label: estimator,
         data: mine.map((c) => ({x: c.state_dim, y: c.containment.ns_median, cell: c})),
         borderColor: colour(estimator),
         backgroundColor: faded(colour(estimator), 0.7),
+        borderWidth: 1.5,
         pointRadius: 5,
         pointStyle: 'circle',
-        showLine: false,
+        showLine: oneCellPerDim && mine.length > 1,
       };
     });
     addChart(node, 'Median time per step (ns) against state dimension', {
@@ -439,8 +444,14 @@
           return item.dataset.label + ' on ' + groupLabel(c) + ': n = ' + c.state_dim + ', ' + duration(c.containment.ns_median);
         }}}},
         scales: {
+          // Ticks at the powers of two: Chart.js puts a logarithmic axis's at 1..9 x 10^k,
+          // which would leave 16, 32 and 64 unlabelled.
           x: axis('state dimension n', {type: 'logarithmic', min: low, max: high,
-                                        ticks: {callback: (v) => (Math.log2(v) % 1 === 0 ? String(v) : '')}}),
+                                        afterBuildTicks: (scale) => {
+                                          scale.ticks = [];
+                                          for (let v = low; v <= high; v *= 2) scale.ticks.push({value: v});
+                                        },
+                                        ticks: {callback: (v) => String(v)}}),
           y: axis('median time per step (ns)', {type: 'logarithmic', min: nsLow, max: nsHigh,
                                                 ticks: {callback: logTick}}),
         },

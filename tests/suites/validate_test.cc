@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <regex>
 
 #include "bb/core/error.h"
@@ -118,10 +119,17 @@ TEST(ValidateSuite, DefaultSuiteIsValid) {
 }
 
 TEST(ValidateSuite, EveryCheckedInSuiteIsValid) {
-  for (const char* name : {"default", "family", "nonlinear"}) {
-    const std::string path = std::string(BB_SOURCE_DIR "/suites/") + name + ".yaml";
-    EXPECT_NO_THROW(ValidateSuite(ReadSuiteFile(path))) << path;
+  int suites = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(BB_SOURCE_DIR "/suites")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++suites;
+    // Suites name their policy files relative to the repository root, as `run` takes them.
+    const std::filesystem::path before = std::filesystem::current_path();
+    std::filesystem::current_path(BB_SOURCE_DIR);
+    EXPECT_NO_THROW(ValidateSuite(ReadSuiteFile(entry.path().string()))) << entry.path();
+    std::filesystem::current_path(before);
   }
+  EXPECT_GE(suites, 7);  // default, family, nonlinear, scaling, closed-loop, shield, policies
 }
 
 TEST(ReadSuiteFile, MissingFileNamesIt) {
