@@ -243,8 +243,9 @@ TEST_F(OutputsTest, SigintAndSigtermStopALongRunCleanly) {
   for (const int signal : {SIGINT, SIGTERM}) {
     const pid_t pid = Start({"run", "long.yaml", "--out", "res", "--threads", "2"}, "long");
     const KillOnExit guard{pid};
-    ASSERT_TRUE(WaitForEntry(".res.tmp-"));
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    // Not the staging folder's appearance: the first signal's run leaves its folder (for
+    // --resume), which the second would find before it has even installed its handlers.
+    ASSERT_TRUE(WaitForWork(pid, 0.3)) << Slurp(io_ / "long.err");
     const auto sent = Clock::now();
     ::kill(pid, signal);
     const Result r = Wait(pid, "long");
