@@ -3,6 +3,7 @@
 // innovation inverse, Sigma -= K S K^T) against the registered estimators on the same trajectory.
 //   constant-velocity/reference-kf   the plain filter below
 //   constant-velocity/<estimator>    kf, sm-ellipsoid, ukf through the Estimator interface
+//   constant-velocity/kf-<variant>   kf with update=standard and/or impl=dynamic
 // The reference is checked once against `kf` with the standard update before it is timed: a
 // speed reference that computed something else would be no reference.
 #include <benchmark/benchmark.h>
@@ -131,9 +132,9 @@ void BM_ReferenceKf(benchmark::State& state) {
   }
 }
 
-void BM_Estimator(benchmark::State& state, const std::string& name) {
+void BM_Estimator(benchmark::State& state, const std::string& name, const RawParams& params) {
   const CvFixture f = MakeCvFixture();
-  auto estimator = BuiltinRegistry().Create(name, f.scenario->model(), {});
+  auto estimator = BuiltinRegistry().Create(name, f.scenario->model(), params);
   const Ellipsoid& initial = f.scenario->model().initial_set();
   estimator->Reset(initial);
   int t = 0;
@@ -150,10 +151,19 @@ void BM_Estimator(benchmark::State& state, const std::string& name) {
 }
 
 BENCHMARK(BM_ReferenceKf)->Name("constant-velocity/reference-kf");
-BENCHMARK_CAPTURE(BM_Estimator, kf, std::string("kf"))->Name("constant-velocity/kf");
-BENCHMARK_CAPTURE(BM_Estimator, sm_ellipsoid, std::string("sm-ellipsoid"))
+BENCHMARK_CAPTURE(BM_Estimator, kf, std::string("kf"), RawParams{})->Name("constant-velocity/kf");
+// kf's variants: the short-form update (the reference's), and the dynamic-size instance forced.
+BENCHMARK_CAPTURE(BM_Estimator, kf_standard, std::string("kf"), RawParams{{"update", "standard"}})
+    ->Name("constant-velocity/kf-standard");
+BENCHMARK_CAPTURE(BM_Estimator, kf_dynamic, std::string("kf"), RawParams{{"impl", "dynamic"}})
+    ->Name("constant-velocity/kf-dynamic");
+BENCHMARK_CAPTURE(BM_Estimator, kf_dynamic_standard, std::string("kf"),
+                  RawParams{{"impl", "dynamic"}, {"update", "standard"}})
+    ->Name("constant-velocity/kf-dynamic-standard");
+BENCHMARK_CAPTURE(BM_Estimator, sm_ellipsoid, std::string("sm-ellipsoid"), RawParams{})
     ->Name("constant-velocity/sm-ellipsoid");
-BENCHMARK_CAPTURE(BM_Estimator, ukf, std::string("ukf"))->Name("constant-velocity/ukf");
+BENCHMARK_CAPTURE(BM_Estimator, ukf, std::string("ukf"), RawParams{})
+    ->Name("constant-velocity/ukf");
 
 }  // namespace
 }  // namespace bb

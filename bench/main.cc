@@ -63,6 +63,9 @@ const std::vector<RatioTarget> kTargets = {
     // more than the estimator step it wraps.
     {"loop/mountain-hike/sm-ellipsoid/greedy", "loop/mountain-hike/sm-ellipsoid/estimator-only",
      2.0, 1.0, "", "loop / estimator-only"},
+    // kf on the 4-state constant-velocity model against a hand-written fixed-size Eigen filter:
+    // the Estimator interface, the belief it publishes and the Joseph form cost at most 30%.
+    {"constant-velocity/kf", "constant-velocity/reference-kf", 1.3, 1.0, "", "kf / reference-kf"},
 };
 
 // Prints every numerator/denominator pair that share the same argument suffix ("/n:8"; none for a

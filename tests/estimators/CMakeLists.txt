@@ -20,6 +20,7 @@ target_include_directories(estimators_test PRIVATE ${PROJECT_SOURCE_DIR}/estimat
 bb_add_test(estimators_alloc_test
   SOURCES
     gaussian_filters_test.cc
+    kf_fixed_size_test.cc
     kf_test.cc
     linearization_test.cc
     pf_test.cc

@@ -201,10 +201,12 @@ TEST(KalmanFilterTest, RegistryEntryAndParameterErrors) {
   ASSERT_TRUE(KfRegistry().Contains("kf"));
   const EstimatorInfo& info = KfRegistry().Info("kf");
   EXPECT_EQ(info.guarantee, Guarantee::kConfidence);
-  ASSERT_EQ(info.params.size(), 2u);
+  ASSERT_EQ(info.params.size(), 3u);
   EXPECT_EQ(info.params[0].name, "confidence");
   EXPECT_EQ(info.params[0].default_value, "0.99");
   EXPECT_EQ(info.params[1].name, "update");
+  EXPECT_EQ(info.params[2].name, "impl");
+  EXPECT_EQ(info.params[2].default_value, "auto");
 
   const auto scenario = MakeScenario("constant-velocity", {});
   auto kf = KfRegistry().Create("kf", scenario->model(), {{"confidence", "0.95"}});
@@ -222,7 +224,7 @@ TEST(KalmanFilterTest, RegistryEntryAndParameterErrors) {
     return "";
   };
   EXPECT_NE(message({{"confidance", "0.9"}})
-                .find("unknown parameter 'confidance' (valid: confidence, update)"),
+                .find("unknown parameter 'confidance' (valid: confidence, update, impl)"),
             std::string::npos);
   EXPECT_NE(message({{"confidence", "1.5"}}).find("confidence"), std::string::npos);
   EXPECT_NE(message({{"confidence", "abc"}}).find("confidence"), std::string::npos);

@@ -2,6 +2,11 @@
 // chi-square confidence ellipsoid that is their belief, the `confidence` and `update` parameters,
 // and the Kalman measurement update. One implementation, so the three filters agree to round-off
 // on linear models (tests/estimators/gaussian_filters_test.cc) and cannot drift apart.
+//
+// The moments and the update are templates over the state and observation dimensions: N and P are
+// either compile-time sizes (kf's fixed-size path for small models, docs/estimators/kf.md) or
+// Eigen::Dynamic (ekf, ukf and kf on any other size). The same code is instantiated for both, so
+// the fixed and dynamic paths cannot compute different filters.
 // Internal to the estimators library (see docs/estimators/kf.md, ekf.md, ukf.md).
 #pragma once
 
@@ -26,74 +31,228 @@ enum class UpdateForm { kJoseph, kStandard };
 ParamSpec UpdateFormParam();
 UpdateForm UpdateFormFromParams(const ParamValues& params);
 
+// The chi2_n quantile at `confidence` (Boost.Math); throws std::invalid_argument unless
+// 0 < confidence < 1.
+double ChiSquareQuantile(int state_dim, double confidence);
+
+// The closed-form 2 x 2 solve is used when det S > kClosedFormMinDetRatio * S_00 * S_11, i.e. when
+// the correlation rho of the two innovations has 1 - rho^2 > 1e-6. The cofactor determinant
+// S_00 S_11 - S_10^2 is then computed with a relative error below ~3 u / 1e-6 < 1e-9 (u = 2^-53),
+// and the inverse is as accurate as the LLT's solve. Below it (nearly collinear innovations, or a
+// singular S) the LLT decides, so kDegenerate is reported exactly as before.
+inline constexpr double kClosedFormMinDetRatio = 1e-6;
+
+// (m + m^T) / 2 in place, entry by entry as bb::Symmetrize does, for any matrix type. A fixed size
+// does it in one vectorised expression through a stack temporary: (a + b) * 0.5 and (a + b) / 2
+// round identically (halving is exact), so both branches give the same bits.
+template <typename Derived>
+void SymmetrizeInPlace(Eigen::MatrixBase<Derived>& m) {
+  if constexpr (Derived::SizeAtCompileTime != Eigen::Dynamic) {
+    const typename Derived::PlainObject sum = m + m.transpose();
+    m = 0.5 * sum;
+  } else {
+    const Eigen::Index n = m.rows();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = i + 1; j < n; ++j) {
+        const double mean = (m(i, j) + m(j, i)) / 2;
+        m(i, j) = mean;
+        m(j, i) = mean;
+      }
+    }
+  }
+}
+
 // The mean and covariance of a Gaussian filter and the belief it publishes,
 // E(x, chi2_n(confidence) Sigma): if x_t ~ N(x, Sigma) the set contains x_t with probability
-// `confidence` (the chi2_n quantile from Boost.Math).
-class GaussianMoments {
+// `confidence` (the chi2_n quantile from Boost.Math). N: the state dimension or Eigen::Dynamic.
+template <int N>
+class GaussianMomentsT {
  public:
+  using VecN = Eigen::Matrix<double, N, 1>;
+  using MatN = Eigen::Matrix<double, N, N>;
+
   // Throws std::invalid_argument unless 0 < confidence < 1.
-  GaussianMoments(int state_dim, double confidence);
+  GaussianMomentsT(int state_dim, double confidence)
+      : confidence_(confidence),
+        chi2_(ChiSquareQuantile(state_dim, confidence)),
+        x_(VecN::Zero(state_dim)),
+        sigma_(MatN::Zero(state_dim, state_dim)) {}
 
   // x = c, Sigma = P0 / (n + 2): the moments of the uniform distribution in E(c, P0).
   // Allocation-free for an initial set of the right dimension.
-  void Reset(const Ellipsoid& initial_set);
+  void Reset(const Ellipsoid& initial_set) {
+    x_ = initial_set.center();
+    // Covariance of the uniform distribution in an n-dimensional ellipsoid E(c, P0).
+    sigma_ = initial_set.shape() / (static_cast<double>(x_.size()) + 2.0);
+    SymmetrizeInPlace(sigma_);
+  }
   // Sizes the belief (set and moments) and sets its guarantee (kConfidence), level and
   // has_moments (once, at construction).
-  void InitBelief(Belief& belief) const;
+  void InitBelief(Belief& belief) const {
+    belief.set = Ellipsoid(static_cast<int>(x_.size()));
+    belief.guarantee = Guarantee::kConfidence;
+    belief.level = confidence_;
+    belief.has_moments = true;
+    belief.mean = x_;
+    belief.covariance = sigma_;
+  }
   // belief.set = E(x, chi2 Sigma), belief.mean = x, belief.covariance = Sigma. Allocation-free
-  // once InitBelief sized them.
-  void Publish(Belief& belief) const;
+  // once InitBelief sized them. With a fixed N the belief's (dynamic, already sized) storage is
+  // written through fixed-size maps, so the copies are unrolled vector stores with no size checks.
+  void Publish(Belief& belief) const {
+    if constexpr (N != Eigen::Dynamic) {
+      Eigen::Map<VecN>(belief.set.mutable_center().data()) = x_;
+      Eigen::Map<MatN>(belief.set.mutable_shape().data()) = chi2_ * sigma_;
+      Eigen::Map<VecN>(belief.mean.data()) = x_;
+      Eigen::Map<MatN>(belief.covariance.data()) = sigma_;
+    } else {
+      belief.set.mutable_center() = x_;
+      belief.set.mutable_shape().noalias() = chi2_ * sigma_;
+      belief.mean = x_;
+      belief.covariance = sigma_;
+    }
+  }
 
-  Vec& mean() { return x_; }
-  Mat& covariance() { return sigma_; }
-  const Vec& mean() const { return x_; }
-  const Mat& covariance() const { return sigma_; }
+  VecN& mean() { return x_; }
+  MatN& covariance() { return sigma_; }
+  const VecN& mean() const { return x_; }
+  const MatN& covariance() const { return sigma_; }
   double confidence() const { return confidence_; }
   double chi2() const { return chi2_; }
 
  private:
   double confidence_;
   double chi2_;
-  Vec x_;
-  Mat sigma_;
+  VecN x_;
+  MatN sigma_;
 };
 
 // The Kalman measurement update with innovation d and innovation covariance S:
 //   K = P_xy S^-1,  x += K d,  Sigma -= K S K^T  (= K P_xy^T).
 // For a linear(ised) observation matrix H (kf, ekf), P_xy = Sigma H^T, S = H Sigma H^T + R, and
 // Joseph's form is available. The unscented filter fills S and P_xy^T itself (ukf). Workspaces are
-// sized in the constructor; Apply* never allocate.
-class KalmanUpdate {
+// sized in the constructor; Apply* never allocate. N, P: state and observation dimensions or
+// Eigen::Dynamic. S^-1 is applied in closed form for p = 1 (S > 0) and for p = 2 when S is well
+// conditioned (kClosedFormMinDetRatio), by an LLT otherwise.
+template <int N, int P>
+class KalmanUpdateT {
  public:
+  using VecN = Eigen::Matrix<double, N, 1>;
+  using MatN = Eigen::Matrix<double, N, N>;
+  using MatP = Eigen::Matrix<double, P, P>;
+  using MatPN = Eigen::Matrix<double, P, N>;
+  using MatNP = Eigen::Matrix<double, N, P>;
+
   // r: the observation covariance (p x p).
-  KalmanUpdate(int state_dim, int obs_dim, const Mat& r, UpdateForm form);
+  KalmanUpdateT(int state_dim, int obs_dim, const Mat& r, UpdateForm form)
+      : r_(r),
+        form_(form),
+        cs_(obs_dim, state_dim),
+        s_(obs_dim, obs_dim),
+        kt_(obs_dim, state_dim),
+        e_(state_dim, obs_dim),
+        llt_(obs_dim) {}
 
   // The update with observation matrix h (p x n) and innovation d = y - y_hat. kOk, or
   // kDegenerate when S is not positive definite (the gain is undefined: x and Sigma unchanged).
-  StepStatus ApplyLinear(const MatRef& h, const VecRef& innovation, Vec& x, Mat& sigma);
+  template <typename H, typename D>
+  StepStatus ApplyLinear(const Eigen::MatrixBase<H>& h, const Eigen::MatrixBase<D>& innovation,
+                         VecN& x, MatN& sigma) {
+    cs_.noalias() = h * sigma;  // H Sigma = P_xy^T
+    s_ = r_;
+    s_.noalias() += cs_ * h.transpose();
+    const StepStatus status = Gain(innovation, x);
+    if (status != StepStatus::kOk) return status;
+    sigma.noalias() -= kt_.transpose() * cs_;  // Sigma' = (I - K H) Sigma, the short form
+    if (form_ == UpdateForm::kJoseph) {
+      // (I - K H) Sigma (I - K H)^T + K R K^T = Sigma' - (Sigma' H^T - K R) K^T, an identity for
+      // any gain K: the factor Sigma' H^T - K R = P_xy - K S vanishes for the exact gain, so the
+      // correction is second order in the gain's round-off, which is what the Joseph form buys.
+      // O(n^2 p) rather than the O(n^3) of the two n x n products (docs/estimators/kf.md).
+      e_.noalias() = sigma * h.transpose();
+      e_.noalias() -= kt_.transpose() * r_;
+      sigma.noalias() -= e_ * kt_;
+    }
+    SymmetrizeInPlace(sigma);
+    return StepStatus::kOk;
+  }
   // The update from the moments the caller wrote into innovation_covariance() (S, including R)
   // and cross_covariance_t() (P_xy^T, p x n); always the short form Sigma - K S K^T. Same
   // statuses as ApplyLinear.
-  StepStatus ApplyMoments(const VecRef& innovation, Vec& x, Mat& sigma);
+  template <typename D>
+  StepStatus ApplyMoments(const Eigen::MatrixBase<D>& innovation, VecN& x, MatN& sigma) {
+    const StepStatus status = Gain(innovation, x);
+    if (status != StepStatus::kOk) return status;
+    sigma.noalias() -= kt_.transpose() * cs_;  // K S K^T = P_xy S^-1 P_xy^T
+    SymmetrizeInPlace(sigma);
+    return StepStatus::kOk;
+  }
 
-  const Mat& observation_covariance() const { return r_; }
-  Mat& innovation_covariance() { return s_; }
-  Mat& cross_covariance_t() { return cs_; }
+  const MatP& observation_covariance() const { return r_; }
+  MatP& innovation_covariance() { return s_; }
+  MatPN& cross_covariance_t() { return cs_; }
 
  private:
-  // Factorises s_, computes K^T = S^-1 P_xy^T into kt_ and adds K d to x; kDegenerate (x
-  // unchanged) when S is not positive definite.
-  StepStatus Gain(const VecRef& innovation, Vec& x);
+  // K^T = S^-1 P_xy^T into kt_ (S read from its lower triangle, as the LLT does) and adds K d to
+  // x; kDegenerate (x unchanged) when S is not positive definite.
+  template <typename D>
+  StepStatus Gain(const Eigen::MatrixBase<D>& innovation, VecN& x) {
+    if (!ClosedFormSolve() && !LltSolve()) {
+      // S is singular only when both the predicted covariance and R are degenerate along some
+      // observed direction; the gain is then undefined, so keep the prediction and say so.
+      return StepStatus::kDegenerate;
+    }
+    x.noalias() += kt_.transpose() * innovation;
+    return StepStatus::kOk;
+  }
 
-  const Mat r_;
+  // kt_ = S^-1 cs_ in closed form when p is 1 or 2 and S is well conditioned; false otherwise
+  // (kt_ untouched).
+  bool ClosedFormSolve() {
+    if constexpr (P == 1 || P == Eigen::Dynamic) {
+      if (s_.rows() == 1) {
+        const double s = s_(0, 0);
+        if (!(s > 0)) return false;
+        kt_ = cs_ / s;
+        return true;
+      }
+    }
+    if constexpr (P == 2 || P == Eigen::Dynamic) {
+      if (s_.rows() == 2) {
+        const double a = s_(0, 0);
+        const double b = s_(1, 0);
+        const double c = s_(1, 1);
+        const double det = a * c - b * b;
+        if (!(a > 0 && c > 0 && det > kClosedFormMinDetRatio * a * c)) return false;
+        Eigen::Matrix2d inverse;
+        inverse << c, -b, -b, a;
+        inverse /= det;
+        kt_.noalias() = inverse * cs_;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  bool LltSolve() {
+    llt_.compute(s_);
+    if (llt_.info() != Eigen::Success) return false;
+    kt_ = cs_;
+    llt_.solveInPlace(kt_);  // K^T = S^-1 P_xy^T
+    return true;
+  }
+
+  const MatP r_;
   const UpdateForm form_;
-  Mat cs_;   // P_xy^T = H Sigma, p x n
-  Mat s_;    // S, p x p
-  Mat kt_;   // K^T, p x n
-  Mat ikc_;  // I - K H, n x n
-  Mat nn_;   // n x n product workspace
-  Mat kr_;   // K R, n x p
-  Eigen::LLT<Mat> llt_;
+  MatPN cs_;  // P_xy^T = H Sigma, p x n
+  MatP s_;    // S, p x p
+  MatPN kt_;  // K^T, p x n
+  MatNP e_;   // Sigma' H^T - K R, n x p (Joseph form)
+  Eigen::LLT<MatP> llt_;
 };
+
+// The dynamic-size instances, for ekf, ukf and kf on sizes without a fixed-size path.
+using GaussianMoments = GaussianMomentsT<Eigen::Dynamic>;
+using KalmanUpdate = KalmanUpdateT<Eigen::Dynamic, Eigen::Dynamic>;
 
 }  // namespace bb::gaussian_internal
