@@ -42,23 +42,43 @@ double ChiSquareQuantile(int state_dim, double confidence);
 // singular S) the LLT decides, so kDegenerate is reported exactly as before.
 inline constexpr double kClosedFormMinDetRatio = 1e-6;
 
-// (m + m^T) / 2 in place, entry by entry as bb::Symmetrize does, for any matrix type. A fixed size
-// does it in one vectorised expression through a stack temporary: (a + b) * 0.5 and (a + b) / 2
-// round identically (halving is exact), so both branches give the same bits.
+// (m + m^T) / 2 in place, entry by entry as bb::Symmetrize does, for any matrix type.
 template <typename Derived>
 void SymmetrizeInPlace(Eigen::MatrixBase<Derived>& m) {
-  if constexpr (Derived::SizeAtCompileTime != Eigen::Dynamic) {
-    const typename Derived::PlainObject sum = m + m.transpose();
-    m = 0.5 * sum;
-  } else {
-    const Eigen::Index n = m.rows();
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index j = i + 1; j < n; ++j) {
-        const double mean = (m(i, j) + m(j, i)) / 2;
-        m(i, j) = mean;
-        m(j, i) = mean;
-      }
+  const Eigen::Index n = m.rows();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = i + 1; j < n; ++j) {
+      const double mean = (m(i, j) + m(j, i)) / 2;
+      m(i, j) = mean;
+      m(j, i) = mean;
     }
+  }
+}
+
+// sigma = (T + T^T) / 2 with T = sigma - a b^T - c d^T (the second term only when `c` is given).
+// A fixed size evaluates T into a local and writes sigma once; a dynamic size subtracts in place
+// and symmetrises in place, allocation-free.
+template <typename MatN, typename A, typename B>
+void SubtractSymmetrized(MatN& sigma, const Eigen::MatrixBase<A>& a,
+                         const Eigen::MatrixBase<B>& b) {
+  if constexpr (MatN::SizeAtCompileTime != Eigen::Dynamic) {
+    const MatN t = sigma - a * b.transpose();
+    sigma = 0.5 * (t + t.transpose());
+  } else {
+    sigma.noalias() -= a * b.transpose();
+    SymmetrizeInPlace(sigma);
+  }
+}
+template <typename MatN, typename A, typename B, typename C, typename D>
+void SubtractSymmetrized(MatN& sigma, const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b,
+                         const Eigen::MatrixBase<C>& c, const Eigen::MatrixBase<D>& d) {
+  if constexpr (MatN::SizeAtCompileTime != Eigen::Dynamic) {
+    const MatN t = sigma - a * b.transpose() - c * d.transpose();
+    sigma = 0.5 * (t + t.transpose());
+  } else {
+    sigma.noalias() -= a * b.transpose();
+    sigma.noalias() -= c * d.transpose();
+    SymmetrizeInPlace(sigma);
   }
 }
 
@@ -148,7 +168,9 @@ class KalmanUpdateT {
       : r_(r),
         form_(form),
         cs_(obs_dim, state_dim),
+        pxy_(state_dim, obs_dim),
         s_(obs_dim, obs_dim),
+        k_(state_dim, obs_dim),
         kt_(obs_dim, state_dim),
         e_(state_dim, obs_dim),
         llt_(obs_dim) {}
@@ -158,22 +180,23 @@ class KalmanUpdateT {
   template <typename H, typename D>
   StepStatus ApplyLinear(const Eigen::MatrixBase<H>& h, const Eigen::MatrixBase<D>& innovation,
                          VecN& x, MatN& sigma) {
-    cs_.noalias() = h * sigma;  // H Sigma = P_xy^T
+    pxy_.noalias() = sigma * h.transpose();  // P_xy = Sigma H^T
     s_ = r_;
-    s_.noalias() += cs_ * h.transpose();
+    s_.noalias() += h * pxy_;
     const StepStatus status = Gain(innovation, x);
     if (status != StepStatus::kOk) return status;
-    sigma.noalias() -= kt_.transpose() * cs_;  // Sigma' = (I - K H) Sigma, the short form
     if (form_ == UpdateForm::kJoseph) {
-      // (I - K H) Sigma (I - K H)^T + K R K^T = Sigma' - (Sigma' H^T - K R) K^T, an identity for
-      // any gain K: the factor Sigma' H^T - K R = P_xy - K S vanishes for the exact gain, so the
-      // correction is second order in the gain's round-off, which is what the Joseph form buys.
-      // O(n^2 p) rather than the O(n^3) of the two n x n products (docs/estimators/kf.md).
-      e_.noalias() = sigma * h.transpose();
-      e_.noalias() -= kt_.transpose() * r_;
-      sigma.noalias() -= e_ * kt_;
+      // (I - K H) Sigma (I - K H)^T + K R K^T = Sigma - K P_xy^T - E K^T with E = P_xy - K S,
+      // an identity for any gain K. E is the residual of the gain equation K S = P_xy: zero for
+      // the exact gain, so the correction is second order in the gain's round-off, which is what
+      // the Joseph form buys. O(n^2 p) rather than the O(n^3) of the two n x n products of the
+      // textbook evaluation (docs/estimators/kf.md).
+      e_ = pxy_;
+      e_.noalias() -= k_ * s_;
+      SubtractSymmetrized(sigma, k_, pxy_, e_, k_);
+    } else {
+      SubtractSymmetrized(sigma, k_, pxy_);  // (I - K H) Sigma
     }
-    SymmetrizeInPlace(sigma);
     return StepStatus::kOk;
   }
   // The update from the moments the caller wrote into innovation_covariance() (S, including R)
@@ -181,10 +204,10 @@ class KalmanUpdateT {
   // statuses as ApplyLinear.
   template <typename D>
   StepStatus ApplyMoments(const Eigen::MatrixBase<D>& innovation, VecN& x, MatN& sigma) {
+    pxy_ = cs_.transpose();
     const StepStatus status = Gain(innovation, x);
     if (status != StepStatus::kOk) return status;
-    sigma.noalias() -= kt_.transpose() * cs_;  // K S K^T = P_xy S^-1 P_xy^T
-    SymmetrizeInPlace(sigma);
+    SubtractSymmetrized(sigma, k_, pxy_);  // K S K^T = P_xy S^-1 P_xy^T
     return StepStatus::kOk;
   }
 
@@ -193,8 +216,8 @@ class KalmanUpdateT {
   MatPN& cross_covariance_t() { return cs_; }
 
  private:
-  // K^T = S^-1 P_xy^T into kt_ (S read from its lower triangle, as the LLT does) and adds K d to
-  // x; kDegenerate (x unchanged) when S is not positive definite.
+  // K = P_xy S^-1 into k_ (S read from its lower triangle, as the LLT does) and adds K d to x;
+  // kDegenerate (x unchanged) when S is not positive definite.
   template <typename D>
   StepStatus Gain(const Eigen::MatrixBase<D>& innovation, VecN& x) {
     if (!ClosedFormSolve() && !LltSolve()) {
@@ -202,18 +225,18 @@ class KalmanUpdateT {
       // observed direction; the gain is then undefined, so keep the prediction and say so.
       return StepStatus::kDegenerate;
     }
-    x.noalias() += kt_.transpose() * innovation;
+    x.noalias() += k_ * innovation;
     return StepStatus::kOk;
   }
 
-  // kt_ = S^-1 cs_ in closed form when p is 1 or 2 and S is well conditioned; false otherwise
-  // (kt_ untouched).
+  // k_ = P_xy S^-1 in closed form when p is 1 or 2 and S is well conditioned; false otherwise
+  // (k_ untouched).
   bool ClosedFormSolve() {
     if constexpr (P == 1 || P == Eigen::Dynamic) {
       if (s_.rows() == 1) {
         const double s = s_(0, 0);
         if (!(s > 0)) return false;
-        kt_ = cs_ / s;
+        k_ = pxy_ / s;
         return true;
       }
     }
@@ -227,7 +250,7 @@ class KalmanUpdateT {
         Eigen::Matrix2d inverse;
         inverse << c, -b, -b, a;
         inverse /= det;
-        kt_.noalias() = inverse * cs_;
+        k_.noalias() = pxy_ * inverse;
         return true;
       }
     }
@@ -237,17 +260,20 @@ class KalmanUpdateT {
   bool LltSolve() {
     llt_.compute(s_);
     if (llt_.info() != Eigen::Success) return false;
-    kt_ = cs_;
+    kt_ = pxy_.transpose();
     llt_.solveInPlace(kt_);  // K^T = S^-1 P_xy^T
+    k_ = kt_.transpose();
     return true;
   }
 
   const MatP r_;
   const UpdateForm form_;
-  MatPN cs_;  // P_xy^T = H Sigma, p x n
-  MatP s_;    // S, p x p
-  MatPN kt_;  // K^T, p x n
-  MatNP e_;   // Sigma' H^T - K R, n x p (Joseph form)
+  MatPN cs_;   // P_xy^T as the unscented filter writes it, p x n
+  MatNP pxy_;  // P_xy = Sigma H^T, n x p
+  MatP s_;     // S, p x p
+  MatNP k_;    // K, n x p
+  MatPN kt_;   // K^T, p x n (the LLT's right-hand side)
+  MatNP e_;    // E = P_xy - K S, n x p (Joseph form)
   Eigen::LLT<MatP> llt_;
 };
 

@@ -23,6 +23,19 @@
 namespace bb {
 namespace {
 
+// Calls f with every call inside it inlined (the Eigen kernels included), so a fixed-size step
+// is one straight-line function whose small intermediates stay in registers; without it the
+// compiler keeps several kernels out of line and the n = 4 step is ~1.4x slower
+// (docs/benchmarks.md). Only the fixed-size instances use it: inlining the dynamic GEMM paths
+// would grow the code for nothing.
+template <typename F>
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((flatten))
+#endif
+auto Flattened(F&& f) {
+  return f();
+}
+
 using gaussian_internal::GaussianMomentsT;
 using gaussian_internal::KalmanUpdateT;
 using gaussian_internal::SymmetrizeInPlace;
@@ -38,6 +51,8 @@ class KalmanFilterT final : public Estimator {
   using VecM = Eigen::Matrix<double, M, 1>;
   using MatNM = Eigen::Matrix<double, N, M>;
   using MatPN = Eigen::Matrix<double, P, N>;
+
+  static constexpr bool kFixed = N != Eigen::Dynamic;
 
   KalmanFilterT(const LinearModel& model, double confidence, UpdateForm form)
       : Estimator(model.state_dim(), model.input_dim(), model.obs_dim()),
@@ -62,6 +77,21 @@ class KalmanFilterT final : public Estimator {
   }
 
   StepStatus DoPredict(const VecRef& u) override {
+    if constexpr (kFixed) {
+      return Flattened([&] { return PredictStep(u); });
+    } else {
+      return PredictStep(u);
+    }
+  }
+  StepStatus DoUpdate(const VecRef& y) override {
+    if constexpr (kFixed) {
+      return Flattened([&] { return UpdateStep(y); });
+    } else {
+      return UpdateStep(y);
+    }
+  }
+
+  StepStatus PredictStep(const VecRef& u) {
     VecN& x = moments_.mean();
     MatN& sigma = moments_.covariance();
     x_next_.noalias() = a_ * x;
@@ -69,14 +99,20 @@ class KalmanFilterT final : public Estimator {
     if (input_dim() > 0) x_next_.noalias() += b_ * Eigen::Map<const VecM>(u.data(), u.size());
     x = x_next_;
     nn_.noalias() = a_ * sigma;
-    sigma.noalias() = nn_ * a_.transpose();
-    sigma += q_;
-    SymmetrizeInPlace(sigma);
+    if constexpr (kFixed) {
+      // Written once from a local, for the reason given at SubtractSymmetrized.
+      const MatN t = nn_ * a_.transpose() + q_;
+      sigma = 0.5 * (t + t.transpose());
+    } else {
+      sigma.noalias() = nn_ * a_.transpose();
+      sigma += q_;
+      SymmetrizeInPlace(sigma);
+    }
     moments_.Publish(belief_);
     return StepStatus::kOk;
   }
 
-  StepStatus DoUpdate(const VecRef& y) override {
+  StepStatus UpdateStep(const VecRef& y) {
     d_ = Eigen::Map<const VecP>(y.data(), y.size());
     d_.noalias() -= c_ * moments_.mean();
     const StepStatus status = update_.ApplyLinear(c_, d_, moments_.mean(), moments_.covariance());
