@@ -2,6 +2,7 @@
 // built-in estimator: a new registration in RegisterBuiltinEstimators() is checked here without
 // any edit.
 #include "bb/conformance/estimator_conformance.h"
+#include "bb/estimators/gaussian/kf.h"
 #include "bb/estimators/registry.h"
 
 namespace bb {
@@ -24,6 +25,26 @@ conformance::ConformanceOptions BuiltinOptions() {
 }
 
 BB_INSTANTIATE_ESTIMATOR_CONFORMANCE_WITH_OPTIONS(Builtin, BuiltinRegistry(), BuiltinOptions());
+
+// kf picks a fixed-size instance where the scenario's size has one (impl=auto, above); this runs
+// the whole suite again with the dynamic-size instance forced, so both paths are checked on every
+// scenario.
+const Registry& KfOnlyRegistry() {
+  static const Registry registry = [] {
+    Registry r;
+    RegisterKalmanFilter(r);
+    return r;
+  }();
+  return registry;
+}
+
+conformance::ConformanceOptions KfDynamicOptions() {
+  conformance::ConformanceOptions options;
+  options.params = {{"impl", "dynamic"}};
+  return options;
+}
+
+BB_INSTANTIATE_ESTIMATOR_CONFORMANCE_WITH_OPTIONS(KfDynamic, KfOnlyRegistry(), KfDynamicOptions());
 
 }  // namespace
 }  // namespace bb
