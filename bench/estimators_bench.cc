@@ -1,6 +1,7 @@
 // Per-step cost (Update with y_t, then Predict with u_t) of every registered estimator, on
 // precomputed trajectories. Names, parsed by main.cc for the ratio targets of docs/benchmarks.md:
 //   step/<estimator>/<bounds>/n:<n>     random-stable, state dimension n, p = max(1, n/2) outputs
+//   step/kf-dynamic/<bounds>/n:<n>      the same for kf with impl=dynamic
 //   pendulum/<estimator>/<measurement>  the nonlinear pendulum (estimators that accept it)
 //   pf/particles:<N>/n:<n>              the particle filter by particle count (random-stable, box)
 //   pf/one-particle/n:<n>               one particle's propagate-and-weigh (the pf target's unit)
@@ -94,6 +95,23 @@ int RegisterStepBenchmarks() {
           });
       b->ArgName("n");
       for (int n : SizesFor(name)) b->Arg(n);
+    }
+  }
+  // kf with its dynamic-size instance forced (at n = 2 and 4 `step/kf` runs a fixed-size one):
+  // the denominator of the sm-ellipsoid and ukf targets, which compare dynamic-size
+  // implementations of the same step (docs/benchmarks.md).
+  if (registry.Contains("kf")) {
+    for (const std::string bounds : {"box", "ellipsoid"}) {
+      auto* b = benchmark::RegisterBenchmark(
+          fmt::format("step/kf-dynamic/{}", bounds).c_str(), [bounds](benchmark::State& s) {
+            const int n = static_cast<int>(s.range(0));
+            StepFixture f =
+                MakeFixture("random-stable", RandomStable(n, bounds), "kf", {{"impl", "dynamic"}});
+            RunSteps(s, f);
+            s.SetLabel(fmt::format("p={}", n / 2 > 0 ? n / 2 : 1));
+          });
+      b->ArgName("n");
+      for (int n : SizesFor("kf")) b->Arg(n);
     }
   }
   // Particle counts at n = 4 (the pf target) and n = 16.

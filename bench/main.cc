@@ -53,8 +53,10 @@ struct RatioTarget {
 
 // The speed targets, with their reasons in docs/benchmarks.md.
 const std::vector<RatioTarget> kTargets = {
-    {"step/sm-ellipsoid", "step/kf", 3.0, 1.0, "", ""},
-    {"step/ukf", "step/kf", 4.0, 1.0, "", ""},
+    // Against kf's dynamic-size instance: sm-ellipsoid and ukf have no fixed-size path, and
+    // step/kf at n = 2 and 4 runs one (kf / reference-kf below covers it).
+    {"step/sm-ellipsoid", "step/kf-dynamic", 3.0, 1.0, "", ""},
+    {"step/ukf", "step/kf-dynamic", 4.0, 1.0, "", ""},
     {"pendulum/sm-ellipsoid", "pendulum/ekf", 4.0, 1.0, "", ""},
     // It binds at n = 4. At larger n progressive correction runs more stages per update
     // (an informative update), so the ratio grows by design (docs/estimators/pf.md).
