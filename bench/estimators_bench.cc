@@ -153,8 +153,9 @@ int RegisterStepBenchmarks() {
 int RegisterPendulumBenchmarks() {
   const Registry& registry = BuiltinRegistry();
   bool has_pendulum = false;
-  for (const ScenarioInfo& info : Scenarios())
+  for (const ScenarioInfo& info : Scenarios()) {
     has_pendulum = has_pendulum || info.name == "pendulum";
+  }
   if (!has_pendulum) return 0;
   for (const std::string measurement : {"angle", "horizontal"}) {
     for (const std::string& name : registry.names()) {

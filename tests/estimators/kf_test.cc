@@ -68,7 +68,7 @@ struct TextbookKf {
   // Returns the gain used.
   Mat Update(const Vec& y) {
     const Mat S = C * P * C.transpose() + R;
-    const Mat K = P * C.transpose() * S.inverse();
+    Mat K = P * C.transpose() * S.inverse();
     x = x + K * (y - C * x);
     const Mat I_KC = Mat::Identity(P.rows(), P.cols()) - K * C;
     P = joseph ? Mat(I_KC * P * I_KC.transpose() + K * R * K.transpose()) : Mat(I_KC * P);
