@@ -19,6 +19,7 @@
 #include "bb/suites/parallel_for.h"
 #include "bb/suites/runner.h"
 #include "cell_progress.h"
+#include "entry_finisher.h"
 
 namespace bb {
 namespace {
@@ -201,16 +202,8 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
       }
     }
   };
-  std::vector<std::size_t> merged(task_count, 0);  // episodes merged, by task entry
-  std::size_t finished_tasks = 0;                  // task entries whose episodes are all merged
-  // Entries finish in table order: a resumed one as soon as those before it have.
-  const auto finish_ready = [&] {
-    while (finished_tasks < task_count &&
-           (resumed[finished_tasks] || merged[finished_tasks] == episodes)) {
-      finish_task(finished_tasks++);
-    }
-  };
-  finish_ready();
+  suites_internal::InOrderFinisher finisher(resumed, episodes);
+  finisher.FinishReady(finish_task);
 
   for (std::size_t block_start = 0; block_start < run_items.size(); block_start += block_items) {
     const std::size_t count = std::min(block_items, run_items.size() - block_start);
@@ -230,9 +223,9 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
         suites_internal::MergeItem(cells[task_cells[j]], block_outcomes[slot * width + j], k,
                                    "episode");
       }
-      ++merged[t];
+      finisher.Merged(t);
     }
-    finish_ready();
+    finisher.FinishReady(finish_task);
   }
 
   run.wall_seconds =

@@ -22,6 +22,7 @@
 #include "bb/suites/trial.h"
 #include "bb/verify/summarize.h"
 #include "cell_progress.h"
+#include "entry_finisher.h"
 
 namespace bb {
 namespace {
@@ -194,16 +195,8 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
       }
     }
   };
-  std::vector<std::size_t> merged(scenario_count, 0);  // trials merged, by scenario entry
-  std::size_t finished_scenarios = 0;  // scenario entries whose trials are all merged
-  // Entries finish in table order: a resumed one as soon as those before it have.
-  const auto finish_ready = [&] {
-    while (finished_scenarios < scenario_count &&
-           (resumed[finished_scenarios] || merged[finished_scenarios] == trials)) {
-      finish_scenario(finished_scenarios++);
-    }
-  };
-  finish_ready();
+  suites_internal::InOrderFinisher finisher(resumed, trials);
+  finisher.FinishReady(finish_scenario);
 
   for (std::size_t block_start = 0; block_start < run_items.size(); block_start += block_items) {
     const std::size_t count = std::min(block_items, run_items.size() - block_start);
@@ -222,9 +215,9 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
         const TrialOutcome& out = block_outcomes[slot * estimator_count + e];
         suites_internal::MergeItem(cells[s * estimator_count + e], out, k, "trial");
       }
-      ++merged[s];
+      finisher.Merged(s);
     }
-    finish_ready();
+    finisher.FinishReady(finish_scenario);
   }
 
   run.wall_seconds =
