@@ -14,6 +14,8 @@
 #include "bb/core/smooth_map.h"
 #include "bb/core/system_model.h"
 #include "bb/envs/scenario.h"
+#include "bb/estimators/gaussian/kf.h"
+#include "bb/estimators/registry.h"
 
 namespace bb::testing {
 
@@ -242,6 +244,16 @@ inline std::vector<std::unique_ptr<Scenario>> NonlinearScenarios(
     }
   }
   return out;
+}
+
+// A registry holding only kf, so its tests see the filter without the other built-ins.
+inline const Registry& KfRegistry() {
+  static const Registry registry = [] {
+    Registry r;
+    RegisterKalmanFilter(r);
+    return r;
+  }();
+  return registry;
 }
 
 }  // namespace bb::testing

@@ -15,6 +15,7 @@
 #include "bb/envs/simulate.h"
 #include "bb/estimators/gaussian/kf.h"
 #include "bb/estimators/registry.h"
+#include "gaussian_test_support.h"
 #include "support/alloc_counter.h"
 
 namespace bb {
@@ -29,14 +30,7 @@ namespace {
 // difference, which would show at 1e-3 or more.
 constexpr double kPathTol = 1e-12;
 
-const Registry& KfRegistry() {
-  static const Registry registry = [] {
-    Registry r;
-    RegisterKalmanFilter(r);
-    return r;
-  }();
-  return registry;
-}
+using testing::KfRegistry;
 
 std::unique_ptr<Scenario> RandomStable(const KalmanSize& size) {
   return MakeScenario("random-stable", {{"state_dim", std::to_string(size.n)},

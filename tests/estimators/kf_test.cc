@@ -19,6 +19,7 @@
 #include "bb/envs/scenario.h"
 #include "bb/envs/simulate.h"
 #include "bb/estimators/registry.h"
+#include "gaussian_test_support.h"
 #include "support/alloc_counter.h"
 
 namespace bb {
@@ -29,14 +30,7 @@ namespace {
 // to ~1e-13 relative, so 1e-9 is a loose bound that still catches any algebraic difference.
 constexpr double kAgreementTol = 1e-9;
 
-const Registry& KfRegistry() {
-  static const Registry registry = [] {
-    Registry r;
-    RegisterKalmanFilter(r);
-    return r;
-  }();
-  return registry;
-}
+using testing::KfRegistry;
 
 double Chi2Quantile(int n, double p) {
   return boost::math::quantile(boost::math::chi_squared(n), p);
