@@ -92,6 +92,9 @@ ResultFolder::ResultFolder(const fs::path& target, const std::vector<Entry>& all
     if (ec) throw InputError(where, "cannot list the folder: " + ec.message());
   }
   const fs::path parent = target_.parent_path();
+  // A leftover to adopt lives in the parent folder: without one there is nothing to adopt, and
+  // the caller refuses the run, so nothing (not even the parent) is created.
+  if (leftovers == Leftovers::kAdopt && !fs::is_directory(parent, ec)) return;
   fs::create_directories(parent, ec);
   if (ec) throw InputError(where, "cannot create its parent folder: " + ec.message());
 

@@ -366,6 +366,9 @@ UPDATE experiment SET status = 'interrupted';)sql",
 TEST_F(ResumeTest, RefusesWithoutALeftoverDatabase) {
   ExpectBadInput({"run", "resume.yaml", "--out", "out", "--resume"},
                  "--resume: no interrupted run of suite 'resume' in out");
+  // Nor does it create the folders above a DIR that cannot hold a leftover.
+  ExpectBadInput({"run", "resume.yaml", "--out", "a/b/out", "--resume"},
+                 "--resume: no interrupted run of suite 'resume' in a/b/out");
 }
 
 TEST_F(ResumeTest, RefusesADatabaseOfAnotherSuiteText) {
