@@ -15,6 +15,12 @@ option(BB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(BB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(BB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+# sqrt (and the other <cmath> functions GCC can expand) as one instruction, not a call that may set
+# errno: nothing in the project reads errno after a math call, and the results are the same (an
+# IEEE square root is correctly rounded either way). It keeps sqrt out of line calls in the
+# estimators' per-step loops.
+add_compile_options(-fno-math-errno)
+
 if(BB_SANITIZE)
   # -O1 -g1 (they come after the build type's -O2 -g, and the last one wins): ASan's recommended
   # level, line tables for the reports, and ~30 % less compile time and memory than -O2 -g on the

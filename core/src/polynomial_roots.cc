@@ -13,9 +13,52 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // root, and from the Fujiwara bound in well under 100 steps.
 constexpr int kMaxNewton = 100;
 
+// Newton stops after a step below this share of t. The error left is then about C step^2 with
+// C = t f'' / (2 f') at the root, O(1) at a simple root (<= 1e-12 C relative), and about one step
+// next to a double root, where convergence is linear. Either is plenty: the objective whose
+// stationary point t is has zero slope there, so a relative error e in t changes it by O(e^2).
+// From DepressedCubicLargestRoot's guess (~2e-7) one step usually suffices.
+constexpr double kNewtonStep = 1e-6;
+
+// cos(acos(2 s^2 - 1) / 3) = cos(2 acos(s) / 3) on s in [0, 1] (a smooth function of s, unlike
+// of 2 s^2 - 1): the least-squares Chebyshev fit of degree 7, in the power basis, with a maximum
+// relative error of 1.4e-7.
+constexpr double kCosThirdFit[] = {0.5000000703,   0.5773451546,  -0.1110192877,   0.05275024425,
+                                   -0.03001440539, 0.01576071483, -0.005900102082, 0.001077623337};
+constexpr int kCosThirdDegree = 7;
+
+// Newton from the right of the last root of a convex increasing function: monotone.
+template <typename Value, typename Slope>
+double NewtonFromTheRight(const Value& value, const Slope& slope, double t) {
+  for (int i = 0; i < kMaxNewton; ++i) {
+    const double v = value(t);
+    if (!(v > 0)) break;
+    const double step = v / slope(t);
+    if (!(step > 0)) break;
+    const double next = t - step;
+    if (!(next > 0)) break;
+    t = next;
+    if (step <= kNewtonStep * t) break;
+  }
+  return t;
+}
+
 }  // namespace
 
-double LastSignChange(double c3, double c2, double c1, double c0) {
+double DepressedCubicLargestRoot(double p, double q) {
+  if (!(p < 0)) return 0;
+  // With w = sqrt(-p / 3) the three real roots are 2 w cos((acos(x) - 2 pi k) / 3), x = -q / (2
+  // w^3); the largest is k = 0. |x| > 1 means one real root.
+  const double w = std::sqrt(-p / 3);
+  const double x = -q / (2 * w * w * w);
+  if (!(std::abs(x) <= 1)) return 0;
+  const double s = std::sqrt(0.5 * (1 + x));
+  double cos_third = 0;
+  for (int i = kCosThirdDegree; i >= 0; --i) cos_third = cos_third * s + kCosThirdFit[i];
+  return 2 * w * cos_third;
+}
+
+double LastSignChange(double c3, double c2, double c1, double c0, bool shifted_depressed) {
   auto value = [&](double t) { return ((c3 * t + c2) * t + c1) * t + c0; };
   auto slope = [&](double t) { return (3 * c3 * t + 2 * c2) * t + c1; };
   if (!(c3 > 0) && !(c2 > 0)) {
@@ -29,8 +72,20 @@ double LastSignChange(double c3, double c2, double c1, double c0) {
     t_min = -c1 / (c2 + std::sqrt(c2 * c2 - 3 * c3 * c1));
     if (value(t_min) >= 0) return 0;
   }
-  // A start right of the last root: Fujiwara's bound on every root, improved by the roots of the
-  // linear and quadratic parts (the cubic is >= them for t >= 0, so it is positive there too).
+  // A start right of the last root. From a guess where the cubic increases: itself when the cubic
+  // is positive there (convex and increasing: past the last root), else one Newton step, which
+  // lands at or past the last root (a convex function lies above its tangent). With c2 = 3 c3,
+  // c3 (t + 1)^3 + (c1 - 3 c3)(t + 1) + (c0 - c1 + 2 c3) is the cubic: u = t + 1 has p and q below.
+  const double start = shifted_depressed && c3 > 0
+                           ? DepressedCubicLargestRoot((c1 - c2) / c3, (c0 - c1 + 2 * c3) / c3) - 1
+                           : 0.0;
+  if (start > 0 && std::isfinite(start) && slope(start) > 0) {
+    const double v = value(start);
+    const double t = v > 0 ? start : start - v / slope(start);
+    if (std::isfinite(t)) return NewtonFromTheRight(value, slope, t);
+  }
+  // Else Fujiwara's bound on every root, improved by the roots of the linear and quadratic parts
+  // (the cubic is >= them for t >= 0, so it is positive there too).
   double t = 1;
   if (c3 > 0) {
     t = 2 * std::max({c2 / c3, std::sqrt(std::abs(c1) / c3), std::cbrt(std::abs(c0) / (2 * c3))});
@@ -46,19 +101,7 @@ double LastSignChange(double c3, double c2, double c1, double c0) {
   }
   t = std::max({t, t_min, std::numeric_limits<double>::min()});
   for (int i = 0; i < 2000 && !(value(t) > 0); ++i) t *= 2;  // only if rounded low
-  // Newton from the right of the last root of a convex increasing function is monotone.
-  for (int i = 0; i < kMaxNewton; ++i) {
-    const double v = value(t);
-    if (!(v > 0)) break;
-    const double step = v / slope(t);
-    if (!(step > 0)) break;
-    const double next = t - step;
-    if (!(next > 0)) break;
-    t = next;
-    // The objective is flat at its stationary point: 1e-13 relative in t is plenty.
-    if (step <= 1e-13 * t) break;
-  }
-  return t;
+  return NewtonFromTheRight(value, slope, t);
 }
 
 double LastSignChangeQuadratic(double a2, double a1, double a0) {

@@ -65,7 +65,8 @@ double StripOptimum(const StripProblem& sp, SetCriterion criterion) {
     const double c2 = 3 * sp.rho * m;
     const double c1 = 2 * sp.rho + (1 - sp.delta) * (2 * m - 1) - m;
     const double c0 = -(1 - m + sp.delta);
-    t = LastSignChange(c3, c2, c1, c0);
+    // c2 = 3 c3: LastSignChange starts Newton from the closed form of the shifted cubic.
+    t = LastSignChange(c3, c2, c1, c0, /*shifted_depressed=*/true);
   } else {
     // n A'(1 + t) - (n + 1) A = 0.
     const double n = sp.n;
@@ -79,13 +80,21 @@ double StripOptimum(const StripProblem& sp, SetCriterion criterion) {
 
 }  // namespace
 
-StripIntersector::StripIntersector(int n) : g_(n), h_(n) {
+template <int N>
+StripIntersectorT<N>::StripIntersectorT(int n) {
   if (n < 0) throw std::invalid_argument("StripIntersector: negative dimension");
+  if (N != Eigen::Dynamic && n != N) {
+    throw std::invalid_argument(
+        fmt::format("StripIntersector: n = {} for the fixed-size instance of n = {}", n, N));
+  }
+  g_.resize(n);
+  h_.resize(n);
 }
 
-IntersectionStep StripIntersector::Intersect(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape,
-                                             const VecRef& a, double y, double half_width,
-                                             SetCriterion criterion) {
+template <int N>
+IntersectionStep StripIntersectorT<N>::Intersect(Eigen::Ref<VecN> center, Eigen::Ref<MatN> shape,
+                                                 const Eigen::Ref<const VecN>& a, double y,
+                                                 double half_width, SetCriterion criterion) {
   const Eigen::Index n = g_.size();
   if (center.size() != n || shape.rows() != n || shape.cols() != n || a.size() != n) {
     throw std::invalid_argument(
@@ -186,6 +195,12 @@ IntersectionStep StripIntersector::Intersect(Eigen::Ref<Vec> center, Eigen::Ref<
   step.lambda = q / (1 + q);
   return step;
 }
+
+template class StripIntersectorT<Eigen::Dynamic>;
+template class StripIntersectorT<2>;
+template class StripIntersectorT<3>;
+template class StripIntersectorT<4>;
+template class StripIntersectorT<6>;
 
 IntersectionResult IntersectStrip(const Ellipsoid& set, const VecRef& a, double y,
                                   double half_width, SetCriterion criterion) {

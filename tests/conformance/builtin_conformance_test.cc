@@ -2,8 +2,11 @@
 // built-in estimator: a new registration in RegisterBuiltinEstimators() is checked here without
 // any edit.
 #include "bb/conformance/estimator_conformance.h"
+#include "bb/estimators/gaussian/ekf.h"
 #include "bb/estimators/gaussian/kf.h"
+#include "bb/estimators/gaussian/ukf.h"
 #include "bb/estimators/registry.h"
+#include "bb/estimators/set_membership/sm_ellipsoid.h"
 
 namespace bb {
 namespace {
@@ -26,25 +29,29 @@ conformance::ConformanceOptions BuiltinOptions() {
 
 BB_INSTANTIATE_ESTIMATOR_CONFORMANCE_WITH_OPTIONS(Builtin, BuiltinRegistry(), BuiltinOptions());
 
-// kf picks a fixed-size instance where the scenario's size has one (impl=auto, above); this runs
-// the whole suite again with the dynamic-size instance forced, so both paths are checked on every
-// scenario.
-const Registry& KfOnlyRegistry() {
+// kf, ekf, ukf and sm-ellipsoid pick a fixed-size instance where the scenario's size has one
+// (impl=auto, above); this runs the whole suite again with their dynamic-size instances forced, so
+// both paths are checked on every scenario.
+const Registry& FixedSizeEstimatorsRegistry() {
   static const Registry registry = [] {
     Registry r;
     RegisterKalmanFilter(r);
+    RegisterSmEllipsoid(r);
+    RegisterUnscentedKalmanFilter(r);
+    RegisterExtendedKalmanFilter(r);
     return r;
   }();
   return registry;
 }
 
-conformance::ConformanceOptions KfDynamicOptions() {
+conformance::ConformanceOptions DynamicPathOptions() {
   conformance::ConformanceOptions options;
   options.params = {{"impl", "dynamic"}};
   return options;
 }
 
-BB_INSTANTIATE_ESTIMATOR_CONFORMANCE_WITH_OPTIONS(KfDynamic, KfOnlyRegistry(), KfDynamicOptions());
+BB_INSTANTIATE_ESTIMATOR_CONFORMANCE_WITH_OPTIONS(DynamicPath, FixedSizeEstimatorsRegistry(),
+                                                  DynamicPathOptions());
 
 }  // namespace
 }  // namespace bb

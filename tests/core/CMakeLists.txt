@@ -10,10 +10,13 @@ bb_add_test(core_test
     noise_bound_test.cc
     number_text_test.cc
     params_test.cc
+    polynomial_roots_test.cc
     psd_factor_test.cc
     quote_test.cc
     strip_intersector_test.cc
   DEPS bb::core)
+# The root finder is internal to bb_core: its header is reached through the source folder.
+target_include_directories(core_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 bb_add_test(core_alloc_test
   SOURCES containment_alloc_test.cc mvee_test.cc random_test.cc sets_alloc_test.cc
     symmetric_eigen_test.cc

@@ -19,6 +19,7 @@ bb_add_test(estimators_test
 target_include_directories(estimators_test PRIVATE ${PROJECT_SOURCE_DIR}/estimators/src)
 bb_add_test(estimators_alloc_test
   SOURCES
+    ekf_ukf_fixed_size_test.cc
     gaussian_filters_test.cc
     kf_fixed_size_test.cc
     kf_test.cc
@@ -26,5 +27,6 @@ bb_add_test(estimators_alloc_test
     pf_test.cc
     sbm_test.cc
     sbm_update_test.cc
+    sm_ellipsoid_fixed_size_test.cc
     sm_ellipsoid_test.cc
   DEPS bb::estimators bb::envs bb_test_alloc)

@@ -116,16 +116,19 @@ TEST(GaussianFiltersTest, RegistryEntries) {
   }
   EXPECT_FALSE(BuiltinRegistry().Info("kf").accepts_nonlinear);
   const EstimatorInfo& ukf = BuiltinRegistry().Info("ukf");
-  ASSERT_EQ(ukf.params.size(), 4u);
+  ASSERT_EQ(ukf.params.size(), 5u);
   EXPECT_EQ(ukf.params[1].name, "alpha");
   EXPECT_EQ(ukf.params[1].default_value, "1");
   EXPECT_EQ(ukf.params[2].name, "beta");
   EXPECT_EQ(ukf.params[2].default_value, "2");
   EXPECT_EQ(ukf.params[3].name, "kappa");
   EXPECT_EQ(ukf.params[3].default_value, "0");
+  EXPECT_EQ(ukf.params[4].name, "impl");
+  EXPECT_EQ(ukf.params[4].default_value, "auto");
   const EstimatorInfo& ekf = BuiltinRegistry().Info("ekf");
-  ASSERT_EQ(ekf.params.size(), 2u);
+  ASSERT_EQ(ekf.params.size(), 3u);
   EXPECT_EQ(ekf.params[1].name, "update");
+  EXPECT_EQ(ekf.params[2].name, "impl");
 }
 
 TEST(GaussianFiltersTest, NonlinearModelsAreAcceptedAndParametersChecked) {

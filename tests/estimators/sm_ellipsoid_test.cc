@@ -142,10 +142,12 @@ void RunTrajectory(Rng& rng, const ModelCase& mc, Estimator& estimator, int step
 TEST(SmEllipsoid, IsRegisteredWithItsParameters) {
   const EstimatorInfo& info = SmRegistry().Info("sm-ellipsoid");
   EXPECT_EQ(info.guarantee, Guarantee::kGuaranteed);
-  ASSERT_EQ(info.params.size(), 2u);
+  ASSERT_EQ(info.params.size(), 3u);
   EXPECT_EQ(info.params[0].name, "criterion");
   EXPECT_EQ(info.params[0].default_value, "trace");
   EXPECT_EQ(info.params[1].name, "det_iterations");
+  EXPECT_EQ(info.params[2].name, "impl");
+  EXPECT_EQ(info.params[2].default_value, "auto");
   for (const ParamSpec& spec : info.params) EXPECT_FALSE(spec.help.empty());
   Rng rng = MakeRng(70, {});
   const ModelCase mc = RandomModel(rng, 2, 1, 1, true, true, 1.0);
@@ -304,8 +306,27 @@ TEST(SmEllipsoid, PredictionIsTheMinkowskiBoundOfTheImage) {
       builder.Finish(criterion, expected);
       const Ellipsoid& after = estimator->belief().set;
       EXPECT_TRUE(after.center().isApprox(mc.model.A * before.center() + mc.model.B * u, 1e-12));
-      EXPECT_TRUE(after.shape().isApprox(expected, 1e-12))
-          << "n=" << n << " box " << box << " " << ToString(criterion);
+      // The min-trace sum is a closed form: the same to round-off.
+      if (criterion == SetCriterion::kMinTrace) {
+        EXPECT_TRUE(after.shape().isApprox(expected, 1e-12)) << "n=" << n << " box " << box;
+        continue;
+      }
+      // The min-determinant bound is the end of a fixed-point iteration that stops once no weight
+      // changes by more than 1e-10 (relative) and converges linearly, sometimes slowly: the
+      // estimator's fixed-size instances (n = 2, 3, 4, 6) form A P A^T with another summation
+      // order than the dynamic product above, so the two iterations start a few ulps apart and
+      // may stop an iteration apart, with shapes up to ~1e-8 apart (measured: 3.4e-8). The
+      // objective is flat at its optimum, so their log-determinants agree far closer.
+      const double log_det_after =
+          2 * after.shape().llt().matrixLLT().diagonal().array().log().sum();
+      const double log_det_expected =
+          2 * Mat(expected).llt().matrixLLT().diagonal().array().log().sum();
+      EXPECT_NEAR(log_det_after, log_det_expected,
+                  1e-12 * std::max(1.0, std::abs(log_det_expected)))
+          << "n=" << n << " box " << box;
+      EXPECT_TRUE(after.shape().isApprox(expected, 1e-6))
+          << "n=" << n << " box " << box << " determinant: relative difference "
+          << (after.shape() - expected).norm() / expected.norm();
     }
   }
 }

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <memory>
 #include <stdexcept>
+#include <string>
 
 #include "bb/core/error.h"
 #include "bb/core/linalg.h"
@@ -30,9 +31,19 @@
 namespace bb {
 namespace {
 
-using gaussian_internal::GaussianMoments;
-using gaussian_internal::KalmanUpdate;
+using gaussian_internal::GaussianMomentsT;
+using gaussian_internal::KalmanUpdateT;
 using gaussian_internal::UpdateForm;
+
+// Calls f with every call inside it inlined (the Eigen kernels included), for the fixed-size
+// instances: one straight-line step whose small intermediates stay in registers (as in kf.cc).
+template <typename F>
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((flatten))
+#endif
+auto Flattened(F&& f) {
+  return f();
+}
 
 struct UkfOptions {
   double confidence = 0.99;
@@ -56,11 +67,25 @@ struct UkfOptions {
 //    extra O(n^3) LDL^T, only for these settings) and, if indefinite, the step is skipped with the
 //    belief kept. With Wc_0 >= 0 (the defaults) every covariance is PSD by construction.
 // Workspaces are sized in the constructor; Predict/Update/UpdateMissing never allocate.
-class UnscentedKalmanFilter final : public Estimator {
+// N states and P outputs, each a compile-time size (the small sizes FixedFactory knows) or
+// Eigen::Dynamic; one source for both, chosen once at construction (`impl`).
+template <int N, int P>
+class UnscentedKalmanFilterT final : public Estimator {
  public:
-  UnscentedKalmanFilter(const SystemModel& model, const UkfOptions& options)
+  static constexpr bool kFixed = N != Eigen::Dynamic;
+  static constexpr int k2N = kFixed ? 2 * N : Eigen::Dynamic;
+  using VecN = Eigen::Matrix<double, N, 1>;
+  using MatN = Eigen::Matrix<double, N, N>;
+  using VecP = Eigen::Matrix<double, P, 1>;
+  using MatPN = Eigen::Matrix<double, P, N>;
+  using MatN2N = Eigen::Matrix<double, N, k2N>;
+  using MatP2N = Eigen::Matrix<double, P, k2N>;
+
+  UnscentedKalmanFilterT(const SystemModel& model, const UkfOptions& options)
       : Estimator(model.state_dim(), model.input_dim(), model.obs_dim()),
         model_(model),
+        a_(model.linear.A),
+        c_(model.linear.C),
         q_(model.process_noise().UniformCovariance()),
         moments_(model.state_dim(), options.confidence),
         update_(model.state_dim(), model.obs_dim(), model.observation_noise().UniformCovariance(),
@@ -101,15 +126,33 @@ class UnscentedKalmanFilter final : public Estimator {
   }
 
   StepStatus DoPredict(const VecRef& u) override {
+    if constexpr (kFixed) {
+      return Flattened([&] { return PredictStep(u); });
+    } else {
+      return PredictStep(u);
+    }
+  }
+  StepStatus DoUpdate(const VecRef& y) override {
+    if constexpr (kFixed) {
+      return Flattened([&] { return UpdateStep(y); });
+    } else {
+      return UpdateStep(y);
+    }
+  }
+
+  StepStatus PredictStep(const VecRef& u) {
     const RootStatus root = SquareRoot();
     if (root == RootStatus::kFailed) return StepStatus::kDegenerate;
-    const Vec& x = moments_.mean();
+    const VecN& x = moments_.mean();
     const int n = state_dim();
-    model_.Propagate(x, u, x_image0_);
     if (model_.has_linear_dynamics()) {
-      x_dev_.leftCols(n).noalias() = model_.linear.A * sqrt_;
+      // A x + B u; the deviations are the exact images A L of the square-root columns.
+      x_image0_.noalias() = a_ * x;
+      if (input_dim() > 0) x_image0_.noalias() += model_.linear.B * u;
+      x_dev_.leftCols(n).noalias() = a_ * sqrt_;
       x_dev_.rightCols(n) = -x_dev_.leftCols(n);
     } else {
+      model_.Propagate(x, u, x_image0_);
       for (int i = 0; i < n; ++i) {
         point_ = x + sqrt_.col(i);
         model_.Propagate(point_, u, x_dev_.col(i));
@@ -127,16 +170,17 @@ class UnscentedKalmanFilter final : public Estimator {
     return root == RootStatus::kCholesky ? StepStatus::kOk : StepStatus::kDegenerate;
   }
 
-  StepStatus DoUpdate(const VecRef& y) override {
+  StepStatus UpdateStep(const VecRef& y) {
     const RootStatus root = SquareRoot();
     if (root == RootStatus::kFailed) return StepStatus::kDegenerate;
-    const Vec& x = moments_.mean();
+    const VecN& x = moments_.mean();
     const int n = state_dim();
-    model_.Observe(x, y_image0_);
     if (model_.has_linear_observation()) {
-      y_dev_.leftCols(n).noalias() = model_.linear.C * sqrt_;
+      y_image0_.noalias() = c_ * x;
+      y_dev_.leftCols(n).noalias() = c_ * sqrt_;
       y_dev_.rightCols(n) = -y_dev_.leftCols(n);
     } else {
+      model_.Observe(x, y_image0_);
       for (int i = 0; i < n; ++i) {
         point_ = x + sqrt_.col(i);
         model_.Observe(point_, y_dev_.col(i));
@@ -149,10 +193,11 @@ class UnscentedKalmanFilter final : public Estimator {
     // offset cancels in the difference, so this uses the deviations before they are centred.
     y_diff_ = y_dev_.leftCols(n) - y_dev_.rightCols(n);
     update_.cross_covariance_t().noalias() = wi_ * y_diff_ * sqrt_.transpose();
-    Mat& s = update_.innovation_covariance();
+    auto& s = update_.innovation_covariance();
     TransformedMoments(y_dev_, y_image0_, y_offset_, y_image0_, s);
     s += update_.observation_covariance();
-    d_ = y - y_image0_;  // y_image0_ now holds the predicted observation mean
+    // y_image0_ now holds the predicted observation mean; the base class checked y's size.
+    d_ = Eigen::Map<const VecP>(y.data(), y.size()) - y_image0_;
     if (check_psd_) {
       new_mean_ = moments_.mean();  // the prediction, restored if the result is indefinite
       new_cov_ = moments_.covariance();
@@ -173,9 +218,9 @@ class UnscentedKalmanFilter final : public Estimator {
   // pivoted LDL^T (negative pivots within kSemidefiniteTol clamped to zero).
   RootStatus SquareRoot() {
     sqrt_ = scale_ * moments_.covariance();
-    Eigen::LLT<Eigen::Ref<Mat>> llt(sqrt_);  // factorises sqrt_ in place
+    Eigen::LLT<Eigen::Ref<MatN>> llt(sqrt_);  // factorises sqrt_ in place
     if (llt.info() == Eigen::Success) {
-      sqrt_.triangularView<Eigen::StrictlyUpper>().setZero();
+      sqrt_.template triangularView<Eigen::StrictlyUpper>().setZero();
       return RootStatus::kCholesky;
     }
     if (!Semidefinite(scale_ * moments_.covariance())) return RootStatus::kFailed;
@@ -203,13 +248,14 @@ class UnscentedKalmanFilter final : public Estimator {
   // symmetrised. (A full product rather than a symmetric rank update: for the small n of most
   // scenarios Eigen's lazy product is ~2x faster than its blocked SYRK.) `mean` may alias
   // `image0`.
-  void TransformedMoments(Mat& dev, const Vec& image0, Vec& offset, Vec& mean, Mat& cov) const {
+  template <typename Dev, typename V, typename M>
+  void TransformedMoments(Dev& dev, const V& image0, V& offset, V& mean, M& cov) const {
     offset.noalias() = wi_ * dev.rowwise().sum();
     mean = image0 + offset;
     dev.colwise() -= offset;
     cov.noalias() = wi_ * dev * dev.transpose();
     cov.noalias() += wc0_ * offset * offset.transpose();
-    Symmetrize(cov);
+    gaussian_internal::SymmetrizeInPlace(cov);
   }
 
   // Relative tolerance on negative LDL^T pivots for "semidefinite": a pivoted LDL^T of a PSD
@@ -218,29 +264,48 @@ class UnscentedKalmanFilter final : public Estimator {
   static constexpr double kSemidefiniteTol = 1e-10;
 
   const SystemModel model_;
-  const Mat q_;  // moment-matched process covariance
-  GaussianMoments moments_;
-  KalmanUpdate update_;  // holds the moment-matched observation covariance
-  double scale_ = 1;     // n + lambda = alpha^2 (n + kappa)
+  const MatN a_;   // A (used for linear dynamics)
+  const MatPN c_;  // C (used for a linear observation)
+  const MatN q_;   // moment-matched process covariance
+  GaussianMomentsT<N> moments_;
+  KalmanUpdateT<N, P> update_;  // holds the moment-matched observation covariance
+  double scale_ = 1;            // n + lambda = alpha^2 (n + kappa)
   double wc0_ = 0;
   double wi_ = 0;  // Wm_i = Wc_i, i >= 1
   bool check_psd_ = false;
   // Workspaces, sized once so the per-step calls do not allocate.
-  Mat sqrt_;  // L, n x n
-  Eigen::LDLT<Mat> ldlt_;
-  Vec d_sqrt_;
-  Vec point_;
-  Mat x_dev_;  // f(X_i) - f(X_0), n x 2n
-  Vec x_image0_;
-  Vec x_offset_;
-  Vec new_mean_;
-  Mat new_cov_;
-  Mat y_dev_;   // h(X_i) - h(X_0), p x 2n
-  Mat y_diff_;  // D_+ - D_-, p x n
-  Vec y_image0_;
-  Vec y_offset_;
-  Vec d_;
+  MatN sqrt_;  // L, n x n
+  Eigen::LDLT<MatN> ldlt_;
+  VecN d_sqrt_;
+  VecN point_;
+  MatN2N x_dev_;  // f(X_i) - f(X_0), n x 2n
+  VecN x_image0_;
+  VecN x_offset_;
+  VecN new_mean_;
+  MatN new_cov_;
+  MatP2N y_dev_;  // h(X_i) - h(X_0), p x 2n
+  MatPN y_diff_;  // D_+ - D_-, p x n
+  VecP y_image0_;
+  VecP y_offset_;
+  VecP d_;
 };
+
+using Factory = std::unique_ptr<Estimator> (*)(const SystemModel&, const UkfOptions&);
+
+template <int N, int P>
+std::unique_ptr<Estimator> Make(const SystemModel& model, const UkfOptions& options) {
+  return std::make_unique<UnscentedKalmanFilterT<N, P>>(model, options);
+}
+
+// The fixed-size instances: n in {2, 4}, p in {1, 2}, as for kf (pendulum and van-der-pol are
+// n = 2; constant-velocity and random-stable-4 of suites/default.yaml are n = 4, p = 2).
+Factory FixedFactory(int n, int p) {
+  if (n == 2 && p == 1) return &Make<2, 1>;
+  if (n == 2 && p == 2) return &Make<2, 2>;
+  if (n == 4 && p == 1) return &Make<4, 1>;
+  if (n == 4 && p == 2) return &Make<4, 2>;
+  return nullptr;
+}
 
 }  // namespace
 
@@ -265,6 +330,9 @@ void RegisterUnscentedKalmanFilter(Registry& registry) {
       // sigma-point covariance positive semidefinite; a negative kappa was declared but refused
       // for n <= -kappa.
       ParamSpec::Double("kappa", 0.0, 0.0, 1000.0, "secondary scaling (n + kappa > 0)"),
+      ParamSpec::Choice("impl", "auto", {"auto", "fixed", "dynamic"},
+                        "auto: compile-time sizes for n in {2, 4} with p in {1, 2}, else "
+                        "dynamic; same filter to round-off"),
   };
   info.factory = [](const SystemModel& model,
                     const ParamValues& params) -> std::unique_ptr<Estimator> {
@@ -278,7 +346,16 @@ void RegisterUnscentedKalmanFilter(Registry& registry) {
                        fmt::format("kappa = {}: n + kappa must be > 0 (state dimension n = {})",
                                    options.kappa, model.state_dim()));
     }
-    return std::make_unique<UnscentedKalmanFilter>(model, options);
+    const std::string& impl = params.GetString("impl");
+    Factory make = impl == "dynamic" ? nullptr : FixedFactory(model.state_dim(), model.obs_dim());
+    if (impl == "fixed" && make == nullptr) {
+      throw InputError("estimator ukf: impl",
+                       fmt::format("no fixed-size instance for n = {}, p = {} (use auto or "
+                                   "dynamic; docs/estimators/ukf.md lists the sizes)",
+                                   model.state_dim(), model.obs_dim()));
+    }
+    if (make == nullptr) make = &Make<Eigen::Dynamic, Eigen::Dynamic>;
+    return make(model, options);
   };
   registry.Add(std::move(info));
 }

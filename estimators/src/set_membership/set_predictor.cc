@@ -1,9 +1,12 @@
 // SetPredictor (derivations.md §1 and §5; Scholte and Campbell 2003).
 #include "bb/estimators/set_membership/set_predictor.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "box_hull.h"
 
@@ -12,10 +15,11 @@ namespace {
 
 using set_membership_internal::BoxHullHalfWidths;
 
-// The outcome of a prediction: the checks documented on SetPredictor::Predict.
-inline StepStatus PredictedHealth(const Ellipsoid& set) {
-  if (!set.center().allFinite() || !set.shape().allFinite()) return StepStatus::kDegenerate;
-  if (!(set.shape().trace() > 0)) return StepStatus::kDegenerate;
+// The outcome of a prediction: the checks documented on SetPredictorT::Predict.
+template <typename Center, typename Shape>
+StepStatus PredictedHealth(const Center& center, const Shape& shape) {
+  if (!center.allFinite() || !shape.allFinite()) return StepStatus::kDegenerate;
+  if (!(shape.trace() > 0)) return StepStatus::kDegenerate;
   return StepStatus::kOk;
 }
 
@@ -26,18 +30,21 @@ inline StepStatus PredictedHealth(const Ellipsoid& set) {
 // W_i / s_i = q_i e_i e_i^T) or Q as one term. Terms of zero trace are skipped (their weight is
 // zero and they add nothing).
 // Internal linkage and one call site per instantiation, so it is inlined into Predict.
-template <bool kWithRemainder>
-void FusedMinTraceSum(const Mat& core, bool box, const Vec& widths, const Mat& shape,
-                      const Vec& remainder, Mat& p) {
-  const int n = static_cast<int>(p.rows());
+template <bool kWithRemainder, int N>
+void FusedMinTraceSum(const Eigen::Matrix<double, N, N>& core, bool box,
+                      const Eigen::Matrix<double, N, 1>& widths,
+                      const Eigen::Matrix<double, N, N>& shape,
+                      const Eigen::Matrix<double, N, 1>& remainder,
+                      Eigen::Ref<Eigen::Matrix<double, N, N>> p) {
+  const Eigen::Index n = p.rows();
   const double s0 = std::sqrt(std::max(0.0, core.trace()));
   const double s_noise = box ? widths.sum() : std::sqrt(std::max(0.0, shape.trace()));
   const double s_extra = kWithRemainder ? remainder.sum() : 0.0;
   const double total = s0 + s_noise + s_extra;
   const double w0 = s0 > 0 ? total / s0 : 0.0;
   const double w1 = s_noise > 0 ? (box ? total : total / s_noise) : 0.0;
-  for (int j = 0; j < n; ++j) {
-    for (int i = j; i < n; ++i) {
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index i = j; i < n; ++i) {
       double value = w0 * 0.5 * (core(i, j) + core(j, i));
       if (!box) value += w1 * shape(i, j);
       p(i, j) = value;
@@ -49,11 +56,26 @@ void FusedMinTraceSum(const Mat& core, bool box, const Vec& widths, const Mat& s
   }
 }
 
+// A fixed-size instance takes a linear model of its own dimension only (set_predictor.h).
+template <int N>
+const SystemModel& CheckedForInstance(const SystemModel& model) {
+  if constexpr (N != Eigen::Dynamic) {
+    if (model.state_dim() != N || model.dynamics != nullptr) {
+      throw std::invalid_argument(
+          fmt::format("SetPredictorT<{}>: needs a linear model with n = {} (got n = {}{})", N, N,
+                      model.state_dim(), model.dynamics != nullptr ? ", nonlinear" : ""));
+    }
+  }
+  return model;
+}
+
 }  // namespace
 
-SetPredictor::SetPredictor(const SystemModel& model, SetCriterion criterion, int det_iterations)
+template <int N>
+SetPredictorT<N>::SetPredictorT(const SystemModel& model, SetCriterion criterion,
+                                int det_iterations)
     : criterion_(criterion),
-      a_(model.linear.A),
+      a_(CheckedForInstance<N>(model).linear.A),
       b_(model.linear.B),
       dynamics_(model.dynamics),
       process_box_(model.process_noise().is_box()),
@@ -66,19 +88,23 @@ SetPredictor::SetPredictor(const SystemModel& model, SetCriterion criterion, int
       jac_(model.linear.A),
       jp_(model.state_dim(), model.state_dim()),
       core_(model.state_dim(), model.state_dim()),
-      delta_(Vec::Zero(model.state_dim())),
-      remainder_(Vec::Zero(model.state_dim())),
+      delta_(VecN::Zero(model.state_dim())),
+      remainder_(VecN::Zero(model.state_dim())),
       hessian_(model.dynamics ? model.state_dim() * model.state_dim() : 0, model.state_dim()) {}
 
-StepStatus SetPredictor::Predict(Ellipsoid& set, const VecRef& u) {
-  Vec& c = set.mutable_center();
-  Mat& p = set.mutable_shape();
-  const int n = static_cast<int>(c.size());
+template <int N>
+StepStatus SetPredictorT<N>::Predict(Ellipsoid& set, const VecRef& u) {
+  return Predict(set.mutable_center(), set.mutable_shape(), u);
+}
+
+template <int N>
+StepStatus SetPredictorT<N>::Predict(Eigen::Ref<VecN> c, Eigen::Ref<MatN> p, const VecRef& u) {
+  const Eigen::Index n = c.size();
   const bool nonlinear = dynamics_ != nullptr;
   if (!nonlinear) {
     center_tmp_.noalias() = a_ * c;
     if (b_.cols() > 0) center_tmp_.noalias() += b_ * u;
-  } else {
+  } else if constexpr (N == Eigen::Dynamic) {
     // Everything at the prior (c, P) first, then overwrite the set.
     BoxHullHalfWidths(p, delta_);
     LinearizationRemainder(*dynamics_, c, delta_, u, hessian_, remainder_);
@@ -98,31 +124,49 @@ StepStatus SetPredictor::Predict(Ellipsoid& set, const VecRef& u) {
   c = center_tmp_;
   // J = A on the linear path: one product code for both (the linear path is the common case and
   // must stay as fast as a plain A P A^T).
-  const Mat& j = nonlinear ? jac_ : a_;
-  jp_.noalias() = j * p;
+  const MatN& j = nonlinear ? jac_ : a_;
+  if constexpr (N != Eigen::Dynamic) {
+    // A local copy gives the product compile-time strides (the view's are run-time): unrolled.
+    const MatN prior = p;
+    jp_.noalias() = j * prior;
+  } else {
+    jp_.noalias() = j * p;
+  }
   core_.noalias() = jp_ * j.transpose();
   if (criterion_ == SetCriterion::kMinTrace) {
     // Two instantiations, so the linear fast path carries no remainder code.
     if (nonlinear) {
-      FusedMinTraceSum<true>(core_, process_box_, process_widths_, process_shape_, remainder_, p);
+      FusedMinTraceSum<true, N>(core_, process_box_, process_widths_, process_shape_, remainder_,
+                                p);
     } else {
-      FusedMinTraceSum<false>(core_, process_box_, process_widths_, process_shape_, remainder_, p);
+      FusedMinTraceSum<false, N>(core_, process_box_, process_widths_, process_shape_, remainder_,
+                                 p);
     }
   } else {
     builder_.Clear();
     builder_.AddShape(core_);
     if (nonlinear) {
-      for (int i = 0; i < n; ++i) builder_.AddAxisSegment(i, remainder_(i));
+      for (Eigen::Index i = 0; i < n; ++i) {
+        builder_.AddAxisSegment(static_cast<int>(i), remainder_(i));
+      }
     }
     if (process_box_) {
       // A box is the sum of its axis segments, never a ball (derivations.md §1).
-      for (int i = 0; i < n; ++i) builder_.AddAxisSegment(i, process_widths_(i));
+      for (Eigen::Index i = 0; i < n; ++i) {
+        builder_.AddAxisSegment(static_cast<int>(i), process_widths_(i));
+      }
     } else {
       builder_.AddShape(process_shape_);
     }
     builder_.Finish(criterion_, p);
   }
-  return PredictedHealth(set);
+  return PredictedHealth(c, p);
 }
+
+template class SetPredictorT<Eigen::Dynamic>;
+template class SetPredictorT<2>;
+template class SetPredictorT<3>;
+template class SetPredictorT<4>;
+template class SetPredictorT<6>;
 
 }  // namespace bb

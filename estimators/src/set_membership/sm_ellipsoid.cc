@@ -58,9 +58,15 @@ struct SmEllipsoidOptions {
 // min-trace when the sum is singular (not a status: the set is as sound).
 // Workspaces are sized in the constructor; Predict/Update/UpdateMissing never allocate (for n up
 // to ~100: Eigen's blocked products take their buffers from the stack below 128 KB).
-class SmEllipsoid final : public Estimator {
+// N is the state dimension at compile time (a linear f of a size FixedFactory knows) or
+// Eigen::Dynamic; both run the same code, the fixed size on views of the belief's own storage.
+template <int N>
+class SmEllipsoidT final : public Estimator {
  public:
-  SmEllipsoid(const SystemModel& model, const SmEllipsoidOptions& options)
+  using VecN = Eigen::Matrix<double, N, 1>;
+  using MatN = Eigen::Matrix<double, N, N>;
+
+  SmEllipsoidT(const SystemModel& model, const SmEllipsoidOptions& options)
       : Estimator(model.state_dim(), model.input_dim(), model.obs_dim()),
         options_(options),
         predictor_(model, options.criterion, options.det_iterations),
@@ -105,9 +111,19 @@ class SmEllipsoid final : public Estimator {
     belief_.level = 1.0;
   }
 
+  // The belief's centre and shape with the compile-time size (no copy).
+  Eigen::Map<VecN> Center() {
+    Vec& c = belief_.set.mutable_center();
+    return {c.data(), c.size()};
+  }
+  Eigen::Map<MatN> Shape() {
+    Mat& p = belief_.set.mutable_shape();
+    return {p.data(), p.rows(), p.cols()};
+  }
+
   StepStatus DoPredict(const VecRef& u) override {
     InjectedDelay();
-    return predictor_.Predict(belief_.set, u);
+    return predictor_.Predict(Center(), Shape(), u);
   }
 
   StepStatus DoUpdate(const VecRef& y) override {
@@ -122,8 +138,8 @@ class SmEllipsoid final : public Estimator {
     if (strips_) {
       // Rows are applied one after the other: keep the predicted set for the recovery. (The
       // ellipsoidal update leaves (c, P) untouched itself when it reports empty.)
-      saved_center_ = c;
-      saved_shape_ = p;
+      saved_center_ = Center();
+      saved_shape_ = Shape();
       outcome =
           linear_h ? ApplyStrips<false>(y) : ApplyStrips<true>(linearizer_.linear_observation());
     } else if (linear_h) {
@@ -145,8 +161,8 @@ class SmEllipsoid final : public Estimator {
       // Documented recovery: keep the predicted set. It is sound whenever the model holds (an
       // update can only shrink it), and the step is flagged.
       if (strips_) {
-        c = saved_center_;
-        p = saved_shape_;
+        Center() = saved_center_;
+        Shape() = saved_shape_;
       }
       return outcome == IntersectionStatus::kEmpty ? StepStatus::kInconsistent
                                                    : StepStatus::kDegenerate;
@@ -159,14 +175,15 @@ class SmEllipsoid final : public Estimator {
   // |h_i(x) - (H x)_i - (y_lin - y)_i| <= rho_i give exactly |(H x)_i - y_lin_i| <= r_i + rho_i.
   template <bool kWithRemainder>
   IntersectionStatus ApplyStrips(const VecRef& y) {
-    Vec& c = belief_.set.mutable_center();
-    Mat& p = belief_.set.mutable_shape();
+    Eigen::Map<VecN> c = Center();
+    Eigen::Map<MatN> p = Shape();
     const Mat& h_t = linearizer_.jacobian_transpose();
     IntersectionStatus outcome = IntersectionStatus::kUnchanged;
     for (int i = 0; i < obs_dim(); ++i) {
       const double half_width =
           kWithRemainder ? obs_widths_(i) + linearizer_.remainder()(i) : obs_widths_(i);
-      outcome = strip_.Intersect(c, p, h_t.col(i), y(i), half_width, options_.criterion).status;
+      const Eigen::Map<const VecN> row(h_t.col(i).data(), h_t.rows());
+      outcome = strip_.Intersect(c, p, row, y(i), half_width, options_.criterion).status;
       if (outcome == IntersectionStatus::kEmpty || outcome == IntersectionStatus::kNonFinite) break;
     }
     return outcome;
@@ -177,24 +194,51 @@ class SmEllipsoid final : public Estimator {
   // nothing, so it can never pass for a valid bound).
   StepStatus Health() const {
     const Ellipsoid& set = belief_.set;
-    if (!set.center().allFinite() || !set.shape().allFinite()) return StepStatus::kDegenerate;
-    if (!(set.shape().trace() > 0)) return StepStatus::kDegenerate;
+    const Eigen::Map<const VecN> c(set.center().data(), set.center().size());
+    const Eigen::Map<const MatN> p(set.shape().data(), set.shape().rows(), set.shape().cols());
+    if (!c.allFinite() || !p.allFinite()) return StepStatus::kDegenerate;
+    if (!(p.trace() > 0)) return StepStatus::kDegenerate;
     return StepStatus::kOk;
   }
 
   SmEllipsoidOptions options_;
-  SetPredictor predictor_;
+  SetPredictorT<N> predictor_;
   ObservationLinearizer linearizer_;
   bool strips_ = true;
   Vec obs_widths_;
   Mat obs_shape_;
   std::optional<MinkowskiSumBuilder> r_builder_;  // set for a nonlinear h with ellipsoidal noise
   Mat effective_r_;
-  StripIntersector strip_;
+  StripIntersectorT<N> strip_;
   EllipsoidalIntersector ellipsoidal_;
-  Vec saved_center_;
-  Mat saved_shape_;
+  VecN saved_center_;
+  MatN saved_shape_;
 };
+
+using Factory = std::unique_ptr<Estimator> (*)(const SystemModel&, const SmEllipsoidOptions&);
+
+template <int N>
+std::unique_ptr<Estimator> Make(const SystemModel& model, const SmEllipsoidOptions& options) {
+  return std::make_unique<SmEllipsoidT<N>>(model, options);
+}
+
+// The state dimensions with a fixed-size instance, for models with linear dynamics (the
+// nonlinear prediction works on dynamic sizes); docs/estimators/sm-ellipsoid.md gives the
+// measurements behind the choice.
+Factory FixedFactory(int n) {
+  switch (n) {
+    case 2:
+      return &Make<2>;
+    case 3:
+      return &Make<3>;
+    case 4:
+      return &Make<4>;
+    case 6:
+      return &Make<6>;
+    default:
+      return nullptr;
+  }
+}
 
 }  // namespace
 
@@ -211,6 +255,9 @@ void RegisterSmEllipsoid(Registry& registry) {
                         "outer bound to pick: minimum trace or minimum determinant (volume)"),
       ParamSpec::Int("det_iterations", MinkowskiSumBuilder::kDefaultMaxIterations, 1, 1000,
                      "max fixed-point iterations of the min-determinant prediction"),
+      ParamSpec::Choice("impl", "auto", {"auto", "fixed", "dynamic"},
+                        "auto: compile-time sizes for linear dynamics with n in {2, 3, 4, 6}, "
+                        "else dynamic; same filter to round-off"),
   };
   info.factory = [](const SystemModel& model,
                     const ParamValues& params) -> std::unique_ptr<Estimator> {
@@ -223,7 +270,19 @@ void RegisterSmEllipsoid(Registry& registry) {
     }
     options.criterion = *parsed;
     options.det_iterations = static_cast<int>(params.GetInt("det_iterations"));
-    return std::make_unique<SmEllipsoid>(model, options);
+    const std::string& impl = params.GetString("impl");
+    Factory make = impl == "dynamic" || !model.has_linear_dynamics()
+                       ? nullptr
+                       : FixedFactory(model.state_dim());
+    if (impl == "fixed" && make == nullptr) {
+      throw InputError("estimator sm-ellipsoid: impl",
+                       fmt::format("no fixed-size instance for n = {}{} (use auto or dynamic; "
+                                   "docs/estimators/sm-ellipsoid.md lists the sizes)",
+                                   model.state_dim(),
+                                   model.has_linear_dynamics() ? "" : " with nonlinear dynamics"));
+    }
+    if (make == nullptr) make = &Make<Eigen::Dynamic>;
+    return make(model, options);
   };
   registry.Add(std::move(info));
 }

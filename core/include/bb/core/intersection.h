@@ -70,22 +70,40 @@ struct IntersectionResult {
 // exact interval intersections. P counts as rank one when tr P - |P a|^2 / S <= 1e-13 tr P (the
 // round-off of that test for an exactly rank-one P is ~3 n eps). If E is negligibly thin along a
 // (sqrt(S) < 1e-8 (r + slack)) the strip can only shave a sliver off E and E is kept (kUnchanged).
-class StripIntersector {
+//
+// StripIntersectorT<N> is the one implementation, with the state dimension N known at compile
+// time (n = 2, 3, 4 and 6 are compiled) or Eigen::Dynamic (StripIntersector). Every
+// instance runs the same code on the same numbers; a fixed size only lets the compiler unroll
+// the O(n^2) loops and keep the vectors in registers.
+template <int N>
+class StripIntersectorT {
  public:
-  explicit StripIntersector(int n);
+  using VecN = Eigen::Matrix<double, N, 1>;
+  using MatN = Eigen::Matrix<double, N, N>;
+
+  // n must be N for a fixed size (std::invalid_argument otherwise).
+  explicit StripIntersectorT(int n);
 
   // Replaces (center, shape) by the outer bound of E(center, shape) ∩ {x : |a^T x - y| <= r}
   // when that is better than E in `criterion`; leaves them untouched when the result is
   // kUnchanged, kEmpty or kNonFinite. shape must be symmetric PSD (the caller's invariant).
   // Throws std::invalid_argument on a size mismatch or r < 0.
-  IntersectionStep Intersect(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const VecRef& a,
-                             double y, double half_width,
+  IntersectionStep Intersect(Eigen::Ref<VecN> center, Eigen::Ref<MatN> shape,
+                             const Eigen::Ref<const VecN>& a, double y, double half_width,
                              SetCriterion criterion = SetCriterion::kMinTrace);
 
  private:
-  Vec g_;  // P a
-  Vec h_;  // sqrt of the prior diagonal (round-off cover)
+  VecN g_;  // P a
+  VecN h_;  // sqrt of the prior diagonal (round-off cover)
 };
+
+extern template class StripIntersectorT<Eigen::Dynamic>;
+extern template class StripIntersectorT<2>;
+extern template class StripIntersectorT<3>;
+extern template class StripIntersectorT<4>;
+extern template class StripIntersectorT<6>;
+
+using StripIntersector = StripIntersectorT<Eigen::Dynamic>;
 
 IntersectionResult IntersectStrip(const Ellipsoid& set, const VecRef& a, double y,
                                   double half_width,

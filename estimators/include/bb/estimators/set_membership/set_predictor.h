@@ -25,33 +25,53 @@ namespace bb {
 // weight vector (minkowski.h). With the min-trace criterion the closed form of §1 is computed
 // in one fused pass over the terms (the same formula as MinkowskiSumBuilder::Finish); the
 // min-determinant criterion goes through MinkowskiSumBuilder.
-class SetPredictor {
+//
+// SetPredictorT<N> is the one implementation, with N the state dimension at compile time or
+// Eigen::Dynamic (SetPredictor). A fixed-size instance serves linear models only (the nonlinear
+// path's maps and remainder bounds work on dynamic vectors): its constructor refuses a model with
+// nonlinear dynamics or another dimension.
+template <int N>
+class SetPredictorT {
  public:
-  SetPredictor(const SystemModel& model, SetCriterion criterion, int det_iterations);
+  using VecN = Eigen::Matrix<double, N, 1>;
+  using MatN = Eigen::Matrix<double, N, N>;
+
+  SetPredictorT(const SystemModel& model, SetCriterion criterion, int det_iterations);
   // In place. kOk, or kDegenerate when the numbers are not finite (an infinite Hessian bound
   // included: the set is then non-finite and contains nothing, never a false bound) or the set
   // lost every direction (tr P = 0).
+  StepStatus Predict(Eigen::Ref<VecN> center, Eigen::Ref<MatN> shape, const VecRef& u);
   StepStatus Predict(Ellipsoid& set, const VecRef& u);
 
   // The remainder half-widths of the last nonlinear Predict (zero for a linear f). Diagnostics.
-  const Vec& remainder() const { return remainder_; }
+  const VecN& remainder() const { return remainder_; }
 
  private:
+  using MatNM = Eigen::Matrix<double, N, Eigen::Dynamic>;
+
   SetCriterion criterion_;
-  Mat a_;
-  Mat b_;
+  MatN a_;
+  MatNM b_;
   std::shared_ptr<const SmoothMap> dynamics_;  // null: linear
   bool process_box_;
-  Vec process_widths_;
-  Mat process_shape_;
+  VecN process_widths_;
+  MatN process_shape_;
   MinkowskiSumBuilder builder_;
-  Vec center_tmp_;
-  Mat jac_;    // A, or J = df/dx(c, u)
-  Mat jp_;     // J P
-  Mat core_;   // J P J^T
-  Vec delta_;  // sqrt(diag P)
-  Vec remainder_;
+  VecN center_tmp_;
+  MatN jac_;    // A, or J = df/dx(c, u)
+  MatN jp_;     // J P
+  MatN core_;   // J P J^T
+  VecN delta_;  // sqrt(diag P)
+  VecN remainder_;
   Mat hessian_;  // (n n) x n workspace of LinearizationRemainder
 };
+
+extern template class SetPredictorT<Eigen::Dynamic>;
+extern template class SetPredictorT<2>;
+extern template class SetPredictorT<3>;
+extern template class SetPredictorT<4>;
+extern template class SetPredictorT<6>;
+
+using SetPredictor = SetPredictorT<Eigen::Dynamic>;
 
 }  // namespace bb

@@ -1,0 +1,191 @@
+// sm-ellipsoid's two instances of one filter (estimators/src/set_membership/sm_ellipsoid.cc): the
+// fixed-size one that `impl=auto` picks for linear dynamics with n in {2, 3, 4, 6} and the
+// dynamic-size one (`impl=dynamic`) must give the same sets and statuses for both criteria, both
+// bound kinds, missing and inconsistent observations; neither may allocate per step.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "bb/core/error.h"
+#include "bb/envs/noise.h"
+#include "bb/envs/scenario.h"
+#include "bb/envs/simulate.h"
+#include "bb/estimators/registry.h"
+#include "bb/estimators/set_membership/sm_ellipsoid.h"
+#include "support/alloc_counter.h"
+
+namespace bb {
+namespace {
+
+// Both instances run the same template code; only Eigen's product kernels differ (unrolled
+// fixed-size loops against the dynamic gemv and coefficient-based paths), so sums are taken in
+// another order, a few ulps per step at n <= 6. With the min-trace criterion every step is a
+// closed form and the recursion of a stable model does not amplify those (measured worst over
+// 200 steps: see the test's output); 1e-10 relative to the matrix's magnitude still catches any
+// algebraic difference, which would show at 1e-3 or more.
+constexpr double kPathTol = 1e-10;
+// The min-determinant prediction is a fixed-point iteration that stops once no weight changes by
+// more than 1e-10 (relative): from inputs a few ulps apart the two instances may stop one
+// iteration apart, with weights up to ~1e-10 apart, and the recursion carries that forward (the
+// worst measured over 200 steps: 2.7e-7, at n = 6). 1e-5 still catches an algebraic difference.
+constexpr double kDeterminantPathTol = 1e-5;
+
+const Registry& SmRegistry() {
+  static const Registry registry = [] {
+    Registry r;
+    RegisterSmEllipsoid(r);
+    return r;
+  }();
+  return registry;
+}
+
+struct Case {
+  int n = 0;
+  int p = 0;
+  int m = 0;
+  std::string noise_shape;
+};
+
+std::string Label(const Case& c) {
+  return "n=" + std::to_string(c.n) + " p=" + std::to_string(c.p) + " m=" + std::to_string(c.m) +
+         " " + c.noise_shape;
+}
+
+std::unique_ptr<Scenario> RandomStable(const Case& c) {
+  return MakeScenario("random-stable", {{"state_dim", std::to_string(c.n)},
+                                        {"obs_dim", std::to_string(c.p)},
+                                        {"input_dim", std::to_string(c.m)},
+                                        {"noise_shape", c.noise_shape}});
+}
+
+double RelativeDeviation(const Mat& a, const Mat& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
+}
+
+// Steps both instances through `trajectory` (one observation in five missing, one in eleven
+// pushed far outside its bound) and checks the statuses and sets after every call; returns the
+// worst deviation.
+double CompareOn(const SystemModel& model, const Trajectory& trajectory,
+                 const std::string& criterion, const std::string& label) {
+  auto fixed =
+      SmRegistry().Create("sm-ellipsoid", model, {{"impl", "fixed"}, {"criterion", criterion}});
+  auto dynamic =
+      SmRegistry().Create("sm-ellipsoid", model, {{"impl", "dynamic"}, {"criterion", criterion}});
+  double worst = 0;
+  int inconsistent = 0;
+  for (int t = 0; t < trajectory.steps(); ++t) {
+    Vec y = trajectory.observations.col(t);
+    if (t % 11 == 6) y(0) += 1e3;
+    const bool missing = t % 5 == 2;
+    const StepStatus a = missing ? fixed->UpdateMissing() : fixed->Update(y);
+    const StepStatus b = missing ? dynamic->UpdateMissing() : dynamic->Update(y);
+    EXPECT_EQ(a, b) << label << " " << criterion << " update at t=" << t;
+    inconsistent += a == StepStatus::kInconsistent ? 1 : 0;
+    const Ellipsoid& ef = fixed->belief().set;
+    const Ellipsoid& ed = dynamic->belief().set;
+    worst = std::max({worst, RelativeDeviation(ef.center(), ed.center()),
+                      RelativeDeviation(ef.shape(), ed.shape())});
+    EXPECT_EQ(fixed->Predict(trajectory.inputs.col(t)), dynamic->Predict(trajectory.inputs.col(t)))
+        << label << " predict at t=" << t;
+    worst = std::max({worst, RelativeDeviation(ef.center(), ed.center()),
+                      RelativeDeviation(ef.shape(), ed.shape())});
+  }
+  EXPECT_GT(inconsistent, 0) << label << ": the pushed observations must be inconsistent";
+  return worst;
+}
+
+std::vector<Case> Cases() {
+  std::vector<Case> cases;
+  for (int n : {2, 3, 4, 6}) {
+    for (int p : {1, 2, 3}) {
+      if (p > n) continue;
+      for (const char* shape : {"box", "ellipsoid"}) cases.push_back({n, p, n == 4 ? 2 : 1, shape});
+    }
+  }
+  return cases;
+}
+
+TEST(SmEllipsoidFixedSizeTest, EveryFixedSizeMatchesTheDynamicPath) {
+  double worst_trace = 0, worst_determinant = 0;
+  for (const char* noise_name : {"uniform", "vertex"}) {
+    const auto noise = MakeNoiseGenerator(noise_name, {});
+    for (const Case& c : Cases()) {
+      const auto scenario = RandomStable(c);
+      Rng rng = MakeRng(11, {});
+      const Trajectory traj = Simulate(*scenario, *noise, {.steps = 200}, rng);
+      for (const char* criterion : {"trace", "determinant"}) {
+        const bool trace = std::string(criterion) == "trace";
+        const double deviation = CompareOn(scenario->model(), traj, criterion, Label(c));
+        EXPECT_LT(deviation, trace ? kPathTol : kDeterminantPathTol)
+            << Label(c) << " " << criterion << " " << noise_name;
+        double& worst = trace ? worst_trace : worst_determinant;
+        worst = std::max(worst, deviation);
+      }
+    }
+  }
+  std::printf("[ paths ] worst relative deviation fixed vs dynamic: trace %.1e, determinant %.1e\n",
+              worst_trace, worst_determinant);
+}
+
+TEST(SmEllipsoidFixedSizeTest, ImplParameter) {
+  const auto fixed_size = RandomStable({4, 2, 1, "box"});
+  EXPECT_NO_THROW(SmRegistry().Create("sm-ellipsoid", fixed_size->model(), {{"impl", "fixed"}}));
+  // n = 5 has no fixed-size instance: `fixed` is refused with the size named, `auto` falls back.
+  const auto off_list = RandomStable({5, 1, 1, "box"});
+  try {
+    SmRegistry().Create("sm-ellipsoid", off_list->model(), {{"impl", "fixed"}});
+    ADD_FAILURE() << "impl=fixed accepted for n = 5";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no fixed-size instance for n = 5"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(SmRegistry().Create("sm-ellipsoid", off_list->model(), {{"impl", "auto"}}));
+  // Nonlinear dynamics always take the dynamic path (pendulum: n = 2).
+  const auto pendulum = MakeScenario("pendulum", {});
+  try {
+    SmRegistry().Create("sm-ellipsoid", pendulum->model(), {{"impl", "fixed"}});
+    ADD_FAILURE() << "impl=fixed accepted for nonlinear dynamics";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nonlinear dynamics"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(SmRegistry().Create("sm-ellipsoid", pendulum->model(), {}));
+}
+
+TEST(SmEllipsoidFixedSizeTest, NoHeapAllocationPerStepOnEitherPath) {
+  const auto noise = MakeNoiseGenerator("vertex", {});
+  for (const Case& c : {Case{4, 2, 2, "box"}, Case{2, 1, 1, "ellipsoid"}}) {
+    const auto scenario = RandomStable(c);
+    Rng rng = MakeRng(1, {});
+    const Trajectory traj = Simulate(*scenario, *noise, {.steps = 60}, rng);
+    for (const char* impl : {"fixed", "dynamic"}) {
+      for (const char* criterion : {"trace", "determinant"}) {
+        auto sm = SmRegistry().Create("sm-ellipsoid", scenario->model(),
+                                      {{"impl", impl}, {"criterion", criterion}});
+        EXPECT_TRUE(sm->allocation_free());
+        const Ellipsoid initial = scenario->model().initial_set();
+        std::int64_t allocations = 0;
+        {
+          testing::AllocationScope scope;
+          sm->Reset(initial);
+          for (int t = 0; t < traj.steps(); ++t) {
+            if (t % 5 == 3) {
+              sm->UpdateMissing();
+            } else {
+              sm->Update(traj.observations.col(t));
+            }
+            sm->Predict(traj.inputs.col(t));
+          }
+          allocations = scope.count();
+        }
+        EXPECT_EQ(allocations, 0) << Label(c) << " impl=" << impl << " " << criterion;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace bb
