@@ -68,6 +68,11 @@ const std::vector<RatioTarget> kTargets = {
     // kf on the 4-state constant-velocity model against a hand-written fixed-size Eigen filter:
     // the Estimator interface, the belief it publishes and the Joseph form cost at most 30%.
     {"constant-velocity/kf", "constant-velocity/reference-kf", 1.3, 1.0, "", "kf / reference-kf"},
+    // The guaranteed filter and the unscented one against the same reference: a set update that
+    // searches its optimal lambda per strip, and 2n + 1 sigma points, at a small multiple of it.
+    {"constant-velocity/sm-ellipsoid", "constant-velocity/reference-kf", 2.5, 1.0, "",
+     "sm-ellipsoid / reference-kf"},
+    {"constant-velocity/ukf", "constant-velocity/reference-kf", 3.0, 1.0, "", "ukf / reference-kf"},
 };
 
 // Prints every numerator/denominator pair that share the same argument suffix ("/n:8"; none for a
