@@ -35,6 +35,7 @@ find_package(NLopt 2.7 REQUIRED CONFIG)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(SDPA REQUIRED)
 
+include(cmake/BbArch.cmake)
 include(cmake/BbHelpers.cmake)
 
 add_subdirectory(core)

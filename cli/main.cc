@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bb/core/error.h"
+#include "bb/core/instruction_set.h"
 #include "bb/core/quote.h"
 #include "bb/suites/interrupted.h"
 #include "bb/suites/version.h"
@@ -78,7 +79,8 @@ int Dispatch(const std::vector<std::string>& args) {
     return kExitOk;
   }
   if (command == "--version") {
-    std::cout << "beliefbench " << Version() << " (commit " << GitCommit() << ")\n";
+    std::cout << "beliefbench " << Version() << " (commit " << GitCommit() << ")\n"
+              << "instruction set: " << InstructionSet() << '\n';
     return kExitOk;
   }
   if (command == "run") return RunCommand(rest);

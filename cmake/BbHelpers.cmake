@@ -6,6 +6,15 @@ if(BB_SANITIZE)
   # -Wmaybe-uninitialized reports; GCC 12 emits them inside libstdc++'s <regex> at -O1. The
   # Release build keeps the warning as an error, so real cases are still caught there.
   list(APPEND BB_WARNINGS -Wno-maybe-uninitialized)
+elseif(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13
+       AND "avx512f" IN_LIST BB_CPU_FEATURES)
+  # Two false positives of GCC 12 that only AVX-512 code triggers, both in Eigen's inlined
+  # kernels: its AVX-512 headers build "undefined" vectors by self-initialisation
+  # (_mm256_undefined_pd), which -Wmaybe-uninitialized reports in every reduction that extracts
+  # half of a 512-bit register (fixed in GCC 13); and -Warray-bounds reports the 512-bit load of
+  # a packet branch that a 2-vector assigned to a dynamic-size Ref never takes (the size is checked
+  # at run time). Builds without AVX-512 (x86-64-v3, x86-64-v2, portable) keep both warnings.
+  list(APPEND BB_WARNINGS -Wno-maybe-uninitialized -Wno-array-bounds)
 endif()
 
 # bb_add_library(NAME folder SOURCES ... DEPS ...)

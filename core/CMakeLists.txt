@@ -7,6 +7,7 @@ bb_add_library(core
     src/ellipsoid.cc
     src/ellipsoidal_intersector.cc
     src/householder_ql.cc
+    src/instruction_set.cc
     src/intersection_status.cc
     src/linalg.cc
     src/linear_model.cc
@@ -27,3 +28,10 @@ bb_add_library(core
     src/system_model.cc
     src/triangular_solve.cc
   DEPS Eigen3::Eigen fmt::fmt Boost::headers)
+
+# The instruction-set check runs before anything else, so it is compiled for the baseline of the
+# architecture (cmake/BbArch.cmake), and every executable that links bb::core links it in: its
+# start-up constructor is referenced by nothing else.
+set_source_files_properties(src/instruction_set.cc PROPERTIES COMPILE_OPTIONS "${BB_ARCH_BASELINE}")
+target_include_directories(bb_core PRIVATE ${BB_GENERATED_DIR})
+target_link_options(bb_core INTERFACE "LINKER:--undefined=bb_refuse_cpu_without_build_features")

@@ -10,6 +10,9 @@ export OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1}
 BB_BUILD_DIR=${BB_BUILD_DIR:-$BB_ROOT/build}
 BB_BUILD_TYPE=${BB_BUILD_TYPE:-Release}
 BB_CMAKE_ARGS=${BB_CMAKE_ARGS:-}
+# The instruction set (cmake/BbArch.cmake): native, x86-64-v3, x86-64-v2 or portable. Unset, a new
+# build folder gets native and an existing one keeps what it was configured with.
+BB_ARCH=${BB_ARCH:-}
 
 BB_PACKAGES=(
   build-essential cmake ninja-build pkg-config
@@ -43,7 +46,7 @@ bb_install_packages() {
 }
 
 bb_build() {
-  local jobs launcher=()
+  local jobs launcher=() arch=()
   jobs=$(nproc 2>/dev/null || echo 2)
   # ccache, where installed, only shortens rebuilds; paths relative to the checkout let two
   # clones share its entries.
@@ -51,8 +54,9 @@ bb_build() {
     export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$BB_ROOT}
     launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   fi
+  if [[ -n $BB_ARCH ]]; then arch=(-DBB_ARCH="$BB_ARCH"); fi
   # shellcheck disable=SC2086
-  cmake -S "$BB_ROOT" -B "$BB_BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BB_BUILD_TYPE" "${launcher[@]}" $BB_CMAKE_ARGS \
+  cmake -S "$BB_ROOT" -B "$BB_BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BB_BUILD_TYPE" "${launcher[@]}" "${arch[@]}" $BB_CMAKE_ARGS \
     > "$BB_BUILD_DIR.configure.log" 2>&1 || { cat "$BB_BUILD_DIR.configure.log"; return 1; }
   cmake --build "$BB_BUILD_DIR" -j "$jobs"
 }

@@ -8,7 +8,8 @@ function(bb_add_cli_test name)
   target_compile_definitions(${name} PRIVATE
     BB_CLI_PATH="$<TARGET_FILE:beliefbench>"
     BB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    BB_VERSION="${PROJECT_VERSION}")
+    BB_VERSION="${PROJECT_VERSION}"
+    BB_INSTRUCTION_SET="${BB_INSTRUCTION_SET}")
   # GCC 12 reports a false -Wrestrict inside std::string for `"literal" + std::string` at -O3 (GCC
   # bug 105329); the tests build command lines that way throughout.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

@@ -72,8 +72,11 @@ TEST_F(CliTest, VersionAndHelp) {
   const std::string prefix = std::string("beliefbench ") + BB_VERSION + " (commit ";
   EXPECT_EQ(r.out.rfind(prefix, 0), 0u) << r.out;
   EXPECT_GT(r.out.size(), prefix.size() + 2) << r.out;
-  EXPECT_EQ(r.out.substr(r.out.size() - 2), ")\n") << r.out;
-  EXPECT_EQ(Lines(r.out).size(), 1u) << r.out;
+  const std::vector<std::string> lines = Lines(r.out);
+  ASSERT_EQ(lines.size(), 2u) << r.out;
+  EXPECT_EQ(lines[0].back(), ')') << r.out;
+  // "instruction set: native (x86-64-v4: avx512f avx2 fma)", from the configure step.
+  EXPECT_EQ(lines[1], std::string("instruction set: ") + BB_INSTRUCTION_SET) << r.out;
   r = Run({"--help"});
   EXPECT_EQ(r.status, 0);
   EXPECT_NE(r.out.find("usage: beliefbench <command>"), std::string::npos);

@@ -11,6 +11,7 @@ bb_add_test(core_test
     number_text_test.cc
     params_test.cc
     psd_factor_test.cc
+    instruction_set_test.cc
     quote_test.cc
     strip_intersector_test.cc
   DEPS bb::core)
