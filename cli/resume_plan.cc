@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "bb/core/error.h"
+#include "bb/core/instruction_set.h"
 #include "bb/reports/results_store_reader.h"
 #include "bb/suites/version.h"
 #include "bb/verify/summarize.h"
@@ -42,6 +43,14 @@ ResumePlan PlanResume(const Suite& suite, const std::string& suite_text,
                      fmt::format("--resume: the interrupted run was made by beliefbench {} "
                                  "(commit {}), this is {} (commit {}); run without --resume",
                                  e.version, e.git_commit, Version(), GitCommit()));
+  }
+  // The same source built for another instruction set may round differently in the last bits
+  // (docs/architecture.md, "Determinism"): one table must not mix the two.
+  if (e.instruction_set != InstructionSet()) {
+    throw InputError(database.string(),
+                     fmt::format("--resume: the interrupted run was built for instruction set {}, "
+                                 "this build is {}; run without --resume",
+                                 e.instruction_set, InstructionSet()));
   }
   ResumePlan plan;
   plan.experiment = e.id;

@@ -26,7 +26,8 @@ struct ResumePlan {
 // Reads `database` (results_store_reader.h) and checks that it is an interrupted run of `suite`:
 // InputError naming the file when it is not a results database of this schema version, when its
 // suite text differs from the suite file's now (`suite_text`), or when another beliefbench
-// version or commit wrote it (mixing their figures in one table would be wrong).
+// version or commit, or a build for another instruction set, wrote it (mixing their figures in one
+// table would be wrong).
 ResumePlan PlanResume(const Suite& suite, const std::string& suite_text,
                       const std::filesystem::path& database);
 

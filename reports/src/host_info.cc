@@ -9,6 +9,8 @@
 #include <ctime>
 #include <thread>
 
+#include "bb/core/instruction_set.h"
+
 namespace bb {
 
 HostInfo CurrentHost() {
@@ -26,6 +28,7 @@ HostInfo CurrentHost() {
 #else
   host.compiler = "unknown";
 #endif
+  host.instruction_set = InstructionSet();
   return host;
 }
 

@@ -187,7 +187,8 @@ nlohmann::ordered_json ResultsJson(const Report& report) {
        {{"hostname", run.host.hostname},
         {"os", run.host.os},
         {"cpus", run.host.cpus},
-        {"compiler", run.host.compiler}}},
+        {"compiler", run.host.compiler},
+        {"instruction_set", run.host.instruction_set}}},
       {"cells", std::move(cells)},
       {"closed_loop_cells", std::move(closed_loop_cells)},
   };

@@ -65,8 +65,12 @@ void Metadata(const ResultsDatabase& r, std::string& md) {
                       e.kind == "closed_loop" ? "episodes" : "trials",
                       e.kind == "closed_loop" ? "" : fmt::format(" x {} steps", e.Value("steps")));
   }
-  md += fmt::format("- beliefbench {} (commit {}), build {}, compiler {}\n", e.Value("version"),
-                    e.Value("git_commit"), e.Value("build_type"), Cell(e.Value("compiler")));
+  // Schema 3 on: the instruction set the build was compiled for (older databases do not say).
+  const std::string instruction_set = e.Value("instruction_set");
+  md += fmt::format(
+      "- beliefbench {} (commit {}), build {}, compiler {}{}\n", e.Value("version"),
+      e.Value("git_commit"), e.Value("build_type"), Cell(e.Value("compiler")),
+      instruction_set.empty() ? "" : fmt::format(", instruction set {}", Cell(instruction_set)));
   md +=
       fmt::format("- host {} ({}), CPU {}, {} cores, {} threads\n", e.Value("host"), e.Value("os"),
                   Cell(e.Value("cpu_model")), e.Value("cores"), e.Value("threads"));

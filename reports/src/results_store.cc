@@ -9,17 +9,19 @@
 #include <utility>
 
 #include "bb/core/error.h"
+#include "bb/core/instruction_set.h"
 #include "bb/reports/json_report.h"
 #include "sqlite_statement.h"
 
 namespace bb {
 namespace {
 
-// Version 2. Numbers are REAL or INTEGER, booleans INTEGER 0/1, parameters JSON text; a NaN is
-// stored as NULL (SQLite has no NaN). Open- and closed-loop cells share `cell` and
-// `cell_summary` (a closed-loop cell's containment along the loop); `closed_loop_summary` holds
-// what only a closed-loop cell has. `trial` has one row per trial (episode) of a cell that ran,
-// `step` one per step of the trials the suite records (record_steps).
+// Version 3 (version 3 added experiment.instruction_set). Numbers are REAL or INTEGER, booleans
+// INTEGER 0/1, parameters JSON text; a NaN is stored as NULL (SQLite has no NaN). Open- and
+// closed-loop cells share `cell` and `cell_summary` (a closed-loop cell's containment along the
+// loop); `closed_loop_summary` holds what only a closed-loop cell has. `trial` has one row per
+// trial (episode) of a cell that ran, `step` one per step of the trials the suite records
+// (record_steps).
 constexpr const char* kSchema = R"sql(
 CREATE TABLE experiment (
   id INTEGER PRIMARY KEY,
@@ -35,6 +37,7 @@ CREATE TABLE experiment (
   git_commit TEXT NOT NULL,
   build_type TEXT NOT NULL,
   compiler TEXT NOT NULL,
+  instruction_set TEXT NOT NULL,
   host TEXT NOT NULL,
   os TEXT NOT NULL,
   cpu_model TEXT NOT NULL,
@@ -384,9 +387,9 @@ std::int64_t ResultsStore::BeginExperiment(const ExperimentInfo& info) {
   Transaction transaction(db_, path_);
   Statement insert(db_, path_, R"sql(
 INSERT INTO experiment (kind, suite_name, suite_file, suite_text, description, seed, trials, steps,
-                        version, git_commit, build_type, compiler, host, os, cpu_model, cores,
-                        threads, started_at, status)
-VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id)sql");
+                        version, git_commit, build_type, compiler, instruction_set, host, os,
+                        cpu_model, cores, threads, started_at, status)
+VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id)sql");
   // SQLite's INTEGER is signed: a seed above 2^63 - 1 is stored as its two's complement.
   const std::optional<std::int64_t> id = insert.Text(ToString(info.kind))
                                              .Text(run.suite_name)
@@ -400,6 +403,7 @@ VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id)sq
                                              .Text(info.git_commit)
                                              .Text(BuildType())
                                              .Text(CompilerVersion())
+                                             .Text(InstructionSet())
                                              .Text(run.host.hostname)
                                              .Text(run.host.os)
                                              .Text(CpuModel())

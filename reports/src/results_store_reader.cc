@@ -109,7 +109,7 @@ StoredRun ReadStoredRun(const std::filesystem::path& path) {
 
   StoredRun run;
   Statement experiment(db, path, R"sql(
-SELECT id, kind, suite_text, version, git_commit, status, resumed_count
+SELECT id, kind, suite_text, version, git_commit, instruction_set, status, resumed_count
 FROM experiment ORDER BY id DESC LIMIT 1)sql");
   if (!experiment.Next()) fail("holds no experiment");
   StoredExperiment& e = run.experiment;
@@ -118,8 +118,9 @@ FROM experiment ORDER BY id DESC LIMIT 1)sql");
   e.suite_text = experiment.ColumnText(2);
   e.version = experiment.ColumnText(3);
   e.git_commit = experiment.ColumnText(4);
-  e.status = experiment.ColumnText(5);
-  e.resumed_count = experiment.ColumnInt(6);
+  e.instruction_set = experiment.ColumnText(5);
+  e.status = experiment.ColumnText(6);
+  e.resumed_count = experiment.ColumnInt(7);
 
   Statement cells(db, path, R"sql(
 SELECT c.cell_index, c.error, c.scenario, c.noise, c.estimator, c.policy,

@@ -45,7 +45,9 @@ TEST_F(ReportCliTest, WritesPageAndSummaryIntoTheResultsFolder) {
   EXPECT_FALSE(Has(page, "<script src="));
   const std::string md = Slurp(dir_ / "a" / "report.md");
   EXPECT_TRUE(Has(md, "# beliefbench report: report-open")) << md;
-  EXPECT_TRUE(Has(md, "(schema version 2)")) << md;
+  EXPECT_TRUE(Has(md, "(schema version 3)")) << md;
+  // The build's instruction set, as --version prints it.
+  EXPECT_TRUE(Has(md, std::string(", instruction set ") + BB_INSTRUCTION_SET + "\n")) << md;
   EXPECT_TRUE(Has(md, "| scalar | boundary | - | sm-ellipsoid | guaranteed | yes |")) << md;
   EXPECT_FALSE(Has(md, "## Closed loop")) << md;
 
@@ -102,6 +104,32 @@ TEST_F(ReportCliTest, ReadsAVersion1Database) {
   const std::string md = Slurp(dir_ / "v1" / "report.md");
   EXPECT_TRUE(Has(md, "(schema version 1)")) << md;
   EXPECT_TRUE(Has(md, "| scalar | boundary | - | pf | - | failed | pf: exploded |")) << md;
+}
+
+// Version 2 has no instruction set: the metadata line ends at the compiler.
+TEST_F(ReportCliTest, ReadsAVersion2Database) {
+  bb::testing::WriteFixtureDatabase(dir_ / "v2.sqlite", 2);
+  const auto r = Run({"report", "v2.sqlite", "--out", "v2"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string md = Slurp(dir_ / "v2" / "report.md");
+  EXPECT_TRUE(Has(md, "(schema version 2)")) << md;
+  EXPECT_TRUE(Has(md, "- beliefbench 0.1.0 (commit abc123), build Release, compiler GCC 12\n"))
+      << md;
+  EXPECT_FALSE(Has(md, "instruction set")) << md;
+  EXPECT_TRUE(Has(md, "| scalar | uniform | - | kf | conf 0.99 | **no** |")) << md;
+}
+
+TEST_F(ReportCliTest, ReadsTheInstructionSetOfAVersion3Database) {
+  bb::testing::WriteFixtureDatabase(dir_ / "v3.sqlite", 3);
+  const auto r = Run({"report", "v3.sqlite", "--out", "v3"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string md = Slurp(dir_ / "v3" / "report.md");
+  EXPECT_TRUE(Has(md, "(schema version 3)")) << md;
+  EXPECT_TRUE(Has(md, std::string("compiler GCC 12, instruction set ") +
+                          bb::testing::kFixtureInstructionSet + "\n"))
+      << md;
+  // The page lists every column of the experiment row.
+  EXPECT_TRUE(Has(Slurp(dir_ / "v3" / "report.html"), "\"instruction_set\""));
 }
 
 TEST_F(ReportCliTest, FalsificationSearch) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -54,7 +55,12 @@ TEST_F(ResultsStoreRunTest, OpenLoopCellsMatchSummaryCsv) {
   const fs::path db = dir_ / "out" / "results.sqlite";
   ASSERT_TRUE(fs::exists(db)) << r.out;
   EXPECT_FALSE(fs::exists(db.string() + "-wal"));
-  EXPECT_EQ(Query(db, "PRAGMA user_version"), (std::vector<std::vector<std::string>>{{"2"}}));
+  EXPECT_EQ(Query(db, "PRAGMA user_version"), (std::vector<std::vector<std::string>>{{"3"}}));
+  // The build's instruction set, as --version prints it, and the same in results.json.
+  EXPECT_EQ(Query(db, "SELECT instruction_set FROM experiment"),
+            (std::vector<std::vector<std::string>>{{BB_INSTRUCTION_SET}}));
+  EXPECT_EQ(nlohmann::json::parse(Slurp(dir_ / "out" / "results.json"))["host"]["instruction_set"],
+            BB_INSTRUCTION_SET);
 
   const auto experiment =
       Query(db,

@@ -384,6 +384,41 @@ TEST_F(ResumeTest, RefusesADatabaseOfAnotherSuiteText) {
   EXPECT_EQ(Slurp(db), before);
 }
 
+// The same commit built for another instruction set may differ in the last bits: its cells must
+// not be mixed with this build's.
+TEST_F(ResumeTest, RefusesADatabaseOfAnotherInstructionSet) {
+  WriteFile(dir_ / "small.yaml", bb::testing::SmallSuite(3));
+  ASSERT_EQ(Run({"run", "small.yaml", "--out", "ref", "--quiet"}).status, 0);
+  fs::create_directory(dir_ / ".out.tmp-abc123");
+  const fs::path db = dir_ / ".out.tmp-abc123" / "results.sqlite";
+  fs::copy_file(dir_ / "ref" / "results.sqlite", db);
+  sqlite3* handle = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &handle), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(handle,
+                         "UPDATE experiment SET instruction_set = 'elsewhere (x86-64-v1: mmx)', "
+                         "status = 'interrupted'",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(handle);
+  const std::string before = Slurp(db);
+  ExpectBadInput(
+      {"run", "small.yaml", "--out", "out", "--resume"},
+      std::string(".out.tmp-abc123/results.sqlite: --resume: the interrupted run was "
+                  "built for instruction set elsewhere (x86-64-v1: mmx), this build is ") +
+          BB_INSTRUCTION_SET + "; run without --resume");
+  EXPECT_EQ(Slurp(db), before);
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+
+  // The build's own instruction set is accepted: the same leftover resumes once it says so.
+  ASSERT_EQ(sqlite3_open(db.c_str(), &handle), SQLITE_OK);
+  const std::string own =
+      std::string("UPDATE experiment SET instruction_set = '") + BB_INSTRUCTION_SET + "'";
+  ASSERT_EQ(sqlite3_exec(handle, own.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(handle);
+  const bb::testing::CliResult r = Run({"run", "small.yaml", "--out", "out", "--resume"});
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
 TEST_F(ResumeTest, RefusesACorruptDatabase) {
   fs::create_directory(dir_ / ".out.tmp-abc123");
   const fs::path db = dir_ / ".out.tmp-abc123" / "results.sqlite";

@@ -28,6 +28,8 @@ TEST(ResultsJson, ParsesBackWithEveryField) {
   EXPECT_EQ(doc["run"]["started_at"], "2024-05-01T12:00:00Z");
   EXPECT_EQ(doc["host"]["hostname"], "host");
   EXPECT_EQ(doc["host"]["cpus"], 2);
+  EXPECT_EQ(doc["host"]["compiler"], "gcc 12");
+  EXPECT_EQ(doc["host"]["instruction_set"], "x86-64-v3 (x86-64-v3: avx2 fma)");
 
   ASSERT_EQ(doc["cells"].size(), 3u);
   const json& sm = doc["cells"][0];

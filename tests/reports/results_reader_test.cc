@@ -1,5 +1,5 @@
 // Reading results.sqlite back (results_reader.h) from databases built through the SQLite C API in
-// the documented layout: versions 1 and 2, and each kind of bad file.
+// the documented layout: versions 1, 2 and 3, and each kind of bad file.
 #include "bb/reports/results_reader.h"
 
 #include <gtest/gtest.h>
@@ -83,6 +83,19 @@ TEST(ResultsReaderTest, ReadsEveryTableOfVersion2) {
   EXPECT_DOUBLE_EQ(loop.closed_loop_summary->return_ci_low, -240.3);
   EXPECT_EQ(loop.closed_loop_summary->violation_episodes, 1);
   EXPECT_EQ(loop.state_dim, 2);
+}
+
+TEST(ResultsReaderTest, ReadsTheInstructionSetOfVersion3) {
+  TempDir dir("bb-reader");
+  const auto path = dir.path() / "v3.sqlite";
+  WriteFixtureDatabase(path, 3);
+  const ResultsDatabase r = ReadResultsDatabase(path);
+  EXPECT_EQ(r.schema_version, 3);
+  EXPECT_TRUE(r.has_step_table);
+  EXPECT_EQ(r.experiment.columns.size(), 23u);
+  EXPECT_EQ(r.experiment.Value("instruction_set"), testing::kFixtureInstructionSet);
+  ASSERT_EQ(r.cells.size(), 4u);
+  EXPECT_EQ(r.cells[0].steps.size(), 6u);
 }
 
 TEST(ResultsReaderTest, ReadsVersion1WithoutDimensionsOrSteps) {

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "bb/core/error.h"
+#include "bb/core/instruction_set.h"
 #include "bb/reports/json_report.h"
 #include "sample_report.h"
 #include "support/temp_dir.h"
@@ -116,7 +117,7 @@ TEST(ResultsStoreTest, WritesInWalModeWhileOpen) {
 
 TEST(ResultsStoreTest, RefusesAnotherSchemaVersionNamingTheFile) {
   testing::TempDir dir("bb-store");
-  for (const int version : {0, 1, 7}) {
+  for (const int version : {0, 1, 2, 7}) {
     const fs::path path = dir.path() / ("v" + std::to_string(version) + ".sqlite");
     WriteForeignDatabase(path, version);
     const std::string before = testing::Slurp(path);
@@ -171,6 +172,8 @@ TEST(ResultsStoreTest, StoresTheExperimentAndEachCellWithExactNumbers) {
   EXPECT_EQ(static_cast<std::uint64_t>(reader.Int("SELECT seed FROM experiment")), report.run.seed);
   EXPECT_EQ(reader.Type("SELECT cores FROM experiment"), SQLITE_INTEGER);
   EXPECT_NE(reader.Text("SELECT compiler FROM experiment"), "");
+  // The build's own, whatever the run info says (a property of the binary, like the compiler).
+  EXPECT_EQ(reader.Text("SELECT instruction_set FROM experiment"), InstructionSet());
 
   EXPECT_EQ(reader.Int("SELECT count(*) FROM cell"),
             static_cast<std::int64_t>(report.cells.size()));

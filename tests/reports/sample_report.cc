@@ -14,7 +14,7 @@ Report SampleReport() {
   report.run.steps = 10;
   report.run.threads = 2;
   report.run.version = "0.1.0";
-  report.run.host = {"host", "Linux 6 x86_64", 2, "gcc 12"};
+  report.run.host = {"host", "Linux 6 x86_64", 2, "gcc 12", "x86-64-v3 (x86-64-v3: avx2 fma)"};
   report.run.started_at = "2024-05-01T12:00:00Z";
   report.run.wall_seconds = 0.25;
 

@@ -1,6 +1,7 @@
 // A results database built in a test through the SQLite C API, in the documented layout
 // (docs/file-formats.md "Results database"), so that a reader's tests do not depend on the writer:
-// schema version 1, or 2 with the state dimensions and the trial and step tables.
+// schema version 1, 2 with the state dimensions and the trial and step tables, or 3 with the
+// experiment's instruction set.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -48,6 +49,14 @@ CREATE TABLE step (cell_id INTEGER, trial INTEGER, t INTEGER, trace REAL, distan
   contained INTEGER, error_norm REAL, ns REAL, reward REAL, cost REAL);
 )sql";
 
+// What version 3 adds (at the end of the row here; the reader goes by column names).
+inline constexpr const char* kResultsSchemaV3Additions = R"sql(
+ALTER TABLE experiment ADD COLUMN instruction_set TEXT;
+)sql";
+
+// The instruction set the version 3 fixture records.
+inline constexpr const char* kFixtureInstructionSet = "x86-64-v3 (x86-64-v3: avx2 fma)";
+
 inline void ExecSql(sqlite3* db, const std::string& sql) {
   char* message = nullptr;
   ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message), SQLITE_OK)
@@ -60,6 +69,7 @@ inline void ExecSql(sqlite3* db, const std::string& sql) {
 // 2 (a failed cell) and one closed-loop cell 3 (hike, uniform, kf, greedy). With `version` 2 the
 // cells have state dimensions (1, 1, -, 2) and cells 0 and 1 recorded two trials of three steps
 // (trace of cell 0 at trial k, step t: 1 + t + k; cell 1 has a NULL trace at trial 1, t = 2).
+// With `version` 3 the experiment also records kFixtureInstructionSet.
 inline void WriteFixtureDatabase(const std::filesystem::path& path, int version) {
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
@@ -108,6 +118,12 @@ INSERT INTO step (cell_id, trial, t, trace, distance, contained, error_norm, ns)
   (11, 0, 2, 0.5, 0.3, 1, 0.1, 400), (11, 1, 0, 0.5, 0.1, 1, 0.1, 400),
   (11, 1, 1, 0.5, 2.0, 0, 0.1, 400), (11, 1, 2, NULL, NULL, NULL, NULL, 400);
 )sql");
+  }
+  if (version >= 3) {
+    // Added after the rows, so that the INSERTs above stay those of every version.
+    ExecSql(db, kResultsSchemaV3Additions);
+    ExecSql(db, std::string("UPDATE experiment SET instruction_set = '") + kFixtureInstructionSet +
+                    "'");
   }
   sqlite3_close(db);
 }

@@ -7,7 +7,8 @@
 
 namespace bb {
 
-// Host name, operating system (uname), hardware threads and the compiler of this build.
+// Host name, operating system (uname), hardware threads, and the compiler and instruction set of
+// this build.
 HostInfo CurrentHost();
 
 // The current time in UTC as ISO 8601 with seconds ("2024-05-01T12:00:00Z").

@@ -16,7 +16,7 @@ inline constexpr int kResultsFormatVersion = 3;
 //   {"format", "format_version", "beliefbench_version",
 //    "suite": {name, file, description, kind ("open-loop" or "closed-loop"), seed, trials, steps},
 //    "run": {threads, started_at, wall_seconds},
-//    "host": {hostname, os, cpus, compiler},
+//    "host": {hostname, os, cpus, compiler, instruction_set},
 //    "cells": [{scenario, scenario_type, scenario_params{}, noise, noise_params{},
 //               missing_probability, estimator, estimator_type, estimator_params{}, guarantee,
 //               level, error, trials, total_steps, misses, containment_rate, ci_low, ci_high,

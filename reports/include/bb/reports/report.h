@@ -52,6 +52,8 @@ struct HostInfo {
   std::string os;        // "Linux 6.1.0-18-amd64 x86_64"
   unsigned cpus = 0;     // std::thread::hardware_concurrency()
   std::string compiler;  // compiler that built the reports library
+  // The build's instruction set, bb::InstructionSet(): "native (x86-64-v4: avx512f avx2 fma)"
+  std::string instruction_set;
 };
 
 struct RunInfo {

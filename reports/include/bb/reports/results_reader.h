@@ -1,7 +1,8 @@
 // Reading a results database (results.sqlite, docs/file-formats.md "Results database") back into
 // plain structs, for `beliefbench report`. The database is opened read-only and never changed.
 // Schema version 1 has no state dimensions and no per-trial or per-step tables; version 2 adds
-// them. A NULL number reads as NaN, a NULL text as "".
+// them; version 3 adds the experiment's instruction_set. A NULL number reads as NaN, a NULL text
+// as "".
 #pragma once
 
 #include <cstdint>
@@ -12,10 +13,10 @@
 
 namespace bb {
 
-// The schema versions the reader understands: 1, and 2 with the state dimensions and the `trial`
-// and `step` tables.
+// The schema versions the reader understands: 1, 2 with the state dimensions and the `trial` and
+// `step` tables, and 3 with experiment.instruction_set (read with the other experiment columns).
 inline constexpr int kOldestReadableSchemaVersion = 1;
-inline constexpr int kNewestReadableSchemaVersion = 2;
+inline constexpr int kNewestReadableSchemaVersion = 3;
 
 // One column of the experiment row, as SQLite's text of it (a REAL in its shortest round-trip
 // form); `null` for a NULL.

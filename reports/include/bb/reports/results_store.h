@@ -23,7 +23,7 @@ struct sqlite3;
 
 namespace bb {
 
-inline constexpr int kResultsSchemaVersion = 2;
+inline constexpr int kResultsSchemaVersion = 3;
 
 // What an experiment is: a suite run (open or closed loop), or a falsification search.
 enum class ExperimentKind { kOpenLoop, kClosedLoop, kFalsify };

@@ -19,6 +19,7 @@ struct StoredExperiment {
   std::string suite_text;
   std::string version;
   std::string git_commit;
+  std::string instruction_set;  // bb::InstructionSet() of the build that wrote it
   std::string status;
   std::int64_t resumed_count = 0;
 };
