@@ -4,6 +4,7 @@ add_executable(bb_bench
   main.cc
   closed_loop_bench.cc
   constant_velocity_bench.cc
+  dense_kf_bench.cc
   estimators_bench.cc
   ppo_bench.cc
   reference_bench.cc

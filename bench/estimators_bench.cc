@@ -20,62 +20,16 @@
 #include "bb/envs/simulate.h"
 #include "bb/estimators/particle/pf.h"
 #include "bb/estimators/registry.h"
-#include "bb/estimators/step_loop.h"
+#include "step_fixture.h"
 
 namespace bb {
 namespace {
 
-// Long enough that the reset every kSteps steps (outside the timed region's hot loop) is
-// negligible, short enough to precompute for n = 64.
-constexpr int kSteps = 512;
-
-struct StepFixture {
-  std::unique_ptr<Scenario> scenario;
-  Trajectory trajectory;
-  std::unique_ptr<Estimator> estimator;
-};
-
-StepFixture MakeFixture(const std::string& scenario, const RawParams& scenario_params,
-                        const std::string& estimator, const RawParams& estimator_params) {
-  StepFixture f;
-  f.scenario = MakeScenario(scenario, scenario_params);
-  auto noise = MakeNoiseGenerator("uniform", {});
-  Rng rng = MakeRng(
-      2024, {StableHash(scenario), static_cast<std::uint64_t>(f.scenario->model().state_dim())});
-  SimulationOptions options;
-  options.steps = kSteps;
-  f.trajectory = Simulate(*f.scenario, *noise, options, rng);
-  f.estimator = BuiltinRegistry().Create(estimator, f.scenario->model(), estimator_params);
-  f.estimator->SetSeed(11);
-  return f;
-}
-
-RawParams RandomStable(int n, const std::string& bounds) {
-  const int p = n / 2 > 0 ? n / 2 : 1;
-  return {{"state_dim", std::to_string(n)},
-          {"input_dim", "1"},
-          {"obs_dim", std::to_string(p)},
-          {"noise_shape", bounds},
-          {"seed", "7"}};
-}
-
-void RunSteps(benchmark::State& state, StepFixture& f) {
-  const Ellipsoid& initial = f.scenario->model().initial_set();
-  f.estimator->Reset(initial);
-  int t = 0;
-  for (auto _ : state) {
-    if (t == kSteps) {
-      f.estimator->Reset(initial);
-      t = 0;
-    }
-    // One step of StepThrough per benchmark iteration (the benchmark's loop owns the iteration,
-    // so it calls the loop's two halves itself; it predicts after the last step too, and resets).
-    UpdateAt(*f.estimator, f.trajectory, t);
-    PredictFrom(*f.estimator, f.trajectory, t);
-    benchmark::DoNotOptimize(f.estimator->belief().set.shape().data());
-    ++t;
-  }
-}
+using bench::kSteps;
+using bench::MakeFixture;
+using bench::RandomStable;
+using bench::RunSteps;
+using bench::StepFixture;
 
 std::vector<int> SizesFor(const std::string& estimator) {
   if (estimator == "sm-sdp") return {2, 4, 8};

@@ -68,6 +68,10 @@ const std::vector<RatioTarget> kTargets = {
     // kf on the 4-state constant-velocity model against a hand-written fixed-size Eigen filter:
     // the Estimator interface, the belief it publishes and the Joseph form cost at most 30%.
     {"constant-velocity/kf", "constant-velocity/reference-kf", 1.3, 1.0, "", "kf / reference-kf"},
+    // kf's dynamic-size instance at n = 64 against a plain Eigen::MatrixXd filter of the same
+    // update: there the O(n^3) products dominate, so kf's interface and workspaces must cost
+    // almost nothing (10 %).
+    {"dense/kf", "dense/reference-kf", 1.1, 1.0, "", ""},
 };
 
 // Prints every numerator/denominator pair that share the same argument suffix ("/n:8"; none for a

@@ -171,7 +171,6 @@ class KalmanUpdateT {
         pxy_(state_dim, obs_dim),
         s_(obs_dim, obs_dim),
         k_(state_dim, obs_dim),
-        kt_(obs_dim, state_dim),
         e_(state_dim, obs_dim),
         llt_(obs_dim) {}
 
@@ -257,12 +256,16 @@ class KalmanUpdateT {
     return false;
   }
 
+  // K S = P_xy with S = L L^T, solved on the right in K's own (n x p, column-major) storage:
+  // K = (P_xy L^-T) L^-1. Solving S K^T = P_xy^T on the left instead needs two n x p transposes
+  // and runs Eigen's left-side kernel on a p x n matrix, whose inner loops are p long rather than
+  // n: at n = 64, p = 32 that took 22 % of a step against 11 % for this (docs/benchmarks.md).
   bool LltSolve() {
     llt_.compute(s_);
     if (llt_.info() != Eigen::Success) return false;
-    kt_ = pxy_.transpose();
-    llt_.solveInPlace(kt_);  // K^T = S^-1 P_xy^T
-    k_ = kt_.transpose();
+    k_ = pxy_;
+    llt_.matrixU().template solveInPlace<Eigen::OnTheRight>(k_);
+    llt_.matrixL().template solveInPlace<Eigen::OnTheRight>(k_);
     return true;
   }
 
@@ -272,7 +275,6 @@ class KalmanUpdateT {
   MatNP pxy_;  // P_xy = Sigma H^T, n x p
   MatP s_;     // S, p x p
   MatNP k_;    // K, n x p
-  MatPN kt_;   // K^T, p x n (the LLT's right-hand side)
   MatNP e_;    // E = P_xy - K S, n x p (Joseph form)
   Eigen::LLT<MatP> llt_;
 };
