@@ -73,6 +73,10 @@ const std::vector<RatioTarget> kTargets = {
     {"constant-velocity/sm-ellipsoid", "constant-velocity/reference-kf", 2.5, 1.0, "",
      "sm-ellipsoid / reference-kf"},
     {"constant-velocity/ukf", "constant-velocity/reference-kf", 3.0, 1.0, "", "ukf / reference-kf"},
+    // kf's dynamic-size instance at n = 64 against a plain Eigen::MatrixXd filter of the same
+    // update: there the O(n^3) products dominate, so kf's interface and workspaces must cost
+    // almost nothing (10 %).
+    {"dense/kf", "dense/reference-kf", 1.1, 1.0, "", ""},
 };
 
 // Prints every numerator/denominator pair that share the same argument suffix ("/n:8"; none for a

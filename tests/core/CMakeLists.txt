@@ -12,6 +12,7 @@ bb_add_test(core_test
     params_test.cc
     polynomial_roots_test.cc
     psd_factor_test.cc
+    instruction_set_test.cc
     quote_test.cc
     strip_intersector_test.cc
   DEPS bb::core)
