@@ -23,16 +23,21 @@ namespace {
 
 // Both instances run the same template code; only Eigen's product kernels differ (unrolled
 // fixed-size loops against the dynamic gemv and coefficient-based paths), so sums are taken in
-// another order, a few ulps per step at n <= 6. With the min-trace criterion every step is a
-// closed form and the recursion of a stable model does not amplify those (measured worst over
-// 200 steps: see the test's output); 1e-10 relative to the matrix's magnitude still catches any
-// algebraic difference, which would show at 1e-3 or more.
+// another order, a few ulps per step at n <= 6. With the min-trace criterion and box bounds every
+// step is a closed form and the recursion of a stable model does not amplify those (measured worst
+// over 200 steps: 2e-15); 1e-10 relative to the matrix's magnitude still catches any algebraic
+// difference, which would show at 1e-3 or more.
 constexpr double kPathTol = 1e-10;
 // The min-determinant prediction is a fixed-point iteration that stops once no weight changes by
 // more than 1e-10 (relative): from inputs a few ulps apart the two instances may stop one
 // iteration apart, with weights up to ~1e-10 apart, and the recursion carries that forward (the
 // worst measured over 200 steps: 2.7e-7, at n = 6). 1e-5 still catches an algebraic difference.
 constexpr double kDeterminantPathTol = 1e-5;
+// With ellipsoidal observation bounds the update minimises over lambda numerically (a grid, then
+// safeguarded Newton, intersection.h), another iteration with its own stopping rule: in a build
+// with FMA the two instances' inputs differ in the last bits and may stop it at iterates ~1e-10
+// apart (measured worst: 5e-10, native build). 1e-7 keeps a factor 200.
+constexpr double kIterativeUpdatePathTol = 1e-7;
 
 const Registry& SmRegistry() {
   static const Registry registry = [] {
@@ -120,8 +125,10 @@ TEST(SmEllipsoidFixedSizeTest, EveryFixedSizeMatchesTheDynamicPath) {
       for (const char* criterion : {"trace", "determinant"}) {
         const bool trace = std::string(criterion) == "trace";
         const double deviation = CompareOn(scenario->model(), traj, criterion, Label(c));
-        EXPECT_LT(deviation, trace ? kPathTol : kDeterminantPathTol)
-            << Label(c) << " " << criterion << " " << noise_name;
+        const double tol = !trace                         ? kDeterminantPathTol
+                           : c.noise_shape == "ellipsoid" ? kIterativeUpdatePathTol
+                                                          : kPathTol;
+        EXPECT_LT(deviation, tol) << Label(c) << " " << criterion << " " << noise_name;
         double& worst = trace ? worst_trace : worst_determinant;
         worst = std::max(worst, deviation);
       }

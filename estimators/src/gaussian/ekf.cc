@@ -21,18 +21,10 @@
 namespace bb {
 namespace {
 
+using gaussian_internal::Flattened;
 using gaussian_internal::GaussianMomentsT;
 using gaussian_internal::KalmanUpdateT;
 using gaussian_internal::UpdateForm;
-
-// Calls f with every call inside it inlined, for the fixed-size instances (as in kf.cc).
-template <typename F>
-#if defined(__GNUC__) || defined(__clang__)
-__attribute__((flatten))
-#endif
-auto Flattened(F&& f) {
-  return f();
-}
 
 // N states and P outputs, each a compile-time size (the small sizes FixedFactory knows) or
 // Eigen::Dynamic; one source for both, chosen once at construction (`impl`). The model's maps

@@ -20,6 +20,19 @@
 
 namespace bb::gaussian_internal {
 
+// Calls f with every call inside it inlined (the Eigen kernels included), so a fixed-size step
+// is one straight-line function whose small intermediates stay in registers; without it the
+// compiler keeps several kernels out of line and kf's n = 4 step is ~1.4x slower
+// (docs/benchmarks.md). Only the fixed-size instances use it: inlining the dynamic GEMM paths
+// would grow the code for nothing.
+template <typename F>
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((flatten))
+#endif
+auto Flattened(F&& f) {
+  return f();
+}
+
 // `confidence`: the belief set is the chi-square ellipsoid at this level (default 0.99).
 ParamSpec ConfidenceParam();
 

@@ -31,19 +31,10 @@
 namespace bb {
 namespace {
 
+using gaussian_internal::Flattened;
 using gaussian_internal::GaussianMomentsT;
 using gaussian_internal::KalmanUpdateT;
 using gaussian_internal::UpdateForm;
-
-// Calls f with every call inside it inlined (the Eigen kernels included), for the fixed-size
-// instances: one straight-line step whose small intermediates stay in registers (as in kf.cc).
-template <typename F>
-#if defined(__GNUC__) || defined(__clang__)
-__attribute__((flatten))
-#endif
-auto Flattened(F&& f) {
-  return f();
-}
 
 struct UkfOptions {
   double confidence = 0.99;
