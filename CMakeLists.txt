@@ -27,6 +27,10 @@ if(BB_SANITIZE)
   # Eigen-heavy sources, which dominate the CI run.
   add_compile_options(-O1 -g1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # GCC 12 at -O1 with the sanitizers reports "'__Y' is used uninitialized" inside its own
+  # avx512fintrin.h (the _mm512_undefined_* idiom that Eigen's AVX-512 kernels inline): a false
+  # positive in a system header, so a warning here rather than an error that stops the build.
+  add_compile_options(-Wno-error=uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
