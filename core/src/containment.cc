@@ -36,8 +36,7 @@ constexpr int kEigenMaxIterations = 30;
 // the stable norm of a stored vector, which is what Eigen computes for the expression too (it
 // evaluates it into a temporary first).
 double Resolution(const VecRef& center, const VecRef& x, Vec& magnitudes) {
-  const double terms = static_cast<double>(x.size()) + 2;
-  const double gamma = terms * kUnitRoundoff / (1 - terms * kUnitRoundoff);
+  const double gamma = RoundoffGamma(static_cast<int>(x.size()) + 2);
   magnitudes = center.cwiseAbs().cwiseMax(x.cwiseAbs());
   // stableNorm: the magnitudes may be near the largest double, whose squares overflow.
   return 4 * gamma * magnitudes.stableNorm();

@@ -199,22 +199,35 @@ class OutputsTest : public bb::testing::CliFixture {
 // folder as it was; never a temporary file, never a results.json of one run beside a summary.csv
 // of another. Before the result folder, 47 of 195 such runs left temporaries and 41 mixed pairs.
 TEST_F(OutputsTest, InterruptAtRandomMomentsNeverLeavesAMix) {
-  // Delays from 0 (before main() installs its handlers) to a whole run, measured here
-  // so that the spread holds on a loaded machine too.
+  // Delays from 0 (before main() installs its handlers) to a whole run, measured here so that
+  // the spread holds on a loaded machine too. The start-up (exec, the dynamic loader, static
+  // initialisers: up to most of a small run under the sanitizers) is measured on its own, with
+  // --version, and one try in four lands inside it; the others land between it and the end of
+  // the run, where the handlers are installed and the run either completes or is interrupted.
+  const auto Elapsed = [](Clock::time_point since) {
+    return std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - since).count();
+  };
+  std::int64_t startup_us = 0;
+  for (int i = 0; i < 3; ++i) {
+    const auto reference = Clock::now();
+    ASSERT_EQ(Run({"--version"}).status, 0);
+    startup_us = std::max(startup_us, Elapsed(reference));
+  }
   const auto reference = Clock::now();
   ASSERT_EQ(Run({"run", "small3.yaml", "--out", "ref", "--threads", "2"}).status, 0);
-  const auto run_us =
-      std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - reference);
+  const std::int64_t run_us = std::max(Elapsed(reference), startup_us + 1);
   fs::remove_all(dir_ / "ref");
   std::mt19937 rng(20240501);
-  std::uniform_int_distribution<std::int64_t> delay_us(0, run_us.count());
+  std::uniform_int_distribution<std::int64_t> early_us(0, startup_us);
+  std::uniform_int_distribution<std::int64_t> late_us(startup_us, run_us);
   int completed = 0;
   int interrupted = 0;
   const auto start = Clock::now();
   for (int i = 0; i < 60 && Clock::now() - start < std::chrono::seconds(60); ++i) {
     const std::string suite = i % 2 == 0 ? "small3.yaml" : "small4.yaml";
     const pid_t pid = Start({"run", suite, "--out", "res", "--threads", "2"}, "sig");
-    std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
+    std::this_thread::sleep_for(
+        std::chrono::microseconds(i % 4 == 0 ? early_us(rng) : late_us(rng)));
     ::kill(pid, SIGINT);
     const Result r = Wait(pid, "sig");
     if (r.status == 0) {
@@ -233,6 +246,7 @@ TEST_F(OutputsTest, InterruptAtRandomMomentsNeverLeavesAMix) {
     }
   }
   EXPECT_GT(completed + interrupted, 10);
+  RecordProperty("startup_us", static_cast<int>(startup_us));
   RecordProperty("completed", completed);
   RecordProperty("interrupted", interrupted);
 }

@@ -69,16 +69,24 @@ LinearModel RandomLinearModel(Rng& rng, int n, int p, bool box) {
   return model;
 }
 
-void ExpectSameSet(const Ellipsoid& a, const Ellipsoid& b, const std::string& what) {
+// The min-determinant sum is a fixed-point iteration that stops once no weight changes by more
+// than 1e-10 (relative): inputs a few ulps apart may stop it an iteration apart, with shapes up to
+// ~1e-7 apart (measured: 4.8e-8). 1e-6 still catches an algebraic difference (1e-3 or more).
+constexpr double kDeterminantSameFormulaTol = 1e-6;
+
+void ExpectSameSet(const Ellipsoid& a, const Ellipsoid& b, const std::string& what,
+                   double shape_tol = kSameFormulaTol) {
   const double scale = std::max(1.0, a.shape().cwiseAbs().maxCoeff());
   EXPECT_LE((a.center() - b.center()).cwiseAbs().maxCoeff(),
             kSameFormulaTol * std::max(1.0, a.center().cwiseAbs().maxCoeff()))
       << what;
-  EXPECT_LE((a.shape() - b.shape()).cwiseAbs().maxCoeff(), kSameFormulaTol * scale) << what;
+  EXPECT_LE((a.shape() - b.shape()).cwiseAbs().maxCoeff(), shape_tol * scale) << what;
 }
 
 // A linear f handed over as a SmoothMap goes through the nonlinear path with a zero remainder and
-// must give the fast path's set.
+// must give the fast path's set. The two rounding covers differ by design (|f(c, u)| stands in for
+// |B| |u|, set_predictor.h), by a few ulps of the magnitudes: the min-trace sets agree to
+// kSameFormulaTol, the min-determinant ones to the iteration's stopping tolerance.
 TEST(SetPredictor, NonlinearPathOnALinearMapEqualsTheFastPath) {
   Rng rng = MakeRng(31, {});
   for (const bool box : {true, false}) {
@@ -96,16 +104,18 @@ TEST(SetPredictor, NonlinearPathOnALinearMapEqualsTheFastPath) {
         ASSERT_EQ(fast.Predict(a, u), StepStatus::kOk);
         ASSERT_EQ(general.Predict(b, u), StepStatus::kOk);
         EXPECT_EQ(general.remainder(), Vec::Zero(4));
-        ExpectSameSet(a, b,
-                      std::string(box ? "box " : "ellipsoid ") + std::string(ToString(criterion)) +
-                          " step " + std::to_string(step));
+        ExpectSameSet(
+            a, b,
+            std::string(box ? "box " : "ellipsoid ") + std::string(ToString(criterion)) + " step " +
+                std::to_string(step),
+            criterion == SetCriterion::kMinTrace ? kSameFormulaTol : kDeterminantSameFormulaTol);
       }
     }
   }
 }
 
 // The fused min-trace closed form on the nonlinear path equals MinkowskiSumBuilder on the terms
-// J P J^T, the remainder axis segments and W (derivations.md §1 and §5).
+// J P J^T, the remainder axis segments (plus the rounding cover) and W (derivations.md §1 and §5).
 TEST(SetPredictor, NonlinearMinTraceEqualsTheBuilderOnTheSameTerms) {
   for (const char* shape : {"box", "ellipsoid"}) {
     const auto scenario = MakeScenario("pendulum", {{"noise_shape", shape}});
@@ -127,7 +137,9 @@ TEST(SetPredictor, NonlinearMinTraceEqualsTheBuilderOnTheSameTerms) {
       EXPECT_EQ(predictor.remainder(), remainder);
       MinkowskiSumBuilder builder(2, 2, 4);
       builder.AddShape(jac * prior.shape() * jac.transpose());
-      for (int i = 0; i < 2; ++i) builder.AddAxisSegment(i, remainder(i));
+      for (int i = 0; i < 2; ++i) {
+        builder.AddAxisSegment(i, remainder(i) + predictor.rounding_cover()(i));
+      }
       if (model.process_noise().is_box()) {
         for (int i = 0; i < 2; ++i)
           builder.AddAxisSegment(i, model.process_noise().half_widths()(i));

@@ -7,9 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 
+#include "bb/core/containment.h"
 #include "bb/core/error.h"
 #include "bb/core/minkowski.h"
 #include "bb/core/random.h"
@@ -345,9 +347,10 @@ TEST(SmEllipsoid, MissingObservationsLeaveThePrediction) {
   }
 }
 
-// A set that has lost every direction (a point: zero initial shape, zero process noise) is
-// reported as degenerate, and it is still the exact answer.
-TEST(SmEllipsoid, PointSetsAreDegenerateAndStillSound) {
+// A point set (zero initial shape, zero process noise) is reported as degenerate until the first
+// prediction; from then on it is the rounding cover around the truth (set_predictor.h): a few
+// ulps of |x| wide, kOk, never a miss (its first steps too thin to be resolved: containment.h).
+TEST(SmEllipsoid, PointSetsGrowByTheRoundingCoverOnlyAndStaySound) {
   LinearModel model;
   model.A = (Mat(2, 2) << 0.9, 0.1, 0.0, 0.8).finished();
   model.B = Mat::Zero(2, 0);
@@ -358,15 +361,62 @@ TEST(SmEllipsoid, PointSetsAreDegenerateAndStillSound) {
   model.initial_set = Ellipsoid(x, Mat::Zero(2, 2));
   auto estimator = SmRegistry().Create("sm-ellipsoid", model);
   estimator->Reset(model.initial_set);
+  EXPECT_EQ(estimator->Update(model.C * x + Vec::Constant(1, 0.1)), StepStatus::kDegenerate);
+  EXPECT_TRUE(estimator->belief().set.Contains(x));
   for (int t = 0; t < 10; ++t) {
-    EXPECT_EQ(estimator->Update(model.C * x + Vec::Constant(1, 0.1)), StepStatus::kDegenerate);
-    EXPECT_TRUE(estimator->belief().set.Contains(x)) << "t=" << t;
-    EXPECT_EQ(estimator->Predict(Vec::Zero(0)), StepStatus::kDegenerate);
+    EXPECT_EQ(estimator->Predict(Vec::Zero(0)), StepStatus::kOk);
     x = model.A * x;
-    EXPECT_TRUE(estimator->belief().set.Contains(x)) << "t=" << t;
+    EXPECT_NE(CheckContainment(estimator->belief().set, x).verdict, Containment::kMissed)
+        << "t=" << t;
+    EXPECT_EQ(estimator->Update(model.C * x + Vec::Constant(1, 0.1)), StepStatus::kOk);
+    EXPECT_NE(CheckContainment(estimator->belief().set, x).verdict, Containment::kMissed)
+        << "t=" << t;
+    // |x| < 1 and each step adds ~16 u |x| per axis: after 10 steps well under 1e-13.
+    EXPECT_LT(std::sqrt(estimator->belief().set.Trace()), 1e-13) << "t=" << t;
   }
   // Inconsistent data still outrank it.
   EXPECT_EQ(estimator->Update(model.C * x + Vec::Constant(1, 0.5)), StepStatus::kInconsistent);
+}
+
+// Noise-free dynamics, no input, no observations, and the truth on the boundary of a set far
+// thinner than its distance from the origin (width 1e-13 at |c| = 1): only rounding moves the
+// truth relative to the set, by ~1e-3 of its width per step. Without the rounding cover that gap
+// random-walks out of the set (measured: misses at n = 1 within 20000 steps); with it the set
+// grows by just as much and never loses the truth.
+TEST(SmEllipsoid, RoundingDoesNotWalkTheTruthOutOfAThinSetFarFromTheOrigin) {
+  for (const int n : {1, 2}) {
+    for (const char* criterion : {"trace", "determinant"}) {
+      LinearModel model;
+      const double angle = 0.3;
+      model.A = n == 1 ? Mat::Constant(1, 1, 0.999)
+                       : Mat((Mat(2, 2) << std::cos(angle), -std::sin(angle), std::sin(angle),
+                              std::cos(angle))
+                                 .finished() *
+                             0.999);
+      model.B = Mat::Zero(n, 0);
+      model.C = Mat::Identity(1, n);
+      model.process_noise = NoiseBound::MakeBox(Vec::Zero(n));
+      model.observation_noise = NoiseBound::MakeBox(Vec::Constant(1, 0.1));
+      const double width = 1e-13;
+      model.initial_set = Ellipsoid(Vec::Unit(n, 0), width * width * Mat::Identity(n, n));
+      Vec x = (1 + width) * Vec::Unit(n, 0);
+      auto estimator = SmRegistry().Create("sm-ellipsoid", model, {{"criterion", criterion}});
+      estimator->Reset(model.initial_set);
+      int misses = 0;
+      double max_distance = 0;
+      for (int t = 0; t < 20000; ++t) {
+        ASSERT_EQ(estimator->Predict(Vec::Zero(0)), StepStatus::kOk);
+        x = model.A * x;
+        const ContainmentCheck check = CheckContainment(estimator->belief().set, x);
+        misses += check.verdict == Containment::kMissed ? 1 : 0;
+        max_distance = std::max(max_distance, check.distance);
+      }
+      std::printf("[ rounding ] n = %d %s: max distance %.6f\n", n, criterion, max_distance);
+      EXPECT_EQ(misses, 0) << "n = " << n << " " << criterion;
+      // The cover is a few ulps of |c| per step: the set stays thin (|c| is 2e-9 by now).
+      EXPECT_LT(std::sqrt(estimator->belief().set.Trace()), 1e-12) << criterion;
+    }
+  }
 }
 
 // Exact measurements (zero-width bounds, box or ellipsoidal) of every state with zero process

@@ -184,14 +184,18 @@ TEST(Verdict, AHugeInputMovesTheSetAwayFromTheTruth) {
   const LinearModel model = ReadModelFile(Example("model.yaml"));
   Trajectory data = ReadDataFile(Example("data.csv"), model);
   data.inputs(0, 5) = 1e308;
-  for (const char* estimator : {"sm-ellipsoid", "kf"}) {
-    const auto e = BuiltinRegistry().Create(estimator, model, {});
-    const std::vector<StepRecord> records = RunTrial(*e, data, model.initial_set);
-    const StepRecord& r = records[6];
-    EXPECT_FALSE(r.contained) << estimator;
-    EXPECT_FALSE(r.unresolved) << estimator;
-    EXPECT_GT(r.distance, 1e100) << estimator;
-  }
+  const auto kf = BuiltinRegistry().Create("kf", model, {});
+  const StepRecord r = RunTrial(*kf, data, model.initial_set)[6];
+  EXPECT_FALSE(r.contained);
+  EXPECT_FALSE(r.unresolved);
+  EXPECT_GT(r.distance, 1e100);
+  // sm-ellipsoid's set must also cover the rounding there (derivations.md §1), semi-axes near
+  // 1e290 whose squares overflow the shape: no finite set is sound at 5e305, and the step says so
+  // (diverged, never contained) rather than publishing a tiny one.
+  const auto sm = BuiltinRegistry().Create("sm-ellipsoid", model, {});
+  const StepRecord s = RunTrial(*sm, data, model.initial_set)[6];
+  EXPECT_FALSE(s.contained);
+  EXPECT_EQ(s.status, StepStatus::kDiverged);
 }
 
 TEST(Verdict, NonFiniteBeliefsAreDivergedAndNeverHeld) {

@@ -24,6 +24,13 @@ namespace bb {
 // The unit round-off of IEEE double precision, u = 2^-53.
 inline constexpr double kUnitRoundoff = 0x1p-53;
 
+// gamma_k = k u / (1 - k u): a sum of k products computed in floating point is off by at most
+// gamma_k times the sum of the magnitudes of its terms (Higham, Accuracy and Stability of
+// Numerical Algorithms, 2nd ed., §3.1).
+constexpr double RoundoffGamma(int terms) {
+  return terms * kUnitRoundoff / (1 - terms * kUnitRoundoff);
+}
+
 // A set is resolvable at its location when its largest semi-axis exceeds kResolvableRatio times
 // the position resolution r: the rounding of where the set and the truth are then moves the truth
 // by at most a quarter of the set's extent. Below that, the verdict would be the rounding's, not

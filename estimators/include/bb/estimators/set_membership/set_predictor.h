@@ -26,6 +26,18 @@ namespace bb {
 // in one fused pass over the terms (the same formula as MinkowskiSumBuilder::Finish); the
 // min-determinant criterion goes through MinkowskiSumBuilder.
 //
+// The rounding cover: the truth that the set must contain is itself computed in floating point
+// (a simulator's x+ = fl(A x + B u + w)), and so is the centre; each step both are off by a few
+// ulps of the magnitudes involved. A set that does not grow by that much lets the gap between
+// truth and centre random-walk out of it wherever nothing else widens the set (a noise-free axis
+// with uninformative observations: derivations.md §1). So every prediction also adds the axis
+// segments rho_i = 4 gamma_{n+m+2} (|J| (|c| + delta) + |B| |u| + w_max)_i (|f(c, u)|_i for the
+// |B| |u| term on the nonlinear path), delta = sqrt(diag P) and w_max the largest |w_i| in W: the
+// rounding of the truth's step, of the centre's prediction and of its update, bounded as in the
+// containment verdict's position resolution (containment.h). Relative to the set it is a few
+// ulps of |c| over its width: nothing for a set of ordinary size, what keeps a thin set far from
+// the origin sound.
+//
 // SetPredictorT<N> is the one implementation, with N the state dimension at compile time or
 // Eigen::Dynamic (SetPredictor). A fixed-size instance serves linear models only (the nonlinear
 // path's maps and remainder bounds work on dynamic vectors): its constructor refuses a model with
@@ -45,6 +57,8 @@ class SetPredictorT {
 
   // The remainder half-widths of the last nonlinear Predict (zero for a linear f). Diagnostics.
   const VecN& remainder() const { return remainder_; }
+  // The rounding cover rho of the last Predict (see above). Diagnostics.
+  const VecN& rounding_cover() const { return rounding_; }
 
  private:
   using MatNM = Eigen::Matrix<double, N, Eigen::Dynamic>;
@@ -52,6 +66,11 @@ class SetPredictorT {
   SetCriterion criterion_;
   MatN a_;
   MatNM b_;
+  MatN abs_a_;                                 // |A|
+  MatNM abs_b_;                                // |B|
+  Vec abs_u_;                                  // |u|
+  VecN noise_max_;                             // w_max: the box half-widths, or sqrt(diag Q)
+  double rounding_gamma_;                      // 4 gamma_{n+m+2}
   std::shared_ptr<const SmoothMap> dynamics_;  // null: linear
   bool process_box_;
   VecN process_widths_;
@@ -59,11 +78,13 @@ class SetPredictorT {
   MinkowskiSumBuilder builder_;
   VecN center_tmp_;
   MatN jac_;    // A, or J = df/dx(c, u)
-  MatN jp_;     // J P
+  MatN jp_;     // J P (|J| first, for the rounding cover)
   MatN core_;   // J P J^T
   VecN delta_;  // sqrt(diag P)
   VecN remainder_;
-  Mat hessian_;  // (n n) x n workspace of LinearizationRemainder
+  VecN rounding_;  // rho
+  VecN segments_;  // remainder + rho: the axis segments added to the sum
+  Mat hessian_;    // (n n) x n workspace of LinearizationRemainder
 };
 
 extern template class SetPredictorT<Eigen::Dynamic>;
