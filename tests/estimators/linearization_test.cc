@@ -141,8 +141,9 @@ TEST(SetPredictor, NonlinearMinTraceEqualsTheBuilderOnTheSameTerms) {
         builder.AddAxisSegment(i, remainder(i) + predictor.rounding_cover()(i));
       }
       if (model.process_noise().is_box()) {
-        for (int i = 0; i < 2; ++i)
+        for (int i = 0; i < 2; ++i) {
           builder.AddAxisSegment(i, model.process_noise().half_widths()(i));
+        }
       } else {
         builder.AddShape(model.process_noise().ellipsoid_shape());
       }

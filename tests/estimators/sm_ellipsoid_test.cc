@@ -81,8 +81,9 @@ ModelCase RandomModel(Rng& rng, int n, int m, int p, bool box_process, bool box_
   model.C = RandomGaussian(rng, p, n);
   if (box_process) {
     Vec q(n);
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < n; ++i) {
       q(i) = Uniform(rng, 0, 1) < 0.15 ? 0.0 : scale * Uniform(rng, 0.01, 1);
+    }
     model.process_noise = NoiseBound::MakeBox(q);
   } else {
     model.process_noise = NoiseBound::MakeEllipsoid(RandomShape(rng, n, scale));
@@ -299,8 +300,9 @@ TEST(SmEllipsoid, PredictionIsTheMinkowskiBoundOfTheImage) {
       const Mat image = mc.model.A * before.shape() * mc.model.A.transpose();
       builder.AddShape(image);
       if (box) {
-        for (int i = 0; i < n; ++i)
+        for (int i = 0; i < n; ++i) {
           builder.AddAxisSegment(i, mc.model.process_noise.half_widths()(i));
+        }
       } else {
         builder.AddShape(mc.model.process_noise.ellipsoid_shape());
       }
