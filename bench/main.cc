@@ -68,6 +68,10 @@ const std::vector<RatioTarget> kTargets = {
     // kf on the 4-state constant-velocity model against a hand-written fixed-size Eigen filter:
     // the Estimator interface, the belief it publishes and the Joseph form cost at most 30%.
     {"constant-velocity/kf", "constant-velocity/reference-kf", 1.3, 1.0, "", "kf / reference-kf"},
+    // The open-loop trial loop (simulation, records, aggregation, timing) around sm-ellipsoid's
+    // step on the default suite's constant-velocity cells.
+    {"trial-loop/constant-velocity/sm-ellipsoid/whole",
+     "trial-loop/constant-velocity/sm-ellipsoid/estimator", 1.5, 1.0, "", "trial loop / estimator"},
 };
 
 // Prints every numerator/denominator pair that share the same argument suffix ("/n:8"; none for a
@@ -131,6 +135,44 @@ int ReportPpo(const std::vector<std::pair<std::string, double>>& counters) {
   return ok ? 0 : 1;
 }
 
+// The trial loop's absolute target (steps per CPU second of a whole trial, what a user can
+// expect per core from `beliefbench run`), and the split of a step between the loop's pieces
+// (bench/trial_loop_bench.cc), printed for information.
+constexpr double kMinTrialLoopStepsPerSecond = 3e6;
+
+int ReportTrialLoop(const std::vector<std::pair<std::string, double>>& ns,
+                    const std::vector<std::pair<std::string, double>>& counters) {
+  const std::string prefix = "trial-loop/constant-velocity/sm-ellipsoid/";
+  const auto find = [](const std::vector<std::pair<std::string, double>>& list,
+                       const std::string& name) -> const double* {
+    for (const auto& [key, value] : list) {
+      if (key == name) return &value;
+    }
+    return nullptr;
+  };
+  const double* rate = find(counters, prefix + "whole:steps_per_s");
+  if (rate == nullptr) return 0;
+  const bool ok = *rate >= kMinTrialLoopStepsPerSecond;
+  std::printf("  %-40s %8.3g   (target >= %.3g steps/s per core)  %s\n", "trial loop steps/s",
+              *rate, kMinTrialLoopStepsPerSecond, ok ? "ok" : "MISSED");
+  const double* whole = find(ns, prefix + "whole");
+  const double* estimator = find(ns, prefix + "estimator");
+  if (whole == nullptr || estimator == nullptr || *whole <= 0) return ok ? 0 : 1;
+  std::printf("  %-40s %8.1f ns per step, the estimator %.1f ns  (information only)\n",
+              "trial loop's own work (whole - estimator)", *whole - *estimator, *estimator);
+  double pieces = 0;
+  for (const char* piece : {"simulate", "setup", "estimator", "check", "aggregate", "timing"}) {
+    const double* piece_ns = find(ns, prefix + piece);
+    if (piece_ns == nullptr) continue;
+    pieces += *piece_ns;
+    std::printf("    %-38s %8.1f ns per step (%4.1f %% of the whole)\n", piece, *piece_ns,
+                100 * *piece_ns / *whole);
+  }
+  std::printf("    %-38s %8.1f ns per step (the whole: %.1f ns)\n", "sum of the pieces", pieces,
+              *whole);
+  return ok ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -149,6 +191,7 @@ int main(int argc, char** argv) {
   CollectingReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
-  const int missed = ReportRatios(reporter.cpu_ns()) + ReportPpo(reporter.counters());
+  const int missed = ReportRatios(reporter.cpu_ns()) + ReportPpo(reporter.counters()) +
+                     ReportTrialLoop(reporter.cpu_ns(), reporter.counters());
   return enforce && missed > 0 ? 1 : 0;
 }

@@ -9,10 +9,10 @@ add_subdirectory(suites)
 add_subdirectory(cli)
 add_subdirectory(conformance)
 
-# The benchmark program must keep running (a smoke test on the smallest size and on the closed loop;
-# it measures nothing and enforces no ratio: speed targets are read from full bb_bench runs, see
-# docs/benchmarks.md).
+# The benchmark program must keep running (a smoke test on the smallest size, on the closed loop and
+# on the trial loop; it measures nothing and enforces no ratio: speed targets are read from full
+# bb_bench runs, see docs/benchmarks.md).
 if(TARGET bb_bench)
   add_test(NAME bench_smoke
-           COMMAND bb_bench "--benchmark_filter=/n:2$|^loop/" --benchmark_min_time=0.001)
+           COMMAND bb_bench "--benchmark_filter=/n:2$|^loop/|^trial-loop/" --benchmark_min_time=0.001)
 endif()

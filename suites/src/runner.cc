@@ -134,32 +134,13 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
       for (std::size_t e = 0; e < estimator_count; ++e) outcome(e).error = message;
       return;
     }
-    const bool record_steps = k < suite.record_steps;
     for (std::size_t e = 0; e < estimator_count; ++e) {
-      const EstimatorEntry& est_entry = suite.estimators[e];
       TrialOutcome& out = outcome(e);
       try {
-        const std::unique_ptr<Estimator> estimator =
-            registry.Create(est_entry.type, scenario->model(), est_entry.params);
-        // The estimator's own stream (pf) is keyed like the trajectory's, plus the entry's name:
-        // the same for any thread count, and independent of the other entries.
-        estimator->SetSeed(SuiteEstimatorSeed(suite, entry, est_entry, k));
-        // Each record goes straight into the trial's accumulator (and, for a recorded trial, into
-        // its step rows): memory independent of the number of steps otherwise. Inside a long
-        // trial the stop callback is polled every kStopPollSteps.
-        if (record_steps) out.records.steps.reserve(static_cast<std::size_t>(suite.steps));
-        ForEachStep(*estimator, trajectory, scenario->model().initial_set(),
-                    [&](const StepRecord& record, const Estimator&) {
-                      out.stats.AddStep(record);
-                      if (record_steps) out.records.steps.push_back(MakeStepFigures(record, k));
-                      if ((record.t + 1) % kStopPollSteps == 0 && stop()) throw Interrupted();
-                    });
-        out.records.trials.push_back(out.stats.AsTrial(k));
-        // The verdict is on the guarantee the estimator declares in the registry (what it
-        // promises), not on what its belief says about itself; the level is the belief's (a
-        // confidence estimator's parameter), 1 for a guarantee.
-        out.guarantee = registry.Info(est_entry.type).guarantee;
-        out.level = out.guarantee == Guarantee::kGuaranteed ? 1.0 : estimator->belief().level;
+        const SuiteTrialClaim claim = RunSuiteTrial(suite, s, e, k, registry, *scenario, trajectory,
+                                                    out.stats, out.records, options.stop_requested);
+        out.guarantee = claim.guarantee;
+        out.level = claim.level;
       } catch (const Interrupted&) {
         throw;
       } catch (...) {

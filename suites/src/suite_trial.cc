@@ -6,6 +6,9 @@
 
 #include "bb/envs/simulate.h"
 #include "bb/reports/shell_quote.h"
+#include "bb/suites/interrupted.h"
+#include "bb/suites/runner.h"
+#include "bb/suites/trial.h"
 
 namespace bb {
 
@@ -36,6 +39,36 @@ Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, st
   const std::unique_ptr<NoiseGenerator> noise =
       MakeNoiseGenerator(entry.noise, entry.noise_params, entry.where);
   return SimulateSuiteTrial(suite, scenario_index, trial, *scenario, *noise);
+}
+
+SuiteTrialClaim RunSuiteTrial(const Suite& suite, std::size_t scenario_index,
+                              std::size_t estimator_index, std::int64_t trial,
+                              const Registry& registry, const Scenario& scenario,
+                              const Trajectory& trajectory, CellAccumulator& stats,
+                              CellRecords& records, const std::function<bool()>& stop) {
+  const ScenarioEntry& entry = suite.scenarios.at(scenario_index);
+  const EstimatorEntry& estimator_entry = suite.estimators.at(estimator_index);
+  const std::unique_ptr<Estimator> estimator =
+      registry.Create(estimator_entry.type, scenario.model(), estimator_entry.params);
+  // The estimator's own stream (pf) is keyed like the trajectory's, plus the entry's name: the
+  // same for any thread count, and independent of the other entries.
+  estimator->SetSeed(SuiteEstimatorSeed(suite, entry, estimator_entry, trial));
+  // Each record goes straight into the trial's accumulator (and, for a recorded trial, into its
+  // step rows): memory independent of the number of steps otherwise.
+  const bool record_steps = trial < suite.record_steps;
+  if (record_steps)
+    records.steps.reserve(records.steps.size() + static_cast<std::size_t>(suite.steps));
+  ForEachStep(*estimator, trajectory, scenario.model().initial_set(),
+              [&](const StepRecord& record, const Estimator&) {
+                stats.AddStep(record);
+                if (record_steps) records.steps.push_back(MakeStepFigures(record, trial));
+                if ((record.t + 1) % kStopPollSteps == 0 && stop && stop()) throw Interrupted();
+              });
+  records.trials.push_back(stats.AsTrial(trial));
+  SuiteTrialClaim claim;
+  claim.guarantee = registry.Info(estimator_entry.type).guarantee;
+  claim.level = claim.guarantee == Guarantee::kGuaranteed ? 1.0 : estimator->belief().level;
+  return claim;
 }
 
 std::string ReplayCommand(const ReplaySpec& spec) {

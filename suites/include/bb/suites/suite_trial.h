@@ -3,15 +3,21 @@
 // RunSuite uses SimulateSuiteTrial itself, so a replay and the run it came from cannot drift.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 
+#include "bb/core/belief.h"
 #include "bb/core/params.h"
 #include "bb/core/random.h"
 #include "bb/core/trajectory.h"
+#include "bb/core/trial_records.h"
 #include "bb/envs/noise.h"
 #include "bb/envs/scenario.h"
+#include "bb/estimators/registry.h"
 #include "bb/suites/suite.h"
+#include "bb/verify/summarize.h"
 
 namespace bb {
 
@@ -30,6 +36,29 @@ Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, st
                               const Scenario& scenario, const NoiseGenerator& noise);
 // The same, building the scenario and the noise generator from the entry.
 Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, std::int64_t trial);
+
+// What a cell's verdict is on: the guarantee the estimator's registry entry declares (what it
+// promises, not what its belief says about itself) and the level, the belief's for a confidence
+// set (a parameter of the estimator), 1 for a guarantee.
+struct SuiteTrialClaim {
+  Guarantee guarantee = Guarantee::kGuaranteed;
+  double level = 1.0;
+};
+
+// RunSuite's work for estimator entry `estimator_index` in trial `trial` of scenario entry
+// `scenario_index`, on that trial's trajectory (SimulateSuiteTrial) of `scenario` (built from the
+// entry): the estimator created from its entry in `registry`, seeded with SuiteEstimatorSeed and
+// stepped through the trajectory from the model's initial set (ForEachStep, trial.h). Each step's
+// record goes into `stats`, an accumulator of this trial alone (AddStep), and, for a recorded
+// trial (trial < suite.record_steps), its step row into records.steps; then the trial's row
+// (AsTrial) into records.trials. `stop` (may be empty) is polled every kStopPollSteps steps
+// (runner.h); once it returns true, Interrupted is thrown. Exceptions of the estimator propagate.
+// The benchmarks of the trial loop call it as the runner does.
+SuiteTrialClaim RunSuiteTrial(const Suite& suite, std::size_t scenario_index,
+                              std::size_t estimator_index, std::int64_t trial,
+                              const Registry& registry, const Scenario& scenario,
+                              const Trajectory& trajectory, CellAccumulator& stats,
+                              CellRecords& records, const std::function<bool()>& stop);
 
 // What a replay command runs.
 struct ReplaySpec {
