@@ -10,6 +10,7 @@ bb_add_library(core
     src/intersection_status.cc
     src/linalg.cc
     src/linear_model.cc
+    src/mersenne_twister.cc
     src/minkowski.cc
     src/mvee.cc
     src/noise_bound.cc

@@ -7,8 +7,12 @@
 #include <limits>
 #include <stdexcept>
 
+#include "small_cholesky.h"
+
 namespace bb {
 namespace {
+
+using containment_internal::kSmallDim;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -24,6 +28,71 @@ constexpr double kCholeskyRcond = 1e-8;
 constexpr double kDominanceRatio = 100 * kCholeskyRcond;
 constexpr Eigen::Index kDominanceMaxDim = 100;
 
+// The bound on ||A^-1||_1 from the inverse of the Cholesky factor (Factor) costs O(n^3 / 6), the
+// condition estimate about twelve triangular solves, O(12 n^2) with a fixed cost per solve that
+// dominates at small n: the bound goes first up to this dimension.
+constexpr Eigen::Index kInverseBoundMaxDim = 16;
+
+// What the fixed-size kernels made of a small shape (Factor).
+enum class SmallFactorOutcome {
+  kFailed,     // the Cholesky factorisation failed, as Eigen's LLT fails
+  kProven,     // factored, and the bound proves it comfortably full rank
+  kUndecided,  // factored, but the bound does not decide: the reference path runs
+};
+
+template <int N>
+SmallFactorOutcome SmallFactor(const double* shape, double* factor, double* inverse) {
+  using namespace containment_internal;
+  if (!SmallCholesky<N>(shape, factor)) return SmallFactorOutcome::kFailed;
+  const double bound = SmallInverseFactorBound<N>(factor, inverse) * SmallSymmetricL1Norm<N>(shape);
+  return kDominanceRatio * bound <= 1 ? SmallFactorOutcome::kProven
+                                      : SmallFactorOutcome::kUndecided;
+}
+
+// SmallFactor<n> and SmallForwardSolve<n> for 1 <= n <= kSmallDim.
+SmallFactorOutcome SmallFactorAt(int n, const double* shape, double* factor, double* inverse) {
+  switch (n) {
+    case 1:
+      return SmallFactor<1>(shape, factor, inverse);
+    case 2:
+      return SmallFactor<2>(shape, factor, inverse);
+    case 3:
+      return SmallFactor<3>(shape, factor, inverse);
+    case 4:
+      return SmallFactor<4>(shape, factor, inverse);
+    case 5:
+      return SmallFactor<5>(shape, factor, inverse);
+    case 6:
+      return SmallFactor<6>(shape, factor, inverse);
+    case 7:
+      return SmallFactor<7>(shape, factor, inverse);
+    default:
+      return SmallFactor<kSmallDim>(shape, factor, inverse);
+  }
+}
+
+void SmallForwardSolveAt(int n, const double* factor, double* v) {
+  using namespace containment_internal;
+  switch (n) {
+    case 1:
+      return SmallForwardSolve<1>(factor, v);
+    case 2:
+      return SmallForwardSolve<2>(factor, v);
+    case 3:
+      return SmallForwardSolve<3>(factor, v);
+    case 4:
+      return SmallForwardSolve<4>(factor, v);
+    case 5:
+      return SmallForwardSolve<5>(factor, v);
+    case 6:
+      return SmallForwardSolve<6>(factor, v);
+    case 7:
+      return SmallForwardSolve<7>(factor, v);
+    default:
+      return SmallForwardSolve<kSmallDim>(factor, v);
+  }
+}
+
 // Bisection on the secular equation stops when the bracket cannot shrink any more (adjacent
 // doubles): from [0, hi] that takes at most ~1100 halvings. The cap only guards the loop.
 constexpr int kMaxBisections = 2200;
@@ -32,15 +101,18 @@ constexpr int kMaxBisections = 2200;
 // (SelfAdjointEigenSolver::m_maxIterations); the replica below must stop where it stops.
 constexpr int kEigenMaxIterations = 30;
 
-// r = 4 gamma_{n+2} |max(|c_i|, |x_i|)| with the magnitudes formed in `magnitudes` (n entries):
-// the stable norm of a stored vector, which is what Eigen computes for the expression too (it
+// gamma_{n+2} = (n + 2) u / (1 - (n + 2) u) for points of n entries.
+double Gamma(Eigen::Index n) {
+  const double terms = static_cast<double>(n) + 2;
+  return terms * kUnitRoundoff / (1 - terms * kUnitRoundoff);
+}
+
+// r = 4 gamma_{n+2} |m| for the magnitudes m_i = max(|c_i|, |x_i|), stored (n entries): the
+// stable norm of a stored vector, which is what Eigen computes for the expression too (it
 // evaluates it into a temporary first).
-double Resolution(const VecRef& center, const VecRef& x, Vec& magnitudes) {
-  const double terms = static_cast<double>(x.size()) + 2;
-  const double gamma = terms * kUnitRoundoff / (1 - terms * kUnitRoundoff);
-  magnitudes = center.cwiseAbs().cwiseMax(x.cwiseAbs());
+double ResolutionOf(const Vec& magnitudes) {
   // stableNorm: the magnitudes may be near the largest double, whose squares overflow.
-  return 4 * gamma * magnitudes.stableNorm();
+  return 4 * Gamma(magnitudes.size()) * magnitudes.stableNorm();
 }
 
 // Whether the Euclidean distance from z to E(0, diag(w)) is at most r, w_i >= 0 the widened
@@ -100,7 +172,8 @@ bool WithinDistance(const VecRef& z, const VecRef& w, double r) {
 
 }  // namespace
 
-ContainmentChecker::ContainmentChecker(int dim) {
+ContainmentChecker::ContainmentChecker(int dim, ContainmentAlgorithm algorithm)
+    : algorithm_(algorithm) {
   if (dim < 0) throw std::invalid_argument("ContainmentChecker: negative dimension");
   Resize(dim);
 }
@@ -110,11 +183,13 @@ void ContainmentChecker::Resize(int dim) {
   const Eigen::Index n = dim;
   const Eigen::Index below = n > 1 ? n - 1 : 0;
   offset_.resize(n);
-  shape_.resize(n, n);
+  shape_.setZero(n, n);
   magnitudes_.resize(n);
   // Factoring a matrix of the size sizes the factor's storage (assigning a new LLT would copy its
   // uninitialised status).
   llt_.compute(Mat::Identity(n, n));
+  factor_.setZero(n, n);
+  inverse_.setZero(n, n);
   w_.resize(n);
   g_.resize(n);
   estimate_.resize(n);
@@ -135,6 +210,11 @@ void ContainmentChecker::Resize(int dim) {
 // squares and the factorisations below cannot overflow, and the largest of them is ~1, so nothing
 // relevant underflows either. Distances are invariant under the scaling. s = 0 means x == c and
 // P == 0: the point set containing x.
+//
+// Only the lower triangle of the scaled shape is formed: it is all that the factorisations, the
+// column sums, the diagonal and the trace below read (LLT and the eigensolver read the lower
+// triangle; the upper one stays as Resize zeroed it). The resolution r / s is formed only when a
+// decision needs it (ScaledResolution).
 bool ContainmentChecker::Scale(const Ellipsoid& set, const VecRef& x) {
   // x - c can overflow for finite x and c of opposite signs near the largest double: then the
   // problem is halved first (offset / 2, shape / 4), which changes no distance.
@@ -144,15 +224,43 @@ bool ContainmentChecker::Scale(const Ellipsoid& set, const VecRef& x) {
     half = 0.5;
     offset_ = 0.5 * x - 0.5 * set.center();
   }
-  const double max_diagonal = std::max(0.0, set.shape().diagonal().maxCoeff());
+  const Mat& shape = set.shape();
+  const double max_diagonal = std::max(0.0, shape.diagonal().maxCoeff());
   const double s = std::max(offset_.lpNorm<Eigen::Infinity>(), half * std::sqrt(max_diagonal));
   if (s == 0) return false;
   offset_ /= s;
   // (P / s) / s rather than P / s^2: s^2 may overflow or underflow where neither quotient does.
-  shape_ = (set.shape() / s) / s;
-  if (half != 1) shape_ *= half * half;
-  resolution_ = half * (Resolution(set.center(), x, magnitudes_) / s);
+  const Eigen::Index n = dim_;
+  const double quarter = half * half;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index i = j; i < n; ++i) {
+      shape_(i, j) = (shape(i, j) / s) / s;
+      if (half != 1) shape_(i, j) *= quarter;
+    }
+  }
+  magnitudes_ = set.center().cwiseAbs().cwiseMax(x.cwiseAbs());
+  scale_ = s;
+  half_ = half;
+  resolution_known_ = false;
   return true;
+}
+
+// r / s in the units of the scaled problem, formed on first use after Scale.
+double ContainmentChecker::ScaledResolution() {
+  if (!resolution_known_) {
+    resolution_ = half_ * (ResolutionOf(magnitudes_) / scale_);
+    resolution_known_ = true;
+  }
+  return resolution_;
+}
+
+// An upper bound on ScaledResolution() without the stable norm: |m|_2 <= sqrt(n) max_i m_i, and
+// the factor 1 + 1e-6 covers the rounding of both computations (a few ulps each). Not finite
+// when the quotient overflows (the caller then forms the resolution itself).
+double ContainmentChecker::ScaledResolutionBound() const {
+  const Eigen::Index n = magnitudes_.size();
+  const double norm_bound = std::sqrt(static_cast<double>(n)) * magnitudes_.maxCoeff();
+  return half_ * ((4 * Gamma(n) * norm_bound * (1 + 1e-6)) / scale_);
 }
 
 // Above kCholeskyRcond (LLT's estimate) the shape is comfortably full rank. The largest absolute
@@ -169,8 +277,36 @@ bool ContainmentChecker::Scale(const Ellipsoid& set, const VecRef& x) {
 // delta >= kDominanceRatio ||A||_1 (a hundred times the cut) and n <= kDominanceMaxDim, cond(A)
 // <= n / kDominanceRatio and e < 1e-3: the estimate is certainly above kCholeskyRcond, and the
 // computed delta (2 a_ii less the column sum, within n u ||A||_1 of the exact one) does not
-// change that. Otherwise the estimate decides.
+// change that.
+//
+// The second sufficient test (InverseFactorBound) holds for any shape the factor proves well
+// conditioned, dominant or not: with L the computed factor, ||A^-1||_1 <= ||L^-T||_1 ||L^-1||_1 =
+// ||L^-1||_inf ||L^-1||_1 =: U, up to the rounding of the factor (L L^T = A + dA with |dA| of
+// order n^2 u |A|) and of the inverse (relative errors of order n u cond(L)), which for cond(A)
+// <= n / kDominanceRatio are below 1e-9. So U ||A||_1 <= 1 / kDominanceRatio gives, exactly as
+// the dominance does, an estimate above kDominanceRatio (1 - 1e-3), far above kCholeskyRcond. U
+// overestimates ||A^-1||_1 by at most a factor n (both norms of L^-1 are within sqrt(n) of its
+// 2-norm, whose square is ||A^-1||_2 <= ||A^-1||_1), so the test passes for every shape with
+// cond_1(A) <= 1 / (n kDominanceRatio): the estimate decides only the shapes near the cut.
+// Otherwise the estimate decides.
+//
+// kFast at n <= kSmallDim factors with the fixed-size kernels (small_cholesky.h, Eigen's
+// arithmetic replayed) into factor_ and tries the bound on it; only when the bound does not decide
+// does the reference path below run (Eigen's LLT, the dominance, the estimate). The other paths
+// of Check that need Eigen's factor (the hyperplane bound) compute it then (FactorForSolves).
 bool ContainmentChecker::Factor() {
+  small_factor_ = false;
+  if (algorithm_ == ContainmentAlgorithm::kFast && dim_ <= kSmallDim) {
+    switch (SmallFactorAt(dim_, shape_.data(), factor_.data(), inverse_.data())) {
+      case SmallFactorOutcome::kFailed:
+        return false;
+      case SmallFactorOutcome::kProven:
+        small_factor_ = true;
+        return true;
+      case SmallFactorOutcome::kUndecided:
+        break;
+    }
+  }
   const Eigen::Index n = dim_;
   l1_norm_ = 0;
   double dominance = kInf;
@@ -185,7 +321,57 @@ bool ContainmentChecker::Factor() {
   if (n <= kDominanceMaxDim && dominance > 0 && dominance >= kDominanceRatio * l1_norm_) {
     return true;
   }
+  if (algorithm_ == ContainmentAlgorithm::kFast && n <= kInverseBoundMaxDim &&
+      kDominanceRatio * InverseFactorBound() * l1_norm_ <= 1) {
+    return true;
+  }
   return Rcond() > kCholeskyRcond;
+}
+
+// w_ = L^-1 offset_ with the factor Factor() made.
+void ContainmentChecker::WhitenOffset() {
+  w_ = offset_;
+  if (small_factor_) {
+    SmallForwardSolveAt(dim_, factor_.data(), w_.data());
+  } else {
+    llt_.matrixL().solveInPlace(w_);
+  }
+}
+
+// llt_ for the solves the kernels do not replay: computed from the shape when the kernels made the
+// factor (the same factor, bit for bit).
+const Eigen::LLT<Mat>& ContainmentChecker::FactorForSolves() {
+  if (small_factor_) {
+    llt_.compute(shape_);
+    small_factor_ = false;
+  }
+  return llt_;
+}
+
+// U = ||L^-1||_inf ||L^-1||_1 for the factor L of llt_ (see Factor), L^-1 formed column by column
+// by forward substitution in inverse_. Not finite when the inverse overflows (then the estimate
+// decides).
+double ContainmentChecker::InverseFactorBound() {
+  const Eigen::Index n = dim_;
+  const Mat& l = llt_.matrixLLT();  // L in the lower triangle
+  // The reciprocals of the diagonal first: independent divisions, then only products.
+  for (Eigen::Index i = 0; i < n; ++i) inverse_(i, i) = 1 / l(i, i);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double sum = 0;
+      for (Eigen::Index k = j; k < i; ++k) sum += l(i, k) * inverse_(k, j);
+      inverse_(i, j) = -sum * inverse_(i, i);
+    }
+  }
+  double norm_1 = 0, norm_inf = 0;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double col = 0, row = 0;
+    for (Eigen::Index i = j; i < n; ++i) col += std::abs(inverse_(i, j));
+    for (Eigen::Index k = 0; k <= j; ++k) row += std::abs(inverse_(j, k));
+    norm_1 = std::max(norm_1, col);
+    norm_inf = std::max(norm_inf, row);
+  }
+  return norm_1 * norm_inf;
 }
 
 // LLT::rcond() (Eigen's rcond_estimate_helper and rcond_invmatrix_L1_norm_estimate, Hager's
@@ -300,10 +486,16 @@ double ContainmentChecker::EigenDistance() {
 // `have_form`: lambda_ holds the effective eigenvalues already.
 Containment ContainmentChecker::Resolvability(bool have_form) {
   const double widen = 1 + kContainmentTol;
-  const double threshold = kResolvableRatio * resolution_;
-  // max diag P <= l_max: a cheap lower bound first.
+  // max diag P <= l_max: a cheap lower bound first, against a bound on r first (the same
+  // decision whenever it decides: the bound is at least r).
   const double max_diagonal = std::max(0.0, shape_.diagonal().maxCoeff());
-  if (std::sqrt(widen * max_diagonal) > threshold) return Containment::kContained;
+  const double semi_axis_bound = std::sqrt(widen * max_diagonal);
+  if (algorithm_ == ContainmentAlgorithm::kFast &&
+      semi_axis_bound > kResolvableRatio * ScaledResolutionBound()) {
+    return Containment::kContained;
+  }
+  const double threshold = kResolvableRatio * ScaledResolution();
+  if (semi_axis_bound > threshold) return Containment::kContained;
   double l_max = 0;
   if (have_form) {
     l_max = lambda_.maxCoeff();
@@ -316,8 +508,7 @@ Containment ContainmentChecker::Resolvability(bool have_form) {
 
 double ContainmentChecker::ScaledDistance(bool cholesky) {
   if (cholesky) {
-    w_ = offset_;
-    llt_.matrixL().solveInPlace(w_);
+    WhitenOffset();
     return w_.squaredNorm();
   }
   return Decompose() ? EigenDistance() : kNaN;
@@ -352,8 +543,7 @@ ContainmentCheck ContainmentChecker::Check(const Ellipsoid& set, const VecRef& x
   double distance = kNaN;
   const bool cholesky = Factor();
   if (cholesky) {
-    w_ = offset_;
-    llt_.matrixL().solveInPlace(w_);
+    WhitenOffset();
     distance = w_.squaredNorm();
     if (distance <= widen) return {Resolvability(false), distance};
     // Sound bounds on the Euclidean distance D from x to E' = E(c, widen P) (scaled units).
@@ -362,17 +552,17 @@ ContainmentCheck ContainmentChecker::Check(const Ellipsoid& set, const VecRef& x
       // The radial point c + (x - c) / sqrt(distance / widen) lies on E': D <= |x - c| (1 -
       // 1 / sqrt(distance / widen)).
       const double upper = norm * (1 - std::sqrt(widen / distance));
-      if (upper <= resolution_) return {Resolvability(false), distance};
+      if (upper <= ScaledResolution()) return {Resolvability(false), distance};
       // The hyperplane with normal g = P^-1 (x - c) separates x from E': D >= (g^T (x - c) -
       // h_E'(g)) / |g| = sqrt(d) (sqrt(d) - sqrt(widen)) / |g|.
       g_ = w_;
-      llt_.matrixL().transpose().solveInPlace(g_);
+      FactorForSolves().matrixL().transpose().solveInPlace(g_);
       const double lower =
           std::sqrt(distance) * (std::sqrt(distance) - std::sqrt(widen)) / g_.norm();
-      if (lower > resolution_) return {Containment::kMissed, distance};
+      if (lower > ScaledResolution()) return {Containment::kMissed, distance};
     }
     // E' lies in the ball of radius sqrt(widen l_max) <= sqrt(widen tr P) around c.
-    if (norm - std::sqrt(widen * shape_.trace()) > resolution_) {
+    if (norm - std::sqrt(widen * shape_.trace()) > ScaledResolution()) {
       return {Containment::kMissed, distance};
     }
   }
@@ -383,7 +573,7 @@ ContainmentCheck ContainmentChecker::Check(const Ellipsoid& set, const VecRef& x
   }
   if (std::isnan(distance)) return {Containment::kUnresolved, distance};
   widened_ = widen * lambda_;
-  if (!WithinDistance(z_, widened_, resolution_)) return {Containment::kMissed, distance};
+  if (!WithinDistance(z_, widened_, ScaledResolution())) return {Containment::kMissed, distance};
   return {Resolvability(true), distance};
 }
 
@@ -423,8 +613,8 @@ double PositionResolution(const VecRef& center, const VecRef& x) {
   if (center.size() != x.size()) {
     throw std::invalid_argument("PositionResolution: the point and the centre differ in size");
   }
-  Vec magnitudes(x.size());
-  return Resolution(center, x, magnitudes);
+  const Vec magnitudes = center.cwiseAbs().cwiseMax(x.cwiseAbs());
+  return ResolutionOf(magnitudes);
 }
 
 bool WithinDistanceOfAxisEllipsoid(const VecRef& z, const VecRef& w, double r) {

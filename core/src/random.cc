@@ -53,8 +53,15 @@ class FourWordSeedSequence {
         if (++*i == n) *i = 0;
       }
     };
+    // Each step reads the word the previous step wrote last (index k - 1), so the whole loop is one
+    // chain of dependent steps: that word is carried in a register rather than read back from
+    // memory, which takes the store-to-load forwarding out of the chain. It is the word in memory
+    // unless a step's other two writes (indices k + p, k + q) hit index k, which needs p or q to
+    // be a multiple of n (never for the engines' lengths; then the word is read back).
+    const bool carry = p % n != 0 && q % n != 0;
+    std::uint32_t last = begin[km1];
     for (std::size_t k = 0; k < m; ++k) {
-      const std::uint32_t r1 = 1664525u * mix(begin[kn] ^ begin[kp] ^ begin[km1]);
+      const std::uint32_t r1 = 1664525u * mix(begin[kn] ^ begin[kp] ^ (carry ? last : begin[km1]));
       std::uint32_t r2 = r1;
       if (k == 0) {
         r2 += static_cast<std::uint32_t>(s);
@@ -65,14 +72,17 @@ class FourWordSeedSequence {
       begin[kp] += r1;
       begin[kq] += r2;
       begin[kn] = r2;
+      last = r2;
       advance();
     }
     for (std::size_t k = m; k < m + n; ++k) {
-      const std::uint32_t r3 = 1566083941u * mix(begin[kn] + begin[kp] + begin[km1]);
+      const std::uint32_t r3 =
+          1566083941u * mix(begin[kn] + begin[kp] + (carry ? last : begin[km1]));
       const std::uint32_t r4 = r3 - static_cast<std::uint32_t>(kn);
       begin[kp] ^= r3;
       begin[kq] ^= r4;
       begin[kn] = r4;
+      last = r4;
       advance();
     }
   }

@@ -5,8 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "core/set_sampling.h"
 
@@ -270,6 +274,118 @@ TEST(CheckContainment, DiagonalDominanceImpliesTheConditionEstimate) {
     }
   }
   EXPECT_GT(dominant, 100);
+}
+
+bool SameBits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+// A shape with semi-axes over `decades` decades in a random basis: cond(P) = 10^(2 decades).
+Mat ShapeWithSpread(Rng& rng, int n, double decades, double scale) {
+  Vec axes(n);
+  for (int i = 0; i < n; ++i) axes(i) = scale * std::pow(10.0, -decades * Uniform(rng, 0, 1));
+  axes(0) = scale;
+  if (n > 1) axes(n - 1) = scale * std::pow(10.0, -decades);
+  const Mat q = testing::RandomOrthogonal(rng, n);
+  return q * axes.cwiseAbs2().asDiagonal() * q.transpose();
+}
+
+// ContainmentAlgorithm::kFast (fixed-size Cholesky kernels, the condition bound from the inverse
+// factor, the resolution formed only when a decision needs it) must give the verdicts and the
+// distances of kReference (Eigen's own factorisation, solves and condition estimate, the checker as
+// it was before those changes), bit for bit: the verdicts are the guarantee's, the distances a
+// published figure. Every shape kind at tiny and huge scales, near and far from the origin, with
+// points at and around the centre, inside, on, just inside and just outside the boundary (at the
+// scale of the tolerance and of the resolution), far outside and off a flat set's range; and
+// shapes whose condition spreads from well conditioned past the Cholesky cut (10^4 to 10^10), at
+// every dimension of the fixed-size kernels and beyond them.
+TEST(CheckContainment, FastAndReferenceAlgorithmsAgreeBitForBit) {
+  Rng rng = MakeRng(20240501, {StableHash("fast-vs-reference")});
+  int cases = 0, verdicts[3] = {0, 0, 0};
+  auto compare = [&](const Ellipsoid& set, const Vec& x, const std::string& what) {
+    const int n = set.dim();
+    ContainmentChecker fast(n, ContainmentAlgorithm::kFast);
+    ContainmentChecker reference(n, ContainmentAlgorithm::kReference);
+    const ContainmentCheck a = fast.Check(set, x);
+    const ContainmentCheck b = reference.Check(set, x);
+    ++cases;
+    ++verdicts[static_cast<int>(b.verdict)];
+    EXPECT_EQ(a.verdict, b.verdict) << what;
+    EXPECT_TRUE(SameBits(a.distance, b.distance))
+        << what << ": " << a.distance << " against " << b.distance;
+    EXPECT_TRUE(SameBits(fast.NormalizedDistance(set, x), reference.NormalizedDistance(set, x)))
+        << what;
+  };
+  const std::vector<double> radii = {0.0,       1e-12,     0.5,      1 - 1e-9, 1.0,
+                                     1 + 1e-12, 1 + 5e-10, 1 + 1e-9, 1 + 2e-9, 1 + 1e-6,
+                                     1.5,       10.0,      1e6};
+  for (int n = 1; n <= 12; ++n) {
+    for (int kind = 0; kind < testing::kNumShapeKinds; ++kind) {
+      for (int repeat = 0; repeat < 3; ++repeat) {
+        const double scale = repeat == 0 ? 1e-150 : (repeat == 1 ? 1e150 : RandomScale(rng));
+        for (double far : {0.0, 1e9}) {
+          FactoredSet s = RandomSet(rng, n, static_cast<ShapeKind>(kind), scale);
+          s.center += Vec::Constant(n, far * scale);
+          const Ellipsoid set = s.set();
+          const int k = static_cast<int>(s.factor.cols());
+          const std::string what = "n = " + std::to_string(n) + ", " +
+                                   testing::ShapeKindName(static_cast<ShapeKind>(kind)) +
+                                   ", scale " + std::to_string(scale) + (far > 0 ? ", far" : "");
+          for (double radius : radii) {
+            const Vec z = k > 0 ? Vec(radius * UniformOnSphere(rng, k)) : Vec();
+            compare(set, k > 0 ? Vec(s.center + s.factor * z) : s.center,
+                    what + ", radius " + std::to_string(radius));
+          }
+          // Off the range of a flat set (and anywhere for a full one), and a random offset.
+          compare(set, Vec(s.center + 1e-3 * scale * testing::RandomGaussian(rng, n, 1)),
+                  what + ", off");
+          compare(set, Vec(s.center + scale * testing::RandomGaussian(rng, n, 1)),
+                  what + ", random");
+          // A few ulps from the boundary, where the resolution decides.
+          const Vec boundary = BoundaryPoint(rng, s);
+          compare(set, Vec(boundary * (1 + 4 * kUnitRoundoff)), what + ", boundary + ulps");
+        }
+      }
+    }
+    // Sets far from the origin whose largest semi-axis is near kResolvableRatio times the
+    // position resolution, where resolvability decides between contained and unresolved.
+    for (double ratio : {0.25, 0.5, 0.9, 0.99, 1.01, 1.1, 2.0, 10.0}) {
+      for (double magnitude : {1e6, 1e200}) {
+        const Vec center = magnitude * (Vec::Ones(n) + 0.1 * testing::RandomGaussian(rng, n, 1));
+        const double r = PositionResolution(center, center);
+        const Mat shape = ShapeWithSpread(rng, n, 1.0, ratio * kResolvableRatio * r);
+        const Ellipsoid set = Ellipsoid::Unchecked(center, shape);
+        const Mat factor = testing::SymmetricSquareRoot(shape);
+        const std::string what = "n = " + std::to_string(n) + ", semi-axis " +
+                                 std::to_string(ratio) + " x the resolvable size at " +
+                                 std::to_string(magnitude);
+        for (double radius : {0.0, 0.5, 1.0, 1.5, 3.0}) {
+          compare(set, Vec(center + factor * (radius * UniformOnSphere(rng, n))),
+                  what + ", radius " + std::to_string(radius));
+        }
+      }
+    }
+    // Condition numbers from 10^4 past the cut at 10^8 (the bound decides the first, the estimate
+    // the others), at scales 1e-100, 1 and 1e100.
+    for (double decades : {2.0, 3.0, 3.5, 4.0, 4.5, 5.0}) {
+      for (double scale : {1e-100, 1.0, 1e100}) {
+        const Ellipsoid set = Ellipsoid::Unchecked(scale * testing::RandomGaussian(rng, n, 1),
+                                                   ShapeWithSpread(rng, n, decades, scale));
+        const Mat factor = testing::SymmetricSquareRoot(set.shape());
+        const std::string what = "n = " + std::to_string(n) + ", cond 10^" +
+                                 std::to_string(2 * decades) + ", scale " + std::to_string(scale);
+        for (double radius : radii) {
+          compare(set, Vec(set.center() + factor * (radius * UniformOnSphere(rng, n))),
+                  what + ", radius " + std::to_string(radius));
+        }
+      }
+    }
+  }
+  EXPECT_GT(cases, 5000);
+  // Every verdict occurs.
+  EXPECT_GT(verdicts[static_cast<int>(Containment::kContained)], 1000);
+  EXPECT_GT(verdicts[static_cast<int>(Containment::kMissed)], 1000);
+  EXPECT_GT(verdicts[static_cast<int>(Containment::kUnresolved)], 10);
 }
 
 TEST(CheckContainment, ContainsIsTheVerdict) {

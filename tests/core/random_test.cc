@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <numbers>
+#include <random>
 
 #include "support/alloc_counter.h"
 
@@ -25,25 +26,77 @@ std::uint64_t ReferenceSplitMix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-Rng ReferenceStream(std::uint64_t seed, std::initializer_list<std::uint64_t> ids) {
+std::mt19937_64 ReferenceStream(std::uint64_t seed, std::initializer_list<std::uint64_t> ids) {
   std::uint64_t state = ReferenceSplitMix64(seed);
   for (std::uint64_t id : ids) state = ReferenceSplitMix64(state ^ ReferenceSplitMix64(id + 1));
   const std::uint64_t second = ReferenceSplitMix64(state);
   std::seed_seq seq{static_cast<std::uint32_t>(state), static_cast<std::uint32_t>(state >> 32),
                     static_cast<std::uint32_t>(second), static_cast<std::uint32_t>(second >> 32)};
-  return Rng(seq);
+  return std::mt19937_64(seq);
+}
+
+// The first draws of a stream against the reference's, across a refill of the state.
+::testing::AssertionResult SameStream(Rng a, std::mt19937_64 b) {
+  for (int i = 0; i < 400; ++i) {
+    if (a() != b()) return ::testing::AssertionFailure() << "draw " << i;
+  }
+  return ::testing::AssertionSuccess();
 }
 
 TEST(Random, StreamsAreTheSeedSequenceEngines) {
   for (std::uint64_t seed : {0ULL, 1ULL, 20240501ULL, 0xffffffffffffffffULL}) {
     for (std::uint64_t id = 0; id < 200; ++id) {
-      Rng a = MakeRng(seed, {id, StableHash("process"), 3 * id});
-      Rng b = ReferenceStream(seed, {id, StableHash("process"), 3 * id});
-      ASSERT_TRUE(a == b) << "seed " << seed << " id " << id;
-      ASSERT_EQ(a(), b());
+      ASSERT_TRUE(SameStream(MakeRng(seed, {id, StableHash("process"), 3 * id}),
+                             ReferenceStream(seed, {id, StableHash("process"), 3 * id})))
+          << "seed " << seed << " id " << id;
     }
-    EXPECT_TRUE(MakeRng(seed, {}) == ReferenceStream(seed, {}));
+    EXPECT_TRUE(SameStream(MakeRng(seed, {}), ReferenceStream(seed, {})));
   }
+}
+
+// The engine is std::mt19937_64 written out (mersenne_twister.h): the same draws from every
+// kind of seeding, across many refills of its state, after discard, and the same equality.
+TEST(Random, EngineDrawsWhatStdMt19937_64Draws) {
+  auto same_draws = [](Rng& a, std::mt19937_64& b, int count) {
+    for (int i = 0; i < count; ++i) {
+      if (a() != b()) return ::testing::AssertionFailure() << "draw " << i;
+    }
+    return ::testing::AssertionSuccess();
+  };
+  {
+    Rng a;
+    std::mt19937_64 b;
+    EXPECT_TRUE(same_draws(a, b, 5000)) << "default seed";
+  }
+  for (std::uint64_t value : {0ULL, 1ULL, 5489ULL, 20240501ULL, 0xffffffffffffffffULL}) {
+    Rng a(value);
+    std::mt19937_64 b(value);
+    EXPECT_TRUE(same_draws(a, b, 2000)) << "seed " << value;
+  }
+  for (std::uint32_t word : {0u, 7u, 0xdeadbeefu}) {
+    std::seed_seq qa{word, word + 1, 3u};
+    std::seed_seq qb{word, word + 1, 3u};
+    Rng a(qa);
+    std::mt19937_64 b(qb);
+    EXPECT_TRUE(same_draws(a, b, 2000)) << "seed sequence " << word;
+  }
+  for (unsigned long long skip : {0ULL, 1ULL, 311ULL, 312ULL, 313ULL, 1000ULL, 100000ULL}) {
+    Rng a(42);
+    std::mt19937_64 b(42);
+    a();
+    b();
+    a.discard(skip);
+    b.discard(skip);
+    EXPECT_TRUE(same_draws(a, b, 700)) << "discard " << skip;
+  }
+  Rng a(9), b(9);
+  EXPECT_TRUE(a == b);
+  a();
+  EXPECT_FALSE(a == b);
+  b();
+  EXPECT_TRUE(a == b);
+  EXPECT_EQ(Rng::min(), std::mt19937_64::min());
+  EXPECT_EQ(Rng::max(), std::mt19937_64::max());
 }
 
 TEST(Random, OneElementFillIsStandardNormal) {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -25,9 +26,17 @@ StepRecord MakeRecord(const Belief& belief, const VecRef& truth, StepStatus stat
     throw std::invalid_argument(fmt::format("MakeRecord: truth has {} entries, the belief {}",
                                             truth.size(), belief.set.dim()));
   }
-  StepRecord record = MakeRecord(belief, status, nanoseconds, t);
-  if (record.status == StepStatus::kDiverged) return record;  // contains nothing, no distance
+  // The check finds a belief that is not finite itself (unresolved, NaN distance, after one pass
+  // over it): only then is it worth asking whether the belief diverged.
   const ContainmentCheck check = checker.Check(belief.set, truth);
+  if (std::isnan(check.distance) && IsDiverged(belief)) {
+    return MakeRecord(belief, status, nanoseconds, t);  // contains nothing, no distance
+  }
+  StepRecord record;
+  record.t = t;
+  record.status = status;
+  record.trace = belief.set.Trace();
+  record.nanoseconds = nanoseconds;
   record.distance = check.distance;
   record.contained = check.verdict == Containment::kContained;
   record.unresolved = check.verdict == Containment::kUnresolved;

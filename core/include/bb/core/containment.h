@@ -72,6 +72,14 @@ double PositionResolution(const VecRef& center, const VecRef& x);
 // previous check; a loop that must not allocate per step keeps a ContainmentChecker of its own.
 ContainmentCheck CheckContainment(const Ellipsoid& set, const VecRef& x);
 
+// How a ContainmentChecker computes the verdict. Both give the same verdicts and distances, bit
+// for bit (tests/core/containment_test.cc compares them on random, near-boundary, degenerate, tiny
+// and huge cases): kFast proves the shape well conditioned from the inverse of its Cholesky factor
+// before it runs the condition estimate (see containment.cc); kReference is the algorithm as it
+// was before that, the condition estimate wherever diagonal dominance does not decide, kept as
+// the reference those tests compare with.
+enum class ContainmentAlgorithm { kFast, kReference };
+
 // CheckContainment and Ellipsoid::NormalizedDistance on a workspace sized once: the no-allocation
 // contract of the per-step check. Construction sizes every temporary the check can need for sets
 // of dimension dim() (the scaled offset and shape, the Cholesky factor and its condition estimate,
@@ -86,7 +94,8 @@ ContainmentCheck CheckContainment(const Ellipsoid& set, const VecRef& x);
 class ContainmentChecker {
  public:
   // dim >= 0 (std::invalid_argument otherwise).
-  explicit ContainmentChecker(int dim);
+  explicit ContainmentChecker(int dim,
+                              ContainmentAlgorithm algorithm = ContainmentAlgorithm::kFast);
 
   int dim() const { return dim_; }
   // CheckContainment(set, x).
@@ -99,22 +108,34 @@ class ContainmentChecker {
   // The offset and shape divided by a common scale; false when x == c and P == 0.
   bool Scale(const Ellipsoid& set, const VecRef& x);
   bool Factor();  // the Cholesky factor of the scaled shape; whether it is comfortably full rank
+  double InverseFactorBound();
+  void WhitenOffset();
+  const Eigen::LLT<Mat>& FactorForSolves();
   double Rcond();
   bool Eigendecompose(bool vectors);
   bool Decompose();  // the eigen form with the rank tolerance applied
   double EigenDistance();
+  double ScaledResolution();
+  double ScaledResolutionBound() const;
   Containment Resolvability(bool have_form);
   double ScaledDistance(bool cholesky);
 
+  ContainmentAlgorithm algorithm_ = ContainmentAlgorithm::kFast;
   int dim_ = 0;
   // The scaled problem (see containment.cc).
   Vec offset_;
-  Mat shape_;
-  double resolution_ = 0;
-  Vec magnitudes_;  // max(|c_i|, |x_i|), for the position resolution
+  Mat shape_;  // the lower triangle
+  double scale_ = 1, half_ = 1;
+  Vec magnitudes_;         // max(|c_i|, |x_i|), for the position resolution
+  double resolution_ = 0;  // valid when resolution_known_
+  bool resolution_known_ = false;
   // The Cholesky path: the factor, the max absolute column sum of the shape, the whitened offset
   // w = L^-1 offset and g = L^-T w, and the condition estimate's vectors.
   Eigen::LLT<Mat> llt_;
+  // kFast: the fixed-size kernels' factor (when small_factor_, instead of llt_'s) and L^-1, for
+  // the bound on the condition.
+  Mat factor_, inverse_;
+  bool small_factor_ = false;
   double l1_norm_ = 0;
   Vec w_, g_;
   Vec estimate_, sign_, old_sign_;

@@ -5,13 +5,15 @@
 
 #include <cstdint>
 #include <initializer_list>
-#include <random>
+#include <string_view>
 
 #include "bb/core/linalg.h"
+#include "bb/core/mersenne_twister.h"
 
 namespace bb {
 
-using Rng = std::mt19937_64;
+// std::mt19937_64's engine, draw for draw (mersenne_twister.h).
+using Rng = MersenneTwister64;
 
 // A stream for (seed, ids...): the ids are mixed into the seed with SplitMix64, so neighbouring
 // ids give unrelated streams. Allocates nothing (a task opens its distractor stream mid-episode);

@@ -1,0 +1,72 @@
+// The 64-bit Mersenne twister of every random stream (Rng, random.h): the engine
+// std::mt19937_64 specifies ([rand.eng.mers], [rand.predef]), draw for draw and state for state,
+// written out so that a stream is cheap to open and to run. libstdc++'s engine refills its 312
+// words one at a time with a branch per word, ~4 ns a word, so refilling costs as much as the
+// draws it serves in a short trial; this one refills with branch-free arithmetic the compiler
+// vectorises. Every published figure depends on these streams: tests/core/random_test.cc checks
+// the engine against std::mt19937_64 (seeding from an integer and from a seed sequence, draws
+// across many refills, discard, equality).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace bb {
+
+class MersenneTwister64 {
+ public:
+  using result_type = std::uint64_t;
+
+  static constexpr std::size_t state_size = 312;
+  static constexpr std::uint64_t default_seed = 5489u;
+
+  static constexpr result_type min() { return 0; }
+  static constexpr result_type max() { return ~result_type{0}; }
+
+  // std::mt19937_64() and std::mt19937_64(value).
+  MersenneTwister64() { seed(default_seed); }
+  explicit MersenneTwister64(result_type value) { seed(value); }
+  // std::mt19937_64(q) for a seed sequence q (generate() of 2 * state_size 32-bit words).
+  template <typename SeedSequence>
+  explicit MersenneTwister64(SeedSequence& q) {
+    seed(q);
+  }
+
+  void seed(result_type value);
+  template <typename SeedSequence>
+  void seed(SeedSequence& q) {
+    std::array<std::uint32_t, 2 * state_size> words;
+    q.generate(words.data(), words.data() + words.size());
+    SeedFromWords(words);
+  }
+
+  result_type operator()() {
+    if (next_ >= state_size) Refill();
+    result_type z = state_[next_++];
+    z ^= (z >> 29) & 0x5555555555555555ULL;
+    z ^= (z << 17) & 0x71d67fffeda60000ULL;
+    z ^= (z << 37) & 0xfff7eee000000000ULL;
+    z ^= z >> 43;
+    return z;
+  }
+
+  // As many draws as `count`, without their values.
+  void discard(unsigned long long count);
+
+  friend bool operator==(const MersenneTwister64& a, const MersenneTwister64& b) {
+    return a.next_ == b.next_ && a.state_ == b.state_;
+  }
+
+ private:
+  // The state from a seed sequence's words, as the standard combines them (two words a state
+  // word, the low one first; an all-zero state made nonzero).
+  void SeedFromWords(const std::array<std::uint32_t, 2 * state_size>& words);
+  // The next state_size words of the recurrence.
+  void Refill();
+
+  std::array<std::uint64_t, state_size> state_{};
+  std::size_t next_ = state_size;
+};
+
+}  // namespace bb
