@@ -9,7 +9,7 @@
 //   trial-loop/constant-velocity/sm-ellipsoid/check      the record: containment, distance, trace
 //   trial-loop/constant-velocity/sm-ellipsoid/aggregate  the record into the trial's accumulator,
 //                                                        the trial's row, the merge into the cell
-//   trial-loop/constant-velocity/sm-ellipsoid/timing     the steady_clock readings of a step
+//   trial-loop/constant-velocity/sm-ellipsoid/timing     the clock readings of a step (StepClock)
 // One benchmark iteration is one step: a trial is a batch of 200 iterations, so the per-trial
 // work (streams, allocation of the trajectory, the estimator's creation and reset, the merge) is
 // part of the step. `whole` calls the library's own trial functions (SimulateSuiteTrial,
@@ -27,8 +27,10 @@
 #include <vector>
 
 #include "bb/core/containment.h"
+#include "bb/core/step_clock.h"
 #include "bb/envs/noise.h"
 #include "bb/envs/scenario.h"
+#include "bb/envs/simulate.h"
 #include "bb/estimators/registry.h"
 #include "bb/estimators/step_loop.h"
 #include "bb/suites/suite_file.h"
@@ -60,6 +62,7 @@ struct LoopFixture {
   std::size_t estimator_index = 0;
   std::vector<std::unique_ptr<Scenario>> scenarios;  // by scenario index (cv entries only)
   std::vector<std::unique_ptr<NoiseGenerator>> noises;
+  std::vector<Mat> inputs;             // the scenarios' input schedules, as the runner keeps them
   std::vector<TrialData> trials;       // cell-major
   std::vector<CellAccumulator> cells;  // by scenario index
 };
@@ -79,6 +82,7 @@ LoopFixture MakeLoopFixture() {
   const std::size_t count = f.suite.scenarios.size();
   f.scenarios.resize(count);
   f.noises.resize(count);
+  f.inputs.resize(count);
   f.cells.resize(count);
   const EstimatorEntry& est = f.suite.estimators[f.estimator_index];
   for (std::size_t s = 0; s < count; ++s) {
@@ -86,6 +90,7 @@ LoopFixture MakeLoopFixture() {
     if (entry.type != "constant-velocity") continue;
     f.scenarios[s] = MakeScenario(entry.type, entry.params, entry.where);
     f.noises[s] = MakeNoiseGenerator(entry.noise, entry.noise_params, entry.where);
+    f.inputs[s] = InputSchedule(*f.scenarios[s], f.suite.steps);
     const Scenario& scenario = *f.scenarios[s];
     for (int k = 0; k < kTrialsPerCell; ++k) {
       TrialData d;
@@ -133,7 +138,7 @@ void BM_Whole(benchmark::State& state) {
   ForEachTrial(state, f, [&](const TrialData& d) {
     const std::size_t s = d.scenario_index;
     const Trajectory trajectory =
-        SimulateSuiteTrial(f.suite, s, d.trial, *f.scenarios[s], *f.noises[s]);
+        SimulateSuiteTrial(f.suite, s, d.trial, *f.scenarios[s], *f.noises[s], f.inputs[s]);
     CellAccumulator stats;
     CellRecords records;
     const SuiteTrialClaim claim =
@@ -149,7 +154,7 @@ void BM_Simulate(benchmark::State& state) {
   ForEachTrial(state, f, [&](const TrialData& d) {
     const std::size_t s = d.scenario_index;
     const Trajectory trajectory =
-        SimulateSuiteTrial(f.suite, s, d.trial, *f.scenarios[s], *f.noises[s]);
+        SimulateSuiteTrial(f.suite, s, d.trial, *f.scenarios[s], *f.noises[s], f.inputs[s]);
     benchmark::DoNotOptimize(trajectory.states.data());
   });
 }
@@ -208,13 +213,13 @@ void BM_Aggregate(benchmark::State& state) {
 }
 
 void BM_Timing(benchmark::State& state) {
-  using Clock = std::chrono::steady_clock;
   LoopFixture f = MakeLoopFixture();
-  // The readings the trial loop takes per step (see ForEachStep in suites/src/trial.cc).
-  constexpr int kReadingsPerStep = 4;
+  // What the trial loop does to time a step (ForEachStep in suites/src/trial.cc): two readings
+  // and one conversion.
   ForEachTrial(state, f, [&](const TrialData& d) {
     for (std::size_t t = 0; t < d.records.size(); ++t) {
-      for (int r = 0; r < kReadingsPerStep; ++r) benchmark::DoNotOptimize(Clock::now());
+      const StepClock::Reading start = StepClock::Now();
+      benchmark::DoNotOptimize(StepClock::Nanoseconds(start, StepClock::Now()));
     }
   });
 }

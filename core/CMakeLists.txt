@@ -21,6 +21,7 @@ bb_add_library(core
     src/quote.cc
     src/random.cc
     src/smooth_map.cc
+    src/step_clock.cc
     src/step_status.cc
     src/strip_intersector.cc
     src/symmetric_eigen.cc

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <stdexcept>
+
 #include "bb/core/error.h"
 #include "catalog.h"
 #include "noise_generators.h"
@@ -25,6 +27,17 @@ const std::vector<NoiseGeneratorInfo>& NoiseGenerators() {
   static const std::vector<NoiseGeneratorInfo> infos =
       envs_internal::InfosOf<NoiseGeneratorInfo>(Definitions());
   return infos;
+}
+
+Vec NoiseGenerator::Sample(const NoiseBound& bound, int t, Rng& rng) const {
+  Vec out(bound.dim());
+  DoSample(bound, t, rng, out);
+  return out;
+}
+
+void NoiseGenerator::ThrowSizeMismatch(Eigen::Index size, int dim) {
+  throw std::invalid_argument(
+      fmt::format("NoiseGenerator::SampleInto: {} entries for a bound of {}", size, dim));
 }
 
 std::unique_ptr<NoiseGenerator> MakeNoiseGenerator(const std::string& name, const RawParams& raw,

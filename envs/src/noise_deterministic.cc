@@ -18,10 +18,14 @@ class SinusoidGenerator final : public NoiseGenerator {
   SinusoidGenerator(double period, double period_step, double phase, double phase_step)
       : period_(period), period_step_(period_step), phase_(phase), phase_step_(phase_step) {}
 
-  Vec Sample(const NoiseBound& bound, int t, Rng& /*rng*/) const override {
+ private:
+  void DoSample(const NoiseBound& bound, int t, Rng& /*rng*/, Eigen::Ref<Vec> out) const override {
     const int r = WhitenedDim(bound);
-    if (r == 0) return Vec::Zero(bound.dim());
-    Vec s(r);
+    if (r == 0) {
+      out.setZero();
+      return;
+    }
+    Vec& s = WhitenedScratch(r);
     for (int i = 0; i < r; ++i) {
       const double period = period_ + i * period_step_;
       const double phase = phase_ + i * phase_step_;
@@ -31,10 +35,9 @@ class SinusoidGenerator final : public NoiseGenerator {
       const double norm2 = s.norm();
       if (norm2 > 0) s *= s.cwiseAbs().maxCoeff() / norm2;
     }
-    return FromWhitened(bound, s);
+    FromWhitenedInto(bound, s, out);
   }
 
- private:
   double period_;
   double period_step_;
   double phase_;
@@ -47,12 +50,18 @@ class SinusoidGenerator final : public NoiseGenerator {
 class BiasGenerator final : public NoiseGenerator {
  public:
   explicit BiasGenerator(double fraction) : fraction_(fraction) {}
-  Vec Sample(const NoiseBound& bound, int /*t*/, Rng& /*rng*/) const override {
-    return fraction_ * AnchorPoint(bound);
-  }
   bool initial_on_boundary() const override { return true; }
 
  private:
+  void DoSample(const NoiseBound& bound, int /*t*/, Rng& /*rng*/,
+                Eigen::Ref<Vec> out) const override {
+    if (bound.is_box()) {
+      out = fraction_ * bound.half_widths();
+    } else {
+      out = fraction_ * AnchorPoint(bound);
+    }
+  }
+
   double fraction_;
 };
 

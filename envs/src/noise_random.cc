@@ -12,24 +12,26 @@ double RandomSign(Rng& rng) { return Uniform(rng, 0.0, 1.0) < 0.5 ? -1.0 : 1.0; 
 
 // Uniform in the bound: independent uniform components for a box, the unit ball mapped through
 // the semi-axes for an ellipsoid.
-Vec UniformSample(const NoiseBound& bound, Rng& rng) {
+void UniformSample(const NoiseBound& bound, Rng& rng, Eigen::Ref<Vec> out) {
   if (bound.is_box()) {
-    Vec w(bound.dim());
     for (int i = 0; i < bound.dim(); ++i) {
       const double q = bound.half_widths()(i);
-      w(i) = Uniform(rng, -q, q);
+      out(i) = Uniform(rng, -q, q);
     }
-    return w;
+    return;
   }
   const int r = WhitenedDim(bound);
-  if (r == 0) return Vec::Zero(bound.dim());
-  return FromWhitened(bound, UniformInBall(rng, r));
+  if (r == 0) {
+    out.setZero();
+    return;
+  }
+  FromWhitenedInto(bound, ScratchUniformInBall(rng, r), out);
 }
 
 class UniformGenerator final : public NoiseGenerator {
- public:
-  Vec Sample(const NoiseBound& bound, int /*t*/, Rng& rng) const override {
-    return UniformSample(bound, rng);
+ private:
+  void DoSample(const NoiseBound& bound, int /*t*/, Rng& rng, Eigen::Ref<Vec> out) const override {
+    UniformSample(bound, rng, out);
   }
 };
 
@@ -38,48 +40,57 @@ class UniformGenerator final : public NoiseGenerator {
 // through the semi-axes (gauge 1 exactly, up to round-off).
 class BoundaryGenerator final : public NoiseGenerator {
  public:
-  Vec Sample(const NoiseBound& bound, int /*t*/, Rng& rng) const override {
+  bool initial_on_boundary() const override { return true; }
+
+ private:
+  void DoSample(const NoiseBound& bound, int /*t*/, Rng& rng, Eigen::Ref<Vec> out) const override {
     if (!bound.is_box()) {
       const int r = WhitenedDim(bound);
-      if (r == 0) return Vec::Zero(bound.dim());
-      return FromWhitened(bound, UniformOnSphere(rng, r));
+      if (r == 0) {
+        out.setZero();
+        return;
+      }
+      FromWhitenedInto(bound, ScratchUniformOnSphere(rng, r), out);
+      return;
     }
-    Vec w = UniformSample(bound, rng);
+    UniformSample(bound, rng, out);
     int active = 0;
     for (int i = 0; i < bound.dim(); ++i) active += bound.half_widths()(i) > 0 ? 1 : 0;
-    if (active == 0) return w;
+    if (active == 0) return;
     int pick = static_cast<int>(Uniform(rng, 0.0, active));
     if (pick >= active) pick = active - 1;  // guards the (impossible in exact arithmetic) edge
     for (int i = 0; i < bound.dim(); ++i) {
       if (!(bound.half_widths()(i) > 0)) continue;
       if (pick-- == 0) {
-        w(i) = RandomSign(rng) * bound.half_widths()(i);
+        out(i) = RandomSign(rng) * bound.half_widths()(i);
         break;
       }
     }
-    return w;
   }
-  bool initial_on_boundary() const override { return true; }
 };
 
 // Box: a corner with independent random signs. Ellipsoid: an end of a principal semi-axis chosen
 // uniformly (the ellipsoid's "vertices").
 class VertexGenerator final : public NoiseGenerator {
  public:
-  Vec Sample(const NoiseBound& bound, int /*t*/, Rng& rng) const override {
+  bool initial_on_boundary() const override { return true; }
+
+ private:
+  void DoSample(const NoiseBound& bound, int /*t*/, Rng& rng, Eigen::Ref<Vec> out) const override {
     if (bound.is_box()) {
-      Vec w(bound.dim());
-      for (int i = 0; i < bound.dim(); ++i) w(i) = RandomSign(rng) * bound.half_widths()(i);
-      return w;
+      for (int i = 0; i < bound.dim(); ++i) out(i) = RandomSign(rng) * bound.half_widths()(i);
+      return;
     }
     const auto axes = PrincipalAxes(bound.ellipsoid_shape());
     const int r = static_cast<int>(axes->cols());
-    if (r == 0) return Vec::Zero(bound.dim());
+    if (r == 0) {
+      out.setZero();
+      return;
+    }
     int pick = static_cast<int>(Uniform(rng, 0.0, r));
     if (pick >= r) pick = r - 1;
-    return RandomSign(rng) * axes->col(pick);
+    out = RandomSign(rng) * axes->col(pick);
   }
-  bool initial_on_boundary() const override { return true; }
 };
 
 // w = s (1 - spread) a + spread u with s a random sign, a the anchor point (AnchorPoint: the +q
@@ -88,13 +99,19 @@ class VertexGenerator final : public NoiseGenerator {
 class BimodalGenerator final : public NoiseGenerator {
  public:
   explicit BimodalGenerator(double spread) : spread_(spread) {}
-  Vec Sample(const NoiseBound& bound, int /*t*/, Rng& rng) const override {
-    const double sign = RandomSign(rng);
-    const Vec u = UniformSample(bound, rng);
-    return sign * (1 - spread_) * AnchorPoint(bound) + spread_ * u;
-  }
 
  private:
+  void DoSample(const NoiseBound& bound, int /*t*/, Rng& rng, Eigen::Ref<Vec> out) const override {
+    const double sign = RandomSign(rng);
+    UniformSample(bound, rng, out);  // u
+    const double weight = sign * (1 - spread_);
+    if (bound.is_box()) {
+      out = weight * bound.half_widths() + spread_ * out;
+    } else {
+      out = weight * AnchorPoint(bound) + spread_ * out;
+    }
+  }
+
   double spread_;
 };
 

@@ -25,12 +25,12 @@ namespace {
 constexpr double kMinTruncatedMass = 1e-280;
 
 // |z| of a 1-D N(0, sigma^2) truncated to [-1, 1]: inverse of P(|z| <= s) = erf(s / (sigma sqrt 2))
-// / erf(1 / (sigma sqrt 2)).
-double TruncatedHalfNormal(double sigma, Rng& rng) {
-  const double mass = std::erf(1.0 / (sigma * std::sqrt(2.0)));
+// / erf(1 / (sigma sqrt 2)). `sigma_sqrt2` = sigma sqrt(2) and `mass` = erf(1 / (sigma sqrt 2))
+// depend on sigma alone (the generator forms them once).
+double TruncatedHalfNormal(double sigma_sqrt2, double mass, Rng& rng) {
   const double u =
       Uniform(rng, 0.0, 1.0) * mass;  // in [0, mass) with mass <= 1, so erf_inv is finite
-  const double s = sigma * std::sqrt(2.0) * boost::math::erf_inv(u);
+  const double s = sigma_sqrt2 * boost::math::erf_inv(u);
   return std::min(s, 1.0);
 }
 
@@ -55,25 +55,35 @@ double TruncatedChiRadius(int r, double sigma, Rng& rng) {
 
 class TruncatedGaussianGenerator final : public NoiseGenerator {
  public:
-  explicit TruncatedGaussianGenerator(double sigma) : sigma_(sigma) {}
-
-  Vec Sample(const NoiseBound& bound, int /*t*/, Rng& rng) const override {
-    if (bound.is_box()) {
-      Vec z(bound.dim());
-      for (int i = 0; i < bound.dim(); ++i) {
-        const double sign = Uniform(rng, 0.0, 1.0) < 0.5 ? -1.0 : 1.0;
-        z(i) = sign * TruncatedHalfNormal(sigma_, rng);
-      }
-      return envs_internal::FromWhitened(bound, z);
-    }
-    const int r = envs_internal::WhitenedDim(bound);
-    if (r == 0) return Vec::Zero(bound.dim());
-    const Vec direction = UniformOnSphere(rng, r);
-    return envs_internal::FromWhitened(bound, TruncatedChiRadius(r, sigma_, rng) * direction);
-  }
+  explicit TruncatedGaussianGenerator(double sigma)
+      : sigma_(sigma),
+        sigma_sqrt2_(sigma * std::sqrt(2.0)),
+        mass_(std::erf(1.0 / (sigma * std::sqrt(2.0)))) {}
 
  private:
+  void DoSample(const NoiseBound& bound, int /*t*/, Rng& rng, Eigen::Ref<Vec> out) const override {
+    if (bound.is_box()) {
+      // w_i = q_i z_i, each z_i drawn in turn.
+      for (int i = 0; i < bound.dim(); ++i) {
+        const double sign = Uniform(rng, 0.0, 1.0) < 0.5 ? -1.0 : 1.0;
+        out(i) = bound.half_widths()(i) * (sign * TruncatedHalfNormal(sigma_sqrt2_, mass_, rng));
+      }
+      return;
+    }
+    const int r = envs_internal::WhitenedDim(bound);
+    if (r == 0) {
+      out.setZero();
+      return;
+    }
+    // The direction first, then the radius, scaling the direction in place.
+    Vec& z = envs_internal::ScratchUniformOnSphere(rng, r);
+    z *= TruncatedChiRadius(r, sigma_, rng);
+    envs_internal::FromWhitenedInto(bound, z, out);
+  }
+
   double sigma_;
+  double sigma_sqrt2_;  // sigma sqrt(2)
+  double mass_;         // erf(1 / (sigma sqrt 2)), the box's truncated mass per axis
 };
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "bb/core/psd_factor.h"
 
@@ -43,6 +44,54 @@ int WhitenedDim(const NoiseBound& bound) {
 Vec FromWhitened(const NoiseBound& bound, const VecRef& z) {
   if (bound.is_box()) return bound.half_widths().cwiseProduct(z);
   return *PrincipalAxes(bound.ellipsoid_shape()) * z;
+}
+
+void FromWhitenedInto(const NoiseBound& bound, const VecRef& z, Eigen::Ref<Vec> out) {
+  if (bound.is_box()) {
+    out = bound.half_widths().cwiseProduct(z);
+  } else {
+    out.noalias() = *PrincipalAxes(bound.ellipsoid_shape()) * z;
+  }
+}
+
+// One vector per r, so that the process and observation bounds, of different ranks, do not
+// resize one vector back and forth.
+Vec& WhitenedScratch(int r) {
+  thread_local std::vector<Vec> by_size;
+  const auto index = static_cast<std::size_t>(r);
+  if (by_size.size() <= index) by_size.resize(index + 1);
+  Vec& v = by_size[index];
+  if (v.size() != r) v.resize(r);
+  return v;
+}
+
+namespace {
+
+// UniformOnSphere's draws (core/random.cc) into v.
+void SphereInto(Rng& rng, Vec& v) {
+  double norm = 0;
+  do {
+    for (Eigen::Index i = 0; i < v.size(); ++i) v(i) = StandardNormal(rng);
+    norm = v.norm();
+  } while (norm < 1e-300);
+  v /= norm;
+}
+
+}  // namespace
+
+Vec& ScratchUniformOnSphere(Rng& rng, int r) {
+  Vec& v = WhitenedScratch(r);
+  SphereInto(rng, v);
+  return v;
+}
+
+Vec& ScratchUniformInBall(Rng& rng, int r) {
+  // UniformInBall: the radius first, then the direction.
+  const double radius = std::pow(Uniform(rng, 0.0, 1.0), 1.0 / r);
+  Vec& v = WhitenedScratch(r);
+  SphereInto(rng, v);
+  v *= radius;
+  return v;
 }
 
 Vec AnchorPoint(const NoiseBound& bound) {

@@ -24,6 +24,18 @@ std::shared_ptr<const Mat> PrincipalAxes(const MatRef& shape);
 // |z|_2 (ellipsoid).
 int WhitenedDim(const NoiseBound& bound);
 Vec FromWhitened(const NoiseBound& bound, const VecRef& z);
+// The same map into `out` (bound.dim() entries), with the same arithmetic.
+void FromWhitenedInto(const NoiseBound& bound, const VecRef& z, Eigen::Ref<Vec> out);
+
+// A vector of r entries the calling thread keeps for that r (allocated by its first use), for
+// whitened coordinates; the scratch samplers below fill the same vectors.
+Vec& WhitenedScratch(int r);
+
+// UniformOnSphere(rng, r) and UniformInBall(rng, r) (core/random.h), the same draws and values,
+// in a vector of r entries the calling thread keeps for that r: allocation-free after the thread's
+// first call with each r. Valid until the thread's next call with the same r.
+Vec& ScratchUniformOnSphere(Rng& rng, int r);
+Vec& ScratchUniformInBall(Rng& rng, int r);
 
 // The "+ corner" of a bound: argmax of sum_i w_i over the set. The vertex +q of a box; for an
 // ellipsoid Q 1 / sqrt(1^T Q 1), or the end of the major semi-axis when Q 1 = 0. On the boundary.

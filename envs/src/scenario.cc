@@ -24,12 +24,19 @@ SinusoidInputScenario::SinusoidInputScenario(SystemModel model, double amplitude
 }
 
 Vec SinusoidInputScenario::Input(int t) const {
-  Vec u = Vec::Zero(model_.input_dim());
-  if (amplitude_ == 0) return u;
+  Vec u(model_.input_dim());
+  InputInto(t, u);
+  return u;
+}
+
+void SinusoidInputScenario::InputInto(int t, Eigen::Ref<Vec> u) const {
+  if (amplitude_ == 0) {
+    u.setZero();
+    return;
+  }
   for (int j = 0; j < u.size(); ++j) {
     u(j) = amplitude_ * std::sin(2 * std::numbers::pi * t / period_ + phases_[j]);
   }
-  return u;
 }
 
 }  // namespace envs_internal

@@ -19,6 +19,7 @@ class SinusoidInputScenario final : public Scenario {
                         std::vector<double> phases);
   const SystemModel& model() const override { return model_; }
   Vec Input(int t) const override;
+  void InputInto(int t, Eigen::Ref<Vec> u) const override;
 
  private:
   SystemModel model_;

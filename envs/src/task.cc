@@ -57,13 +57,19 @@ void TaskEpisode::Reset(std::uint64_t seed, int episode) {
   // policy does (common random numbers).
   const SystemModel& model = task_.model();
   const NoiseGenerator& noise = task_.noise();
-  Rng process = EpisodeStream("process");
+  // The three streams every episode draws from, seeded together (the same streams as
+  // EpisodeStream's; seeding one is a chain of dependent steps, three interleave).
+  const std::uint64_t name = StableHash(task_.name());
+  const auto index = static_cast<std::uint64_t>(episode_);
+  auto [process, observation, start] =
+      MakeRngs<3>(seed_, {{{name, index, StableHash("process")},
+                           {name, index, StableHash("observation")},
+                           {name, index, StableHash("start")}}});
   for (int t = 0; t < horizon_; ++t) {
-    process_noise_.col(t) = noise.Sample(model.process_noise(), t, process);
+    noise.SampleInto(model.process_noise(), t, process, process_noise_.col(t));
   }
-  Rng observation = EpisodeStream("observation");
   for (int t = 0; t <= horizon_; ++t) {
-    observation_noise_.col(t) = noise.Sample(model.observation_noise(), t, observation);
+    noise.SampleInto(model.observation_noise(), t, observation, observation_noise_.col(t));
   }
   // Without flicker no draw can blank a step (none is below 0), so the stream is not drawn.
   if (task_.flicker() > 0) {
@@ -78,7 +84,6 @@ void TaskEpisode::Reset(std::uint64_t seed, int episode) {
   // reads them.
   distractor_rng_seeded_ = false;
 
-  Rng start = EpisodeStream("start");
   ResetTask(start, x_);
   Observe();
 }

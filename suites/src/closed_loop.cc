@@ -2,22 +2,16 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
 #include "bb/core/containment.h"
+#include "bb/core/step_clock.h"
 #include "bb/core/step_status.h"
 #include "bb/verify/step_record.h"
 
 namespace bb {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-std::int64_t Nanoseconds(Clock::time_point start, Clock::time_point end) {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(end - start).count();
-}
 
 Rng EpisodeStream(const Task& task, std::uint64_t seed, int episode, std::string_view kind) {
   if (episode < 0) {
@@ -123,13 +117,13 @@ ClosedLoopSummary ClosedLoopEpisodeRunner::RunEpisode(std::uint64_t seed, int ep
   StepStatus predict_status = StepStatus::kOk;  // the predict into t (none into t = 0)
   std::int64_t predict_ns = 0;
   StepRecord record;
-  // The clock is read once per boundary between two parts of a step (a reading costs ~25 ns, a
-  // fair share of a small step): a reading that ends one timed part starts the next, and the
+  // The clock (StepClock) is read once per boundary between two parts of a step: a reading that
+  // ends one timed part starts the next, and the
   // untimed parts (the record, the copies, the observer) lie between two readings. The update of
   // step t starts at the reading that ended the predict into t, and without an observer the
   // predict starts at the reading that ended the task's step: only the loop's own control and the
   // summary's counts lie between them.
-  Clock::time_point mark = Clock::now();
+  StepClock::Reading mark = StepClock::Now();
   while (!ep.done()) {
     const int t = ep.t();
     const bool observed = ep.observed();
@@ -138,8 +132,8 @@ ClosedLoopSummary ClosedLoopEpisodeRunner::RunEpisode(std::uint64_t seed, int ep
     if (estimator_ != nullptr) {
       const StepStatus update_status =
           observed ? estimator_->Update(ep.observation()) : estimator_->UpdateMissing();
-      const Clock::time_point updated = Clock::now();
-      const std::int64_t update_ns = Nanoseconds(mark, updated);
+      const StepClock::Reading updated = StepClock::Now();
+      const std::int64_t update_ns = StepClock::Nanoseconds(mark, updated);
       summary.estimator_ns += update_ns;
       belief = &estimator_->belief();
       record = MakeRecord(*belief, ep.state(), Worst(predict_status, update_status),
@@ -151,12 +145,12 @@ ClosedLoopSummary ClosedLoopEpisodeRunner::RunEpisode(std::uint64_t seed, int ep
     state_ = ep.state();
     if (observed) observation_ = ep.observation();
 
-    mark = Clock::now();
+    mark = StepClock::Now();
     const Vec* raw = nullptr;
     if (observed && reads_raw_) {
       raw = &ep.RawObservation();
-      const Clock::time_point drawn = Clock::now();
-      summary.environment_ns += Nanoseconds(mark, drawn);
+      const StepClock::Reading drawn = StepClock::Now();
+      summary.environment_ns += StepClock::Nanoseconds(mark, drawn);
       mark = drawn;
     }
     features_.Write(belief, raw, feature_values_);
@@ -166,12 +160,12 @@ ClosedLoopSummary ClosedLoopEpisodeRunner::RunEpisode(std::uint64_t seed, int ep
                             .observation = raw,
                             .true_state = sources_.true_state ? &state_ : nullptr};
     policy_.Act(input, policy_rng, action_);
-    const Clock::time_point acted = Clock::now();
-    summary.policy_ns += Nanoseconds(mark, acted);
+    const StepClock::Reading acted = StepClock::Now();
+    summary.policy_ns += StepClock::Nanoseconds(mark, acted);
 
     const TaskStep outcome = ep.Step(action_);
-    mark = Clock::now();
-    summary.environment_ns += Nanoseconds(acted, mark);
+    mark = StepClock::Now();
+    summary.environment_ns += StepClock::Nanoseconds(acted, mark);
 
     const bool shielded = shield_ != nullptr && shield_->last_step().changed;
     const bool infeasible = shield_ != nullptr && shield_->last_step().infeasible;
@@ -200,10 +194,10 @@ ClosedLoopSummary ClosedLoopEpisodeRunner::RunEpisode(std::uint64_t seed, int ep
 
     if (estimator_ != nullptr && !ep.done()) {
       // Without an observer only the summary's counts lie between the step and the predict.
-      const Clock::time_point start = observer ? Clock::now() : mark;
+      const StepClock::Reading start = observer ? StepClock::Now() : mark;
       predict_status = estimator_->Predict(ep.applied_input());
-      mark = Clock::now();
-      predict_ns = Nanoseconds(start, mark);
+      mark = StepClock::Now();
+      predict_ns = StepClock::Nanoseconds(start, mark);
       summary.estimator_ns += predict_ns;
     }
   }

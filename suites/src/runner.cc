@@ -32,11 +32,13 @@ namespace {
 using TrialOutcome = suites_internal::CellProgress<CellAccumulator>;
 using CellState = suites_internal::CellProgress<CellAccumulator>;
 
-// A worker's scenarios and noise generators, built on first use and reused across its trials.
-// Each worker builds its own so that nothing mutable is shared between threads.
+// A worker's scenarios, noise generators and the scenarios' input schedules (the same in every
+// trial), built on first use and reused across its trials. Each worker builds its own so that
+// nothing mutable is shared between threads.
 struct WorkerCache {
   std::vector<std::unique_ptr<Scenario>> scenarios;
   std::vector<std::unique_ptr<NoiseGenerator>> noises;
+  std::vector<Mat> inputs;
 };
 
 }  // namespace
@@ -117,17 +119,19 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
       if (cache.scenarios.empty()) {
         cache.scenarios.resize(scenario_count);
         cache.noises.resize(scenario_count);
+        cache.inputs.resize(scenario_count);
       }
       if (!cache.scenarios[s]) {
         cache.scenarios[s] = MakeScenario(entry.type, entry.params, entry.where);
         cache.noises[s] = MakeNoiseGenerator(entry.noise, entry.noise_params, entry.where);
+        cache.inputs[s] = InputSchedule(*cache.scenarios[s], suite.steps);
       }
       scenario = cache.scenarios[s].get();
       for (std::size_t e = 0; e < estimator_count; ++e) {
         outcome(e).records.state_dim = scenario->model().state_dim();
         outcome(e).records.obs_dim = scenario->model().obs_dim();
       }
-      trajectory = SimulateSuiteTrial(suite, s, k, *scenario, *cache.noises[s]);
+      trajectory = SimulateSuiteTrial(suite, s, k, *scenario, *cache.noises[s], cache.inputs[s]);
     } catch (...) {
       const std::string message =
           "simulating the scenario: " + ExceptionMessage(std::current_exception());

@@ -33,6 +33,16 @@ Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, st
                   {.steps = suite.steps, .missing_probability = entry.missing_probability}, rng);
 }
 
+Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, std::int64_t trial,
+                              const Scenario& scenario, const NoiseGenerator& noise,
+                              const Mat& inputs) {
+  const ScenarioEntry& entry = suite.scenarios.at(scenario_index);
+  Rng rng = SuiteTrialRng(suite, entry, trial);
+  return Simulate(scenario, noise,
+                  {.steps = suite.steps, .missing_probability = entry.missing_probability}, rng,
+                  inputs);
+}
+
 Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, std::int64_t trial) {
   const ScenarioEntry& entry = suite.scenarios.at(scenario_index);
   const std::unique_ptr<Scenario> scenario = MakeScenario(entry.type, entry.params, entry.where);

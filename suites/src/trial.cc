@@ -2,21 +2,15 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
 #include <stdexcept>
 
 #include "bb/core/containment.h"
+#include "bb/core/step_clock.h"
 #include "bb/estimators/step_loop.h"
 #include "bb/verify/step_record.h"
 
 namespace bb {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-std::int64_t Nanoseconds(Clock::time_point start, Clock::time_point end) {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(end - start).count();
-}
 
 void CheckShape(const char* what, const Mat& m, int rows, int cols) {
   if (m.rows() != rows || m.cols() != cols) {
@@ -40,24 +34,24 @@ void ForEachStep(Estimator& estimator, const Trajectory& trajectory, const Ellip
   // Sized once per trial, so that taking the records allocates nothing per step.
   ContainmentChecker checker(estimator.state_dim());
   // Record t covers the predict into t and the update at t: both statuses and both durations.
+  // The clock (StepClock) is read twice a step: before the predict into t (before the update at
+  // 0) and after the update at t. Between the two calls only StepThrough's visit of the predict
+  // runs, which keeps its status; the record and the observer lie outside the timed span.
+  const bool truth = trajectory.has_truth();
   StepStatus predict_status = StepStatus::kOk;
-  std::int64_t predict_ns = 0;
-  Clock::time_point start = Clock::now();
+  StepClock::Reading start = StepClock::Now();
   StepThrough(estimator, trajectory, [&](StepPhase phase, int t, StepStatus status) {
-    const std::int64_t call_ns = Nanoseconds(start, Clock::now());
     if (phase == StepPhase::kPredict) {
       predict_status = status;
-      predict_ns = call_ns;
-    } else {
-      const StepStatus worst = Worst(predict_status, status);
-      const std::int64_t ns = predict_ns + call_ns;
-      const StepRecord record =
-          trajectory.has_truth()
-              ? MakeRecord(estimator.belief(), trajectory.states.col(t), worst, ns, t, checker)
-              : MakeRecord(estimator.belief(), worst, ns, t);
-      if (observer) observer(record, estimator);
+      return true;
     }
-    start = Clock::now();
+    const std::int64_t ns = StepClock::Nanoseconds(start, StepClock::Now());
+    const StepStatus worst = Worst(predict_status, status);
+    const StepRecord record =
+        truth ? MakeRecord(estimator.belief(), trajectory.states.col(t), worst, ns, t, checker)
+              : MakeRecord(estimator.belief(), worst, ns, t);
+    if (observer) observer(record, estimator);
+    start = StepClock::Now();
     return true;
   });
 }

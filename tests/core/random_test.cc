@@ -99,6 +99,30 @@ TEST(Random, EngineDrawsWhatStdMt19937_64Draws) {
   EXPECT_EQ(Rng::max(), std::mt19937_64::max());
 }
 
+// MakeRng's engines seed at their first use, MakeRngs' together and at once: the same streams
+// either way, and equality compares what the engines will draw.
+TEST(Random, DeferredAndJointSeedingGiveTheSameStreams) {
+  for (std::uint64_t seed : {0ULL, 20240501ULL}) {
+    auto streams = MakeRngs<5>(seed, {{{1}, {2, 3}, {}, {4, 5, 6}, {7}}});
+    const std::initializer_list<std::uint64_t> ids[] = {{1}, {2, 3}, {}, {4, 5, 6}, {7}};
+    for (std::size_t i = 0; i < streams.size(); ++i) {
+      Rng alone = MakeRng(seed, ids[i]);
+      EXPECT_TRUE(alone == streams[i]) << "stream " << i;  // one seeded, one deferred
+      std::mt19937_64 reference = ReferenceStream(seed, ids[i]);
+      for (int draw = 0; draw < 700; ++draw) {
+        ASSERT_EQ(streams[i](), reference()) << "stream " << i << ", draw " << draw;
+      }
+    }
+  }
+  Rng a = MakeRng(3, {1}), b = MakeRng(3, {1}), c = MakeRng(3, {2});
+  EXPECT_TRUE(a == b);  // both deferred
+  EXPECT_FALSE(a == c);
+  a();
+  EXPECT_FALSE(a == b);
+  b.discard(1);
+  EXPECT_TRUE(a == b);
+}
+
 TEST(Random, OneElementFillIsStandardNormal) {
   Rng a = MakeRng(5, {1});
   Rng b = MakeRng(5, {1});

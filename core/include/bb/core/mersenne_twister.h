@@ -11,6 +11,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 namespace bb {
 
@@ -33,6 +34,15 @@ class MersenneTwister64 {
     seed(q);
   }
 
+  // The engine std::mt19937_64(q) is for q = std::seed_seq{w0, w1, w2, w3} (MakeRng's streams),
+  // seeded at its first use (a draw, discard or comparison) rather than here: seeding runs the
+  // seed sequence's ~1250 dependent steps (~2.6 us), which a stream nothing draws from never pays.
+  static MersenneTwister64 FromSeedWords(const std::array<std::uint32_t, 4>& words);
+  // Seeds now the engines among `engines` that wait for their first use, their seed sequences run
+  // interleaved: the steps of one depend on each other, those of different engines do not, so up
+  // to four engines seed in about the time of one.
+  static void SeedTogether(std::span<MersenneTwister64* const> engines);
+
   void seed(result_type value);
   template <typename SeedSequence>
   void seed(SeedSequence& q) {
@@ -54,19 +64,27 @@ class MersenneTwister64 {
   // As many draws as `count`, without their values.
   void discard(unsigned long long count);
 
-  friend bool operator==(const MersenneTwister64& a, const MersenneTwister64& b) {
-    return a.next_ == b.next_ && a.state_ == b.state_;
-  }
+  // Equal states (the standard's equality), whether or not either is seeded yet.
+  friend bool operator==(const MersenneTwister64& a, const MersenneTwister64& b);
 
  private:
+  struct Unseeded {};
+  explicit MersenneTwister64(Unseeded /*tag*/) {}
+
   // The state from a seed sequence's words, as the standard combines them (two words a state
   // word, the low one first; an all-zero state made nonzero).
   void SeedFromWords(const std::array<std::uint32_t, 2 * state_size>& words);
-  // The next state_size words of the recurrence.
+  // The deferred seeding of FromSeedWords, now.
+  void SeedDeferred();
+  // The next state_size words of the recurrence (after the deferred seeding, if any).
   void Refill();
 
   std::array<std::uint64_t, state_size> state_{};
   std::size_t next_ = state_size;
+  // FromSeedWords' words while its seeding waits (next_ is then state_size, so the first draw
+  // lands in Refill).
+  std::array<std::uint32_t, 4> seed_words_{};
+  bool seeding_deferred_ = false;
 };
 
 }  // namespace bb

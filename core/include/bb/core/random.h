@@ -3,9 +3,12 @@
 // it or in what order.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <initializer_list>
 #include <string_view>
+#include <utility>
 
 #include "bb/core/linalg.h"
 #include "bb/core/mersenne_twister.h"
@@ -16,15 +19,38 @@ namespace bb {
 using Rng = MersenneTwister64;
 
 // A stream for (seed, ids...): the ids are mixed into the seed with SplitMix64, so neighbouring
-// ids give unrelated streams. Allocates nothing (a task opens its distractor stream mid-episode);
-// opening a stream costs a few microseconds (the seed sequence's mixing and the engine's state).
+// ids give unrelated streams. Allocates nothing (a task opens its distractor stream mid-episode).
+// The engine is seeded at its first draw (Rng::FromSeedWords), which costs ~2.6 us (the seed
+// sequence's chain of dependent steps): a stream nothing draws from costs nothing.
 Rng MakeRng(std::uint64_t seed, std::initializer_list<std::uint64_t> stream_ids);
+
+// MakeRng(seed, stream_ids[i]) for each i, seeded now and together (Rng::SeedTogether): the same
+// streams, and up to four cost about what one does. For the streams a trial or an episode opens
+// and draws from at once.
+template <std::size_t K>
+std::array<Rng, K> MakeRngs(std::uint64_t seed,
+                            const std::array<std::initializer_list<std::uint64_t>, K>& stream_ids) {
+  std::array<Rng, K> streams = [&]<std::size_t... I>(std::index_sequence<I...>) {
+    return std::array<Rng, K>{MakeRng(seed, stream_ids[I])...};
+  }
+  (std::make_index_sequence<K>());
+  std::array<Rng*, K> engines;
+  for (std::size_t i = 0; i < K; ++i) engines[i] = &streams[i];
+  Rng::SeedTogether(engines);
+  return streams;
+}
 
 // Stable 64-bit hash of a string (FNV-1a), to derive stream ids from names.
 std::uint64_t StableHash(std::string_view text);
 
-// Uniform on [lo, hi).
-double Uniform(Rng& rng, double lo, double hi);
+// Uniform on [lo, hi). The distributions are written out rather than taken from <random>: the
+// standard leaves their algorithms to the library, and results must be the same with every
+// standard library. Inline: the simulators draw several per step.
+inline double Uniform(Rng& rng, double lo, double hi) {
+  // 53 random bits -> [0, 1).
+  const double unit = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  return lo + (hi - lo) * unit;
+}
 
 // Normal, sphere and ball samplers. Every normal deviate comes from one Box-Muller transform of two
 // Uniform(0, 1) draws (the cosine branch first, then the sine branch).

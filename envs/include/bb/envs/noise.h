@@ -19,10 +19,23 @@ class NoiseGenerator {
  public:
   virtual ~NoiseGenerator() = default;
   // A sample inside `bound` for step t. Deterministic given the rng state.
-  virtual Vec Sample(const NoiseBound& bound, int t, Rng& rng) const = 0;
+  Vec Sample(const NoiseBound& bound, int t, Rng& rng) const;
+  // The same sample (the same draws, the same values) written into `out`, which has bound.dim()
+  // entries (std::invalid_argument otherwise). The built-ins allocate nothing here for box bounds,
+  // nor for ellipsoidal ones after a thread's first sample of each rank (uniform, boundary,
+  // vertex, truncated-gaussian): the per-step form, for the simulators.
+  void SampleInto(const NoiseBound& bound, int t, Rng& rng, Eigen::Ref<Vec> out) const {
+    if (out.size() != bound.dim()) ThrowSizeMismatch(out.size(), bound.dim());
+    DoSample(bound, t, rng, out);
+  }
   // Whether the initial state should be drawn on the boundary of the initial set (the worst-case
   // generators) rather than uniformly inside it.
   virtual bool initial_on_boundary() const { return false; }
+
+ private:
+  // The sample into `out` (bound.dim() entries).
+  virtual void DoSample(const NoiseBound& bound, int t, Rng& rng, Eigen::Ref<Vec> out) const = 0;
+  [[noreturn]] static void ThrowSizeMismatch(Eigen::Index size, int dim);
 };
 
 struct NoiseGeneratorInfo {

@@ -18,6 +18,9 @@ class Scenario {
   // return u_j(t) = input_amplitude sin(2 pi t / input_period + phase_j) (phases per scenario, see
   // its description; all zero when input_amplitude = 0). Deterministic, defined for every t >= 0.
   virtual Vec Input(int t) const = 0;
+  // Input(t) written into `u` (input_dim entries), the same values; the built-ins allocate
+  // nothing here. The default copies Input(t).
+  virtual void InputInto(int t, Eigen::Ref<Vec> u) const { u = Input(t); }
 };
 
 struct ScenarioInfo {

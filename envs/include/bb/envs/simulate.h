@@ -24,6 +24,17 @@ struct SimulationOptions {
 Trajectory Simulate(const Scenario& scenario, const NoiseGenerator& noise,
                     const SimulationOptions& options, Rng& rng);
 
+// The scenario's inputs u_0..u_{steps-1} as the columns of an input_dim x steps matrix
+// (Scenario::InputInto). They are the same in every trajectory of that length, so a runner that
+// simulates many computes them once per scenario and hands them to the overload below.
+Mat InputSchedule(const Scenario& scenario, int steps);
+
+// Simulate with u_t = inputs.col(t) for inputs = InputSchedule(scenario, n) with n >= steps: the
+// same trajectory, without evaluating the inputs again. Throws std::invalid_argument when
+// `inputs` has the wrong number of rows or too few columns.
+Trajectory Simulate(const Scenario& scenario, const NoiseGenerator& noise,
+                    const SimulationOptions& options, Rng& rng, const Mat& inputs);
+
 // x_0 for a trial: uniform in the initial set E(c, P) (in the flat ellipsoid when P is singular),
 // or uniform on its boundary (the unit sphere mapped through P's semi-axes) when on_boundary.
 Vec SampleInitialState(const Ellipsoid& initial_set, bool on_boundary, Rng& rng);

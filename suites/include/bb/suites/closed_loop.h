@@ -71,7 +71,7 @@ struct ClosedLoopSummary {
   // Shield: steps whose action it changed, and steps where nothing was admissible. 0 without one.
   std::int64_t shield_interventions = 0;
   std::int64_t shield_infeasible_steps = 0;
-  // steady_clock wall time summed over the steps: the task's Step and raw observation; the
+  // Wall time (core/step_clock.h) summed over the steps: the task's Step and raw observation; the
   // estimator's Update and Predict; the features and the policy's Act (the record and the
   // observer are not timed). Divide by `steps` for the time per step.
   std::int64_t environment_ns = 0;

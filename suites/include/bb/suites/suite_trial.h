@@ -34,6 +34,11 @@ std::uint64_t SuiteEstimatorSeed(const Suite& suite, const ScenarioEntry& entry,
 // (built from that entry): suite.steps steps, the entry's missing_probability.
 Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, std::int64_t trial,
                               const Scenario& scenario, const NoiseGenerator& noise);
+// The same with the scenario's inputs given (InputSchedule(scenario, suite.steps), computed once
+// per scenario by the runner): the same trajectory.
+Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, std::int64_t trial,
+                              const Scenario& scenario, const NoiseGenerator& noise,
+                              const Mat& inputs);
 // The same, building the scenario and the noise generator from the entry.
 Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, std::int64_t trial);
 

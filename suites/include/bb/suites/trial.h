@@ -19,8 +19,9 @@ using StepObserver = std::function<void(const StepRecord& record, const Estimato
 // the record of the belief against x_t (verify's MakeRecord, which takes the containment verdict
 // and marks a belief that is not finite kDiverged; no truth when the trajectory has none), then
 // Predict(u_t) unless t is the last step. A record's status is the worst of the predict into t and
-// the update at t (kDiverged overriding both), and its nanoseconds are their steady_clock wall
-// time, so record t describes exactly the work that produced the belief for x_t.
+// the update at t (kDiverged overriding both), and its nanoseconds are their wall time
+// (core/step_clock.h: steady_clock's, read one time before the predict and one after the update),
+// so record t describes exactly the work that produced the belief for x_t.
 // Throws std::invalid_argument when the trajectory's sizes do not match the estimator.
 // ForEachStep hands each record to `observer` and keeps none (memory independent of the number of
 // steps); RunTrial also returns them all.
