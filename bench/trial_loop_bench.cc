@@ -137,13 +137,14 @@ void BM_Whole(benchmark::State& state) {
   LoopFixture f = MakeLoopFixture();
   ForEachTrial(state, f, [&](const TrialData& d) {
     const std::size_t s = d.scenario_index;
-    const Trajectory trajectory =
-        SimulateSuiteTrial(f.suite, s, d.trial, *f.scenarios[s], *f.noises[s], f.inputs[s]);
+    SuiteTrialStreams streams = OpenSuiteTrialStreams(f.suite, s, d.trial);
+    const Trajectory trajectory = SimulateSuiteTrial(f.suite, s, streams.trajectory,
+                                                     *f.scenarios[s], *f.noises[s], f.inputs[s]);
     CellAccumulator stats;
     CellRecords records;
-    const SuiteTrialClaim claim =
-        RunSuiteTrial(f.suite, s, f.estimator_index, d.trial, BuiltinRegistry(), *f.scenarios[s],
-                      trajectory, stats, records, nullptr);
+    const SuiteTrialClaim claim = RunSuiteTrial(
+        f.suite, s, f.estimator_index, d.trial, streams.estimator_seeds[f.estimator_index],
+        BuiltinRegistry(), *f.scenarios[s], trajectory, stats, records, nullptr);
     benchmark::DoNotOptimize(claim.level);
     f.cells[s].Merge(stats);
   });
@@ -153,8 +154,11 @@ void BM_Simulate(benchmark::State& state) {
   LoopFixture f = MakeLoopFixture();
   ForEachTrial(state, f, [&](const TrialData& d) {
     const std::size_t s = d.scenario_index;
-    const Trajectory trajectory =
-        SimulateSuiteTrial(f.suite, s, d.trial, *f.scenarios[s], *f.noises[s], f.inputs[s]);
+    // The trial's streams (the trajectory's and the estimator seeds, opened together) are part
+    // of the simulation; the estimator's creation and seeding are the setup's.
+    SuiteTrialStreams streams = OpenSuiteTrialStreams(f.suite, s, d.trial);
+    const Trajectory trajectory = SimulateSuiteTrial(f.suite, s, streams.trajectory,
+                                                     *f.scenarios[s], *f.noises[s], f.inputs[s]);
     benchmark::DoNotOptimize(trajectory.states.data());
   });
 }
@@ -165,7 +169,7 @@ void BM_Setup(benchmark::State& state) {
   ForEachTrial(state, f, [&](const TrialData& d) {
     const std::size_t s = d.scenario_index;
     const auto estimator = BuiltinRegistry().Create(est.type, f.scenarios[s]->model(), est.params);
-    estimator->SetSeed(SuiteEstimatorSeed(f.suite, f.suite.scenarios[s], est, d.trial));
+    estimator->SetSeed(static_cast<std::uint64_t>(d.trial));
     benchmark::DoNotOptimize(estimator.get());
   });
 }

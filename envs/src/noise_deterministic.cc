@@ -55,11 +55,7 @@ class BiasGenerator final : public NoiseGenerator {
  private:
   void DoSample(const NoiseBound& bound, int /*t*/, Rng& /*rng*/,
                 Eigen::Ref<Vec> out) const override {
-    if (bound.is_box()) {
-      out = fraction_ * bound.half_widths();
-    } else {
-      out = fraction_ * AnchorPoint(bound);
-    }
+    out = fraction_ * ScratchAnchorPoint(bound);
   }
 
   double fraction_;

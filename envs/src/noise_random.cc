@@ -104,12 +104,7 @@ class BimodalGenerator final : public NoiseGenerator {
   void DoSample(const NoiseBound& bound, int /*t*/, Rng& rng, Eigen::Ref<Vec> out) const override {
     const double sign = RandomSign(rng);
     UniformSample(bound, rng, out);  // u
-    const double weight = sign * (1 - spread_);
-    if (bound.is_box()) {
-      out = weight * bound.half_widths() + spread_ * out;
-    } else {
-      out = weight * AnchorPoint(bound) + spread_ * out;
-    }
+    out = sign * (1 - spread_) * ScratchAnchorPoint(bound) + spread_ * out;
   }
 
   double spread_;

@@ -94,16 +94,43 @@ Vec& ScratchUniformInBall(Rng& rng, int r) {
   return v;
 }
 
-Vec AnchorPoint(const NoiseBound& bound) {
-  if (bound.is_box()) return bound.half_widths();
+// AnchorPoint into `out` (resized to the bound's dimension; a stored vector, as AnchorPoint's
+// arithmetic assumes).
+void AnchorPointInto(const NoiseBound& bound, Vec& out) {
+  if (bound.is_box()) {
+    out = bound.half_widths();
+    return;
+  }
   const Mat& q = bound.ellipsoid_shape();
-  const Vec q_ones = q.rowwise().sum();
-  const double norm2 = q_ones.sum();  // 1^T Q 1
+  out = q.rowwise().sum();         // Q 1
+  const double norm2 = out.sum();  // 1^T Q 1
   const double scale = q.size() == 0 ? 0.0 : q.cwiseAbs().maxCoeff();
-  if (norm2 > kRankTol * scale * static_cast<double>(q.rows())) return q_ones / std::sqrt(norm2);
+  if (norm2 > kRankTol * scale * static_cast<double>(q.rows())) {
+    out /= std::sqrt(norm2);
+    return;
+  }
   const auto axes = PrincipalAxes(q);
-  if (axes->cols() == 0) return Vec::Zero(bound.dim());
-  return axes->col(0);
+  if (axes->cols() == 0) {
+    out.setZero(bound.dim());
+    return;
+  }
+  out = axes->col(0);
+}
+
+Vec AnchorPoint(const NoiseBound& bound) {
+  Vec out;
+  AnchorPointInto(bound, out);
+  return out;
+}
+
+const Vec& ScratchAnchorPoint(const NoiseBound& bound) {
+  thread_local std::vector<Vec> by_dim;
+  const auto index = static_cast<std::size_t>(bound.dim());
+  if (by_dim.size() <= index) by_dim.resize(index + 1);
+  Vec& v = by_dim[index];
+  if (v.size() != bound.dim()) v.resize(bound.dim());
+  AnchorPointInto(bound, v);
+  return v;
 }
 
 Vec SampleInEllipsoid(const Ellipsoid& set, Rng& rng) {

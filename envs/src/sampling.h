@@ -40,6 +40,9 @@ Vec& ScratchUniformInBall(Rng& rng, int r);
 // The "+ corner" of a bound: argmax of sum_i w_i over the set. The vertex +q of a box; for an
 // ellipsoid Q 1 / sqrt(1^T Q 1), or the end of the major semi-axis when Q 1 = 0. On the boundary.
 Vec AnchorPoint(const NoiseBound& bound);
+// The same in a vector the calling thread keeps for the bound's dimension: allocation-free after
+// its first call with that dimension. Valid until the thread's next call with it.
+const Vec& ScratchAnchorPoint(const NoiseBound& bound);
 
 // Uniform in E(c, P) (uniform in the flat ellipsoid for a singular P), or uniform on its
 // boundary (the unit sphere in R^r mapped through the semi-axes).

@@ -2,6 +2,7 @@
 // flicker, distractors, the clipping of the action). The tasks themselves are in task_*.cc.
 #include "bb/envs/task.h"
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -43,7 +44,9 @@ Rng TaskEpisode::EpisodeStream(std::string_view kind) const {
       seed_, {StableHash(task_.name()), static_cast<std::uint64_t>(episode_), StableHash(kind)});
 }
 
-void TaskEpisode::Reset(std::uint64_t seed, int episode) {
+void TaskEpisode::Reset(std::uint64_t seed, int episode) { Reset(seed, episode, {}); }
+
+void TaskEpisode::Reset(std::uint64_t seed, int episode, std::span<Rng* const> along) {
   if (episode < 0) throw std::invalid_argument("TaskEpisode::Reset: episode must be >= 0");
   seed_ = seed;
   episode_ = episode;
@@ -57,14 +60,19 @@ void TaskEpisode::Reset(std::uint64_t seed, int episode) {
   // policy does (common random numbers).
   const SystemModel& model = task_.model();
   const NoiseGenerator& noise = task_.noise();
-  // The three streams every episode draws from, seeded together (the same streams as
-  // EpisodeStream's; seeding one is a chain of dependent steps, three interleave).
-  const std::uint64_t name = StableHash(task_.name());
-  const auto index = static_cast<std::uint64_t>(episode_);
-  auto [process, observation, start] =
-      MakeRngs<3>(seed_, {{{name, index, StableHash("process")},
-                           {name, index, StableHash("observation")},
-                           {name, index, StableHash("start")}}});
+  // The three streams every episode draws from (EpisodeStream's), seeded together with `along`:
+  // seeding one is a chain of dependent steps, several interleave.
+  Rng process = EpisodeStream("process");
+  Rng observation = EpisodeStream("observation");
+  Rng start = EpisodeStream("start");
+  std::array<Rng*, 4> streams = {&process, &observation, &start, nullptr};
+  if (along.size() == 1) {
+    streams[3] = along[0];
+    Rng::SeedTogether(streams);
+  } else {
+    Rng::SeedTogether(std::span<Rng* const>(streams.data(), 3));
+    Rng::SeedTogether(along);
+  }
   for (int t = 0; t < horizon_; ++t) {
     noise.SampleInto(model.process_noise(), t, process, process_noise_.col(t));
   }

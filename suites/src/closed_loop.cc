@@ -104,12 +104,18 @@ ClosedLoopEpisodeRunner::ClosedLoopEpisodeRunner(const Task& task, Estimator* es
 
 ClosedLoopSummary ClosedLoopEpisodeRunner::RunEpisode(std::uint64_t seed, int episode,
                                                       const ClosedLoopObserver& observer) {
+  // The policy's stream is seeded at its first draw (never, for a policy that draws nothing); the
+  // estimator's, drawn at once, is seeded together with the task's own.
   Rng policy_rng = ClosedLoopPolicyRng(task_, seed, episode);
   TaskEpisode& ep = *episode_;
-  ep.Reset(seed, episode);
   if (estimator_ != nullptr) {
-    estimator_->SetSeed(ClosedLoopEstimatorSeed(task_, seed, episode));
+    Rng estimator_stream = EpisodeStream(task_, seed, episode, "estimator");
+    Rng* const along[] = {&estimator_stream};
+    ep.Reset(seed, episode, along);
+    estimator_->SetSeed(estimator_stream());
     estimator_->Reset(task_.model().initial_set());
+  } else {
+    ep.Reset(seed, episode);
   }
   policy_.Reset(ep.context(), sources_);
 

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -114,6 +115,7 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
     };
     WorkerCache& cache = caches[static_cast<std::size_t>(worker)];
     Trajectory trajectory;
+    std::optional<SuiteTrialStreams> streams;
     const Scenario* scenario = nullptr;
     try {
       if (cache.scenarios.empty()) {
@@ -131,7 +133,9 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
         outcome(e).records.state_dim = scenario->model().state_dim();
         outcome(e).records.obs_dim = scenario->model().obs_dim();
       }
-      trajectory = SimulateSuiteTrial(suite, s, k, *scenario, *cache.noises[s], cache.inputs[s]);
+      streams.emplace(OpenSuiteTrialStreams(suite, s, k));
+      trajectory = SimulateSuiteTrial(suite, s, streams->trajectory, *scenario, *cache.noises[s],
+                                      cache.inputs[s]);
     } catch (...) {
       const std::string message =
           "simulating the scenario: " + ExceptionMessage(std::current_exception());
@@ -141,8 +145,9 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
     for (std::size_t e = 0; e < estimator_count; ++e) {
       TrialOutcome& out = outcome(e);
       try {
-        const SuiteTrialClaim claim = RunSuiteTrial(suite, s, e, k, registry, *scenario, trajectory,
-                                                    out.stats, out.records, options.stop_requested);
+        const SuiteTrialClaim claim =
+            RunSuiteTrial(suite, s, e, k, streams->estimator_seeds[e], registry, *scenario,
+                          trajectory, out.stats, out.records, options.stop_requested);
         out.guarantee = claim.guarantee;
         out.level = claim.level;
       } catch (const Interrupted&) {

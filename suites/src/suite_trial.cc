@@ -12,6 +12,19 @@
 
 namespace bb {
 
+namespace {
+
+// An estimator entry's stream in a trial: keyed like the trajectory's, plus the entry's name.
+Rng EstimatorStream(const Suite& suite, const ScenarioEntry& entry,
+                    const EstimatorEntry& estimator_entry, std::int64_t trial) {
+  return MakeRng(
+      suite.seed,
+      {StableHash(fmt::format("{}/{}/{}", entry.name, entry.noise, estimator_entry.name)),
+       static_cast<std::uint64_t>(trial)});
+}
+
+}  // namespace
+
 Rng SuiteTrialRng(const Suite& suite, const ScenarioEntry& entry, std::int64_t trial) {
   return MakeRng(suite.seed, {StableHash(fmt::format("{}/{}", entry.name, entry.noise)),
                               static_cast<std::uint64_t>(trial)});
@@ -19,10 +32,7 @@ Rng SuiteTrialRng(const Suite& suite, const ScenarioEntry& entry, std::int64_t t
 
 std::uint64_t SuiteEstimatorSeed(const Suite& suite, const ScenarioEntry& entry,
                                  const EstimatorEntry& estimator_entry, std::int64_t trial) {
-  return MakeRng(
-      suite.seed,
-      {StableHash(fmt::format("{}/{}/{}", entry.name, entry.noise, estimator_entry.name)),
-       static_cast<std::uint64_t>(trial)})();
+  return EstimatorStream(suite, entry, estimator_entry, trial)();
 }
 
 Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, std::int64_t trial,
@@ -33,13 +43,29 @@ Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, st
                   {.steps = suite.steps, .missing_probability = entry.missing_probability}, rng);
 }
 
-Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, std::int64_t trial,
+SuiteTrialStreams OpenSuiteTrialStreams(const Suite& suite, std::size_t scenario_index,
+                                        std::int64_t trial) {
+  const ScenarioEntry& entry = suite.scenarios.at(scenario_index);
+  SuiteTrialStreams streams{SuiteTrialRng(suite, entry, trial), {}};
+  std::vector<Rng> estimator_streams;
+  estimator_streams.reserve(suite.estimators.size());
+  for (const EstimatorEntry& estimator_entry : suite.estimators) {
+    estimator_streams.push_back(EstimatorStream(suite, entry, estimator_entry, trial));
+  }
+  std::vector<Rng*> engines = {&streams.trajectory};
+  for (Rng& stream : estimator_streams) engines.push_back(&stream);
+  Rng::SeedTogether(engines);
+  streams.estimator_seeds.reserve(estimator_streams.size());
+  for (Rng& stream : estimator_streams) streams.estimator_seeds.push_back(stream());
+  return streams;
+}
+
+Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, Rng& stream,
                               const Scenario& scenario, const NoiseGenerator& noise,
                               const Mat& inputs) {
   const ScenarioEntry& entry = suite.scenarios.at(scenario_index);
-  Rng rng = SuiteTrialRng(suite, entry, trial);
   return Simulate(scenario, noise,
-                  {.steps = suite.steps, .missing_probability = entry.missing_probability}, rng,
+                  {.steps = suite.steps, .missing_probability = entry.missing_probability}, stream,
                   inputs);
 }
 
@@ -53,18 +79,20 @@ Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, st
 
 SuiteTrialClaim RunSuiteTrial(const Suite& suite, std::size_t scenario_index,
                               std::size_t estimator_index, std::int64_t trial,
-                              const Registry& registry, const Scenario& scenario,
-                              const Trajectory& trajectory, CellAccumulator& stats,
-                              CellRecords& records, const std::function<bool()>& stop) {
+                              std::uint64_t estimator_seed, const Registry& registry,
+                              const Scenario& scenario, const Trajectory& trajectory,
+                              CellAccumulator& stats, CellRecords& records,
+                              const std::function<bool()>& stop) {
   const ScenarioEntry& entry = suite.scenarios.at(scenario_index);
   const EstimatorEntry& estimator_entry = suite.estimators.at(estimator_index);
   const std::unique_ptr<Estimator> estimator =
       registry.Create(estimator_entry.type, scenario.model(), estimator_entry.params);
   // The estimator's own stream (pf) is keyed like the trajectory's, plus the entry's name: the
   // same for any thread count, and independent of the other entries.
-  estimator->SetSeed(SuiteEstimatorSeed(suite, entry, estimator_entry, trial));
+  estimator->SetSeed(estimator_seed);
   // Each record goes straight into the trial's accumulator (and, for a recorded trial, into its
   // step rows): memory independent of the number of steps otherwise.
+  stats.ReserveSteps(suite.steps);
   const bool record_steps = trial < suite.record_steps;
   if (record_steps)
     records.steps.reserve(records.steps.size() + static_cast<std::size_t>(suite.steps));

@@ -41,6 +41,10 @@ void CellAccumulator::AddTrial(std::span<const StepRecord> records) {
   Merge(trial);
 }
 
+void CellAccumulator::ReserveSteps(std::int64_t steps) {
+  nanoseconds_.Reserve(static_cast<std::size_t>(std::max<std::int64_t>(steps, 0)));
+}
+
 void CellAccumulator::AddStep(const StepRecord& r) {
   if (trials_ > 1 || (trials_ == 1 && steps_ == 0)) {
     throw std::logic_error("CellAccumulator::AddStep: the accumulator holds other trials");

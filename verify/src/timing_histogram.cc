@@ -52,6 +52,10 @@ double TimingHistogram::Representative(int bucket) {
   return m * width + 0.5 * (width - 1);
 }
 
+void TimingHistogram::Reserve(std::size_t buckets) {
+  buckets_.reserve(std::min(buckets, static_cast<std::size_t>(kMaxBuckets)));
+}
+
 void TimingHistogram::Add(std::int64_t nanoseconds) {
   // One binary search; a new bucket (rare once the typical times have been seen) is inserted in
   // place, so the buckets stay sorted without a merge per value.

@@ -22,8 +22,8 @@ class NoiseGenerator {
   Vec Sample(const NoiseBound& bound, int t, Rng& rng) const;
   // The same sample (the same draws, the same values) written into `out`, which has bound.dim()
   // entries (std::invalid_argument otherwise). The built-ins allocate nothing here for box bounds,
-  // nor for ellipsoidal ones after a thread's first sample of each rank (uniform, boundary,
-  // vertex, truncated-gaussian): the per-step form, for the simulators.
+  // nor for ellipsoidal ones after a thread's first sample of each rank and dimension (they keep
+  // per-thread vectors for the whitened coordinates): the per-step form, for the simulators.
   void SampleInto(const NoiseBound& bound, int t, Rng& rng, Eigen::Ref<Vec> out) const {
     if (out.size() != bound.dim()) ThrowSizeMismatch(out.size(), bound.dim());
     DoSample(bound, t, rng, out);

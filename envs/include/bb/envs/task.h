@@ -26,6 +26,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -115,9 +116,12 @@ class TaskEpisode {
 
   // Starts episode `episode` (>= 0) of stream `seed`: draws x_0 (inside the initial set), the
   // whole process and observation noise sequence and the flicker mask, and the first observation.
-  // Deterministic in (task name, seed, episode). Allocates only the temporaries of the noise
-  // generators (whose Sample returns a vector); Step allocates nothing.
+  // Deterministic in (task name, seed, episode). Step allocates nothing.
   void Reset(std::uint64_t seed, int episode);
+  // The same, seeding `along` (streams opened by MakeRng and not drawn from yet, e.g. the
+  // runner's own for the episode) together with the episode's streams (Rng::SeedTogether): the
+  // same streams, for less than their seeding one after the other.
+  void Reset(std::uint64_t seed, int episode, std::span<Rng* const> along);
 
   // Applies the action space's clipping to `action` (the raw action, task().actions().dim
   // entries), steps x_{t+1} = f(x_t, u_t) + w_t, scores the transition (the reward may use the

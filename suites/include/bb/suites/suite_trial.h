@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "bb/core/belief.h"
 #include "bb/core/params.h"
@@ -34,9 +35,21 @@ std::uint64_t SuiteEstimatorSeed(const Suite& suite, const ScenarioEntry& entry,
 // (built from that entry): suite.steps steps, the entry's missing_probability.
 Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, std::int64_t trial,
                               const Scenario& scenario, const NoiseGenerator& noise);
-// The same with the scenario's inputs given (InputSchedule(scenario, suite.steps), computed once
-// per scenario by the runner): the same trajectory.
-Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, std::int64_t trial,
+// The streams of trial `trial` of scenario entry `scenario_index`, opened together (the
+// trajectory's, SuiteTrialRng, and the seed of every estimator entry, SuiteEstimatorSeed): the same
+// streams, seeded in about the time of one (Rng::SeedTogether), where one by one each costs a
+// chain of dependent steps. RunSuite opens them once per work item.
+struct SuiteTrialStreams {
+  Rng trajectory;
+  std::vector<std::uint64_t> estimator_seeds;  // by estimator entry
+};
+SuiteTrialStreams OpenSuiteTrialStreams(const Suite& suite, std::size_t scenario_index,
+                                        std::int64_t trial);
+
+// The trial whose trajectory stream `stream` is (OpenSuiteTrialStreams), with the scenario's
+// inputs given (InputSchedule(scenario, suite.steps), computed once per scenario by the runner):
+// the same trajectory as above.
+Trajectory SimulateSuiteTrial(const Suite& suite, std::size_t scenario_index, Rng& stream,
                               const Scenario& scenario, const NoiseGenerator& noise,
                               const Mat& inputs);
 // The same, building the scenario and the noise generator from the entry.
@@ -52,8 +65,9 @@ struct SuiteTrialClaim {
 
 // RunSuite's work for estimator entry `estimator_index` in trial `trial` of scenario entry
 // `scenario_index`, on that trial's trajectory (SimulateSuiteTrial) of `scenario` (built from the
-// entry): the estimator created from its entry in `registry`, seeded with SuiteEstimatorSeed and
-// stepped through the trajectory from the model's initial set (ForEachStep, trial.h). Each step's
+// entry): the estimator created from its entry in `registry`, seeded with `estimator_seed`
+// (SuiteEstimatorSeed, from OpenSuiteTrialStreams) and stepped through the trajectory from the
+// model's initial set (ForEachStep, trial.h). Each step's
 // record goes into `stats`, an accumulator of this trial alone (AddStep), and, for a recorded
 // trial (trial < suite.record_steps), its step row into records.steps; then the trial's row
 // (AsTrial) into records.trials. `stop` (may be empty) is polled every kStopPollSteps steps
@@ -61,9 +75,10 @@ struct SuiteTrialClaim {
 // The benchmarks of the trial loop call it as the runner does.
 SuiteTrialClaim RunSuiteTrial(const Suite& suite, std::size_t scenario_index,
                               std::size_t estimator_index, std::int64_t trial,
-                              const Registry& registry, const Scenario& scenario,
-                              const Trajectory& trajectory, CellAccumulator& stats,
-                              CellRecords& records, const std::function<bool()>& stop);
+                              std::uint64_t estimator_seed, const Registry& registry,
+                              const Scenario& scenario, const Trajectory& trajectory,
+                              CellAccumulator& stats, CellRecords& records,
+                              const std::function<bool()>& stop);
 
 // What a replay command runs.
 struct ReplaySpec {

@@ -40,6 +40,9 @@ class CellAccumulator {
   // AddStep over a trial's records equals AddTrial of them, with O(1) memory per step. Throws
   // std::logic_error on an accumulator that holds other trials.
   void AddStep(const StepRecord& record);
+  // Makes room for a trial of `steps` steps, so that AddStep-ing them allocates nothing (the
+  // timing histogram's buckets).
+  void ReserveSteps(std::int64_t steps);
   // Adds everything `other` accumulated (its trials after this one's: their indices, in the first
   // miss, are offset by this accumulator's trials()).
   void Merge(const CellAccumulator& other);

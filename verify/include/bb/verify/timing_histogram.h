@@ -22,6 +22,9 @@ class TimingHistogram {
   // Largest relative distance of a value from its bucket's representative.
   static constexpr double kRelativeError = 1.0 / 256;
 
+  // Room for `buckets` distinct buckets (at most kMaxBuckets), so that adding that many distinct
+  // values allocates nothing more.
+  void Reserve(std::size_t buckets);
   // Adds one value (negative values count as 0: a steady clock never goes back).
   void Add(std::int64_t nanoseconds);
   // Adds several values with one pass over the stored buckets.
