@@ -3,8 +3,9 @@
 // predict) allocates nothing, for every kind of estimator, at small and larger state dimensions.
 // And the whole trial as RunSuite runs it (its streams, the simulation, the estimator's creation,
 // the steps, their aggregation and the merge into the cell) allocates as often for 400 steps as
-// for 40: nothing per step, in the simulation (noise draws, inputs) and the aggregation (the
-// timing histogram) included, for every noise generator on box and ellipsoidal bounds.
+// for 40 (up to the merge of the slow steps' timings, which the clock decides): nothing per step,
+// in the simulation (noise draws, inputs) and the aggregation (the timing histogram) included, for
+// every noise generator on box and ellipsoidal bounds.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -124,7 +125,13 @@ TEST(TrialAllocationTest, WholeTrialsAllocateNothingPerStep) {
         WholeTrialAllocations(long_suite, trial);
         const std::int64_t short_count = WholeTrialAllocations(short_suite, trial);
         const std::int64_t long_count = WholeTrialAllocations(long_suite, trial);
-        EXPECT_EQ(long_count, short_count)
+        // Merging a trial's timings into the cell allocates once for the steps slower than the
+        // histogram's exact range (1024 ns) when there are any, which the clock decides: at most
+        // one allocation per estimator. An allocation per step would be 360 more.
+        const auto timing_dependent = static_cast<std::int64_t>(short_suite.estimators.size());
+        EXPECT_LE(long_count, short_count + timing_dependent)
+            << c.scenario << " with " << noise << " noise, trial " << trial;
+        EXPECT_GE(long_count, short_count - timing_dependent)
             << c.scenario << " with " << noise << " noise, trial " << trial;
       }
     }

@@ -53,13 +53,27 @@ double TimingHistogram::Representative(int bucket) {
 }
 
 void TimingHistogram::Reserve(std::size_t buckets) {
-  buckets_.reserve(std::min(buckets, static_cast<std::size_t>(kMaxBuckets)));
+  if (buckets == 0) return;
+  if (exact_.empty()) exact_.assign(kExactBelow, 0);
+  buckets_.reserve(std::min(buckets, static_cast<std::size_t>(kMaxBuckets - kExactBelow)));
+}
+
+std::size_t TimingHistogram::buckets_used() const {
+  std::size_t used = buckets_.size();
+  for (const std::int64_t n : exact_) used += n > 0 ? 1 : 0;
+  return used;
 }
 
 void TimingHistogram::Add(std::int64_t nanoseconds) {
+  const int bucket = BucketOf(nanoseconds);
+  ++count_;
+  if (bucket < kExactBelow) {
+    if (exact_.empty()) exact_.assign(kExactBelow, 0);
+    ++exact_[static_cast<std::size_t>(bucket)];
+    return;
+  }
   // One binary search; a new bucket (rare once the typical times have been seen) is inserted in
   // place, so the buckets stay sorted without a merge per value.
-  const int bucket = BucketOf(nanoseconds);
   const auto it = std::lower_bound(
       buckets_.begin(), buckets_.end(), bucket,
       [](const std::pair<int, std::int64_t>& entry, int b) { return entry.first < b; });
@@ -68,7 +82,6 @@ void TimingHistogram::Add(std::int64_t nanoseconds) {
   } else {
     buckets_.insert(it, {bucket, 1});
   }
-  ++count_;
 }
 
 void TimingHistogram::AddAll(std::vector<std::int64_t> nanoseconds) {
@@ -78,19 +91,26 @@ void TimingHistogram::AddAll(std::vector<std::int64_t> nanoseconds) {
   for (std::int64_t& v : nanoseconds) v = BucketOf(v);
   std::sort(nanoseconds.begin(), nanoseconds.end());
   for (const std::int64_t b : nanoseconds) {
-    if (!added.empty() && added.back().first == b) {
+    if (b < kExactBelow) {
+      if (exact_.empty()) exact_.assign(kExactBelow, 0);
+      ++exact_[static_cast<std::size_t>(b)];
+    } else if (!added.empty() && added.back().first == b) {
       ++added.back().second;
     } else {
       added.emplace_back(static_cast<int>(b), 1);
     }
   }
-  buckets_ = MergeSorted(buckets_, added);
+  if (!added.empty()) buckets_ = MergeSorted(buckets_, added);
   count_ += static_cast<std::int64_t>(nanoseconds.size());
 }
 
 void TimingHistogram::Merge(const TimingHistogram& other) {
   if (other.count_ == 0) return;
-  buckets_ = MergeSorted(buckets_, other.buckets_);
+  if (!other.exact_.empty()) {
+    if (exact_.empty()) exact_.assign(kExactBelow, 0);
+    for (std::size_t i = 0; i < exact_.size(); ++i) exact_[i] += other.exact_[i];
+  }
+  if (!other.buckets_.empty()) buckets_ = MergeSorted(buckets_, other.buckets_);
   count_ += other.count_;
 }
 
@@ -108,7 +128,8 @@ double TimingHistogram::Quantile(double q) const {
   double a = 0, b = 0;
   std::int64_t seen = 0;
   bool have_a = false;
-  for (const auto& [bucket, n] : buckets_) {
+  // Visits the buckets in order until the order statistic hi; true once it is found.
+  auto visit = [&](int bucket, std::int64_t n) {
     seen += n;
     if (!have_a && lo < seen) {
       a = Representative(bucket);
@@ -116,8 +137,16 @@ double TimingHistogram::Quantile(double q) const {
     }
     if (hi < seen) {
       b = Representative(bucket);
-      break;
+      return true;
     }
+    return false;
+  };
+  bool found = false;
+  for (std::size_t i = 0; i < exact_.size() && !found; ++i) {
+    if (exact_[i] > 0) found = visit(static_cast<int>(i), exact_[i]);
+  }
+  for (std::size_t i = 0; i < buckets_.size() && !found; ++i) {
+    found = visit(buckets_[i].first, buckets_[i].second);
   }
   return a + frac * (b - a);
 }

@@ -11,8 +11,10 @@ namespace bb {
 // bucket (exact), and each binade [2^k, 2^(k+1)) above is split into 128 equal buckets, so a
 // bucket spans at most 1/128 of its lower edge. A value is represented by its bucket's midpoint,
 // within a relative 2^-8 (0.4 %) of it. There are at most kMaxBuckets buckets whatever the number
-// of values added (~7 800, stored sparsely: only the buckets that hold a value), and the counts are
-// integers, so adding values in any grouping and merging in any order give identical histograms.
+// of values added (~7 800), and the counts are integers, so adding values in any grouping and
+// merging in any order give identical histograms. The exact buckets are an array of counts (8 KB,
+// from the first value below 1024 on), so that adding the per-step times of a small step is a
+// single increment; the others are stored sparsely (only the buckets that hold a value).
 class TimingHistogram {
  public:
   // Buckets over [0, 2^63): 1024 exact values, then 53 binades (2^10 .. 2^62) of 128.
@@ -22,8 +24,8 @@ class TimingHistogram {
   // Largest relative distance of a value from its bucket's representative.
   static constexpr double kRelativeError = 1.0 / 256;
 
-  // Room for `buckets` distinct buckets (at most kMaxBuckets), so that adding that many distinct
-  // values allocates nothing more.
+  // Room for `buckets` distinct buckets, so that adding that many distinct values allocates
+  // nothing more.
   void Reserve(std::size_t buckets);
   // Adds one value (negative values count as 0: a steady clock never goes back).
   void Add(std::int64_t nanoseconds);
@@ -32,8 +34,8 @@ class TimingHistogram {
   void Merge(const TimingHistogram& other);
 
   std::int64_t count() const { return count_; }
-  // Distinct buckets in use (the memory held is proportional to it, at most kMaxBuckets).
-  std::size_t buckets_used() const { return buckets_.size(); }
+  // Distinct buckets in use (at most kMaxBuckets).
+  std::size_t buckets_used() const;
 
   // The q-quantile (0 <= q <= 1) with Quantile()'s definition (linear interpolation between order
   // statistics, Hyndman and Fan definition 7), each order statistic replaced by its bucket's
@@ -45,7 +47,9 @@ class TimingHistogram {
   static double Representative(int bucket);
 
  private:
-  // (bucket, count), sorted by bucket, counts > 0.
+  // Counts of the exact buckets 0 .. kExactBelow - 1 (empty until the first such value).
+  std::vector<std::int64_t> exact_;
+  // (bucket, count) of the buckets from kExactBelow on, sorted by bucket, counts > 0.
   std::vector<std::pair<int, std::int64_t>> buckets_;
   std::int64_t count_ = 0;
 };
