@@ -4,7 +4,7 @@ namespace bb {
 namespace {
 
 // mt19937_64's parameters: w = 64, n = 312, m = 156, r = 31, a, f.
-constexpr std::size_t kN = MersenneTwister64::state_size;
+constexpr std::size_t kN = MersenneTwister64::kStateSize;
 constexpr std::size_t kM = 156;
 constexpr std::uint64_t kMatrixA = 0xb5026f5aa96619e9ULL;
 constexpr std::uint64_t kUpperMask = ~std::uint64_t{0} << 31;
@@ -30,37 +30,38 @@ constexpr std::size_t kSeedWords = 2 * kN;
 template <int K>
 void GenerateSeedWords(const std::array<std::uint32_t, 4>* seeds,
                        std::array<std::uint32_t, kSeedWords>* out) {
-  constexpr std::size_t n = kSeedWords;
-  constexpr std::size_t s = 4;
-  constexpr std::size_t t = 11;  // n >= 623
-  constexpr std::size_t p = (n - t) / 2;
-  constexpr std::size_t q = p + t;
-  static_assert(p % n != 0 && q % n != 0, "the carried word would be overwritten");
+  // The standard's n (the output length), s (the seed words), t, p and q.
+  constexpr std::size_t kLength = kSeedWords;
+  constexpr std::size_t kSeeds = 4;
+  constexpr std::size_t kT = 11;  // n >= 623
+  constexpr std::size_t kP = (kLength - kT) / 2;
+  constexpr std::size_t kQ = kP + kT;
+  static_assert(kP % kLength != 0 && kQ % kLength != 0, "the carried word would be overwritten");
   auto mix = [](std::uint32_t x) { return x ^ (x >> 27); };
   std::uint32_t* b[K];
   std::uint32_t last[K];
   for (int j = 0; j < K; ++j) {
     out[j].fill(0x8b8b8b8bu);
     b[j] = out[j].data();
-    last[j] = b[j][n - 1];
+    last[j] = b[j][kLength - 1];
   }
   // The first pass, k = 0 .. n - 1 (m = max(s + 1, n) = n), at indices k, k + p and k + q modulo
   // n; steps 1 .. s add the seed words, the rest run without a test.
   auto first = [&](std::size_t k, std::size_t kp, std::size_t kq, std::uint32_t add) {
     for (int j = 0; j < K; ++j) {
       const std::uint32_t r1 = 1664525u * mix(b[j][k] ^ b[j][kp] ^ last[j]);
-      const std::uint32_t r2 = r1 + add + (k >= 1 && k <= s ? seeds[j][k - 1] : 0u);
+      const std::uint32_t r2 = r1 + add + (k >= 1 && k <= kSeeds ? seeds[j][k - 1] : 0u);
       b[j][kp] += r1;
       b[j][kq] += r2;
       b[j][k] = r2;
       last[j] = r2;
     }
   };
-  first(0, p, q, static_cast<std::uint32_t>(s));
-  for (std::size_t k = 1; k <= s; ++k) first(k, k + p, k + q, static_cast<std::uint32_t>(k));
-  for (std::size_t k = s + 1; k < n; ++k) {
-    const std::size_t kp = k + p < n ? k + p : k + p - n;
-    const std::size_t kq = k + q < n ? k + q : k + q - n;
+  first(0, kP, kQ, static_cast<std::uint32_t>(kSeeds));
+  for (std::size_t k = 1; k <= kSeeds; ++k) first(k, k + kP, k + kQ, static_cast<std::uint32_t>(k));
+  for (std::size_t k = kSeeds + 1; k < kLength; ++k) {
+    const std::size_t kp = k + kP < kLength ? k + kP : k + kP - kLength;
+    const std::size_t kq = k + kQ < kLength ? k + kQ : k + kQ - kLength;
     for (int j = 0; j < K; ++j) {
       const std::uint32_t r1 = 1664525u * mix(b[j][k] ^ b[j][kp] ^ last[j]);
       const std::uint32_t r2 = r1 + static_cast<std::uint32_t>(k);
@@ -71,9 +72,9 @@ void GenerateSeedWords(const std::array<std::uint32_t, 4>* seeds,
     }
   }
   // The second pass, k = n .. 2n - 1, at index k - n and its offsets.
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t kp = i + p < n ? i + p : i + p - n;
-    const std::size_t kq = i + q < n ? i + q : i + q - n;
+  for (std::size_t i = 0; i < kLength; ++i) {
+    const std::size_t kp = i + kP < kLength ? i + kP : i + kP - kLength;
+    const std::size_t kq = i + kQ < kLength ? i + kQ : i + kQ - kLength;
     for (int j = 0; j < K; ++j) {
       const std::uint32_t r3 = 1566083941u * mix(b[j][i] + b[j][kp] + last[j]);
       const std::uint32_t r4 = r3 - static_cast<std::uint32_t>(i);
@@ -157,7 +158,7 @@ void MersenneTwister64::seed(result_type value) {
   next_ = kN;
 }
 
-void MersenneTwister64::SeedFromWords(const std::array<std::uint32_t, 2 * state_size>& words) {
+void MersenneTwister64::SeedFromWords(const std::array<std::uint32_t, 2 * kStateSize>& words) {
   seeding_deferred_ = false;
   bool zero = true;
   for (std::size_t i = 0; i < kN; ++i) {

@@ -94,8 +94,9 @@ SuiteTrialClaim RunSuiteTrial(const Suite& suite, std::size_t scenario_index,
   // step rows): memory independent of the number of steps otherwise.
   stats.ReserveSteps(suite.steps);
   const bool record_steps = trial < suite.record_steps;
-  if (record_steps)
+  if (record_steps) {
     records.steps.reserve(records.steps.size() + static_cast<std::size_t>(suite.steps));
+  }
   ForEachStep(*estimator, trajectory, scenario.model().initial_set(),
               [&](const StepRecord& record, const Estimator&) {
                 stats.AddStep(record);

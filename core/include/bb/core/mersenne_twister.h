@@ -19,16 +19,16 @@ class MersenneTwister64 {
  public:
   using result_type = std::uint64_t;
 
-  static constexpr std::size_t state_size = 312;
-  static constexpr std::uint64_t default_seed = 5489u;
+  static constexpr std::size_t kStateSize = 312;
+  static constexpr std::uint64_t kDefaultSeed = 5489u;
 
   static constexpr result_type min() { return 0; }
   static constexpr result_type max() { return ~result_type{0}; }
 
   // std::mt19937_64() and std::mt19937_64(value).
-  MersenneTwister64() { seed(default_seed); }
+  MersenneTwister64() { seed(kDefaultSeed); }
   explicit MersenneTwister64(result_type value) { seed(value); }
-  // std::mt19937_64(q) for a seed sequence q (generate() of 2 * state_size 32-bit words).
+  // std::mt19937_64(q) for a seed sequence q (generate() of 2 * kStateSize 32-bit words).
   template <typename SeedSequence>
   explicit MersenneTwister64(SeedSequence& q) {
     seed(q);
@@ -46,13 +46,13 @@ class MersenneTwister64 {
   void seed(result_type value);
   template <typename SeedSequence>
   void seed(SeedSequence& q) {
-    std::array<std::uint32_t, 2 * state_size> words;
+    std::array<std::uint32_t, 2 * kStateSize> words;
     q.generate(words.data(), words.data() + words.size());
     SeedFromWords(words);
   }
 
   result_type operator()() {
-    if (next_ >= state_size) Refill();
+    if (next_ >= kStateSize) Refill();
     result_type z = state_[next_++];
     z ^= (z >> 29) & 0x5555555555555555ULL;
     z ^= (z << 17) & 0x71d67fffeda60000ULL;
@@ -73,15 +73,15 @@ class MersenneTwister64 {
 
   // The state from a seed sequence's words, as the standard combines them (two words a state
   // word, the low one first; an all-zero state made nonzero).
-  void SeedFromWords(const std::array<std::uint32_t, 2 * state_size>& words);
+  void SeedFromWords(const std::array<std::uint32_t, 2 * kStateSize>& words);
   // The deferred seeding of FromSeedWords, now.
   void SeedDeferred();
-  // The next state_size words of the recurrence (after the deferred seeding, if any).
+  // The next kStateSize words of the recurrence (after the deferred seeding, if any).
   void Refill();
 
-  std::array<std::uint64_t, state_size> state_{};
-  std::size_t next_ = state_size;
-  // FromSeedWords' words while its seeding waits (next_ is then state_size, so the first draw
+  std::array<std::uint64_t, kStateSize> state_{};
+  std::size_t next_ = kStateSize;
+  // FromSeedWords' words while its seeding waits (next_ is then kStateSize, so the first draw
   // lands in Refill).
   std::array<std::uint32_t, 4> seed_words_{};
   bool seeding_deferred_ = false;
