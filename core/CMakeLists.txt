@@ -11,6 +11,7 @@ bb_add_library(core
     src/intersection_status.cc
     src/linalg.cc
     src/linear_model.cc
+    src/mersenne_twister.cc
     src/minkowski.cc
     src/mvee.cc
     src/noise_bound.cc
@@ -21,6 +22,7 @@ bb_add_library(core
     src/quote.cc
     src/random.cc
     src/smooth_map.cc
+    src/step_clock.cc
     src/step_status.cc
     src/strip_intersector.cc
     src/symmetric_eigen.cc
