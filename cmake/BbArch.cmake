@@ -155,7 +155,8 @@ add_compile_options(${bb_arch_flag} -ffp-contract=off)
 if(bb_arch_flag STREQUAL "-march=native")
   # ccache hashes the command line, and "-march=native" reads the same on every CPU: a cache shared
   # by (or copied between) machines with other CPUs would hand out objects built for the wrong one
-  # (ccache issue 824). A digest of what the flag expands to here makes the command lines differ.
+  # (a known ccache limitation). A digest of what the flag expands to here makes the command
+  # lines differ.
   string(MD5 bb_native_digest "${bb_arch_macros}")
   string(SUBSTRING ${bb_native_digest} 0 12 bb_native_digest)
   add_compile_definitions(BB_NATIVE_CPU_DIGEST=${bb_native_digest})
