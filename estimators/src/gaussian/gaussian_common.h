@@ -33,6 +33,17 @@ auto Flattened(F&& f) {
   return f();
 }
 
+// Flattened for a fixed-size instance (kFixed), a plain call for the dynamic one: the body of
+// every filter's DoPredict and DoUpdate.
+template <bool kFixed, typename F>
+auto FlattenedIf(F&& f) {
+  if constexpr (kFixed) {
+    return Flattened(f);
+  } else {
+    return f();
+  }
+}
+
 // `confidence`: the belief set is the chi-square ellipsoid at this level (default 0.99).
 ParamSpec ConfidenceParam();
 

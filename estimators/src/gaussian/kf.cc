@@ -23,7 +23,7 @@
 namespace bb {
 namespace {
 
-using gaussian_internal::Flattened;
+using gaussian_internal::FlattenedIf;
 using gaussian_internal::GaussianMomentsT;
 using gaussian_internal::KalmanUpdateT;
 using gaussian_internal::SymmetrizeInPlace;
@@ -65,18 +65,10 @@ class KalmanFilterT final : public Estimator {
   }
 
   StepStatus DoPredict(const VecRef& u) override {
-    if constexpr (kFixed) {
-      return Flattened([&] { return PredictStep(u); });
-    } else {
-      return PredictStep(u);
-    }
+    return FlattenedIf<kFixed>([&] { return PredictStep(u); });
   }
   StepStatus DoUpdate(const VecRef& y) override {
-    if constexpr (kFixed) {
-      return Flattened([&] { return UpdateStep(y); });
-    } else {
-      return UpdateStep(y);
-    }
+    return FlattenedIf<kFixed>([&] { return UpdateStep(y); });
   }
 
   StepStatus PredictStep(const VecRef& u) {

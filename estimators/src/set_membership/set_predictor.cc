@@ -144,11 +144,7 @@ StepStatus SetPredictorT<N>::Predict(Eigen::Ref<VecN> c, Eigen::Ref<MatN> p, con
     rounding_ += center_tmp_.cwiseAbs();
   }
   rounding_ = rounding_gamma_ * (rounding_ + noise_max_);
-  if (nonlinear) {
-    segments_ = remainder_ + rounding_;
-  } else {
-    segments_ = rounding_;
-  }
+  segments_ = remainder_ + rounding_;  // the remainder is zero on the linear path
   c = center_tmp_;
   // J = A on the linear path: one product code for both (the linear path is the common case and
   // must stay as fast as a plain A P A^T).
