@@ -7,12 +7,12 @@
 #include <limits>
 #include <stdexcept>
 
-#include "small_cholesky.h"
+#include "bb/core/small_cholesky.h"
 
 namespace bb {
 namespace {
 
-using containment_internal::kSmallDim;
+using small_kernels::kSmallDim;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -42,7 +42,7 @@ enum class SmallFactorOutcome {
 
 template <int N>
 SmallFactorOutcome SmallFactor(const double* shape, double* factor, double* inverse) {
-  using namespace containment_internal;
+  using namespace small_kernels;
   if (!SmallCholesky<N>(shape, factor)) return SmallFactorOutcome::kFailed;
   const double bound = SmallInverseFactorBound<N>(factor, inverse) * SmallSymmetricL1Norm<N>(shape);
   return kDominanceRatio * bound <= 1 ? SmallFactorOutcome::kProven
@@ -64,7 +64,7 @@ SmallFactorOutcome SmallFactorAt(int n, const double* shape, double* factor, dou
 }
 
 void SmallForwardSolveAt(int n, const double* factor, double* v) {
-  using namespace containment_internal;
+  using namespace small_kernels;
   switch (n) {
     case 1:
       return SmallForwardSolve<1>(factor, v);

@@ -25,7 +25,6 @@ constexpr double kNewtonStep = 1e-6;
 // relative error of 1.4e-7.
 constexpr double kCosThirdFit[] = {0.5000000703,   0.5773451546,  -0.1110192877,   0.05275024425,
                                    -0.03001440539, 0.01576071483, -0.005900102082, 0.001077623337};
-constexpr int kCosThirdDegree = 7;
 
 // Newton from the right of the last root of a convex increasing function: monotone.
 template <typename Value, typename Slope>
@@ -49,12 +48,19 @@ double DepressedCubicLargestRoot(double p, double q) {
   if (!(p < 0)) return 0;
   // With w = sqrt(-p / 3) the three real roots are 2 w cos((acos(x) - 2 pi k) / 3), x = -q / (2
   // w^3); the largest is k = 0. |x| > 1 means one real root.
-  const double w = std::sqrt(-p / 3);
-  const double x = -q / (2 * w * w * w);
+  const double w_sq = -p / 3;
+  const double w = std::sqrt(w_sq);
+  const double x = -q / (2 * w_sq * w);
   if (!(std::abs(x) <= 1)) return 0;
   const double s = std::sqrt(0.5 * (1 + x));
-  double cos_third = 0;
-  for (int i = kCosThirdDegree; i >= 0; --i) cos_third = cos_third * s + kCosThirdFit[i];
+  // Estrin's scheme: the same polynomial in three dependent steps instead of Horner's seven (this
+  // estimate is on the strip update's critical path).
+  const double* c = kCosThirdFit;
+  const double s2 = s * s;
+  const double s4 = s2 * s2;
+  const double low = (c[0] + c[1] * s) + (c[2] + c[3] * s) * s2;
+  const double high = (c[4] + c[5] * s) + (c[6] + c[7] * s) * s2;
+  const double cos_third = low + high * s4;
   return 2 * w * cos_third;
 }
 
@@ -79,10 +85,17 @@ double LastSignChange(double c3, double c2, double c1, double c0, bool shifted_d
   const double start = shifted_depressed && c3 > 0
                            ? DepressedCubicLargestRoot((c1 - c2) / c3, (c0 - c1 + 2 * c3) / c3) - 1
                            : 0.0;
-  if (start > 0 && std::isfinite(start) && slope(start) > 0) {
-    const double v = value(start);
-    const double t = v > 0 ? start : start - v / slope(start);
-    if (std::isfinite(t)) return NewtonFromTheRight(value, slope, t);
+  if (start > 0 && std::isfinite(start)) {
+    const double g = slope(start);
+    if (g > 0) {
+      // One Newton step from the guess lands at or right of the last root (a convex function
+      // lies above its tangent); when that step is already below the stopping tolerance it is
+      // the root, as NewtonFromTheRight's own first step would find.
+      const double step = value(start) / g;
+      const double t = start - step;
+      if (std::abs(step) <= kNewtonStep * t && t > 0) return t;
+      if (std::isfinite(t)) return NewtonFromTheRight(value, slope, t);
+    }
   }
   // Else Fujiwara's bound on every root, improved by the roots of the linear and quadratic parts
   // (the cubic is >= them for t >= 0, so it is positive there too).

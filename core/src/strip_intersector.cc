@@ -105,6 +105,24 @@ IntersectionStep StripIntersectorT<N>::Intersect(Eigen::Ref<VecN> center, Eigen:
     throw std::invalid_argument(
         fmt::format("StripIntersector::Intersect: half-width {} is not >= 0", half_width));
   }
+  if constexpr (N != Eigen::Dynamic) {
+    // The fixed-size instance on packed storage (every estimator's own belief): views with
+    // compile-time strides let the compiler unroll and vectorise the O(n^2) passes.
+    if (shape.outerStride() == N) {
+      Eigen::Map<VecN> packed_center(center.data());
+      Eigen::Map<MatN> packed_shape(shape.data());
+      return Solve(packed_center, packed_shape, a, y, half_width, criterion);
+    }
+  }
+  return Solve(center, shape, a, y, half_width, criterion);
+}
+
+template <int N>
+template <typename Center, typename Shape>
+IntersectionStep StripIntersectorT<N>::Solve(Center& center, Shape& shape,
+                                             const Eigen::Ref<const VecN>& a, double y,
+                                             double half_width, SetCriterion criterion) {
+  const Eigen::Index n = g_.size();
   IntersectionStep step;
   g_.noalias() = shape * a;
   const double s_raw = a.dot(g_);

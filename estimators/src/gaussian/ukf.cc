@@ -26,6 +26,7 @@
 
 #include "bb/core/error.h"
 #include "bb/core/linalg.h"
+#include "bb/core/small_cholesky.h"
 #include "gaussian_common.h"
 
 namespace bb {
@@ -76,6 +77,7 @@ class UnscentedKalmanFilterT final : public Estimator {
       : Estimator(model.state_dim(), model.input_dim(), model.obs_dim()),
         model_(model),
         a_(model.linear.A),
+        b_(model.linear.B),
         c_(model.linear.C),
         q_(model.process_noise().UniformCovariance()),
         moments_(model.state_dim(), options.confidence),
@@ -131,7 +133,7 @@ class UnscentedKalmanFilterT final : public Estimator {
     if (model_.has_linear_dynamics()) {
       // A x + B u; the deviations are the exact images A L of the square-root columns.
       x_image0_.noalias() = a_ * x;
-      if (input_dim() > 0) x_image0_.noalias() += model_.linear.B * u;
+      if (input_dim() > 0) x_image0_.noalias() += b_ * u;
       x_dev_.leftCols(n).noalias() = a_ * sqrt_;
       x_dev_.rightCols(n) = -x_dev_.leftCols(n);
     } else {
@@ -201,8 +203,16 @@ class UnscentedKalmanFilterT final : public Estimator {
   // pivoted LDL^T (negative pivots within kSemidefiniteTol clamped to zero).
   RootStatus SquareRoot() {
     sqrt_ = scale_ * moments_.covariance();
-    Eigen::LLT<Eigen::Ref<MatN>> llt(sqrt_);  // factorises sqrt_ in place
-    if (llt.info() == Eigen::Success) {
+    bool factored = false;
+    if constexpr (kFixed && N <= small_kernels::kSmallDim) {
+      // The unrolled kernel: the same arithmetic as Eigen's LLT, without its call overhead.
+      const MatN scaled = sqrt_;
+      factored = small_kernels::SmallCholesky<N>(scaled.data(), sqrt_.data());
+    } else {
+      Eigen::LLT<Eigen::Ref<MatN>> llt(sqrt_);  // factorises sqrt_ in place
+      factored = llt.info() == Eigen::Success;
+    }
+    if (factored) {
       sqrt_.template triangularView<Eigen::StrictlyUpper>().setZero();
       return RootStatus::kCholesky;
     }
@@ -247,9 +257,10 @@ class UnscentedKalmanFilterT final : public Estimator {
   static constexpr double kSemidefiniteTol = 1e-10;
 
   const SystemModel model_;
-  const MatN a_;   // A (used for linear dynamics)
-  const MatPN c_;  // C (used for a linear observation)
-  const MatN q_;   // moment-matched process covariance
+  const MatN a_;                                      // A (used for linear dynamics)
+  const Eigen::Matrix<double, N, Eigen::Dynamic> b_;  // B (n x m; used for linear dynamics)
+  const MatPN c_;                                     // C (used for a linear observation)
+  const MatN q_;                                      // moment-matched process covariance
   GaussianMomentsT<N> moments_;
   KalmanUpdateT<N, P> update_;  // holds the moment-matched observation covariance
   double scale_ = 1;            // n + lambda = alpha^2 (n + kappa)

@@ -93,6 +93,11 @@ class StripIntersectorT {
                              SetCriterion criterion = SetCriterion::kMinTrace);
 
  private:
+  // Intersect after its argument checks, on views of any stride.
+  template <typename Center, typename Shape>
+  IntersectionStep Solve(Center& center, Shape& shape, const Eigen::Ref<const VecN>& a, double y,
+                         double half_width, SetCriterion criterion);
+
   VecN g_;  // P a
   VecN h_;  // sqrt of the prior diagonal (round-off cover)
 };

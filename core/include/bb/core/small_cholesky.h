@@ -1,10 +1,10 @@
-// The containment check's Cholesky kernels at small fixed sizes (ContainmentChecker, kFast):
-// Eigen's dynamic-size LLT and triangular solve spend most of their time at n <= 8 in their
-// blocking and call overhead, so these do the same arithmetic, operation for operation, unrolled at
-// compile time. The factor and the solve must be Eigen's bit for bit (the distance is a published
-// figure): each function names the Eigen 3.4 code it replays, and tests/core/containment_test.cc
-// compares the checker's fast and reference algorithms (the latter on Eigen's own calls) bit for
-// bit.
+// Cholesky kernels at small fixed sizes, for the containment check (ContainmentChecker, kFast) and
+// the ukf's sigma points: Eigen's LLT and triangular solve spend most of their time at n <= 8 in
+// their blocking and call overhead, so these do the same arithmetic, operation for operation,
+// unrolled at compile time. The factor and the solve must be Eigen's bit for bit (the distance is a
+// published figure): each function names the Eigen 3.4 code it replays, and
+// tests/core/containment_test.cc compares the checker's fast and reference algorithms (the latter
+// on Eigen's own calls) bit for bit.
 //
 // Matrices are column-major arrays of N x N doubles; only their lower triangles are read or
 // written. The build does not contract a * b + c into a fused multiply-add (no FMA in the target),
@@ -15,7 +15,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace bb::containment_internal {
+namespace bb::small_kernels {
 
 // The largest N with a fixed-size kernel. The replay holds for N <= 4 in every build (portable
 // SSE2, x86-64-v3 AVX2 and native AVX-512, each checked bit for bit by the test). Above that
@@ -107,4 +107,4 @@ double SmallSymmetricL1Norm(const double* a) {
   return norm;
 }
 
-}  // namespace bb::containment_internal
+}  // namespace bb::small_kernels
