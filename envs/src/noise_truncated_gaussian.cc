@@ -17,6 +17,12 @@
 namespace bb {
 namespace {
 
+// Boost.Math evaluates a double argument in long double by default (promote_double); the draws
+// need double precision only, and the double evaluation is ~3x faster (erf_inv: ~25 ns against
+// ~80 ns, within 2 ulp of the long-double result rounded). The truncated-gaussian cells' sampling
+// is most of their simulation's cost.
+using DoublePrecision = boost::math::policies::policy<boost::math::policies::promote_double<false>>;
+
 // Below this value of the truncated chi-square mass P(chi2_r <= 1 / sigma^2) the incomplete gamma
 // function is close to underflow (1e-308) and its inverse loses accuracy. That only happens when
 // the Gaussian is wide relative to the ball (beta = 1 / (2 sigma^2) < 0.31 for r <= 256), where the
@@ -30,7 +36,7 @@ constexpr double kMinTruncatedMass = 1e-280;
 double TruncatedHalfNormal(double sigma_sqrt2, double mass, Rng& rng) {
   const double u =
       Uniform(rng, 0.0, 1.0) * mass;  // in [0, mass) with mass <= 1, so erf_inv is finite
-  const double s = sigma_sqrt2 * boost::math::erf_inv(u);
+  const double s = sigma_sqrt2 * boost::math::erf_inv(u, DoublePrecision());
   return std::min(s, 1.0);
 }
 
@@ -39,10 +45,10 @@ double TruncatedHalfNormal(double sigma_sqrt2, double mass, Rng& rng) {
 double TruncatedChiRadius(int r, double sigma, Rng& rng) {
   const double k = r / 2.0;
   const double beta = 1.0 / (2 * sigma * sigma);
-  const double mass = boost::math::gamma_p(k, beta);
+  const double mass = boost::math::gamma_p(k, beta, DoublePrecision());
   if (mass >= kMinTruncatedMass) {
     const double u = Uniform(rng, 0.0, 1.0) * mass;
-    const double x = 2 * boost::math::gamma_p_inv(k, u);  // chi2_r value
+    const double x = 2 * boost::math::gamma_p_inv(k, u, DoublePrecision());  // chi2_r value
     return std::min(sigma * std::sqrt(x), 1.0);
   }
   // Rejection from the uniform-ball radius rho (density r rho^(r-1)) with acceptance
