@@ -6,7 +6,8 @@
 //   pf/particles:<N>/n:<n>              the particle filter by particle count (random-stable, box)
 //   pf/one-particle/n:<n>               one particle's propagate-and-weigh (the pf target's unit)
 // sm-sdp solves an SDP per step, so it runs at n = 2, 4, 8 only; pf at its default 1000
-// particles in the step/ family as well.
+// particles in the step/ family as well. sbm runs at n = 6 too, its largest fixed-size instance
+// (docs/estimators/sbm.md).
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
@@ -33,6 +34,7 @@ using bench::StepFixture;
 
 std::vector<int> SizesFor(const std::string& estimator) {
   if (estimator == "sm-sdp") return {2, 4, 8};
+  if (estimator == "sbm") return {2, 4, 6, 8, 16, 32, 64};
   return {2, 4, 8, 16, 32, 64};
 }
 
