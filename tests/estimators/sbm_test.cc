@@ -181,7 +181,7 @@ TEST(Sbm, RegisteredWithItsParameters) {
   EXPECT_TRUE(info.accepts_nonlinear);
   std::vector<std::string> names;
   for (const ParamSpec& spec : info.params) names.push_back(spec.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"gain", "eta", "gain_matrix", "gain_file"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"gain", "eta", "gain_matrix", "gain_file", "impl"}));
 }
 
 // A missing observation leaves the prediction; a zero gain leaves the predicted centre (and the

@@ -1,13 +1,15 @@
 #include "sbm_estimator.h"
 
 #include <stdexcept>
-#include <utility>
 
 namespace bb::sbm_internal {
 
-SbmEstimator::SbmEstimator(const SystemModel& model, SbmOptions options)
+template <int N>
+SbmEstimatorT<N>::SbmEstimatorT(const SystemModel& model, const SbmOptions& options)
     : Estimator(model.state_dim(), model.input_dim(), model.obs_dim()),
-      options_(std::move(options)),
+      fixed_gain_(options.fixed_gain),
+      gain_(options.fixed_gain ? MatNP(options.gain) : MatNP(model.state_dim(), 0)),
+      eta_(options.eta),
       predictor_(model, SetCriterion::kMinTrace, MinkowskiSumBuilder::kDefaultMaxIterations),
       linearizer_(model),
       update_(model.state_dim(), model.obs_dim()),
@@ -23,33 +25,35 @@ SbmEstimator::SbmEstimator(const SystemModel& model, SbmOptions options)
   belief_.set = model.initial_set();
 }
 
-void SbmEstimator::SetFixedGain(const Mat& gain) {
-  if (!options_.fixed_gain || gain.rows() != options_.gain.rows() ||
-      gain.cols() != options_.gain.cols()) {
+template <int N>
+void SbmEstimatorT<N>::SetFixedGain(const Mat& gain) {
+  if (!fixed_gain_ || gain.rows() != gain_.rows() || gain.cols() != gain_.cols()) {
     throw std::invalid_argument(
         "SbmEstimator::SetFixedGain: not a fixed-gain estimator of this size");
   }
-  options_.gain = gain;
+  gain_ = gain;
 }
 
-void SbmEstimator::DoReset(const Ellipsoid& initial_set) {
+template <int N>
+void SbmEstimatorT<N>::DoReset(const Ellipsoid& initial_set) {
   belief_.set = initial_set;
   belief_.guarantee = Guarantee::kGuaranteed;
   belief_.level = 1.0;
 }
 
-StepStatus SbmEstimator::DoPredict(const VecRef& u) {
-  const StepStatus status = predictor_.Predict(belief_.set, u);
+template <int N>
+StepStatus SbmEstimatorT<N>::DoPredict(const VecRef& u) {
+  const StepStatus status = predictor_.Predict(Center(), Shape(), u);
   return Worst(status, Health());
 }
 
-StepStatus SbmEstimator::DoUpdate(const VecRef& y) {
+template <int N>
+StepStatus SbmEstimatorT<N>::DoUpdate(const VecRef& y) {
   if (!linearizer_.Linearize(belief_.set, y)) return StepStatus::kDegenerate;
   if (!linearizer_.is_linear()) {
     // v + r with |r_i| <= remainder_i: the min-trace bound of the Minkowski sum (derivations.md
     // §1). For a box bound the two collinear segments along axis i are one segment of half-width
-    // q_i
-    // + r_i (exact); for a box with no remainder this is NoiseBound::MinTraceShape.
+    // q_i + r_i (exact); for a box with no remainder this is NoiseBound::MinTraceShape.
     const Vec& remainder = linearizer_.remainder();
     r_builder_.Clear();
     if (!obs_box_) r_builder_.AddShape(obs_shape_);
@@ -59,26 +63,35 @@ StepStatus SbmEstimator::DoUpdate(const VecRef& y) {
     }
     r_builder_.Finish(SetCriterion::kMinTrace, r_);
   }
-  Ellipsoid& set = belief_.set;
   // The gain update does not intersect with the prior set, so it cannot see contradicting data
   // itself: test it first, and keep the predicted set (sound whenever the model holds) when the
   // predicted set and the bound prove the observation impossible.
-  if (consistency_.ProvesInconsistent(set, linearizer_.jacobian(), linearizer_.linear_observation(),
-                                      obs_noise_, linearizer_.remainder(), r_)) {
+  if (consistency_.ProvesInconsistent(belief_.set, linearizer_.jacobian(),
+                                      linearizer_.linear_observation(), obs_noise_,
+                                      linearizer_.remainder(), r_)) {
     return StepStatus::kInconsistent;
   }
-  const bool ok = update_.Apply(set.mutable_center(), set.mutable_shape(), linearizer_.jacobian(),
-                                linearizer_.linear_observation(), r_,
-                                options_.fixed_gain ? &options_.gain : nullptr, options_.eta);
+  const bool ok =
+      update_.Apply(Center(), Shape(), linearizer_.jacobian(), linearizer_.linear_observation(), r_,
+                    fixed_gain_ ? &gain_ : nullptr, eta_);
   if (!ok) return StepStatus::kDegenerate;
   return Health();
 }
 
-StepStatus SbmEstimator::Health() const {
+template <int N>
+StepStatus SbmEstimatorT<N>::Health() const {
   const Ellipsoid& set = belief_.set;
-  if (!set.center().allFinite() || !set.shape().allFinite()) return StepStatus::kDegenerate;
-  if (!(set.shape().trace() > 0)) return StepStatus::kDegenerate;
+  const Eigen::Map<const VecN> c(set.center().data(), set.center().size());
+  const Eigen::Map<const MatN> p(set.shape().data(), set.shape().rows(), set.shape().cols());
+  if (!c.allFinite() || !p.allFinite()) return StepStatus::kDegenerate;
+  if (!(p.trace() > 0)) return StepStatus::kDegenerate;
   return StepStatus::kOk;
 }
+
+template class SbmEstimatorT<Eigen::Dynamic>;
+template class SbmEstimatorT<2>;
+template class SbmEstimatorT<3>;
+template class SbmEstimatorT<4>;
+template class SbmEstimatorT<6>;
 
 }  // namespace bb::sbm_internal

@@ -29,13 +29,21 @@ struct SbmOptions {
 // an eta near 0 or 1) or whose linearisation remainder is not finite keeps the predicted set
 // (sound); a prediction that overflows leaves a non-finite set, which contains nothing and so never
 // passes for a bound. Allocation-free per step.
-class SbmEstimator final : public Estimator {
+// N is the state dimension at compile time (a linear f of a size the registry's FixedFactory
+// knows) or Eigen::Dynamic; both run the same code, the fixed size on views of the belief's own
+// storage (the prediction by SetPredictorT<N>, the update by SbmUpdateT<N>).
+template <int N>
+class SbmEstimatorT final : public Estimator {
  public:
+  using VecN = Eigen::Matrix<double, N, 1>;
+  using MatN = Eigen::Matrix<double, N, N>;
+  using MatNP = typename SbmUpdateT<N>::MatNP;
+
   // options.gain must be n x p when fixed (the factory checks user input).
-  SbmEstimator(const SystemModel& model, SbmOptions options);
+  SbmEstimatorT(const SystemModel& model, const SbmOptions& options);
 
   // The gain and eta of the last successful update (for the gain learning and tests).
-  const Mat& last_gain() const { return update_.gain(); }
+  const MatNP& last_gain() const { return update_.gain(); }
   double last_eta() const { return update_.eta(); }
   // Replaces the fixed gain (n x p; the estimator must have been built with a fixed gain). For the
   // gain learning, which evaluates many gains with one estimator. Does not allocate.
@@ -47,10 +55,22 @@ class SbmEstimator final : public Estimator {
   StepStatus DoUpdate(const VecRef& y) override;
   StepStatus Health() const;
 
-  SbmOptions options_;
-  SetPredictor predictor_;
+  // The belief's centre and shape with the compile-time size (no copy).
+  Eigen::Map<VecN> Center() {
+    Vec& c = belief_.set.mutable_center();
+    return {c.data(), c.size()};
+  }
+  Eigen::Map<MatN> Shape() {
+    Mat& p = belief_.set.mutable_shape();
+    return {p.data(), p.rows(), p.cols()};
+  }
+
+  bool fixed_gain_;  // false: the minimum-trace gain per step
+  MatNP gain_;       // K (n x p) when fixed_gain_
+  double eta_;
+  SetPredictorT<N> predictor_;
   ObservationLinearizer linearizer_;
-  SbmUpdate update_;
+  SbmUpdateT<N> update_;
   ObservationConsistency consistency_;
   NoiseBound obs_noise_;
   bool obs_box_;
@@ -59,5 +79,14 @@ class SbmEstimator final : public Estimator {
   Mat r_;  // E(0, R) contains v (+ the remainder box for a nonlinear h, rebuilt per step)
   MinkowskiSumBuilder r_builder_;
 };
+
+extern template class SbmEstimatorT<Eigen::Dynamic>;
+extern template class SbmEstimatorT<2>;
+extern template class SbmEstimatorT<3>;
+extern template class SbmEstimatorT<4>;
+extern template class SbmEstimatorT<6>;
+
+// The dynamic-size instance: every model (the gain learning uses it).
+using SbmEstimator = SbmEstimatorT<Eigen::Dynamic>;
 
 }  // namespace bb::sbm_internal

@@ -93,10 +93,11 @@ void CheckSize(const char* what, Eigen::Index rows, Eigen::Index cols, Eigen::In
 
 }  // namespace
 
-SbmUpdate::SbmUpdate(int n, int p)
+template <int N>
+SbmUpdateT<N>::SbmUpdateT(int n, int p)
     : n_(n),
       p_(p),
-      k_(Mat::Zero(n, p)),
+      k_(MatNP::Zero(n, p)),
       pht_(n, p),
       s_(p, p),
       r_reg_(p, p),
@@ -123,12 +124,15 @@ SbmUpdate::SbmUpdate(int n, int p)
       g_(n),
       delta_(n),
       new_center_(n) {
-  if (n < 1 || p < 1) {
-    throw std::invalid_argument(fmt::format("SbmUpdate: bad dimensions n = {}, p = {}", n, p));
+  if (n < 1 || p < 1 || (kFixed && n != N)) {
+    throw std::invalid_argument(
+        fmt::format("SbmUpdate: bad dimensions n = {}, p = {}{}", n, p,
+                    kFixed ? fmt::format(" (instance for n = {})", N) : std::string()));
   }
 }
 
-bool SbmUpdate::PrepareGain(const MatRef& r) {
+template <int N>
+bool SbmUpdateT<N>::PrepareGain(const MatRef& r) {
   // Whitening by the (regularised) R: with R = L L^T and S' = L^-1 S L^-T = U diag(mu) U^T,
   //   K(a) = P H^T (S + a R)^-1 = Y diag(1 / (mu_i + a)) Z,  Y = P H^T L^-T U,  Z = U^T L^-1,
   // which stays accurate however small a = (1 - eta) / eta is (no (S + a R) to factor), and the
@@ -171,7 +175,8 @@ bool SbmUpdate::PrepareGain(const MatRef& r) {
   return true;
 }
 
-void SbmUpdate::GainAt(double eta) {
+template <int N>
+void SbmUpdateT<N>::GainAt(double eta) {
   // K = Y diag(1 / (mu_i + a)) Z with a = (1 - eta) / eta, written as (1 / (mu_i + a)) =
   // q / (1 + q mu_i), q = eta / (1 - eta), which has no overflow for eta near 1.
   const double q = eta / (1 - eta);
@@ -182,7 +187,8 @@ void SbmUpdate::GainAt(double eta) {
   k_.noalias() = yt_.transpose() * zc_;
 }
 
-double SbmUpdate::OptimalLogit() const {
+template <int N>
+double SbmUpdateT<N>::OptimalLogit() const {
   // With q = eta / (1 - eta), at the optimal gain tr(K H P) = sum_i g_i q / (1 + q mu_i), so
   //   phi(q) = (1 + q) (tr P - sum_i g_i q / (1 + q mu_i)),
   // O(p) per evaluation (derivations.md §2's formula with sigma2 = 1).
@@ -198,8 +204,10 @@ double SbmUpdate::OptimalLogit() const {
       .first;
 }
 
-bool SbmUpdate::Apply(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRef& h,
-                      const VecRef& y, const MatRef& r, const Mat* fixed_gain, double eta) {
+template <int N>
+bool SbmUpdateT<N>::Apply(Eigen::Ref<VecN> center, Eigen::Ref<MatN> shape,
+                          const Eigen::Ref<const MatPN>& h, const VecRef& y, const MatRef& r,
+                          const MatNP* fixed_gain, double eta) {
   CheckSize("center", center.rows(), center.cols(), n_, 1);
   CheckSize("shape", shape.rows(), shape.cols(), n_, n_);
   CheckSize("H", h.rows(), h.cols(), p_, n_);
@@ -209,13 +217,30 @@ bool SbmUpdate::Apply(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRe
   if (!(eta >= 0 && eta < 1)) {
     throw std::invalid_argument(fmt::format("SbmUpdate::Apply: eta = {} is outside [0, 1)", eta));
   }
+  if constexpr (kFixed) {
+    prior_ = shape;
+    return ApplyChecked(center, prior_, shape, h, y, r, fixed_gain, eta);
+  } else {
+    return ApplyChecked(center, shape, shape, h, y, r, fixed_gain, eta);
+  }
+}
+
+template <int N>
+template <typename Prior>
+bool SbmUpdateT<N>::ApplyChecked(Eigen::Ref<VecN> center, const Prior& prior,
+                                 Eigen::Ref<MatN> shape, const Eigen::Ref<const MatPN>& h,
+                                 const VecRef& y, const MatRef& r, const MatNP* fixed_gain,
+                                 double eta) {
+  // The loops over n run to a compile-time bound on a fixed-size instance.
+  const int n = kFixed ? N : n_;
   const bool optimal_eta = eta == kSbmOptimalEta;
 
-  trace_p_ = shape.trace();
+  // `prior` is read, `shape` only written at the end (they may be the same storage).
+  trace_p_ = prior.trace();
   if (fixed_gain != nullptr) {
     k_ = *fixed_gain;
   } else {
-    pht_.noalias() = shape * h.transpose();
+    pht_.noalias() = prior * h.transpose();
     s_.noalias() = h * pht_;
     if (!PrepareGain(r)) {
       k_.setZero();
@@ -227,7 +252,7 @@ bool SbmUpdate::Apply(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRe
   // A1 = M P M^T with M = I - K H; A2 = K R K^T.
   m_.noalias() = -k_ * h;
   m_.diagonal().array() += 1;
-  mp_.noalias() = m_ * shape;
+  mp_.noalias() = m_ * prior;
   a1_.noalias() = mp_ * m_.transpose();
   kr_.noalias() = k_ * r;
   a2_.noalias() = kr_ * k_.transpose();
@@ -240,7 +265,7 @@ bool SbmUpdate::Apply(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRe
   // diagonal gives terms A1 + C1 and A2 + C2 that dominate the exact ones. The covers go in before
   // the weights: when a gain cancels a direction of P (A1 at round-off level, even with a
   // negative computed trace) the cover is what the bound keeps of it.
-  for (int j = 0; j < n_; ++j) sqrt_diag_(j) = std::sqrt(std::max(0.0, shape(j, j)));
+  for (int j = 0; j < n; ++j) sqrt_diag_(j) = std::sqrt(std::max(0.0, prior(j, j)));
   for (int k = 0; k < p_; ++k) sqrt_r_(k) = std::sqrt(std::max(0.0, r(k, k)));
   // Column-wise loops (contiguous); an Eigen product with |.| would evaluate |.| into a
   // temporary.
@@ -248,19 +273,19 @@ bool SbmUpdate::Apply(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRe
   f_.setZero();
   g_.setZero();
   delta_ = sqrt_diag_;
-  for (int j = 0; j < n_; ++j) {
+  for (int j = 0; j < n; ++j) {
     for (int k = 0; k < p_; ++k) hh_(k) += std::abs(h(k, j)) * sqrt_diag_(j);
-    for (int i = 0; i < n_; ++i) f_(i) += std::abs(m_(i, j)) * sqrt_diag_(j);
+    for (int i = 0; i < n; ++i) f_(i) += std::abs(m_(i, j)) * sqrt_diag_(j);
   }
   for (int k = 0; k < p_; ++k) {
-    for (int i = 0; i < n_; ++i) {
+    for (int i = 0; i < n; ++i) {
       delta_(i) += std::abs(k_(i, k)) * hh_(k);
       g_(i) += std::abs(k_(i, k)) * sqrt_r_(k);
     }
   }
   delta_ *= kShapeRoundoff;
   const double sum_f = f_.sum(), sum_g = g_.sum(), sum_delta = delta_.sum();
-  for (int i = 0; i < n_; ++i) {
+  for (int i = 0; i < n; ++i) {
     f_(i) = kShapeRoundoff * f_(i) * sum_f + f_(i) * sum_delta + delta_(i) * sum_f +
             delta_(i) * sum_delta;           // C1
     g_(i) = kShapeRoundoff * g_(i) * sum_g;  // C2
@@ -289,8 +314,8 @@ bool SbmUpdate::Apply(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRe
   new_center_.noalias() += k_ * d_;
 
   // P+ = w1 (A1 + C1) + w2 (A2 + C2), symmetrised; a1_ holds the result.
-  for (int j = 0; j < n_; ++j) {
-    for (int i = j; i < n_; ++i) {
+  for (int j = 0; j < n; ++j) {
+    for (int i = j; i < n; ++i) {
       double value = 0.5 * (w1 * (a1_(i, j) + a1_(j, i)));
       if (w2 != 0) value += 0.5 * w2 * (a2_(i, j) + a2_(j, i));
       a1_(i, j) = value;
@@ -303,5 +328,11 @@ bool SbmUpdate::Apply(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRe
   shape = a1_;
   return true;
 }
+
+template class SbmUpdateT<Eigen::Dynamic>;
+template class SbmUpdateT<2>;
+template class SbmUpdateT<3>;
+template class SbmUpdateT<4>;
+template class SbmUpdateT<6>;
 
 }  // namespace bb

@@ -65,8 +65,18 @@ constexpr bool IsAcceptedSbmEta(double eta) {
 // sound for the computed K up to the containment tolerance.
 // Cost: O(n^3 + n^2 p) for the shape; the optimal gain adds O(n p^2) and the Jacobi
 // eigendecomposition, ~6 sweeps of O(p^3); the optimal eta adds O(p) per Brent evaluation.
-class SbmUpdate {
+//
+// SbmUpdateT<N> is the one implementation, with N the state dimension at compile time or
+// Eigen::Dynamic (SbmUpdate): a fixed N makes the n x n and n x p work (P H^T, M = I - K H,
+// M P M^T, K R K^T, the Gershgorin cover) fixed-size in n; p stays a run-time size on both.
+template <int N>
+class SbmUpdateT {
  public:
+  using VecN = Eigen::Matrix<double, N, 1>;
+  using MatN = Eigen::Matrix<double, N, N>;
+  using MatNP = Eigen::Matrix<double, N, Eigen::Dynamic>;  // n x p: K, P H^T
+  using MatPN = Eigen::Matrix<double, Eigen::Dynamic, N>;  // p x n: H
+
   // Regulariser of R for the optimal gain: R + 1e-12 max_i R_ii I (H P H^T's largest diagonal
   // entry instead when R = 0: exact measurements are then weighted 1e12 above the prior). It
   // makes R factorisable for exact or missing noise directions at a relative gain change of
@@ -82,8 +92,8 @@ class SbmUpdate {
   // to ~200 in the worst case and adds a relative ~1e-13 n to tr P+ (see Apply for the terms).
   static constexpr double kShapeRoundoff = 1e-13;
 
-  // Throws std::invalid_argument unless n >= 1 and p >= 1.
-  SbmUpdate(int n, int p);
+  // Throws std::invalid_argument unless n >= 1 and p >= 1 (and n = N for a fixed N).
+  SbmUpdateT(int n, int p);
 
   int state_dim() const { return n_; }
   int obs_dim() const { return p_; }
@@ -94,14 +104,22 @@ class SbmUpdate {
   // leaves (center, shape) untouched when the result is not finite (an overflow: e.g. a huge gain
   // or an eta near 0 or 1). Throws std::invalid_argument on a size mismatch or an eta outside
   // [0, 1). Allocation-free.
-  bool Apply(Eigen::Ref<Vec> center, Eigen::Ref<Mat> shape, const MatRef& h, const VecRef& y,
-             const MatRef& r, const Mat* fixed_gain, double eta);
+  bool Apply(Eigen::Ref<VecN> center, Eigen::Ref<MatN> shape, const Eigen::Ref<const MatPN>& h,
+             const VecRef& y, const MatRef& r, const MatNP* fixed_gain, double eta);
 
   // The gain and eta of the last successful Apply (eta 0 or 1 when the other term vanished).
-  const Mat& gain() const { return k_; }
+  const MatNP& gain() const { return k_; }
   double eta() const { return eta_; }
 
  private:
+  static constexpr bool kFixed = N != Eigen::Dynamic;
+
+  // Apply after the checks, reading the prior shape from `prior` (the fixed-size instance passes
+  // a local copy: compile-time strides for the unrolled products).
+  template <typename Prior>
+  bool ApplyChecked(Eigen::Ref<VecN> center, const Prior& prior, Eigen::Ref<MatN> shape,
+                    const Eigen::Ref<const MatPN>& h, const VecRef& y, const MatRef& r,
+                    const MatNP* fixed_gain, double eta);
   // The eigen set-up of the optimal gain (needs pht_, s_, trace_p_); false when S = 0 (then
   // P H^T = 0 and K = 0 is optimal) or R cannot be factored.
   bool PrepareGain(const MatRef& r);
@@ -114,9 +132,9 @@ class SbmUpdate {
   int p_;
   double trace_p_ = 0;
   double eta_ = 0;
-  Mat k_;    // n x p
-  Mat pht_;  // P H^T, n x p
-  Mat s_;    // H P H^T, p x p
+  MatNP k_;    // n x p
+  MatNP pht_;  // P H^T, n x p
+  Mat s_;      // H P H^T, p x p
   // The optimal gain (PrepareGain), all p x p, p or p x n.
   Mat r_reg_;
   Eigen::LLT<Mat> r_llt_;
@@ -124,24 +142,33 @@ class SbmUpdate {
   Mat sst_;  // L^-1 S L^-T, then its eigenvalues on the diagonal
   Mat u_;    // its eigenvectors
   Vec mu_;
-  Mat x_;          // L^-1 H P
-  Mat yt_;         // U^T L^-1 H P = Y^T
-  Mat zt_;         // L^-T U = Z^T
-  Mat zc_;         // diag(1 / (mu_i + a)) Z
-  Vec gq_;         // g_i = |Y e_i|^2
-  Mat m_;          // I - K H
-  Mat mp_;         // (I - K H) P
-  Mat a1_;         // (I - K H) P (I - K H)^T
-  Mat kr_;         // K R
-  Mat a2_;         // K R K^T
-  Vec d_;          // innovation
-  Vec hh_;         // |H| sqrt(diag P), p
-  Vec sqrt_diag_;  // sqrt(diag P), n
-  Vec sqrt_r_;     // sqrt(diag R), p
-  Vec f_;          // Gershgorin vectors, n
-  Vec g_;
-  Vec delta_;  // round-off of M, times sqrt(diag P)
-  Vec new_center_;
+  MatPN x_;         // L^-1 H P
+  MatPN yt_;        // U^T L^-1 H P = Y^T
+  Mat zt_;          // L^-T U = Z^T
+  Mat zc_;          // diag(1 / (mu_i + a)) Z
+  Vec gq_;          // g_i = |Y e_i|^2
+  MatN prior_;      // the prior P (the fixed-size instance's copy, see ApplyChecked)
+  MatN m_;          // I - K H
+  MatN mp_;         // (I - K H) P
+  MatN a1_;         // (I - K H) P (I - K H)^T
+  MatNP kr_;        // K R
+  MatN a2_;         // K R K^T
+  Vec d_;           // innovation
+  Vec hh_;          // |H| sqrt(diag P), p
+  VecN sqrt_diag_;  // sqrt(diag P), n
+  Vec sqrt_r_;      // sqrt(diag R), p
+  VecN f_;          // Gershgorin vectors, n
+  VecN g_;
+  VecN delta_;  // round-off of M, times sqrt(diag P)
+  VecN new_center_;
 };
+
+extern template class SbmUpdateT<Eigen::Dynamic>;
+extern template class SbmUpdateT<2>;
+extern template class SbmUpdateT<3>;
+extern template class SbmUpdateT<4>;
+extern template class SbmUpdateT<6>;
+
+using SbmUpdate = SbmUpdateT<Eigen::Dynamic>;
 
 }  // namespace bb
