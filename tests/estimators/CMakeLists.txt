@@ -25,6 +25,7 @@ bb_add_test(estimators_alloc_test
     kf_test.cc
     linearization_test.cc
     pf_test.cc
+    sbm_fixed_size_test.cc
     sbm_test.cc
     sbm_update_test.cc
     sm_ellipsoid_fixed_size_test.cc

@@ -16,6 +16,7 @@
 #include "bb/envs/scenario.h"
 #include "bb/envs/simulate.h"
 #include "bb/estimators/registry.h"
+#include "sbm_test_support.h"
 #include "support/alloc_counter.h"
 
 namespace bb {
@@ -55,20 +56,7 @@ Counts RunTrials(const Scenario& scenario, const std::string& noise_name, const 
   return counts;
 }
 
-// "a,b;c,d" for the gain_matrix parameter, written exactly.
-std::string GainText(const Mat& k) {
-  std::string text;
-  for (Eigen::Index i = 0; i < k.rows(); ++i) {
-    if (i > 0) text += ";";
-    for (Eigen::Index j = 0; j < k.cols(); ++j) {
-      if (j > 0) text += ",";
-      char buffer[32];
-      std::snprintf(buffer, sizeof buffer, "%.17g", k(i, j));
-      text += buffer;
-    }
-  }
-  return text;
-}
+using testing::GainText;
 
 struct Case {
   std::string scenario;

@@ -16,6 +16,7 @@
 #include "bb/envs/simulate.h"
 #include "bb/estimators/registry.h"
 #include "bb/estimators/set_membership/sm_ellipsoid.h"
+#include "set_membership_fixed_size_support.h"
 #include "support/alloc_counter.h"
 
 namespace bb {
@@ -48,83 +49,25 @@ const Registry& SmRegistry() {
   return registry;
 }
 
-struct Case {
-  int n = 0;
-  int p = 0;
-  int m = 0;
-  std::string noise_shape;
-};
-
-std::string Label(const Case& c) {
-  return "n=" + std::to_string(c.n) + " p=" + std::to_string(c.p) + " m=" + std::to_string(c.m) +
-         " " + c.noise_shape;
-}
-
-std::unique_ptr<Scenario> RandomStable(const Case& c) {
-  return MakeScenario("random-stable", {{"state_dim", std::to_string(c.n)},
-                                        {"obs_dim", std::to_string(c.p)},
-                                        {"input_dim", std::to_string(c.m)},
-                                        {"noise_shape", c.noise_shape}});
-}
-
-double RelativeDeviation(const Mat& a, const Mat& b) {
-  return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
-}
-
-// Steps both instances through `trajectory` (one observation in five missing, one in eleven
-// pushed far outside its bound) and checks the statuses and sets after every call; returns the
-// worst deviation.
-double CompareOn(const SystemModel& model, const Trajectory& trajectory,
-                 const std::string& criterion, const std::string& label) {
-  auto fixed =
-      SmRegistry().Create("sm-ellipsoid", model, {{"impl", "fixed"}, {"criterion", criterion}});
-  auto dynamic =
-      SmRegistry().Create("sm-ellipsoid", model, {{"impl", "dynamic"}, {"criterion", criterion}});
-  double worst = 0;
-  int inconsistent = 0;
-  for (int t = 0; t < trajectory.steps(); ++t) {
-    Vec y = trajectory.observations.col(t);
-    if (t % 11 == 6) y(0) += 1e3;
-    const bool missing = t % 5 == 2;
-    const StepStatus a = missing ? fixed->UpdateMissing() : fixed->Update(y);
-    const StepStatus b = missing ? dynamic->UpdateMissing() : dynamic->Update(y);
-    EXPECT_EQ(a, b) << label << " " << criterion << " update at t=" << t;
-    inconsistent += a == StepStatus::kInconsistent ? 1 : 0;
-    const Ellipsoid& ef = fixed->belief().set;
-    const Ellipsoid& ed = dynamic->belief().set;
-    worst = std::max({worst, RelativeDeviation(ef.center(), ed.center()),
-                      RelativeDeviation(ef.shape(), ed.shape())});
-    EXPECT_EQ(fixed->Predict(trajectory.inputs.col(t)), dynamic->Predict(trajectory.inputs.col(t)))
-        << label << " predict at t=" << t;
-    worst = std::max({worst, RelativeDeviation(ef.center(), ed.center()),
-                      RelativeDeviation(ef.shape(), ed.shape())});
-  }
-  EXPECT_GT(inconsistent, 0) << label << ": the pushed observations must be inconsistent";
-  return worst;
-}
-
-std::vector<Case> Cases() {
-  std::vector<Case> cases;
-  for (int n : {2, 3, 4, 6}) {
-    for (int p : {1, 2, 3}) {
-      if (p > n) continue;
-      for (const char* shape : {"box", "ellipsoid"}) cases.push_back({n, p, n == 4 ? 2 : 1, shape});
-    }
-  }
-  return cases;
-}
+using Case = testing::FixedSizeCase;
+using testing::CompareFixedWithDynamic;
+using testing::FixedSizeCases;
+using testing::Label;
+using testing::RandomStable;
 
 TEST(SmEllipsoidFixedSizeTest, EveryFixedSizeMatchesTheDynamicPath) {
   double worst_trace = 0, worst_determinant = 0;
   for (const char* noise_name : {"uniform", "vertex"}) {
     const auto noise = MakeNoiseGenerator(noise_name, {});
-    for (const Case& c : Cases()) {
+    for (const Case& c : FixedSizeCases()) {
       const auto scenario = RandomStable(c);
       Rng rng = MakeRng(11, {});
       const Trajectory traj = Simulate(*scenario, *noise, {.steps = 200}, rng);
       for (const char* criterion : {"trace", "determinant"}) {
         const bool trace = std::string(criterion) == "trace";
-        const double deviation = CompareOn(scenario->model(), traj, criterion, Label(c));
+        const double deviation =
+            CompareFixedWithDynamic(SmRegistry(), "sm-ellipsoid", {{"criterion", criterion}},
+                                    scenario->model(), traj, Label(c) + " " + criterion);
         const double tol = !trace                         ? kDeterminantPathTol
                            : c.noise_shape == "ellipsoid" ? kIterativeUpdatePathTol
                                                           : kPathTol;

@@ -18,17 +18,19 @@ constexpr double kDirectionRegularize = 1e-12;
 
 }  // namespace
 
-ObservationConsistency::ObservationConsistency(int n, int p)
+template <int N>
+ObservationConsistencyT<N>::ObservationConsistencyT(int n, int p)
     : hp_(p, n), s_(p, p), m_(p, p), d_(p), u_(p), su_(p), htu_(n), abs_hc_(p), llt_(p) {}
 
-bool ObservationConsistency::Separates(const VecRef& u, const Ellipsoid& predicted, const MatRef& h,
-                                       const VecRef& y_lin, const NoiseBound& noise,
-                                       const VecRef& rho) {
+template <int N>
+bool ObservationConsistencyT<N>::Separates(const VecRef& u, const Eigen::Ref<const MatPN>& h,
+                                           const VecRef& y_lin, const NoiseBound& noise,
+                                           const VecRef& rho) {
   const double along = u.dot(d_);
   su_.noalias() = s_ * u;
   const double s = std::max(0.0, u.dot(su_));
   htu_.noalias() = h.transpose() * u;
-  const double ds = kFlatRoundoff * htu_.squaredNorm() * std::max(0.0, predicted.shape().trace());
+  const double ds = kFlatRoundoff * htu_.squaredNorm() * std::max(0.0, trace_p_);
   const double sqrt_s = std::sqrt(s);
   const double flat_slack = ds > 0 ? ds / (std::sqrt(s + ds) + sqrt_s) : 0.0;
   double width = u.cwiseAbs().dot(rho);
@@ -43,11 +45,12 @@ bool ObservationConsistency::Separates(const VecRef& u, const Ellipsoid& predict
   return std::isfinite(margin) && std::abs(along) > margin;
 }
 
-bool ObservationConsistency::ProvesInconsistent(const Ellipsoid& predicted, const MatRef& h,
-                                                const VecRef& y_lin, const NoiseBound& noise,
-                                                const VecRef& rho, const MatRef& r_eff) {
-  const Vec& c = predicted.center();
-  const Mat& p = predicted.shape();
+template <int N>
+bool ObservationConsistencyT<N>::ProvesInconsistent(const Eigen::Ref<const VecN>& c,
+                                                    const Eigen::Ref<const MatN>& p,
+                                                    const Eigen::Ref<const MatPN>& h,
+                                                    const VecRef& y_lin, const NoiseBound& noise,
+                                                    const VecRef& rho, const MatRef& r_eff) {
   if (!c.allFinite() || !p.allFinite() || !y_lin.allFinite() || !rho.allFinite()) return false;
   d_ = y_lin;
   d_.noalias() -= h * c;
@@ -56,13 +59,14 @@ bool ObservationConsistency::ProvesInconsistent(const Ellipsoid& predicted, cons
   for (Eigen::Index j = 0; j < h.cols(); ++j) {
     for (Eigen::Index i = 0; i < h.rows(); ++i) abs_hc_(i) += std::abs(h(i, j) * c(j));
   }
+  trace_p_ = p.trace();
   hp_.noalias() = h * p;
   s_.noalias() = hp_ * h.transpose();
   const Eigen::Index rows = h.rows();
   for (Eigen::Index i = 0; i < rows; ++i) {
     u_.setZero();
     u_(i) = 1;
-    if (Separates(u_, predicted, h, y_lin, noise, rho)) return true;
+    if (Separates(u_, h, y_lin, noise, rho)) return true;
   }
   if (rows == 1) return false;
   m_ = s_ + r_eff;
@@ -76,7 +80,13 @@ bool ObservationConsistency::ProvesInconsistent(const Ellipsoid& predicted, cons
   const double norm = u_.lpNorm<Eigen::Infinity>();
   if (!(norm > 0) || !std::isfinite(norm)) return false;
   u_ /= norm;  // every term is homogeneous in u: only its direction matters
-  return Separates(u_, predicted, h, y_lin, noise, rho);
+  return Separates(u_, h, y_lin, noise, rho);
 }
+
+template class ObservationConsistencyT<Eigen::Dynamic>;
+template class ObservationConsistencyT<2>;
+template class ObservationConsistencyT<3>;
+template class ObservationConsistencyT<4>;
+template class ObservationConsistencyT<6>;
 
 }  // namespace bb

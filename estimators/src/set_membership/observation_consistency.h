@@ -5,7 +5,6 @@
 
 #include <Eigen/Cholesky>
 
-#include "bb/core/ellipsoid.h"
 #include "bb/core/linalg.h"
 #include "bb/core/noise_bound.h"
 
@@ -27,30 +26,49 @@ namespace bb {
 // innovation and the widths, kFlatRoundoff on u^T H P H^T u; core/src/intersection_tolerances.h),
 // so data exactly tangent to the set (boundary noise on a boundary state) are never declared
 // impossible. Allocation-free after construction.
-class ObservationConsistency {
+//
+// ObservationConsistencyT<N> is the one implementation, with N the state dimension at compile
+// time or Eigen::Dynamic (ObservationConsistency): a fixed N makes H P, H P H^T and H^T u
+// fixed-size in n; p stays a run-time size.
+template <int N>
+class ObservationConsistencyT {
  public:
-  ObservationConsistency(int n, int p);
+  using VecN = Eigen::Matrix<double, N, 1>;
+  using MatN = Eigen::Matrix<double, N, N>;
+  using MatPN = Eigen::Matrix<double, Eigen::Dynamic, N>;
 
-  // True when the data are proven impossible (see above). h is p x n, y_lin and rho p entries,
-  // r_eff p x p symmetric PSD (used only to pick the direction). Non-finite inputs prove nothing
-  // (false).
-  bool ProvesInconsistent(const Ellipsoid& predicted, const MatRef& h, const VecRef& y_lin,
+  ObservationConsistencyT(int n, int p);
+
+  // True when the data are proven impossible (see above) for the predicted set E(c, P). h is
+  // p x n, y_lin and rho p entries, r_eff p x p symmetric PSD (used only to pick the direction).
+  // Non-finite inputs prove nothing (false).
+  bool ProvesInconsistent(const Eigen::Ref<const VecN>& c, const Eigen::Ref<const MatN>& p,
+                          const Eigen::Ref<const MatPN>& h, const VecRef& y_lin,
                           const NoiseBound& noise, const VecRef& rho, const MatRef& r_eff);
 
  private:
-  // The separation test along u, with the innovation d_ and S = s_.
-  bool Separates(const VecRef& u, const Ellipsoid& predicted, const MatRef& h, const VecRef& y_lin,
+  // The separation test along u, with the innovation d_, S = s_ and trace_p_ = tr P.
+  bool Separates(const VecRef& u, const Eigen::Ref<const MatPN>& h, const VecRef& y_lin,
                  const NoiseBound& noise, const VecRef& rho);
 
-  Mat hp_;   // H P, p x n
-  Mat s_;    // H P H^T, p x p
-  Mat m_;    // H P H^T + R_eff (+ a regulariser)
-  Vec d_;    // y_lin - H c
-  Vec u_;    // a direction, p entries
-  Vec su_;   // S u or R u
-  Vec htu_;  // H^T u, n entries
+  MatPN hp_;  // H P, p x n
+  Mat s_;     // H P H^T, p x p
+  Mat m_;     // H P H^T + R_eff (+ a regulariser)
+  Vec d_;     // y_lin - H c
+  Vec u_;     // a direction, p entries
+  Vec su_;    // S u or R u
+  VecN htu_;  // H^T u, n entries
   Vec abs_hc_;
+  double trace_p_ = 0;
   Eigen::LLT<Mat> llt_;
 };
+
+extern template class ObservationConsistencyT<Eigen::Dynamic>;
+extern template class ObservationConsistencyT<2>;
+extern template class ObservationConsistencyT<3>;
+extern template class ObservationConsistencyT<4>;
+extern template class ObservationConsistencyT<6>;
+
+using ObservationConsistency = ObservationConsistencyT<Eigen::Dynamic>;
 
 }  // namespace bb

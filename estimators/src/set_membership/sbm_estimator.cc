@@ -66,7 +66,7 @@ StepStatus SbmEstimatorT<N>::DoUpdate(const VecRef& y) {
   // The gain update does not intersect with the prior set, so it cannot see contradicting data
   // itself: test it first, and keep the predicted set (sound whenever the model holds) when the
   // predicted set and the bound prove the observation impossible.
-  if (consistency_.ProvesInconsistent(belief_.set, linearizer_.jacobian(),
+  if (consistency_.ProvesInconsistent(Center(), Shape(), linearizer_.jacobian(),
                                       linearizer_.linear_observation(), obs_noise_,
                                       linearizer_.remainder(), r_)) {
     return StepStatus::kInconsistent;

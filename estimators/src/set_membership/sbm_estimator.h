@@ -31,7 +31,8 @@ struct SbmOptions {
 // passes for a bound. Allocation-free per step.
 // N is the state dimension at compile time (a linear f of a size the registry's FixedFactory
 // knows) or Eigen::Dynamic; both run the same code, the fixed size on views of the belief's own
-// storage (the prediction by SetPredictorT<N>, the update by SbmUpdateT<N>).
+// storage (the prediction by SetPredictorT<N>, the update by ObservationConsistencyT<N> and
+// SbmUpdateT<N>).
 template <int N>
 class SbmEstimatorT final : public Estimator {
  public:
@@ -71,7 +72,7 @@ class SbmEstimatorT final : public Estimator {
   SetPredictorT<N> predictor_;
   ObservationLinearizer linearizer_;
   SbmUpdateT<N> update_;
-  ObservationConsistency consistency_;
+  ObservationConsistencyT<N> consistency_;
   NoiseBound obs_noise_;
   bool obs_box_;
   Vec obs_widths_;
