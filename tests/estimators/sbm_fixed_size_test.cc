@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "bb/envs/simulate.h"
 #include "bb/estimators/registry.h"
 #include "bb/estimators/set_membership/sbm.h"
+#include "gaussian_test_support.h"
 #include "sbm_test_support.h"
 #include "set_membership_fixed_size_support.h"
 #include "support/alloc_counter.h"
@@ -87,6 +89,26 @@ TEST(SbmFixedSizeTest, EveryFixedSizeMatchesTheDynamicPath) {
   std::printf(
       "[ paths ] worst relative deviation fixed vs dynamic: optimal eta %.1e, fixed eta %.1e\n",
       worst_optimal, worst_fixed_eta);
+}
+
+// A nonlinear h with linear dynamics takes the fixed-size instance (the linearisation works on
+// dynamic sizes, the rest as on a linear model): here C routed through the SmoothMap path.
+TEST(SbmFixedSizeTest, NonlinearObservationOnTheFixedSizeInstance) {
+  const auto noise = MakeNoiseGenerator("vertex", {});
+  for (const Case& c : {Case{4, 2, 1, "box"}, Case{3, 1, 1, "ellipsoid"}}) {
+    const auto scenario = RandomStable(c);
+    SystemModel model = scenario->model();
+    model.observation =
+        std::make_shared<testing::LinearSmoothMap>(model.linear.C, Mat(model.obs_dim(), 0));
+    Rng rng = MakeRng(5, {});
+    const Trajectory traj = Simulate(*scenario, *noise, {.steps = 100}, rng);
+    for (const auto& [mode, params] : GainModes(scenario->model())) {
+      const std::string label = Label(c) + " nonlinear h " + mode;
+      const double deviation =
+          CompareFixedWithDynamic(SbmRegistry(), "sbm", params, model, traj, label);
+      EXPECT_LT(deviation, mode == "optimal" ? kOptimalEtaPathTol : kPathTol) << label;
+    }
+  }
 }
 
 TEST(SbmFixedSizeTest, ImplParameter) {
