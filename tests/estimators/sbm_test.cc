@@ -101,7 +101,9 @@ TEST_P(SbmLinearGuarantee, NeverMissesForAnyGain) {
     for (const RawParams& params : settings) {
       const Counts counts = RunTrials(*scenario, noise, params, 8, 60, 0.1, 7);
       std::string what = noise;
-      for (const auto& [key, value] : params) what += " " + key + "=" + value;
+      for (const auto& [key, value] : params) {
+        what.append(" ").append(key).append("=").append(value);
+      }
       EXPECT_EQ(counts.misses, 0) << what << " max distance " << counts.max_distance;
       if (params.empty()) {
         // Not vacuous: worst-case noise drives the truth close to the boundary of the set.
