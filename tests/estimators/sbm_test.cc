@@ -16,6 +16,7 @@
 #include "bb/envs/scenario.h"
 #include "bb/envs/simulate.h"
 #include "bb/estimators/registry.h"
+#include "sbm_test_support.h"
 #include "support/alloc_counter.h"
 
 namespace bb {
@@ -55,20 +56,7 @@ Counts RunTrials(const Scenario& scenario, const std::string& noise_name, const 
   return counts;
 }
 
-// "a,b;c,d" for the gain_matrix parameter, written exactly.
-std::string GainText(const Mat& k) {
-  std::string text;
-  for (Eigen::Index i = 0; i < k.rows(); ++i) {
-    if (i > 0) text += ";";
-    for (Eigen::Index j = 0; j < k.cols(); ++j) {
-      if (j > 0) text += ",";
-      char buffer[32];
-      std::snprintf(buffer, sizeof buffer, "%.17g", k(i, j));
-      text += buffer;
-    }
-  }
-  return text;
-}
+using testing::GainText;
 
 struct Case {
   std::string scenario;
@@ -113,7 +101,9 @@ TEST_P(SbmLinearGuarantee, NeverMissesForAnyGain) {
     for (const RawParams& params : settings) {
       const Counts counts = RunTrials(*scenario, noise, params, 8, 60, 0.1, 7);
       std::string what = noise;
-      for (const auto& [key, value] : params) what += " " + key + "=" + value;
+      for (const auto& [key, value] : params) {
+        what.append(" ").append(key).append("=").append(value);
+      }
       EXPECT_EQ(counts.misses, 0) << what << " max distance " << counts.max_distance;
       if (params.empty()) {
         // Not vacuous: worst-case noise drives the truth close to the boundary of the set.
@@ -181,7 +171,7 @@ TEST(Sbm, RegisteredWithItsParameters) {
   EXPECT_TRUE(info.accepts_nonlinear);
   std::vector<std::string> names;
   for (const ParamSpec& spec : info.params) names.push_back(spec.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"gain", "eta", "gain_matrix", "gain_file"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"gain", "eta", "gain_matrix", "gain_file", "impl"}));
 }
 
 // A missing observation leaves the prediction; a zero gain leaves the predicted centre (and the
