@@ -8,6 +8,7 @@
 
 #include "bb/core/error.h"
 #include "bb/estimators/set_membership/sbm_gain.h"
+#include "fixed_size_instance.h"
 #include "sbm_estimator.h"
 
 namespace bb {
@@ -91,31 +92,6 @@ SbmOptions MakeOptions(const SystemModel& model, const ParamValues& params) {
   return options;
 }
 
-using Factory = std::unique_ptr<Estimator> (*)(const SystemModel&, const SbmOptions&);
-
-template <int N>
-std::unique_ptr<Estimator> Make(const SystemModel& model, const SbmOptions& options) {
-  return std::make_unique<SbmEstimatorT<N>>(model, options);
-}
-
-// The state dimensions with a fixed-size instance, for models with linear dynamics: those of
-// sm-ellipsoid, whose prediction (SetPredictorT) sbm shares; docs/estimators/sbm.md gives the
-// measurements.
-Factory FixedFactory(int n) {
-  switch (n) {
-    case 2:
-      return &Make<2>;
-    case 3:
-      return &Make<3>;
-    case 4:
-      return &Make<4>;
-    case 6:
-      return &Make<6>;
-    default:
-      return nullptr;
-  }
-}
-
 }  // namespace
 
 void RegisterSbm(Registry& registry) {
@@ -138,26 +114,13 @@ void RegisterSbm(Registry& registry) {
       ParamSpec::Text("gain_file", "",
                       "gain: fixed or learned: gain file (docs/file-formats.md), relative to the "
                       "working directory"),
-      ParamSpec::Choice("impl", "auto", {"auto", "fixed", "dynamic"},
-                        "auto: compile-time sizes for linear dynamics with n in {2, 3, 4, 6}, "
-                        "else dynamic; same filter to round-off"),
+      set_membership_internal::ImplParam(),
   };
   info.factory = [](const SystemModel& model,
                     const ParamValues& params) -> std::unique_ptr<Estimator> {
     const SbmOptions options = MakeOptions(model, params);
-    const std::string& impl = params.GetString("impl");
-    Factory make = impl == "dynamic" || !model.has_linear_dynamics()
-                       ? nullptr
-                       : FixedFactory(model.state_dim());
-    if (impl == "fixed" && make == nullptr) {
-      throw InputError(Field("impl"),
-                       fmt::format("no fixed-size instance for n = {}{} (use auto or dynamic; "
-                                   "docs/estimators/sbm.md lists the sizes)",
-                                   model.state_dim(),
-                                   model.has_linear_dynamics() ? "" : " with nonlinear dynamics"));
-    }
-    if (make == nullptr) make = &Make<Eigen::Dynamic>;
-    return make(model, options);
+    return set_membership_internal::MakeInstance<SbmEstimatorT>("sbm", model, options,
+                                                                params.GetString("impl"));
   };
   registry.Add(std::move(info));
 }

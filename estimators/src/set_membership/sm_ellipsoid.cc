@@ -18,6 +18,7 @@
 #include "bb/core/minkowski.h"
 #include "bb/estimators/set_membership/observation_linearizer.h"
 #include "bb/estimators/set_membership/set_predictor.h"
+#include "fixed_size_instance.h"
 
 namespace bb {
 namespace {
@@ -215,31 +216,6 @@ class SmEllipsoidT final : public Estimator {
   MatN saved_shape_;
 };
 
-using Factory = std::unique_ptr<Estimator> (*)(const SystemModel&, const SmEllipsoidOptions&);
-
-template <int N>
-std::unique_ptr<Estimator> Make(const SystemModel& model, const SmEllipsoidOptions& options) {
-  return std::make_unique<SmEllipsoidT<N>>(model, options);
-}
-
-// The state dimensions with a fixed-size instance, for models with linear dynamics (the
-// nonlinear prediction works on dynamic sizes); docs/estimators/sm-ellipsoid.md gives the
-// measurements behind the choice.
-Factory FixedFactory(int n) {
-  switch (n) {
-    case 2:
-      return &Make<2>;
-    case 3:
-      return &Make<3>;
-    case 4:
-      return &Make<4>;
-    case 6:
-      return &Make<6>;
-    default:
-      return nullptr;
-  }
-}
-
 }  // namespace
 
 void RegisterSmEllipsoid(Registry& registry) {
@@ -255,9 +231,7 @@ void RegisterSmEllipsoid(Registry& registry) {
                         "outer bound to pick: minimum trace or minimum determinant (volume)"),
       ParamSpec::Int("det_iterations", MinkowskiSumBuilder::kDefaultMaxIterations, 1, 1000,
                      "max fixed-point iterations of the min-determinant prediction"),
-      ParamSpec::Choice("impl", "auto", {"auto", "fixed", "dynamic"},
-                        "auto: compile-time sizes for linear dynamics with n in {2, 3, 4, 6}, "
-                        "else dynamic; same filter to round-off"),
+      set_membership_internal::ImplParam(),
   };
   info.factory = [](const SystemModel& model,
                     const ParamValues& params) -> std::unique_ptr<Estimator> {
@@ -270,19 +244,8 @@ void RegisterSmEllipsoid(Registry& registry) {
     }
     options.criterion = *parsed;
     options.det_iterations = static_cast<int>(params.GetInt("det_iterations"));
-    const std::string& impl = params.GetString("impl");
-    Factory make = impl == "dynamic" || !model.has_linear_dynamics()
-                       ? nullptr
-                       : FixedFactory(model.state_dim());
-    if (impl == "fixed" && make == nullptr) {
-      throw InputError("estimator sm-ellipsoid: impl",
-                       fmt::format("no fixed-size instance for n = {}{} (use auto or dynamic; "
-                                   "docs/estimators/sm-ellipsoid.md lists the sizes)",
-                                   model.state_dim(),
-                                   model.has_linear_dynamics() ? "" : " with nonlinear dynamics"));
-    }
-    if (make == nullptr) make = &Make<Eigen::Dynamic>;
-    return make(model, options);
+    return set_membership_internal::MakeInstance<SmEllipsoidT>("sm-ellipsoid", model, options,
+                                                               params.GetString("impl"));
   };
   registry.Add(std::move(info));
 }
