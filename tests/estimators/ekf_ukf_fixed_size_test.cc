@@ -19,7 +19,7 @@
 #include "bb/estimators/gaussian/ekf.h"
 #include "bb/estimators/gaussian/ukf.h"
 #include "bb/estimators/registry.h"
-#include "support/alloc_counter.h"
+#include "step_allocations.h"
 
 namespace bb {
 namespace {
@@ -165,21 +165,8 @@ TEST(EkfUkfFixedSizeTest, NoHeapAllocationPerStepOnEitherPath) {
          {std::pair{"ekf", "fixed"}, {"ekf", "dynamic"}, {"ukf", "fixed"}, {"ukf", "dynamic"}}) {
       auto estimator = Filters().Create(filter, scenario->model(), {{"impl", impl}});
       EXPECT_TRUE(estimator->allocation_free());
-      const Ellipsoid initial = scenario->model().initial_set();
-      std::int64_t allocations = 0;
-      {
-        testing::AllocationScope scope;
-        estimator->Reset(initial);
-        for (int t = 0; t < traj.steps(); ++t) {
-          if (t % 5 == 3) {
-            estimator->UpdateMissing();
-          } else {
-            estimator->Update(traj.observations.col(t));
-          }
-          estimator->Predict(traj.inputs.col(t));
-        }
-        allocations = scope.count();
-      }
+      const std::int64_t allocations =
+          testing::AllocationsWhileStepping(*estimator, scenario->model().initial_set(), traj);
       EXPECT_EQ(allocations, 0) << scenario_name << " " << filter << " impl=" << impl;
     }
   }

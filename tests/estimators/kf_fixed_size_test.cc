@@ -16,7 +16,7 @@
 #include "bb/estimators/gaussian/kf.h"
 #include "bb/estimators/registry.h"
 #include "gaussian_test_support.h"
-#include "support/alloc_counter.h"
+#include "step_allocations.h"
 
 namespace bb {
 namespace {
@@ -133,21 +133,8 @@ TEST(KalmanFixedSizeTest, NoHeapAllocationPerStepOnEitherPath) {
     for (const char* impl : {"fixed", "dynamic"}) {
       auto kf = KfRegistry().Create("kf", scenario->model(), {{"impl", impl}});
       EXPECT_TRUE(kf->allocation_free());
-      const Ellipsoid initial = scenario->model().initial_set();
-      std::int64_t allocations = 0;
-      {
-        testing::AllocationScope scope;
-        kf->Reset(initial);
-        for (int t = 0; t < traj.steps(); ++t) {
-          if (t % 5 == 3) {
-            kf->UpdateMissing();
-          } else {
-            kf->Update(traj.observations.col(t));
-          }
-          kf->Predict(traj.inputs.col(t));
-        }
-        allocations = scope.count();
-      }
+      const std::int64_t allocations =
+          testing::AllocationsWhileStepping(*kf, scenario->model().initial_set(), traj);
       EXPECT_EQ(allocations, 0) << Label(size) << " impl=" << impl;
     }
   }

@@ -20,7 +20,7 @@
 #include "bb/envs/simulate.h"
 #include "bb/estimators/registry.h"
 #include "gaussian_test_support.h"
-#include "support/alloc_counter.h"
+#include "step_allocations.h"
 
 namespace bb {
 namespace {
@@ -236,21 +236,8 @@ TEST(KalmanFilterTest, NoHeapAllocationPerStep) {
       Rng rng = MakeRng(1, {});
       const Trajectory traj = Simulate(*scenario, *noise, {.steps = 100}, rng);
       auto kf = KfRegistry().Create("kf", scenario->model(), {{"update", form}});
-      const Ellipsoid initial = scenario->model().initial_set();
-      std::int64_t allocations = 0;
-      {
-        testing::AllocationScope scope;
-        kf->Reset(initial);
-        for (int t = 0; t < traj.steps(); ++t) {
-          if (t % 5 == 3) {
-            kf->UpdateMissing();
-          } else {
-            kf->Update(traj.observations.col(t));
-          }
-          kf->Predict(traj.inputs.col(t));
-        }
-        allocations = scope.count();
-      }
+      const std::int64_t allocations =
+          testing::AllocationsWhileStepping(*kf, scenario->model().initial_set(), traj);
       // Counts operator new and malloc (Eigen's allocator), see support/alloc_counter.h.
       EXPECT_EQ(allocations, 0) << "n=" << n << " " << form;
     }

@@ -22,7 +22,7 @@
 #include "gaussian_test_support.h"
 #include "sbm_test_support.h"
 #include "set_membership_fixed_size_support.h"
-#include "support/alloc_counter.h"
+#include "step_allocations.h"
 
 namespace bb {
 namespace {
@@ -150,21 +150,8 @@ TEST(SbmFixedSizeTest, NoHeapAllocationPerStepOnEitherPath) {
         params["impl"] = impl;
         auto sbm = SbmRegistry().Create("sbm", scenario->model(), params);
         EXPECT_TRUE(sbm->allocation_free());
-        const Ellipsoid initial = scenario->model().initial_set();
-        std::int64_t allocations = 0;
-        {
-          testing::AllocationScope scope;
-          sbm->Reset(initial);
-          for (int t = 0; t < traj.steps(); ++t) {
-            if (t % 5 == 3) {
-              sbm->UpdateMissing();
-            } else {
-              sbm->Update(traj.observations.col(t));
-            }
-            sbm->Predict(traj.inputs.col(t));
-          }
-          allocations = scope.count();
-        }
+        const std::int64_t allocations =
+            testing::AllocationsWhileStepping(*sbm, scenario->model().initial_set(), traj);
         EXPECT_EQ(allocations, 0) << Label(c) << " impl=" << impl << " " << mode;
       }
     }

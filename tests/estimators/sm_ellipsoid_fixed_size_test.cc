@@ -17,7 +17,7 @@
 #include "bb/estimators/registry.h"
 #include "bb/estimators/set_membership/sm_ellipsoid.h"
 #include "set_membership_fixed_size_support.h"
-#include "support/alloc_counter.h"
+#include "step_allocations.h"
 
 namespace bb {
 namespace {
@@ -116,21 +116,8 @@ TEST(SmEllipsoidFixedSizeTest, NoHeapAllocationPerStepOnEitherPath) {
         auto sm = SmRegistry().Create("sm-ellipsoid", scenario->model(),
                                       {{"impl", impl}, {"criterion", criterion}});
         EXPECT_TRUE(sm->allocation_free());
-        const Ellipsoid initial = scenario->model().initial_set();
-        std::int64_t allocations = 0;
-        {
-          testing::AllocationScope scope;
-          sm->Reset(initial);
-          for (int t = 0; t < traj.steps(); ++t) {
-            if (t % 5 == 3) {
-              sm->UpdateMissing();
-            } else {
-              sm->Update(traj.observations.col(t));
-            }
-            sm->Predict(traj.inputs.col(t));
-          }
-          allocations = scope.count();
-        }
+        const std::int64_t allocations =
+            testing::AllocationsWhileStepping(*sm, scenario->model().initial_set(), traj);
         EXPECT_EQ(allocations, 0) << Label(c) << " impl=" << impl << " " << criterion;
       }
     }
