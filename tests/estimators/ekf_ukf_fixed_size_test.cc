@@ -123,8 +123,9 @@ TEST(EkfUkfFixedSizeTest, EveryFixedSizeMatchesTheDynamicPath) {
     for (const FilterCase& filter : FilterCases()) {
       // "<scenario> <its params> <filter> <its params>"
       std::string label = c.name;
-      for (const auto& [key, value] : c.params)
+      for (const auto& [key, value] : c.params) {
         label.append(" ").append(key).append("=").append(value);
+      }
       label.append(" ").append(filter.name);
       for (const auto& [key, value] : filter.params) {
         label.append(" ").append(key).append("=").append(value);
