@@ -14,6 +14,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(BB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(BB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(BB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BB_FUZZ "Build only the file readers and their libFuzzer targets (fuzz/, clang only)" OFF)
 
 # sqrt (and the other <cmath> functions GCC can expand) as one instruction, not a call that may set
 # errno: nothing in the project reads errno after a math call, and the results are the same (an
@@ -34,6 +35,26 @@ if(BB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(BB_FUZZ)
+  # libFuzzer ships with clang; GCC has no -fsanitize=fuzzer.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BB_FUZZ=ON needs clang (libFuzzer), but the C++ compiler is "
+                        "${CMAKE_CXX_COMPILER_ID} (${CMAKE_CXX_COMPILER}): configure a fresh build "
+                        "folder with CC=clang CXX=clang++ (scripts/test --fuzz does)")
+  endif()
+  if(BB_SANITIZE)
+    message(FATAL_ERROR "BB_FUZZ=ON already builds with AddressSanitizer and "
+                        "UndefinedBehaviorSanitizer; leave BB_SANITIZE off")
+  endif()
+  # Every object the readers run is instrumented for libFuzzer's coverage (fuzzer-no-link; only
+  # the targets link its main, fuzz/CMakeLists.txt) and checked by ASan and UBSan, UB stopping the
+  # run (-fno-sanitize-recover) so that the fuzzer reports it as a crash. -O1 -g1 as for
+  # BB_SANITIZE: line tables for the reports at the optimisation level ASan recommends.
+  add_compile_options(-O1 -g1 -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(fmt 9 REQUIRED)
@@ -50,6 +71,15 @@ include(cmake/BbHelpers.cmake)
 
 add_subdirectory(core)
 add_subdirectory(yaml)
+if(BB_FUZZ)
+  # The libraries of the file readers and the fuzz targets over them, nothing else: no estimators
+  # (SDPA, NLopt), no CLI, tests or benchmarks. ctest runs each target briefly (docs/fuzzing.md).
+  add_subdirectory(envs)
+  add_subdirectory(policies)
+  enable_testing()
+  add_subdirectory(fuzz)
+  return()
+endif()
 add_subdirectory(estimators)
 add_subdirectory(envs)
 add_subdirectory(policies)

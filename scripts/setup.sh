@@ -24,6 +24,10 @@ BB_PACKAGES=(
   libjs-chart.js chromium
 )
 
+# scripts/test --fuzz: clang and its runtime libraries, libFuzzer's among them (Debian 12 installs
+# them apart from the compiler, and only as a recommendation).
+BB_FUZZ_PACKAGES=(clang libclang-rt-dev)
+
 # bb_install_packages [PACKAGE ...]: installs those of the packages (default: BB_PACKAGES) that
 # are missing.
 bb_install_packages() {

@@ -14,7 +14,9 @@ namespace {
 bool HasInvariantCounter() {
 #if defined(__x86_64__)
   unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
-  if (__get_cpuid_max(0x80000000u, nullptr) < 0x80000007u) return false;
+  // GCC's <cpuid.h> returns the highest leaf as unsigned, clang's as int.
+  const unsigned highest_leaf = __get_cpuid_max(0x80000000u, nullptr);
+  if (highest_leaf < 0x80000007u) return false;
   __cpuid(0x80000007u, eax, ebx, ecx, edx);
   return (edx & (1u << 8)) != 0;
 #else

@@ -78,12 +78,17 @@ class DataReader {
 
 Trajectory ReadDataFile(const std::string& path, const SystemModel& model,
                         std::vector<int>* file_lines) {
-  std::string text = ReadTextFile(path);
+  return ParseDataFile(ReadTextFile(path), path, model, file_lines);
+}
+
+Trajectory ParseDataFile(const std::string& text, const std::string& where,
+                         const SystemModel& model, std::vector<int>* file_lines) {
+  std::string_view all(text);
   // Spreadsheet programs save CSV with a byte-order mark; it is not part of the header.
-  if (std::string_view(text).substr(0, kUtf8ByteOrderMark.size()) == kUtf8ByteOrderMark) {
-    text.erase(0, kUtf8ByteOrderMark.size());
+  if (all.substr(0, kUtf8ByteOrderMark.size()) == kUtf8ByteOrderMark) {
+    all.remove_prefix(kUtf8ByteOrderMark.size());
   }
-  const DataReader reader(path);
+  const DataReader reader(where);
   const int n = model.state_dim();
   const int m = model.input_dim();
   const int p = model.obs_dim();
@@ -97,7 +102,6 @@ Trajectory ReadDataFile(const std::string& path, const SystemModel& model,
   // Split into lines, keeping 1-based line numbers.
   std::vector<std::pair<int, std::string_view>> lines;
   {
-    const std::string_view all(text);
     std::size_t start = 0;
     int number = 0;
     while (start <= all.size()) {
@@ -117,7 +121,7 @@ Trajectory ReadDataFile(const std::string& path, const SystemModel& model,
     }
   }
   if (lines.empty()) {
-    throw InputError(path, fmt::format("empty file (expected the header {})", Join(columns)));
+    throw InputError(where, fmt::format("empty file (expected the header {})", Join(columns)));
   }
 
   const auto [header_line, header_text] = lines.front();
@@ -140,7 +144,7 @@ Trajectory ReadDataFile(const std::string& path, const SystemModel& model,
   }
   const std::size_t cells_per_row = has_truth ? with_truth.size() : columns.size();
   const int steps = static_cast<int>(lines.size()) - 1;
-  if (steps == 0) throw InputError(path, "no data rows after the header");
+  if (steps == 0) throw InputError(where, "no data rows after the header");
 
   Trajectory out;
   out.inputs.resize(m, steps);

@@ -153,8 +153,12 @@ LinearModel ReadModel(const YamlReader& reader, const YAML::Node& root) {
 }  // namespace
 
 LinearModel ReadModelFile(const std::string& path) {
-  const YAML::Node root = yaml::Load(ReadTextFile(path), path);
-  const YamlReader reader(path);
+  return ParseModelFile(ReadTextFile(path), path);
+}
+
+LinearModel ParseModelFile(const std::string& text, const std::string& where) {
+  const YAML::Node root = yaml::Load(text, where);
+  const YamlReader reader(where);
   if (root.IsNull()) {
     reader.Fail(root, "",
                 "empty model (expected keys A, C, process_noise, observation_noise, "
@@ -164,7 +168,7 @@ LinearModel ReadModelFile(const std::string& path) {
     return ReadModel(reader, root);
   } catch (const YAML::Exception& e) {
     // yaml-cpp reports structural surprises (e.g. an alias to nothing) as exceptions too.
-    throw InputError(path, OneLineMessage(e.msg, 200));
+    throw InputError(where, OneLineMessage(e.msg, 200));
   }
 }
 

@@ -15,6 +15,8 @@ namespace bb {
 // Anything else, a missing key, a size mismatch, a negative half-width, a non-PSD shape, NaN or
 // infinity: InputError naming the file and key.
 LinearModel ReadModelFile(const std::string& path);
+// The same for a model file's text; `where` names it in messages (ReadModelFile passes the path).
+LinearModel ParseModelFile(const std::string& text, const std::string& where);
 
 // Header t,u0..u{m-1},y0..y{p-1}[,x0..x{n-1}] in this order (a UTF-8 byte-order mark before it is
 // ignored). Row t: y_t (all y cells empty = no observation), u_t; the t column strictly
@@ -24,5 +26,8 @@ LinearModel ReadModelFile(const std::string& path);
 // messages about step t use the same numbering.
 Trajectory ReadDataFile(const std::string& path, const SystemModel& model,
                         std::vector<int>* file_lines = nullptr);
+// The same for a data file's text; `where` names it in messages ("<where>:10").
+Trajectory ParseDataFile(const std::string& text, const std::string& where,
+                         const SystemModel& model, std::vector<int>* file_lines = nullptr);
 
 }  // namespace bb
