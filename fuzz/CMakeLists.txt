@@ -17,9 +17,9 @@ target_include_directories(bb_fuzz_sbm_gain_file PUBLIC ${PROJECT_SOURCE_DIR}/es
 target_link_libraries(bb_fuzz_sbm_gain_file PUBLIC bb::core bb::yaml)
 target_compile_options(bb_fuzz_sbm_gain_file PRIVATE ${BB_WARNINGS})
 
-# Inputs per ctest run of each target (about 10-20 s each on a loaded 2-core machine). Raise it, or
+# Inputs per ctest run of each target (10 to 30 s each on a loaded 2-core machine). Raise it, or
 # run a target by hand, to fuzz longer (docs/fuzzing.md).
-set(BB_FUZZ_RUNS 20000 CACHE STRING "inputs each fuzz target runs under ctest")
+set(BB_FUZZ_RUNS 40000 CACHE STRING "inputs each fuzz target runs under ctest")
 
 # bb_add_fuzzer(NAME DEPS ...): NAME.cc linked with libFuzzer's main into fuzz/NAME, warnings as
 # errors, and the ctest test NAME.
@@ -33,6 +33,7 @@ function(bb_add_fuzzer name)
   add_test(NAME ${name}
            COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:${name}>
                    -DCORPUS=${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
+                   -DDICT=${CMAKE_CURRENT_SOURCE_DIR}/numbers.dict
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${name} -DRUNS=${BB_FUZZ_RUNS}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
   set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS fuzz)

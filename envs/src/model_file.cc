@@ -8,6 +8,7 @@
 
 #include "bb/core/box.h"
 #include "bb/core/error.h"
+#include "bb/core/linalg.h"
 #include "bb/core/quote.h"
 #include "bb/core/text_file.h"
 #include "bb/yaml/strict_yaml.h"
@@ -57,6 +58,10 @@ Mat Shape(const YamlReader& reader, const YAML::Node& node, const std::string& k
   if (!IsSymmetricPsd(p)) {
     const Mat sym = (p + p.transpose()) / 2;
     Eigen::SelfAdjointEigenSolver<Mat> eig(sym, Eigen::EigenvaluesOnly);
+    if (!eig.eigenvalues().allFinite()) {
+      // Entries near the largest double: the smallest eigenvalue would print as "nan".
+      reader.Fail(node, key, "entries too large: an eigenvalue overflows a double");
+    }
     reader.Fail(node, key,
                 fmt::format("not positive semidefinite (smallest eigenvalue {:.3g})",
                             eig.eigenvalues().minCoeff()));
@@ -107,7 +112,13 @@ Ellipsoid ReadInitialSet(const YamlReader& reader, const YAML::Node& node, int n
     const Vec q = HalfWidths(reader, node["box"], key + ".box", n, "state");
     // The box enters every estimator through its minimum-trace enclosing ellipsoid (a sound
     // outer bound of the box's axis segments).
-    return Box::Centered(center, q).MinTraceEnclosingEllipsoid();
+    Ellipsoid set = Box::Centered(center, q).MinTraceEnclosingEllipsoid();
+    if (!AllFinite(set.shape())) {
+      reader.Fail(node["box"], key + ".box",
+                  "half-widths too large: the enclosing ellipsoid's shape, (sum_j q_j) q_i on its "
+                  "diagonal, overflows a double");
+    }
+    return set;
   } catch (const std::invalid_argument& e) {
     reader.Fail(node, key, e.what());
   }

@@ -107,26 +107,30 @@ class Reader {
     }
     return out;
   }
-  // An array of exactly `size` finite numbers.
-  Vec Numbers(const Json& v, const std::string& path, Eigen::Index size) const {
+  // An array of exactly `size` entries.
+  void CheckLength(const Json& v, const std::string& path, Eigen::Index size) const {
     if (!v.is_array()) Fail(path, "expected an array");
     if (static_cast<Eigen::Index>(v.size()) != size) {
       Fail(path, fmt::format("{} entries, the architecture needs {}", v.size(), size));
     }
+  }
+  // An array of exactly `size` finite numbers.
+  Vec Numbers(const Json& v, const std::string& path, Eigen::Index size) const {
+    CheckLength(v, path, size);
     Vec out(size);
     for (Eigen::Index i = 0; i < size; ++i) {
       out(i) = Number(v[static_cast<std::size_t>(i)], fmt::format("{}[{}]", path, i));
     }
     return out;
   }
-  void Layers(const Json& v, const std::string& path, const Mlp& mlp, double* params) const {
-    std::vector<int> widths{mlp.input_dim()};
-    widths.insert(widths.end(), mlp.hidden().begin(), mlp.hidden().end());
-    widths.push_back(mlp.output_dim());
+  // The shape of a network's layers in the file (their number, the rows of each weight matrix
+  // and their lengths, the biases' lengths), checked before its weights are allocated: a file of
+  // a few bytes may declare an architecture of up to kMaxParams weights.
+  void CheckLayerShapes(const Json& v, const std::string& path, const Mlp& mlp) const {
+    const std::vector<int> widths = Widths(mlp);
     if (!v.is_array() || v.size() + 1 != widths.size()) {
       Fail(path, fmt::format("expected {} layers", widths.size() - 1));
     }
-    double* p = params;
     for (std::size_t l = 0; l + 1 < widths.size(); ++l) {
       const Eigen::Index rows = widths[l + 1], cols = widths[l];
       const std::string layer = fmt::format("{}[{}]", path, l);
@@ -134,6 +138,21 @@ class Reader {
       if (!weight.is_array() || static_cast<int>(weight.size()) != rows) {
         Fail(layer + ".weight", fmt::format("expected {} rows of {}", rows, cols));
       }
+      for (int i = 0; i < rows; ++i) {
+        CheckLength(weight[static_cast<std::size_t>(i)], fmt::format("{}.weight[{}]", layer, i),
+                    cols);
+      }
+      CheckLength(At(v[l], layer, "bias"), layer + ".bias", rows);
+    }
+  }
+  // The weights of layers whose shapes CheckLayerShapes accepted.
+  void Layers(const Json& v, const std::string& path, const Mlp& mlp, double* params) const {
+    const std::vector<int> widths = Widths(mlp);
+    double* p = params;
+    for (std::size_t l = 0; l + 1 < widths.size(); ++l) {
+      const Eigen::Index rows = widths[l + 1], cols = widths[l];
+      const std::string layer = fmt::format("{}[{}]", path, l);
+      const Json& weight = v[l].at("weight");
       Eigen::Map<Mat> w(p, rows, cols);
       for (int i = 0; i < rows; ++i) {
         w.row(i) = Numbers(weight[static_cast<std::size_t>(i)],
@@ -141,7 +160,7 @@ class Reader {
                        .transpose();
       }
       Eigen::Map<Vec>(p + static_cast<std::ptrdiff_t>(rows) * cols, rows) =
-          Numbers(At(v[l], layer, "bias"), layer + ".bias", rows);
+          Numbers(v[l].at("bias"), layer + ".bias", rows);
       p += rows * cols + rows;
     }
   }
@@ -150,6 +169,12 @@ class Reader {
   }
 
  private:
+  static std::vector<int> Widths(const Mlp& mlp) {
+    std::vector<int> widths{mlp.input_dim()};
+    widths.insert(widths.end(), mlp.hidden().begin(), mlp.hidden().end());
+    widths.push_back(mlp.output_dim());
+    return widths;
+  }
   static std::string Join(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;
   }
@@ -290,14 +315,19 @@ PolicyFile ParsePolicyFile(const std::string& text, const std::string& where) {
   p.normalizer = RunningNormalizer(std::move(mean), std::move(var), count, clip);
 
   const ActorCritic agent = p.MakeAgent();
-  p.params = Vec::Zero(agent.param_count());
   const Json& weights = r.At(doc, "", "weights");
-  r.Layers(r.At(weights, "weights", "actor"), "weights.actor", agent.actor(),
-           p.params.data() + agent.actor_offset());
-  r.Layers(r.At(weights, "weights", "critic"), "weights.critic", agent.critic(),
-           p.params.data() + agent.critic_offset());
+  const Json& actor = r.At(weights, "weights", "actor");
+  const Json& critic = r.At(weights, "weights", "critic");
+  const Json& log_std = r.At(weights, "weights", "log_std");
+  // Memory for the weights only once the file is known to hold them all.
+  r.CheckLayerShapes(actor, "weights.actor", agent.actor());
+  r.CheckLayerShapes(critic, "weights.critic", agent.critic());
+  r.CheckLength(log_std, "weights.log_std", p.action_dim);
+  p.params = Vec::Zero(agent.param_count());
+  r.Layers(actor, "weights.actor", agent.actor(), p.params.data() + agent.actor_offset());
+  r.Layers(critic, "weights.critic", agent.critic(), p.params.data() + agent.critic_offset());
   p.params.segment(agent.log_std_offset(), agent.action_dim()) =
-      r.Numbers(r.At(weights, "weights", "log_std"), "weights.log_std", p.action_dim);
+      r.Numbers(log_std, "weights.log_std", p.action_dim);
 
   const Json& training = r.At(doc, "", "training");
   p.seed = static_cast<std::uint64_t>(r.Integer(training, "training", "seed", 0));

@@ -26,19 +26,27 @@ using yaml::JoinKey;
 using YamlFields = yaml::StrictReader;
 
 // [A-Za-z0-9._+-], 1 to 64 characters: labels that are safe in tables, CSV and folder names.
+bool IsLabel(const std::string& text) {
+  return !text.empty() && text.size() <= 64 && std::all_of(text.begin(), text.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+           c == '_' || c == '-' || c == '+';
+  });
+}
+
 std::string Label(const YamlFields& fields, const YAML::Node& node, const std::string& path) {
   std::string text = fields.Text(node, path);
-  const bool ok =
-      !text.empty() && text.size() <= 64 && std::all_of(text.begin(), text.end(), [](char c) {
-        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-               c == '.' || c == '_' || c == '-' || c == '+';
-      });
-  if (!ok) {
+  if (!IsLabel(text)) {
     fields.Fail(
         node, path,
         fmt::format("{} is not a valid name (1 to 64 of A-Z a-z 0-9 . _ - +)", QuoteExcerpt(text)));
   }
   return text;
+}
+
+// A label in a message: as it is when it is a valid name, else quoted. An entry without a name is
+// labelled by its type, which is any text until ValidateSuite looks it up.
+std::string ShownLabel(const std::string& label) {
+  return IsLabel(label) ? label : QuoteExcerpt(label);
 }
 
 const std::vector<std::string> kTopKeys = {"name",       "description", "seed",        "trials",
@@ -130,9 +138,11 @@ std::vector<std::string> LabelList(const YamlFields& fields, const YAML::Node& n
     const std::string item_path = fmt::format("{}[{}]", path, i);
     const std::string label = fields.Text(node[i], item_path);
     if (known.count(label) == 0) {
+      std::vector<std::string> shown;
+      for (const std::string& name : known) shown.push_back(ShownLabel(name));
       fields.Fail(node[i], item_path,
                   fmt::format("no {} entry is labelled {} (labels: {})", kind, QuoteExcerpt(label),
-                              fmt::join(known, ", ")));
+                              fmt::join(shown, ", ")));
     }
     labels.push_back(label);
   }
@@ -243,9 +253,9 @@ Suite ParseSuite(const std::string& yaml_text, const std::string& file) {
       TaskEntry entry = ParseTask(fields, tasks[i], path);
       if (!rows.emplace(entry.name, entry.noise).second) {
         fields.Fail(tasks[i], path,
-                    fmt::format("another task entry is also named '{}' with noise '{}'; give "
+                    fmt::format("another task entry is also named {} with noise {}; give "
                                 "one of them a distinct name",
-                                entry.name, entry.noise));
+                                QuoteExcerpt(entry.name), QuoteExcerpt(entry.noise)));
       }
       task_labels.insert(entry.name);
       suite.tasks.push_back(std::move(entry));
@@ -258,9 +268,9 @@ Suite ParseSuite(const std::string& yaml_text, const std::string& file) {
     ScenarioEntry entry = ParseScenario(fields, scenarios[i], path);
     if (!rows.emplace(entry.name, entry.noise).second) {
       fields.Fail(scenarios[i], path,
-                  fmt::format("another scenario entry is also named '{}' with noise '{}'; "
+                  fmt::format("another scenario entry is also named {} with noise {}; "
                               "give one of them a distinct name",
-                              entry.name, entry.noise));
+                              QuoteExcerpt(entry.name), QuoteExcerpt(entry.noise)));
     }
     suite.scenarios.push_back(std::move(entry));
   }
@@ -272,9 +282,9 @@ Suite ParseSuite(const std::string& yaml_text, const std::string& file) {
     EstimatorEntry entry = ParseEstimator(fields, estimators[i], path);
     if (!names.insert(entry.name).second) {
       fields.Fail(estimators[i], path,
-                  fmt::format("another estimator entry is also named '{}'; give one of "
+                  fmt::format("another estimator entry is also named {}; give one of "
                               "them a distinct name",
-                              entry.name));
+                              QuoteExcerpt(entry.name)));
     }
     suite.estimators.push_back(std::move(entry));
   }
@@ -294,9 +304,9 @@ Suite ParseSuite(const std::string& yaml_text, const std::string& file) {
           });
       if (clash) {
         fields.Fail(policies[i], path,
-                    fmt::format("another policy entry is also named '{}' and runs with the same "
+                    fmt::format("another policy entry is also named {} and runs with the same "
                                 "task and estimator; give one of them a distinct name",
-                                entry.name));
+                                QuoteExcerpt(entry.name)));
       }
       suite.policies.push_back(std::move(entry));
     }

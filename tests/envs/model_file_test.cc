@@ -229,6 +229,43 @@ TEST_F(ModelFileTest, MessagesGiveThePositionOfTheValue) {
             ":9:1: D: unknown key (valid: A, B, C, process_noise, observation_noise, initial_set)");
 }
 
+// Found by fuzz/model_file_fuzz's invariants on a hand-made input (huge half-widths): a box
+// initial set of half-widths 1e200 was accepted as an ellipsoid of infinite shape, (sum_j q_j) q_i
+// overflowing; and a shape with entries near the largest double was refused with "smallest
+// eigenvalue -nan".
+TEST_F(ModelFileTest, SetsThatOverflowADoubleAreRefusedByName) {
+  EXPECT_EQ(WithoutPosition(ErrorFor(
+                WithLine("initial_set", "initial_set: {center: [0, 0], box: [1e200, 1e200]}"))),
+            ": initial_set.box: half-widths too large: the enclosing ellipsoid's shape, "
+            "(sum_j q_j) q_i on its diagonal, overflows a double");
+  EXPECT_EQ(WithoutPosition(ErrorFor(WithLine(
+                "initial_set",
+                "initial_set: {center: [0, 0], shape: [[1e308, -1e308], [-1e308, 1e308]]}"))),
+            ": initial_set.shape: entries too large: an eigenvalue overflows a double");
+  // Large but representable: accepted as they are.
+  const LinearModel model = ReadModelFile(dir_.Write(
+      "model.yaml", WithLine("initial_set", "initial_set: {center: [0, 0], box: [1e150, 1e150]}")));
+  EXPECT_DOUBLE_EQ(model.initial_set.shape()(0, 0), 2e300);
+}
+
+// Found by fuzzing (fuzz/gain_file_fuzz): YAML text is UTF-8, and a byte that is not is refused
+// where it is (yaml-cpp passed it through into the values). Well-formed UTF-8, and UTF-16 with its
+// byte-order mark (yaml-cpp decodes it), read as before.
+TEST_F(ModelFileTest, TextThatIsNotUtf8IsRefusedWhereItIs) {
+  EXPECT_EQ(ErrorFor(WithLine("C", "C: [[1, 0]]  # caf\xE9")),
+            ":4:19: not valid YAML: byte 0xe9 is not UTF-8 (save the file as UTF-8)");
+  EXPECT_EQ(ErrorFor("\xC0\xAF"),
+            ":1:1: not valid YAML: byte 0xc0 is not UTF-8 (save the file as UTF-8)");
+  EXPECT_EQ(ErrorFor("A: [[1]] # \xED\xA0\x80"),
+            ":1:12: not valid YAML: byte 0xed is not UTF-8 (save the file as UTF-8)");
+  EXPECT_EQ(ReadModelFile(dir_.Write("model.yaml", WithLine("C", "C: [[1, 0]]  # caf\xC3\xA9")))
+                .obs_dim(),
+            1);
+  std::string utf16 = "\xFF\xFE";
+  for (const char c : std::string(kGoodModel)) utf16 += std::string{c, '\0'};
+  EXPECT_EQ(ReadModelFile(dir_.Write("model.yaml", utf16)).state_dim(), 2);
+}
+
 // yaml-cpp says only "bad file" when its recursion guard stops a deep nesting.
 TEST_F(ModelFileTest, DeepNestingSaysSo) {
   const std::string message = ErrorFor("A: " + std::string(5000, '[') + std::string(5000, ']'));

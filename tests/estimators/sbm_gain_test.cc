@@ -3,9 +3,11 @@
 // deterministic, the learned gain keeps the guarantee on fresh data).
 #include "bb/estimators/set_membership/sbm_gain.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -185,6 +187,50 @@ TEST(GainFile, EtaZeroIsOptimal) {
   EXPECT_EQ(ParseGainFile(Replace(kGood, "eta: 0.5", "eta: 0"), "g.yaml").eta, kSbmOptimalEta);
   EXPECT_EQ(ParseGainFile(Replace(kGood, "eta: 0.5", "eta: 0.999999"), "g.yaml").eta, 0.999999);
   EXPECT_EQ(ParseGainFile(Replace(kGood, "eta: 0.5", "eta: 1e-06"), "g.yaml").eta, 1e-6);
+}
+
+// Found by fuzzing (fuzz/gain_file_fuzz): a few bytes asking for 40 x 2^20 entries allocated the
+// 320 MB matrix before the first row was found empty. The rows are checked first now.
+TEST(GainFile, RowsAreCheckedBeforeTheGainIsAllocated) {
+  std::string rows;
+  for (int i = 0; i < 40; ++i) rows += i == 0 ? "[]" : ", []";
+  const std::string text =
+      "format: beliefbench-sbm-gain\nversion: 1\nstate_dim: 40\n"
+      "obs_dim: 1048576\neta: 0.5\ngain: [" +
+      rows + "]\n";
+  EXPECT_EQ(ParseError(text), "g.yaml: gain[0]: expected 1048576 entries (obs_dim), got 0");
+}
+
+// Found by fuzzing (fuzz/gain_file_fuzz): bytes that are not UTF-8 were read into the training
+// record as they were, and FormatGainFile, quoting a value that also holds a control byte, wrote
+// them as U+FFFD: the file read back differed. YAML input must be UTF-8, and says where it is not.
+TEST(GainFile, TextThatIsNotUtf8IsRefused) {
+  const std::string training = FormatGainFile(SampleFile(true));
+  const std::string bad = Replace(Replace(training, "scenario: random-stable",
+                                          "scenario: p\x9c\x9c"
+                                          "endulum"),
+                                  "algorithm: LN_BOBYQA", "algorithm: LN_B\x12OBYQA");
+  try {
+    ParseGainFile(bad, "g.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_NE(message.find(": not valid YAML: byte 0x9c is not UTF-8 (save the file as UTF-8)"),
+              std::string::npos)
+        << message;
+    // Line and column of the first bad byte, counted like the YAML positions.
+    const std::size_t line = static_cast<std::size_t>(
+        std::count(training.begin(),
+                   training.begin() + static_cast<long>(training.find("scenario: random")), '\n'));
+    EXPECT_EQ(message.rfind(fmt::format("g.yaml:{}:{}: ", line + 1, 14), 0), 0u) << message;
+  }
+  // Well-formed UTF-8 is text like any other, and survives the round trip.
+  const GainFile accented = ParseGainFile(
+      Replace(training, "beliefbench test", "beliefbench \xC3\xA9t\xC3\xA9"), "g.yaml");
+  EXPECT_EQ(accented.training->generator, "beliefbench \xC3\xA9t\xC3\xA9");
+  EXPECT_EQ(ParseGainFile(FormatGainFile(accented), "g.yaml").training->generator,
+            accented.training->generator);
 }
 
 class ScratchDir : public ::testing::Test {

@@ -227,6 +227,22 @@ TEST(PolicyFileTest, AnArchitectureThatDoesNotHoldTogether) {
             "weights.actor[1].weight: expected 4 rows of 5");
 }
 
+// Found while writing fuzz/policy_file_fuzz: an architecture of two hidden layers of 4096 in a
+// file of a few hundred bytes had the reader allocate its 33.6 million weights (269 MB) before
+// finding that the file holds none of them. The weights' shapes are checked first now.
+TEST(PolicyFileTest, TheWeightsShapesAreCheckedBeforeTheyAreAllocated) {
+  EXPECT_EQ(ErrorOf(Edited([](Json& d) {
+              d["architecture"]["hidden"] = {4096, 4096};
+            })),
+            "weights.actor[0].weight: expected 4096 rows of 6");
+  // A bias or a critic layer of the wrong length is named before any weight is read.
+  EXPECT_EQ(ErrorOf(Edited([](Json& d) {
+              d["weights"]["actor"][0]["weight"][0][0] = "x";
+              d["weights"]["critic"][2]["bias"].push_back(0);
+            })),
+            "weights.critic[2].bias: 2 entries, the architecture needs 1");
+}
+
 TEST(PolicyFileTest, ReadingAFileNamesItsPath) {
   const testing::TempDir dir("bb-policy-file");
   const std::string path = dir.Write("p.json", PolicyFileText(testing::SamplePolicyFile()));

@@ -194,6 +194,37 @@ TEST(ParseSuite, DuplicatesAreErrors) {
             0u);
 }
 
+// Found by fuzzing (fuzz/suite_file_fuzz): an entry without a name is labelled by its type, which
+// is any text until ValidateSuite looks it up, and the messages that list or repeat labels showed
+// it as it was: a type holding a CR or LF split the message over lines. They quote it now.
+TEST(ParseSuite, LabelsFromTypesAreQuotedInMessages) {
+  constexpr const char* kClosedLoop = R"(name: x
+seed: 1
+trials: 1
+tasks:
+  - {type: mountain-hike, noise: uniform}
+estimators:
+  - type: "sm-el\ripsoid"
+  - type: kf
+policies:
+  - type: greedy
+    estimators: [sm-ellipsoid]
+)";
+  EXPECT_EQ(ErrorOf(kClosedLoop),
+            "suite.yaml: policies[0].estimators[0]: no estimator entry is labelled 'sm-ellipsoid' "
+            "(labels: kf, 'sm-el\\ripsoid')");
+  EXPECT_EQ(ErrorOf(Good("  - type: scalar\n    noise: {type: boundary}\n",
+                         "  - type: \"a\\nb\"\n    noise: uniform\n  - type: \"a\\nb\"\n"
+                         "    noise: uniform\n"))
+                .rfind("suite.yaml: scenarios[3]: another scenario entry is also named 'a\\nb' "
+                       "with noise 'uniform'",
+                       0),
+            0u);
+  EXPECT_EQ(ErrorOf(Good("  - type: sm-ellipsoid\n", "  - type: \"\\t\"\n  - type: \"\\t\"\n"))
+                .rfind("suite.yaml: estimators[1]: another estimator entry is also named '\\t'", 0),
+            0u);
+}
+
 TEST(ParseSuite, SyntaxErrorsGiveLineAndColumn) {
   const std::string error = ErrorOf("name: x\nseed: [1, 2\ntrials: 3\n");
   EXPECT_EQ(error.rfind("suite.yaml:", 0), 0u) << error;

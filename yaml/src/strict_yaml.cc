@@ -4,6 +4,7 @@
 #include <yaml-cpp/depthguard.h>
 
 #include <algorithm>
+#include <string_view>
 
 #include "bb/core/error.h"
 #include "bb/core/number_text.h"
@@ -24,9 +25,67 @@ std::string KeyText(const std::string& key) {
   return quoted.size() == key.size() + 2 && quoted.find('\\') == std::string::npos ? key : quoted;
 }
 
+// The offset of the first byte that is not part of a well-formed UTF-8 sequence (no overlong
+// forms, no surrogates, nothing above U+10FFFF), or npos.
+std::size_t FirstInvalidUtf8(std::string_view text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto lead = static_cast<unsigned char>(text[i]);
+    std::size_t length = 0;
+    unsigned char low = 0x80, high = 0xBF;  // the range of the second byte
+    if (lead < 0x80) {
+      ++i;
+      continue;
+    } else if (lead >= 0xC2 && lead <= 0xDF) {
+      length = 2;
+    } else if (lead >= 0xE0 && lead <= 0xEF) {
+      length = 3;
+      if (lead == 0xE0) low = 0xA0;   // overlong
+      if (lead == 0xED) high = 0x9F;  // surrogates
+    } else if (lead >= 0xF0 && lead <= 0xF4) {
+      length = 4;
+      if (lead == 0xF0) low = 0x90;   // overlong
+      if (lead == 0xF4) high = 0x8F;  // above U+10FFFF
+    } else {
+      return i;
+    }
+    for (std::size_t k = 1; k < length; ++k) {
+      if (i + k >= text.size()) return i;
+      const auto next = static_cast<unsigned char>(text[i + k]);
+      if (next < (k == 1 ? low : 0x80) || next > (k == 1 ? high : 0xBF)) return i;
+    }
+    i += length;
+  }
+  return std::string_view::npos;
+}
+
+// YAML text is Unicode. yaml-cpp decodes UTF-16 and UTF-32 that start with their byte-order mark;
+// everything else it takes as UTF-8 but passes malformed bytes through into the values, which
+// then come out changed when written again: yaml-cpp's emitter turns them into U+FFFD in a value
+// it quotes (a gain file's training record), nlohmann's dump refuses or replaces them.
+void CheckUtf8(const std::string& text, const std::string& file) {
+  const std::string_view view(text);
+  if (view.starts_with("\xFE\xFF") || view.starts_with("\xFF\xFE") ||
+      view.starts_with(std::string_view("\0\0\xFE\xFF", 4))) {
+    return;
+  }
+  const std::size_t bad = FirstInvalidUtf8(view);
+  if (bad == std::string_view::npos) return;
+  // 1-based line and byte column, as editors show them for ASCII text.
+  const std::string_view before = view.substr(0, bad);
+  const std::size_t newline = before.rfind('\n');
+  const std::size_t column = newline == std::string_view::npos ? bad : bad - newline - 1;
+  const auto line = std::count(before.begin(), before.end(), '\n');
+  throw InputError(
+      fmt::format("{}:{}:{}", file, line + 1, column + 1),
+      fmt::format("not valid YAML: byte 0x{:02x} is not UTF-8 (save the file as UTF-8)",
+                  static_cast<unsigned char>(text[bad])));
+}
+
 }  // namespace
 
 YAML::Node Load(const std::string& text, const std::string& file) {
+  CheckUtf8(text, file);
   try {
     return YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {

@@ -120,7 +120,8 @@ GainFile ReadGain(const Reader& reader, const YAML::Node& root) {
   if (static_cast<int>(rows.size()) != n) {
     reader.Fail(rows, "gain", fmt::format("expected {} rows (state_dim), got {}", n, rows.size()));
   }
-  file.gain.resize(n, p);
+  // Every row's length before the matrix is allocated: state_dim x obs_dim may be far more than
+  // the file holds (a few bytes asking for 2^20 x 2^20 doubles).
   for (int i = 0; i < n; ++i) {
     const YAML::Node row = rows[static_cast<std::size_t>(i)];
     const std::string row_key = fmt::format("gain[{}]", i);
@@ -132,6 +133,10 @@ GainFile ReadGain(const Reader& reader, const YAML::Node& root) {
       reader.Fail(row, row_key,
                   fmt::format("expected {} entries (obs_dim), got {}", p, row.size()));
     }
+  }
+  file.gain.resize(n, p);
+  for (int i = 0; i < n; ++i) {
+    const YAML::Node row = rows[static_cast<std::size_t>(i)];
     for (int j = 0; j < p; ++j) {
       file.gain(i, j) =
           reader.Number(row[static_cast<std::size_t>(j)], fmt::format("gain[{}][{}]", i, j));

@@ -24,7 +24,10 @@ namespace bb::yaml {
 
 // `text` parsed as YAML. InputError "<file>:<line>:<column>: not valid YAML: <reason>" when it does
 // not parse, "... nested too deep" when yaml-cpp's recursion guard stops it (yaml-cpp itself
-// only says "bad file"). A leading UTF-8 byte-order mark is allowed (yaml-cpp skips it).
+// only says "bad file"). A leading UTF-8 byte-order mark is allowed (yaml-cpp skips it). The text
+// must be UTF-8 (yaml-cpp also decodes UTF-16 and UTF-32 that start with their byte-order mark):
+// "<file>:<line>:<column>: not valid YAML: byte 0x9c is not UTF-8 ..." at the first byte that is
+// not.
 YAML::Node Load(const std::string& text, const std::string& file);
 
 // What a node is, for "expected a list, got ..." messages: "nothing", "a list", "a mapping" or the
