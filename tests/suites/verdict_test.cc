@@ -2,15 +2,13 @@
 // origin while its sets stay resolvable, sets below the floating-point resolution never make a
 // cell "held", and non-finite beliefs are diverged steps.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
+#include "bb/core/box.h"
 #include "bb/core/random.h"
 #include "bb/envs/model_file.h"
 #include "bb/envs/noise.h"
@@ -199,18 +197,13 @@ TEST(Verdict, AHugeInputMovesTheSetAwayFromTheTruth) {
 }
 
 TEST(Verdict, NonFiniteBeliefsAreDivergedAndNeverHeld) {
-  // The example model with initial half-widths of 1e200: the Kalman filters' covariances
-  // overflow at once.
-  std::ifstream in(Example("model.yaml"));
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string box = "box: [0.5, 0.2]";
-  ASSERT_NE(text.find(box), std::string::npos);
-  text.replace(text.find(box), box.size(), "box: [1e200, 1e200]");
-  const fs::path path =
-      fs::temp_directory_path() / ("bb-verdict-test-" + std::to_string(::getpid()) + "-model.yaml");
-  std::ofstream(path) << text;
-  const LinearModel model = ReadModelFile(path.string());
-  fs::remove(path);
+  // The example model with an initial set whose shape has overflowed (the minimum-trace ellipsoid
+  // of a box of half-widths 1e200): the Kalman filters' covariances are infinite at once. Built in
+  // memory: the model-file reader refuses such a box by name.
+  LinearModel model = ReadModelFile(Example("model.yaml"));
+  model.initial_set = Box::Centered(model.initial_set.center(), Vec::Constant(2, 1e200))
+                          .MinTraceEnclosingEllipsoid();
+  ASSERT_FALSE(AllFinite(model.initial_set.shape()));
   const Trajectory data = ReadDataFile(Example("data.csv"), model);
   for (const char* estimator : {"kf", "ukf"}) {
     const auto e = BuiltinRegistry().Create(estimator, model, {});
