@@ -54,6 +54,8 @@ void CheckPolicy(const bb::PolicyFile& policy) {
             again.task_params == policy.task_params && again.noise == policy.noise &&
             again.noise_params == policy.noise_params && again.seed == policy.seed &&
             again.steps == policy.steps && again.updates == policy.updates &&
+            std::bit_cast<std::uint64_t>(again.wall_seconds) ==
+                std::bit_cast<std::uint64_t>(policy.wall_seconds) &&
             again.ppo_params == policy.ppo_params && again.partial == policy.partial &&
             again.git_commit == policy.git_commit &&
             again.beliefbench_version == policy.beliefbench_version,

@@ -139,6 +139,7 @@ std::vector<std::string> LabelList(const YamlFields& fields, const YAML::Node& n
     const std::string label = fields.Text(node[i], item_path);
     if (known.count(label) == 0) {
       std::vector<std::string> shown;
+      shown.reserve(known.size());
       for (const std::string& name : known) shown.push_back(ShownLabel(name));
       fields.Fail(node[i], item_path,
                   fmt::format("no {} entry is labelled {} (labels: {})", kind, QuoteExcerpt(label),

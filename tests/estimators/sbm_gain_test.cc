@@ -8,8 +8,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
-#include <cstring>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -31,6 +32,17 @@ namespace bb {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Entry by entry on the bits: -0.0 and 0.0 differ, nothing is compared with a tolerance.
+bool SameBits(const Mat& a, const Mat& b) {
+  if (a.rows() != b.rows() || a.cols() != b.cols()) return false;
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    if (std::bit_cast<std::uint64_t>(a.data()[i]) != std::bit_cast<std::uint64_t>(b.data()[i])) {
+      return false;
+    }
+  }
+  return true;
+}
 
 GainFile SampleFile(bool with_training) {
   GainFile file;
@@ -67,7 +79,7 @@ TEST(GainFile, RoundTripIsBitExact) {
     const GainFile back = ParseGainFile(FormatGainFile(file), "mem.yaml");
     ASSERT_EQ(back.gain.rows(), 3);
     ASSERT_EQ(back.gain.cols(), 2);
-    EXPECT_EQ(std::memcmp(back.gain.data(), file.gain.data(), sizeof(double) * 6), 0);
+    EXPECT_TRUE(SameBits(back.gain, file.gain));
     EXPECT_EQ(back.eta, file.eta);
     ASSERT_EQ(back.training.has_value(), training);
     if (training) {
@@ -324,7 +336,7 @@ TEST_F(GainFit, LearnsAGainThatBeatsNaiveGainsAndSurvivesReload) {
   const fs::path path = dir_ / "gain.yaml";
   std::ofstream(path) << FormatGainFile(file);
   const GainFile back = ReadGainFile(path.string());
-  EXPECT_EQ(std::memcmp(back.gain.data(), fit.gain.data(), sizeof(double) * 8), 0);
+  EXPECT_TRUE(SameBits(back.gain, fit.gain));
   EXPECT_EQ(MeanSbmTrace(model, training, &back.gain, back.eta), fit.objective);
   auto learned =
       BuiltinRegistry().Create("sbm", model, {{"gain", "learned"}, {"gain_file", path.string()}});
