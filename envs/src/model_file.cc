@@ -8,6 +8,7 @@
 
 #include "bb/core/box.h"
 #include "bb/core/error.h"
+#include "bb/core/linalg.h"
 #include "bb/core/quote.h"
 #include "bb/core/text_file.h"
 #include "bb/yaml/strict_yaml.h"
@@ -57,6 +58,10 @@ Mat Shape(const YamlReader& reader, const YAML::Node& node, const std::string& k
   if (!IsSymmetricPsd(p)) {
     const Mat sym = (p + p.transpose()) / 2;
     Eigen::SelfAdjointEigenSolver<Mat> eig(sym, Eigen::EigenvaluesOnly);
+    if (!eig.eigenvalues().allFinite()) {
+      // Entries near the largest double: the smallest eigenvalue would print as "nan".
+      reader.Fail(node, key, "entries too large: an eigenvalue overflows a double");
+    }
     reader.Fail(node, key,
                 fmt::format("not positive semidefinite (smallest eigenvalue {:.3g})",
                             eig.eigenvalues().minCoeff()));
@@ -107,7 +112,13 @@ Ellipsoid ReadInitialSet(const YamlReader& reader, const YAML::Node& node, int n
     const Vec q = HalfWidths(reader, node["box"], key + ".box", n, "state");
     // The box enters every estimator through its minimum-trace enclosing ellipsoid (a sound
     // outer bound of the box's axis segments).
-    return Box::Centered(center, q).MinTraceEnclosingEllipsoid();
+    Ellipsoid set = Box::Centered(center, q).MinTraceEnclosingEllipsoid();
+    if (!AllFinite(set.shape())) {
+      reader.Fail(node["box"], key + ".box",
+                  "half-widths too large: the enclosing ellipsoid's shape, (sum_j q_j) q_i on its "
+                  "diagonal, overflows a double");
+    }
+    return set;
   } catch (const std::invalid_argument& e) {
     reader.Fail(node, key, e.what());
   }
@@ -153,8 +164,12 @@ LinearModel ReadModel(const YamlReader& reader, const YAML::Node& root) {
 }  // namespace
 
 LinearModel ReadModelFile(const std::string& path) {
-  const YAML::Node root = yaml::Load(ReadTextFile(path), path);
-  const YamlReader reader(path);
+  return ParseModelFile(ReadTextFile(path), path);
+}
+
+LinearModel ParseModelFile(const std::string& text, const std::string& where) {
+  const YAML::Node root = yaml::Load(text, where);
+  const YamlReader reader(where);
   if (root.IsNull()) {
     reader.Fail(root, "",
                 "empty model (expected keys A, C, process_noise, observation_noise, "
@@ -164,7 +179,7 @@ LinearModel ReadModelFile(const std::string& path) {
     return ReadModel(reader, root);
   } catch (const YAML::Exception& e) {
     // yaml-cpp reports structural surprises (e.g. an alias to nothing) as exceptions too.
-    throw InputError(path, OneLineMessage(e.msg, 200));
+    throw InputError(where, OneLineMessage(e.msg, 200));
   }
 }
 

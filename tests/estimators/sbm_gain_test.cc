@@ -3,11 +3,14 @@
 // deterministic, the learned gain keeps the guarantee on fresh data).
 #include "bb/estimators/set_membership/sbm_gain.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
-#include <cstring>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -29,6 +32,17 @@ namespace bb {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Entry by entry on the bits: -0.0 and 0.0 differ, nothing is compared with a tolerance.
+bool SameBits(const Mat& a, const Mat& b) {
+  if (a.rows() != b.rows() || a.cols() != b.cols()) return false;
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    if (std::bit_cast<std::uint64_t>(a.data()[i]) != std::bit_cast<std::uint64_t>(b.data()[i])) {
+      return false;
+    }
+  }
+  return true;
+}
 
 GainFile SampleFile(bool with_training) {
   GainFile file;
@@ -65,7 +79,7 @@ TEST(GainFile, RoundTripIsBitExact) {
     const GainFile back = ParseGainFile(FormatGainFile(file), "mem.yaml");
     ASSERT_EQ(back.gain.rows(), 3);
     ASSERT_EQ(back.gain.cols(), 2);
-    EXPECT_EQ(std::memcmp(back.gain.data(), file.gain.data(), sizeof(double) * 6), 0);
+    EXPECT_TRUE(SameBits(back.gain, file.gain));
     EXPECT_EQ(back.eta, file.eta);
     ASSERT_EQ(back.training.has_value(), training);
     if (training) {
@@ -187,6 +201,50 @@ TEST(GainFile, EtaZeroIsOptimal) {
   EXPECT_EQ(ParseGainFile(Replace(kGood, "eta: 0.5", "eta: 1e-06"), "g.yaml").eta, 1e-6);
 }
 
+// Found by fuzzing (fuzz/gain_file_fuzz): a few bytes asking for 40 x 2^20 entries allocated the
+// 320 MB matrix before the first row was found empty. The rows are checked first now.
+TEST(GainFile, RowsAreCheckedBeforeTheGainIsAllocated) {
+  std::string rows;
+  for (int i = 0; i < 40; ++i) rows += i == 0 ? "[]" : ", []";
+  const std::string text =
+      "format: beliefbench-sbm-gain\nversion: 1\nstate_dim: 40\n"
+      "obs_dim: 1048576\neta: 0.5\ngain: [" +
+      rows + "]\n";
+  EXPECT_EQ(ParseError(text), "g.yaml: gain[0]: expected 1048576 entries (obs_dim), got 0");
+}
+
+// Found by fuzzing (fuzz/gain_file_fuzz): bytes that are not UTF-8 were read into the training
+// record as they were, and FormatGainFile, quoting a value that also holds a control byte, wrote
+// them as U+FFFD: the file read back differed. YAML input must be UTF-8, and says where it is not.
+TEST(GainFile, TextThatIsNotUtf8IsRefused) {
+  const std::string training = FormatGainFile(SampleFile(true));
+  const std::string bad = Replace(Replace(training, "scenario: random-stable",
+                                          "scenario: p\x9c\x9c"
+                                          "endulum"),
+                                  "algorithm: LN_BOBYQA", "algorithm: LN_B\x12OBYQA");
+  try {
+    ParseGainFile(bad, "g.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_NE(message.find(": not valid YAML: byte 0x9c is not UTF-8 (save the file as UTF-8)"),
+              std::string::npos)
+        << message;
+    // Line and column of the first bad byte, counted like the YAML positions.
+    const std::size_t line = static_cast<std::size_t>(
+        std::count(training.begin(),
+                   training.begin() + static_cast<long>(training.find("scenario: random")), '\n'));
+    EXPECT_EQ(message.rfind(fmt::format("g.yaml:{}:{}: ", line + 1, 14), 0), 0u) << message;
+  }
+  // Well-formed UTF-8 is text like any other, and survives the round trip.
+  const GainFile accented = ParseGainFile(
+      Replace(training, "beliefbench test", "beliefbench \xC3\xA9t\xC3\xA9"), "g.yaml");
+  EXPECT_EQ(accented.training->generator, "beliefbench \xC3\xA9t\xC3\xA9");
+  EXPECT_EQ(ParseGainFile(FormatGainFile(accented), "g.yaml").training->generator,
+            accented.training->generator);
+}
+
 class ScratchDir : public ::testing::Test {
  protected:
   ::bb::testing::TempDir scratch_{"bb-sbm-gain"};
@@ -278,7 +336,7 @@ TEST_F(GainFit, LearnsAGainThatBeatsNaiveGainsAndSurvivesReload) {
   const fs::path path = dir_ / "gain.yaml";
   std::ofstream(path) << FormatGainFile(file);
   const GainFile back = ReadGainFile(path.string());
-  EXPECT_EQ(std::memcmp(back.gain.data(), fit.gain.data(), sizeof(double) * 8), 0);
+  EXPECT_TRUE(SameBits(back.gain, fit.gain));
   EXPECT_EQ(MeanSbmTrace(model, training, &back.gain, back.eta), fit.objective);
   auto learned =
       BuiltinRegistry().Create("sbm", model, {{"gain", "learned"}, {"gain_file", path.string()}});
