@@ -19,6 +19,7 @@
 #include "bb/estimators/gaussian/ekf.h"
 #include "bb/estimators/gaussian/ukf.h"
 #include "bb/estimators/registry.h"
+#include "registry_of.h"
 #include "step_allocations.h"
 
 namespace bb {
@@ -36,13 +37,7 @@ constexpr double kPathTol = 1e-10;
 constexpr double kSmallAlphaPathTol = 1e-7;
 
 const Registry& Filters() {
-  static const Registry registry = [] {
-    Registry r;
-    RegisterExtendedKalmanFilter(r);
-    RegisterUnscentedKalmanFilter(r);
-    return r;
-  }();
-  return registry;
+  return testing::RegistryOf<&RegisterExtendedKalmanFilter, &RegisterUnscentedKalmanFilter>();
 }
 
 // Each filter's defaults and one other setting that takes another code path.

@@ -16,6 +16,7 @@
 #include "bb/envs/scenario.h"
 #include "bb/estimators/gaussian/kf.h"
 #include "bb/estimators/registry.h"
+#include "registry_of.h"
 
 namespace bb::testing {
 
@@ -247,13 +248,6 @@ inline std::vector<std::unique_ptr<Scenario>> NonlinearScenarios(
 }
 
 // A registry holding only kf, so its tests see the filter without the other built-ins.
-inline const Registry& KfRegistry() {
-  static const Registry registry = [] {
-    Registry r;
-    RegisterKalmanFilter(r);
-    return r;
-  }();
-  return registry;
-}
+inline const Registry& KfRegistry() { return RegistryOf<&RegisterKalmanFilter>(); }
 
 }  // namespace bb::testing

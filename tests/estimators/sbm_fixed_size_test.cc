@@ -20,6 +20,7 @@
 #include "bb/estimators/registry.h"
 #include "bb/estimators/set_membership/sbm.h"
 #include "gaussian_test_support.h"
+#include "registry_of.h"
 #include "sbm_test_support.h"
 #include "set_membership_fixed_size_support.h"
 #include "step_allocations.h"
@@ -48,14 +49,7 @@ constexpr double kPathTol = 1e-10;
 // Measured worst over 200 steps: 2.3e-8 (n = 2, p = 2, ellipsoidal bounds); 1e-6 keeps a factor 40.
 constexpr double kOptimalEtaPathTol = 1e-6;
 
-const Registry& SbmRegistry() {
-  static const Registry registry = [] {
-    Registry r;
-    RegisterSbm(r);
-    return r;
-  }();
-  return registry;
-}
+const Registry& SbmRegistry() { return testing::RegistryOf<&RegisterSbm>(); }
 
 // The gain modes compared: the per-step optimal gain and eta, the optimal gain at a fixed eta,
 // and a fixed gain (half of C's pseudo-inverse: I - K C keeps a stable A stable).

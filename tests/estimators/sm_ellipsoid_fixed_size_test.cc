@@ -16,6 +16,7 @@
 #include "bb/envs/simulate.h"
 #include "bb/estimators/registry.h"
 #include "bb/estimators/set_membership/sm_ellipsoid.h"
+#include "registry_of.h"
 #include "set_membership_fixed_size_support.h"
 #include "step_allocations.h"
 
@@ -40,14 +41,7 @@ constexpr double kDeterminantPathTol = 1e-5;
 // apart (measured worst: 5e-10, native build). 1e-7 keeps a factor 200.
 constexpr double kIterativeUpdatePathTol = 1e-7;
 
-const Registry& SmRegistry() {
-  static const Registry registry = [] {
-    Registry r;
-    RegisterSmEllipsoid(r);
-    return r;
-  }();
-  return registry;
-}
+const Registry& SmRegistry() { return testing::RegistryOf<&RegisterSmEllipsoid>(); }
 
 using Case = testing::FixedSizeCase;
 using testing::CompareFixedWithDynamic;

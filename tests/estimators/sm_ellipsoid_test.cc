@@ -16,20 +16,14 @@
 #include "bb/core/minkowski.h"
 #include "bb/core/random.h"
 #include "bb/estimators/registry.h"
+#include "registry_of.h"
 #include "support/alloc_counter.h"
 #include "support/random_matrices.h"
 
 namespace bb {
 namespace {
 
-const Registry& SmRegistry() {
-  static const Registry registry = [] {
-    Registry r;
-    RegisterSmEllipsoid(r);
-    return r;
-  }();
-  return registry;
-}
+const Registry& SmRegistry() { return testing::RegistryOf<&RegisterSmEllipsoid>(); }
 
 using ::bb::testing::RandomGaussian;
 using ::bb::testing::SymmetricSquareRoot;

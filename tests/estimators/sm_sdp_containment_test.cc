@@ -12,18 +12,13 @@
 #include "bb/estimators/registry.h"
 #include "bb/estimators/set_membership/sm_ellipsoid.h"
 #include "bb/estimators/set_membership/sm_sdp.h"
+#include "registry_of.h"
 
 namespace bb {
 namespace {
 
 const Registry& TestRegistry() {
-  static const Registry registry = [] {
-    Registry r;
-    RegisterSmEllipsoid(r);
-    RegisterSmSdp(r);
-    return r;
-  }();
-  return registry;
+  return testing::RegistryOf<&RegisterSmEllipsoid, &RegisterSmSdp>();
 }
 
 struct Counts {
