@@ -204,8 +204,10 @@ class UnscentedKalmanFilterT final : public Estimator {
   RootStatus SquareRoot() {
     sqrt_ = scale_ * moments_.covariance();
     bool factored = false;
-    if constexpr (kFixed && N <= small_kernels::kSmallDim) {
-      // The unrolled kernel: the same arithmetic as Eigen's LLT, without its call overhead.
+    if constexpr (kFixed && N >= 3 && N <= small_kernels::kSmallDim) {
+      // The unrolled kernel: the same arithmetic as Eigen's LLT, without its call overhead. It
+      // pays at n = 4 (a constant-velocity step 226 -> 199 ns); at n = 2 Eigen's fixed-size LLT
+      // is faster (108 against 117 ns a step), so n = 2 keeps it.
       const MatN scaled = sqrt_;
       factored = small_kernels::SmallCholesky<N>(scaled.data(), sqrt_.data());
     } else {
