@@ -65,6 +65,18 @@ find_package(SQLite3 3.35 REQUIRED)  # INSERT ... RETURNING
 find_package(NLopt 2.7 REQUIRED CONFIG)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(SDPA REQUIRED)
+if(NOT BB_FUZZ)
+  # `mpirun -np K beliefbench run` spreads a suite over K ranks (docs/scaling.md); on by default
+  # when an MPI implementation is installed (Debian: libopenmpi-dev), and every test works without.
+  # The C API, compiled as C++ (the project enables no C compiler); not the deprecated C++ bindings.
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI COMPONENTS CXX)
+  option(BB_MPI "Spread suite runs over MPI ranks (needs an MPI implementation)" ${MPI_CXX_FOUND})
+  if(BB_MPI AND NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "BB_MPI=ON but no MPI was found: install libopenmpi-dev or configure "
+                        "with -DBB_MPI=OFF")
+  endif()
+endif()
 
 include(cmake/BbArch.cmake)
 include(cmake/BbHelpers.cmake)

@@ -21,6 +21,13 @@ add_executable(beliefbench
   simulate_command.cc
   train_command.cc
   trajectory_csv.cc)
+if(BB_MPI)
+  # First on the link line, so that libmpi comes first among the shared libraries: the sequential
+  # MUMPS under SDPA exports stubs of MPI_Init, MPI_Comm_rank, MPI_Finalize and MPI_Wtime, and the
+  # dynamic linker binds each symbol to the first loaded library that defines it. With the stubs
+  # first every rank would call itself rank 0 (mpi_work_group.cc checks the rank it is given).
+  target_link_libraries(beliefbench PRIVATE MPI::MPI_CXX)
+endif()
 target_link_libraries(beliefbench PRIVATE bb::suites bb::reports bb::envs bb::estimators bb::core
                                           fmt::fmt yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(beliefbench PRIVATE ${BB_WARNINGS})

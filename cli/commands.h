@@ -5,9 +5,12 @@
 #include <string>
 #include <vector>
 
+#include "bb/suites/work_group.h"
+
 namespace bb::cli {
 
-int RunCommand(const std::vector<std::string>& args);
+// `group`: the MPI job this process is a rank of (nullptr: a single process); see run_command.cc.
+int RunCommand(const std::vector<std::string>& args, WorkGroup* group);
 int EstimateCommand(const std::vector<std::string>& args);
 int ListCommand(const std::vector<std::string>& args);
 int FalsifyCommand(const std::vector<std::string>& args);

@@ -3,6 +3,7 @@
 #include <yaml-cpp/exceptions.h>
 
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -64,7 +65,7 @@ exit status:
 // error for any message that does not (a library's own text, an internal error).
 std::string OneLine(const std::string& text) { return bb::OneLineMessage(text); }
 
-int Dispatch(const std::vector<std::string>& args) {
+int Dispatch(const std::vector<std::string>& args, WorkGroup* group) {
   if (args.empty()) {
     throw InputError(
         "",
@@ -83,7 +84,14 @@ int Dispatch(const std::vector<std::string>& args) {
               << "instruction set: " << InstructionSet() << '\n';
     return kExitOk;
   }
-  if (command == "run") return RunCommand(rest);
+  if (command == "run") return RunCommand(rest, group);
+  if (group != nullptr && group->size() > 1) {
+    // Only `run` divides its work; K copies of another command would each do all of it.
+    if (!group->is_root()) return kExitBadInput;  // rank 0 says why
+    throw InputError("mpirun", fmt::format("only `beliefbench run` spreads over MPI ranks; start "
+                                           "`beliefbench {}` without mpirun",
+                                           bb::QuoteExcerpt(command)));
+  }
   if (command == "estimate") return EstimateCommand(rest);
   if (command == "list") return ListCommand(rest);
   if (command == "falsify") return FalsifyCommand(rest);
@@ -109,25 +117,32 @@ int Dispatch(const std::vector<std::string>& args) {
 int main(int argc, char** argv) {
   namespace cli = bb::cli;
   cli::InstallStopHandlers();
+  // Joined before anything else and kept until main returns (MPI is finalised with it).
+  std::unique_ptr<bb::WorkGroup> group;
+  // Errors of a rank other than 0 say which rank they come from.
+  std::string who = "beliefbench";
   try {
-    return cli::Dispatch(std::vector<std::string>(argv + 1, argv + argc));
+    group = bb::JoinLaunchedWorkGroup();
+    if (group != nullptr && !group->is_root())
+      who = fmt::format("beliefbench (rank {})", group->rank());
+    return cli::Dispatch(std::vector<std::string>(argv + 1, argv + argc), group.get());
   } catch (const bb::Interrupted&) {
     // Everything staged was removed while the exception unwound.
-    std::cerr << "beliefbench: interrupted by " << cli::SignalName(cli::StopSignal())
+    std::cerr << who << ": interrupted by " << cli::SignalName(cli::StopSignal())
               << "; nothing written\n";
     return cli::ExitStatusForSignal(cli::StopSignal());
   } catch (const bb::InputError& e) {
-    std::cerr << "beliefbench: error: " << cli::OneLine(e.what()) << '\n';
+    std::cerr << who << ": error: " << cli::OneLine(e.what()) << '\n';
     return cli::kExitBadInput;
   } catch (const YAML::Exception& e) {
     // Readers convert YAML errors into InputError; this is the safety net.
-    std::cerr << "beliefbench: error: " << cli::OneLine(e.what()) << '\n';
+    std::cerr << who << ": error: " << cli::OneLine(e.what()) << '\n';
     return cli::kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "beliefbench: internal error: " << cli::OneLine(e.what()) << '\n';
+    std::cerr << who << ": internal error: " << cli::OneLine(e.what()) << '\n';
     return cli::kExitInternalError;
   } catch (...) {
-    std::cerr << "beliefbench: internal error: unknown exception\n";
+    std::cerr << who << ": internal error: unknown exception\n";
     return cli::kExitInternalError;
   }
 }

@@ -3,9 +3,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <sstream>
 
 #include "args.h"
 #include "bb/core/error.h"
@@ -150,43 +153,155 @@ std::string ClosedLoopMissLine(const Suite& suite, const ClosedLoopCellResult& c
                      miss.distance, ShellCommand(words));
 }
 
+// "2 threads", or "3 ranks x 2 threads" for a run spread over MPI ranks.
+std::string WorkersText(int ranks, int threads) {
+  return ranks > 1 ? fmt::format("{} ranks x {} threads", ranks, threads)
+                   : fmt::format("{} threads", threads);
+}
+
 // The heading line: what is about to run.
-std::string Heading(const Suite& suite, int threads) {
+std::string Heading(const Suite& suite, int ranks, int threads) {
   if (!suite.tasks.empty()) {
     return fmt::format(
         "beliefbench {}: suite '{}' ({}): closed loop, {} task entries x {} estimators x {} "
-        "policies = {} cells, {} episodes, seed {}, {} threads\n\n",
+        "policies = {} cells, {} episodes, seed {}, {}\n\n",
         Version(), suite.name, suite.file, suite.tasks.size(), suite.estimators.size(),
         suite.policies.size(), ExpandClosedLoopCells(suite).size(), suite.trials, suite.seed,
-        threads);
+        WorkersText(ranks, threads));
   }
   return fmt::format(
       "beliefbench {}: suite '{}' ({}): {} scenario entries x {} estimators = {} cells, {} trials "
-      "x {} steps, seed {}, {} threads\n\n",
+      "x {} steps, seed {}, {}\n\n",
       Version(), suite.name, suite.file, suite.scenarios.size(), suite.estimators.size(),
       suite.scenarios.size() * suite.estimators.size(), suite.trials, suite.steps, suite.seed,
-      threads);
+      WorkersText(ranks, threads));
 }
 
-}  // namespace
-
-int RunCommand(const std::vector<std::string>& args) {
-  const ParsedArgs parsed = ParseArgs(
+ParsedArgs ParseRunArgs(const std::vector<std::string>& args) {
+  ParsedArgs parsed = ParseArgs(
       args, {{"out"}, {"threads"}, kQuietOption, {"resume", false, /*flag=*/true}}, "run");
-  if (parsed.help) {
-    std::cout << kHelp;
-    return kExitOk;
-  }
+  if (parsed.help) return parsed;
   if (parsed.positional.empty()) throw InputError("run", "missing the suite file (run SUITE.yaml)");
   if (parsed.positional.size() > 1) {
     throw InputError("run", fmt::format("unexpected argument {} (one suite file per run)",
                                         QuoteExcerpt(parsed.positional[1])));
   }
+  return parsed;
+}
+
+RunOptions ThreadOptions(const ParsedArgs& parsed) {
   RunOptions options;
   if (parsed.has("threads")) {
     options.threads = ParseIntOption("threads", parsed.Required("threads"), 1, kMaxThreads);
   }
+  return options;
+}
+
+// How the set-up of a run spread over MPI ranks ended, agreed on by every rank before any work:
+// each rank reads the suite and checks its memory, and rank 0 also takes the output folder and
+// the database. A rank that failed prints its own error; the others then exit 2 quietly, so one
+// message is printed whatever the number of ranks (the arguments are the same on every rank, so
+// a bad argument fails everywhere, and rank 0 alone reports it).
+enum SetUp { kSetUp = 0, kFailedOffRoot = 1, kFailedOnRoot = 2 };
+
+// Rank 0's side of the agreement: Agree() after its set-up, or, if the set-up throws, the
+// destructor tells the other ranks while the exception unwinds. Without a group, nothing.
+class RootSetUpAgreement {
+ public:
+  explicit RootSetUpAgreement(WorkGroup* group)
+      : group_(group), exceptions_(std::uncaught_exceptions()) {}
+  ~RootSetUpAgreement() {
+    if (group_ == nullptr || agreed_ || std::uncaught_exceptions() == exceptions_) return;
+    try {
+      group_->MaxOverRanks(kFailedOnRoot);
+    } catch (...) {  // NOLINT(bugprone-empty-catch): already unwinding from the set-up's error
+    }
+  }
+  RootSetUpAgreement(const RootSetUpAgreement&) = delete;
+  RootSetUpAgreement& operator=(const RootSetUpAgreement&) = delete;
+
+  void Agree() {
+    if (group_ == nullptr) return;
+    agreed_ = true;
+    if (group_->MaxOverRanks(kSetUp) != kSetUp) {
+      throw InputError("mpirun", "another rank could not set up the run (its error is above)");
+    }
+  }
+
+ private:
+  WorkGroup* group_;
+  int exceptions_;
+  bool agreed_ = false;
+};
+
+// The resumed cells' indices, which the ranks other than 0 need to skip the same entries.
+std::string ResumedIndicesText(const RunOptions& options) {
+  std::string text;
+  for (const auto& [index, cell] : options.resumed_cells) text += fmt::format("o{} ", index);
+  for (const auto& [index, cell] : options.resumed_closed_loop_cells) {
+    text += fmt::format("c{} ", index);
+  }
+  return text;
+}
+
+void AdoptResumedIndices(const std::string& text, RunOptions& options) {
+  std::istringstream words(text);
+  std::string word;
+  while (words >> word) {
+    const std::size_t index = std::stoull(word.substr(1));
+    if (word[0] == 'o') options.resumed_cells[index] = CellResult();
+    if (word[0] == 'c') options.resumed_closed_loop_cells[index] = ClosedLoopCellResult();
+  }
+}
+
+// A rank other than 0: its share of every block, nothing printed or written (rank 0 does that).
+int RunOffRoot(const std::vector<std::string>& args, WorkGroup& group) {
+  ParsedArgs parsed;
+  try {
+    parsed = ParseRunArgs(args);
+  } catch (const InputError&) {
+    return kExitBadInput;  // the same arguments fail on rank 0, which says so
+  }
+  if (parsed.help) return kExitOk;
+  RunOptions options;
+  Suite suite;
+  std::exception_ptr error;
+  try {
+    options = ThreadOptions(parsed);
+    suite = ReadSuiteFile(parsed.positional[0]);
+    CheckMemory(suite, ResolveThreads(suite, options));
+  } catch (...) {
+    error = std::current_exception();
+  }
+  const int worst = group.MaxOverRanks(error ? kFailedOffRoot : kSetUp);
+  if (worst == kFailedOnRoot) return kExitBadInput;  // rank 0 says why
+  if (error) std::rethrow_exception(error);
+  if (worst != kSetUp) return kExitBadInput;  // another rank says why
+  AdoptResumedIndices(group.BroadcastFromRoot(""), options);
+  options.group = &group;
+  options.stop_requested = StopRequested;
+  try {
+    RunSuite(suite, options);
+  } catch (const Interrupted&) {
+    // Every rank stops at the same block; the one that got no signal reports rank 0's kind.
+    return ExitStatusForSignal(StopSignal() != 0 ? StopSignal() : SIGTERM);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int RunCommand(const std::vector<std::string>& args, WorkGroup* group) {
+  if (group != nullptr && !group->is_root()) return RunOffRoot(args, *group);
+  const ParsedArgs parsed = ParseRunArgs(args);
+  if (parsed.help) {
+    std::cout << kHelp;
+    return kExitOk;
+  }
+  RootSetUpAgreement agreement(group);
+  RunOptions options = ThreadOptions(parsed);
   const bool resume = parsed.has("resume");
+  const int ranks = group != nullptr ? group->size() : 1;
 
   // Everything that can be wrong with the input or the output folder is checked, and the folder
   // locked, before anything runs.
@@ -226,6 +341,7 @@ int RunCommand(const std::vector<std::string>& args) {
     ExperimentInfo experiment_info;
     experiment_info.run = MakeSuiteReport(suite, SuiteRun{}).run;
     experiment_info.run.threads = threads;
+    experiment_info.run.ranks = ranks;
     experiment_info.run.started_at = UtcTimestamp();
     experiment_info.suite_text = suite_text;
     experiment_info.git_commit = std::string(GitCommit());
@@ -233,7 +349,11 @@ int RunCommand(const std::vector<std::string>& args) {
     experiment = store.BeginExperiment(experiment_info);
   }
 
-  std::cout << Heading(suite, threads);
+  agreement.Agree();
+  if (group != nullptr) group->BroadcastFromRoot(ResumedIndicesText(options));
+  options.group = group;
+
+  std::cout << Heading(suite, ranks, threads);
   const std::size_t cell_count =
       closed_loop ? ExpandClosedLoopCells(suite).size() : ExpandCells(suite).size();
   const std::size_t entries = closed_loop ? suite.tasks.size() : suite.scenarios.size();
@@ -322,8 +442,8 @@ int RunCommand(const std::vector<std::string>& args) {
   store.EndExperiment(experiment, ExperimentStatus::kFinished, UtcTimestamp(), run.wall_seconds);
   store.Close();
   folder.Commit();
-  std::cout << fmt::format("{:.2f} s on {} threads; wrote {}, {} and {}\n", run.wall_seconds,
-                           run.threads, (out / "results.json").string(),
+  std::cout << fmt::format("{:.2f} s on {}; wrote {}, {} and {}\n", run.wall_seconds,
+                           WorkersText(run.ranks, run.threads), (out / "results.json").string(),
                            (out / "summary.csv").string(), (out / "results.sqlite").string());
   for (const std::string& line : replays) std::cout << line << '\n';
 

@@ -19,6 +19,9 @@ BB_PACKAGES=(
   libeigen3-dev libboost-dev libfmt-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libnlopt-dev libnlopt-cxx-dev libsdpa-dev
   libsqlite3-dev
+  # Outcomes travel between MPI ranks as Boost.Serialization archives; `mpirun -np K beliefbench
+  # run` and its two-rank test need Open MPI.
+  libboost-serialization-dev libopenmpi-dev openmpi-bin
   # `beliefbench report` inlines Chart.js into its page; its browser test opens the page in
   # headless Chromium.
   libjs-chart.js chromium

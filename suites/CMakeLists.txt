@@ -1,3 +1,5 @@
+find_package(Boost 1.74 REQUIRED COMPONENTS serialization)
+
 # Suites: the suite-file schema, its expansion into cells, the trial loop that drives an Estimator
 # over a Trajectory, the threaded runner and the conversion of a run into a Report. The one library
 # that sees every other one. Also the falsification problem (decision space, objective, search) and
@@ -6,6 +8,7 @@
 bb_add_library(suites
   SOURCES
     src/belief_env.cc
+    src/block_runner.cc
     src/closed_loop.cc
     src/closed_loop_episodes.cc
     src/closed_loop_runner.cc
@@ -14,7 +17,9 @@ bb_add_library(suites
     src/data_file_text.cc
     src/falsification.cc
     src/falsification_space.cc
+    src/launcher_environment.cc
     src/memory_estimate.cc
+    src/outcome_archive.cc
     src/parallel_for.cc
     src/ppo_trainer.cc
     src/read_suite_file.cc
@@ -26,7 +31,16 @@ bb_add_library(suites
     src/validate.cc
     src/version.cc
   DEPS bb::core bb::yaml bb::estimators bb::envs bb::verify bb::policies bb::reports yaml-cpp
-       Threads::Threads)
+       Threads::Threads Boost::serialization)
+
+# Suite runs across MPI ranks (work_group.h): MPI's collectives when the build has MPI, else a
+# single process that refuses to be started as several.
+if(BB_MPI)
+  target_sources(bb_suites PRIVATE src/mpi_work_group.cc)
+  target_link_libraries(bb_suites PRIVATE MPI::MPI_CXX)
+else()
+  target_sources(bb_suites PRIVATE src/single_process_work_group.cc)
+endif()
 target_compile_definitions(bb_suites PRIVATE BB_VERSION="${PROJECT_VERSION}")
 
 # The git commit, for policy files and results: a header regenerated at every build (rewritten

@@ -181,6 +181,7 @@ nlohmann::ordered_json ResultsJson(const Report& report) {
         {"steps", run.steps}}},
       {"run",
        {{"threads", run.threads},
+        {"ranks", run.ranks},
         {"started_at", run.started_at},
         {"wall_seconds", Number(run.wall_seconds)}}},
       {"host",

@@ -18,6 +18,7 @@
 #include "bb/suites/interrupted.h"
 #include "bb/suites/parallel_for.h"
 #include "bb/suites/runner.h"
+#include "block_runner.h"
 #include "cell_progress.h"
 #include "entry_finisher.h"
 
@@ -78,6 +79,9 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
   SuiteRun run;
   run.started_at = UtcTimestamp();
   run.threads = ResolveThreads(suite, options);
+  run.ranks = options.group ? options.group->size() : 1;
+  // Off rank 0 a rank only runs its share of each block: rank 0 merges and finishes the cells.
+  const bool merges = !options.group || options.group->is_root();
 
   const Registry& registry = options.registry ? *options.registry : BuiltinRegistry();
   const std::size_t task_count = suite.tasks.size();
@@ -97,7 +101,8 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
     });
     for (std::size_t k = 0; k < episodes && !resumed[t]; ++k) run_items.push_back(t * episodes + k);
   }
-  const std::size_t block_items = std::min(run_items.size(), RunBlockItems(run.threads));
+  const std::size_t block_items =
+      std::min(run_items.size(), RunBlockItems(run.threads * run.ranks));
   std::size_t width = 0;  // the most cells any task has: a block slot's share of outcomes
   for (const auto& cells : cells_of_task) width = std::max(width, cells.size());
 
@@ -203,16 +208,26 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
     }
   };
   suites_internal::InOrderFinisher finisher(resumed, episodes);
-  finisher.FinishReady(finish_task);
+  if (merges) finisher.FinishReady(finish_task);
 
   for (std::size_t block_start = 0; block_start < run_items.size(); block_start += block_items) {
     const std::size_t count = std::min(block_items, run_items.size() - block_start);
     for (EpisodeOutcome& out : block_outcomes) out = EpisodeOutcome();
-    ParallelFor(count, run.threads, [&](std::size_t slot, int worker) {
-      run_item(run_items[block_start + slot], slot, worker);
-      const std::int64_t finished = done.fetch_add(1) + 1;
-      if (options.on_progress) options.on_progress(finished, static_cast<std::int64_t>(items));
-    });
+    const std::int64_t done_before = done.load();
+    suites_internal::RunBlock(options.group, count, run.threads, width, block_outcomes,
+                              [&](std::size_t slot, int worker) {
+                                run_item(run_items[block_start + slot], slot, worker);
+                                const std::int64_t finished = done.fetch_add(1) + 1;
+                                if (options.on_progress) {
+                                  options.on_progress(finished, static_cast<std::int64_t>(items));
+                                }
+                              });
+    if (!merges) continue;
+    if (run.ranks > 1) {
+      // The other ranks' items of the block are done too.
+      done.store(done_before + static_cast<std::int64_t>(count));
+      if (options.on_progress) options.on_progress(done.load(), static_cast<std::int64_t>(items));
+    }
     // Merge in item order: (task, episode) ascending, so each cell sees its episodes in order.
     for (std::size_t slot = 0; slot < count; ++slot) {
       const std::size_t item = run_items[block_start + slot];

@@ -95,7 +95,7 @@ std::vector<std::unique_ptr<BeliefEnv>> MakeEnvs(const EstimatorEntry& estimator
                                                  FeatureKind features, int count,
                                                  const Registry& registry) {
   std::vector<std::unique_ptr<BeliefEnv>> envs;
-  for (int e = 0; e < count; ++e) {
+  for (int k = 0; k < count; ++k) {
     std::unique_ptr<Estimator> instance;
     if (estimator.type != kNoEstimator) {
       // As MakeClosedLoopParts: the registry's messages (InputErrors among them, which

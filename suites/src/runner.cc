@@ -22,6 +22,7 @@
 #include "bb/suites/suite_trial.h"
 #include "bb/suites/trial.h"
 #include "bb/verify/summarize.h"
+#include "block_runner.h"
 #include "cell_progress.h"
 #include "entry_finisher.h"
 
@@ -79,6 +80,9 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
   SuiteRun run;
   run.started_at = UtcTimestamp();
   run.threads = ResolveThreads(suite, options);
+  run.ranks = options.group ? options.group->size() : 1;
+  // Off rank 0 a rank only runs its share of each block: rank 0 merges and finishes the cells.
+  const bool merges = !options.group || options.group->is_root();
 
   const Registry& registry = options.registry ? *options.registry : BuiltinRegistry();
   const std::size_t scenario_count = suite.scenarios.size();
@@ -95,7 +99,8 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
     }
     for (std::size_t k = 0; k < trials && !resumed[s]; ++k) run_items.push_back(s * trials + k);
   }
-  const std::size_t block_items = std::min(run_items.size(), RunBlockItems(run.threads));
+  const std::size_t block_items =
+      std::min(run_items.size(), RunBlockItems(run.threads * run.ranks));
   // The cells in ExpandCells() order, filled block by block; cell (s, e) at s * E + e.
   std::vector<CellState> cells(scenario_count * estimator_count);
   // block_outcomes[(item - block_start) * E + e]: written by exactly one work item of the block,
@@ -186,16 +191,26 @@ SuiteRun RunSuite(const Suite& suite, const RunOptions& options) {
     }
   };
   suites_internal::InOrderFinisher finisher(resumed, trials);
-  finisher.FinishReady(finish_scenario);
+  if (merges) finisher.FinishReady(finish_scenario);
 
   for (std::size_t block_start = 0; block_start < run_items.size(); block_start += block_items) {
     const std::size_t count = std::min(block_items, run_items.size() - block_start);
     for (TrialOutcome& out : block_outcomes) out = TrialOutcome();
-    ParallelFor(count, run.threads, [&](std::size_t slot, int worker) {
-      run_item(run_items[block_start + slot], slot, worker);
-      const std::int64_t finished = done.fetch_add(1) + 1;
-      if (options.on_progress) options.on_progress(finished, static_cast<std::int64_t>(items));
-    });
+    const std::int64_t done_before = done.load();
+    suites_internal::RunBlock(options.group, count, run.threads, estimator_count, block_outcomes,
+                              [&](std::size_t slot, int worker) {
+                                run_item(run_items[block_start + slot], slot, worker);
+                                const std::int64_t finished = done.fetch_add(1) + 1;
+                                if (options.on_progress) {
+                                  options.on_progress(finished, static_cast<std::int64_t>(items));
+                                }
+                              });
+    if (!merges) continue;
+    if (run.ranks > 1) {
+      // The other ranks' items of the block are done too.
+      done.store(done_before + static_cast<std::int64_t>(count));
+      if (options.on_progress) options.on_progress(done.load(), static_cast<std::int64_t>(items));
+    }
     // Merge in item order: (scenario, trial) ascending, so each cell sees its trials in order.
     for (std::size_t slot = 0; slot < count; ++slot) {
       const std::size_t item = run_items[block_start + slot];

@@ -87,6 +87,7 @@ Report MakeSuiteReport(const Suite& suite, const SuiteRun& run, const Registry& 
   info.trials = suite.trials;
   info.steps = suite.tasks.empty() ? suite.steps : 0;  // a closed loop: each task its horizon
   info.threads = run.threads;
+  info.ranks = run.ranks;
   info.version = std::string(Version());
   info.host = CurrentHost();
   info.started_at = run.started_at;

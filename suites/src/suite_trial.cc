@@ -83,7 +83,8 @@ SuiteTrialClaim RunSuiteTrial(const Suite& suite, std::size_t scenario_index,
                               const Scenario& scenario, const Trajectory& trajectory,
                               CellAccumulator& stats, CellRecords& records,
                               const std::function<bool()>& stop) {
-  const ScenarioEntry& entry = suite.scenarios.at(scenario_index);
+  // The scenario comes built from the caller's cache; its index is still checked against the suite.
+  static_cast<void>(suite.scenarios.at(scenario_index));
   const EstimatorEntry& estimator_entry = suite.estimators.at(estimator_index);
   const std::unique_ptr<Estimator> estimator =
       registry.Create(estimator_entry.type, scenario.model(), estimator_entry.params);

@@ -24,7 +24,11 @@ endfunction()
 # (ReportBrowserTest.*, label `browser`: `ctest -L browser`; skipped where Chromium is missing).
 bb_add_cli_test(cli_test
   SOURCES cli_test.cc closed_loop_run_test.cc fit_gain_test.cc guarantees_cli_test.cc outputs_test.cc
-          falsify_results_test.cc policies_suite_test.cc report_browser_test.cc report_cli_test.cc
+          falsify_results_test.cc mpi_ranks_test.cc policies_suite_test.cc report_browser_test.cc report_cli_test.cc
           results_store_run_test.cc resume_test.cc simulate_test.cc store_tables_test.cc
           train_eval_test.cc
   LABELLED "ReportBrowserTest.*" browser)
+if(BB_MPI)
+  # The launcher of the MPI that the build found, for the tests that start several ranks.
+  target_compile_definitions(cli_test PRIVATE BB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()

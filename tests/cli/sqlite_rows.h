@@ -65,4 +65,13 @@ inline std::vector<double> Reals(const std::filesystem::path& db_path, const std
   return values;
 }
 
+// Runs `sql` (statements separated by semicolons) on a read-write connection.
+inline void Exec(const std::filesystem::path& db_path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(db_path.c_str(), &db), SQLITE_OK);
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
+      << sql << ": " << sqlite3_errmsg(db);
+  sqlite3_close(db);
+}
+
 }  // namespace bb::testing

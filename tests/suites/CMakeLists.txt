@@ -24,7 +24,10 @@ bb_add_test(suites_test
     unsound_variants_test.cc
     validate_test.cc
     verdict_test.cc
+    work_group_test.cc
   DEPS bb::suites)
+# work_group_test.cc reaches the runner's block pieces (block_runner.h, outcome_archive.h).
+target_include_directories(suites_test PRIVATE ${PROJECT_SOURCE_DIR}/suites/src)
 target_compile_definitions(suites_test PRIVATE BB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The no-allocation contracts of the closed-loop episode and of the trial loop's steps with their
 # records (bb_test_alloc replaces malloc and operator new, so they get an executable of their own).

@@ -46,8 +46,15 @@ class CliFolders {
   const std::filesystem::path& io() const { return io_.path(); }
 
   // Runs beliefbench with `args` in dir().
-  CliResult Run(const std::vector<std::string>& args) const {
-    std::string command = "cd " + ShellQuote(dir().string()) + " && " + ShellQuote(BB_CLI_PATH);
+  CliResult Run(const std::vector<std::string>& args) const { return RunUnder({}, args); }
+
+  // Runs `launcher... beliefbench args...` in dir(): beliefbench started by another program
+  // (mpiexec).
+  CliResult RunUnder(const std::vector<std::string>& launcher,
+                     const std::vector<std::string>& args) const {
+    std::string command = "cd " + ShellQuote(dir().string()) + " &&";
+    for (const auto& word : launcher) command += " " + ShellQuote(word);
+    command += " " + ShellQuote(BB_CLI_PATH);
     for (const auto& a : args) command += " " + ShellQuote(a);
     command +=
         " >" + ShellQuote((io() / "out").string()) + " 2>" + ShellQuote((io() / "err").string());
@@ -135,6 +142,10 @@ class CliFixture : public ::testing::Test {
   explicit CliFixture(const std::string& prefix) : folders_(prefix) {}
 
   CliResult Run(const std::vector<std::string>& args) const { return folders_.Run(args); }
+  CliResult RunUnder(const std::vector<std::string>& launcher,
+                     const std::vector<std::string>& args) const {
+    return folders_.RunUnder(launcher, args);
+  }
   std::vector<std::string> Entries() const { return folders_.Entries(); }
   void ExpectBadInput(const std::vector<std::string>& args, const std::string& names) const {
     folders_.ExpectBadInput(args, names);

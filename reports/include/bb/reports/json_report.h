@@ -15,7 +15,7 @@ inline constexpr int kResultsFormatVersion = 3;
 // The document, keys in this order (see docs/file-formats.md):
 //   {"format", "format_version", "beliefbench_version",
 //    "suite": {name, file, description, kind ("open-loop" or "closed-loop"), seed, trials, steps},
-//    "run": {threads, started_at, wall_seconds},
+//    "run": {threads, ranks, started_at, wall_seconds},
 //    "host": {hostname, os, cpus, compiler, instruction_set},
 //    "cells": [{scenario, scenario_type, scenario_params{}, noise, noise_params{},
 //               missing_probability, estimator, estimator_type, estimator_params{}, guarantee,

@@ -63,7 +63,8 @@ struct RunInfo {
   std::uint64_t seed = 0;
   std::int64_t trials = 0;
   std::int64_t steps = 0;
-  int threads = 1;      // worker threads actually used
+  int threads = 1;      // worker threads actually used (per MPI rank)
+  int ranks = 1;        // MPI ranks the run was spread over
   std::string version;  // beliefbench version
   HostInfo host;
   std::string started_at;  // UTC, ISO 8601 ("2024-05-01T12:00:00Z")

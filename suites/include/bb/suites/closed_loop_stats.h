@@ -34,6 +34,14 @@ class ClosedLoopAccumulator {
   // (CellAccumulator::AsTrial).
   TrialFigures AsEpisode(std::int64_t episode, bool has_estimator) const;
 
+  // Every member, for Boost.Serialization (see CellAccumulator::serialize).
+  template <typename Archive>
+  void serialize(Archive& archive, unsigned /*version*/) {
+    archive& episodes_& steps_& return_mean_& return_m2_& cost_sum_& violation_episodes_&
+        violation_steps_& shield_interventions_& shield_infeasible_& environment_ns_& estimator_ns_&
+            policy_ns_& containment_;
+  }
+
  private:
   std::int64_t episodes_ = 0;
   std::int64_t steps_ = 0;

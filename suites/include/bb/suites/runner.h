@@ -14,6 +14,7 @@
 #include "bb/estimators/registry.h"
 #include "bb/suites/closed_loop_stats.h"
 #include "bb/suites/suite.h"
+#include "bb/suites/work_group.h"
 
 namespace bb {
 
@@ -61,6 +62,12 @@ struct RunOptions {
   std::optional<int> threads;
   // Where estimator types are looked up; nullptr: BuiltinRegistry().
   const Registry* registry = nullptr;
+  // The MPI ranks the run is spread over (work_group.h), each with `threads` workers; nullptr:
+  // this process alone. Every rank calls RunSuite with the same suite and options (resumed cells
+  // included: only their indices matter off rank 0); rank 0 alone merges, finishes the cells and
+  // calls on_cell_done, and the SuiteRun of the other ranks has no cells. The figures, timings
+  // aside, are bit-identical to a single process's for any rank and thread count.
+  WorkGroup* group = nullptr;
   // Called after each work item (scenario entry x trial) with the number of items done and their
   // total, from the worker threads, concurrently; empty: none.
   std::function<void(std::int64_t done, std::int64_t total)> on_progress = nullptr;
@@ -86,7 +93,8 @@ inline constexpr int kStopPollSteps = 256;
 struct SuiteRun {
   std::vector<CellResult> cells;  // ExpandCells() order; empty for a closed-loop suite
   std::vector<ClosedLoopCellResult> closed_loop_cells;  // ExpandClosedLoopCells() order
-  int threads = 1;                                      // worker threads used
+  int threads = 1;                                      // worker threads used (per rank)
+  int ranks = 1;                                        // MPI ranks (RunOptions::group)
   std::string started_at;                               // UTC ISO 8601
   double wall_seconds = 0;
 };

@@ -78,6 +78,18 @@ class CellAccumulator {
   // wall time per step (NaN without steps).
   TrialFigures AsTrial(std::int64_t trial) const;
 
+  // Every member, for Boost.Serialization (the runner sends accumulators between MPI ranks, and
+  // the results must not depend on where a trial ran, so the round trip is exact). Only the
+  // translation unit that instantiates it needs Boost's headers. A member added below must be
+  // added here too (the two-rank test compares every figure with a single process's).
+  template <typename Archive>
+  void serialize(Archive& archive, unsigned /*version*/) {
+    archive& trials_& steps_& misses_& not_contained_& truth_steps_& finite_steps_& inconsistent_&
+        degenerate_& solver_failed_& diverged_& unresolved_& max_distance_& trace_sum_& max_trace_&
+            squared_error_sum_& nanoseconds_& nanoseconds_sum_& first_.miss& first_
+                .inconsistent& first_.unresolved& first_.diverged;
+  }
+
  private:
   // The first step of each kind that can fail a verdict, in (trial, t) order.
   struct FirstSteps {

@@ -46,6 +46,12 @@ class TimingHistogram {
   static int BucketOf(std::int64_t nanoseconds);
   static double Representative(int bucket);
 
+  // Every member, for Boost.Serialization (see CellAccumulator::serialize).
+  template <typename Archive>
+  void serialize(Archive& archive, unsigned /*version*/) {
+    archive& exact_& buckets_& count_;
+  }
+
  private:
   // Counts of the exact buckets 0 .. kExactBelow - 1 (empty until the first such value).
   std::vector<std::int64_t> exact_;
