@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "bb/core/records.h"
+#include "bb/core/serialize_fields.h"
 #include "bb/core/trial_records.h"
 #include "bb/suites/closed_loop_stats.h"
 #include "bb/verify/summarize.h"
@@ -48,32 +49,34 @@ void serialize(Archive& archive, std::optional<T>& value, unsigned version) {
 
 template <typename Archive>
 void serialize(Archive& archive, MissLocation& miss, unsigned /*version*/) {
-  archive& miss.trial& miss.t& miss.distance& miss.reason;
+  SerializeFields(archive, miss.trial, miss.t, miss.distance, miss.reason);
 }
 
 template <typename Archive>
 void serialize(Archive& archive, TrialFigures& row, unsigned /*version*/) {
-  archive& row.trial& row.steps& row.has_containment& row.misses& row.inconsistent_steps& row
-      .unresolved_steps& row.diverged_steps& row.max_distance& row.mean_trace& row.rmse& row
-      .ns_mean& row.total_return& row.cost& row.violation_steps& row.shield_interventions;
+  SerializeFields(archive, row.trial, row.steps, row.has_containment, row.misses,
+                  row.inconsistent_steps, row.unresolved_steps, row.diverged_steps,
+                  row.max_distance, row.mean_trace, row.rmse, row.ns_mean, row.total_return,
+                  row.cost, row.violation_steps, row.shield_interventions);
 }
 
 template <typename Archive>
 void serialize(Archive& archive, StepFigures& row, unsigned /*version*/) {
-  archive& row.trial& row.t& row.trace& row.distance& row.contained& row.error_norm& row.ns& row
-      .reward& row.cost;
+  SerializeFields(archive, row.trial, row.t, row.trace, row.distance, row.contained, row.error_norm,
+                  row.ns, row.reward, row.cost);
 }
 
 template <typename Archive>
 void serialize(Archive& archive, CellRecords& records, unsigned /*version*/) {
-  archive& records.state_dim& records.obs_dim& records.trials& records.steps;
+  SerializeFields(archive, records.state_dim, records.obs_dim, records.trials, records.steps);
 }
 
 namespace suites_internal {
 
 template <typename Archive, typename Stats>
 void serialize(Archive& archive, CellProgress<Stats>& outcome, unsigned /*version*/) {
-  archive& outcome.stats& outcome.guarantee& outcome.level& outcome.records& outcome.error;
+  SerializeFields(archive, outcome.stats, outcome.guarantee, outcome.level, outcome.records,
+                  outcome.error);
 }
 
 // No archive header (library version, type sizes): both ends are the same build.

@@ -10,6 +10,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <iostream>
 #include <limits>
 #include <set>
 #include <stdexcept>
@@ -179,6 +180,30 @@ TEST(OutcomeArchive, ClosedLoopOutcomesComeBackExactly) {
   EXPECT_EQ(a.containment.misses, b.containment.misses);
   EXPECT_EQ(a.containment.max_distance, b.containment.max_distance);
   EXPECT_EQ(received[1].records.trials.at(0).total_return, -3.25);
+}
+
+// What a rank sends per (item, estimator) decides where the ranks stop scaling (docs/scaling.md):
+// a 1000-step trial whose steps take 150-400 ns (the exact histogram range) must not cost the
+// 8 KB of that range's array.
+TEST(OutcomeArchive, AFastTrialsOutcomeIsSmall) {
+  std::vector<StepRecord> records(1000);
+  for (int t = 0; t < 1000; ++t) {
+    records[static_cast<std::size_t>(t)].t = t;
+    records[static_cast<std::size_t>(t)].nanoseconds = 150 + (t * 7919) % 250;
+  }
+  std::vector<CellProgress<CellAccumulator>> outcomes(1);
+  outcomes[0].stats.AddTrial(records);
+  outcomes[0].records.trials.push_back(outcomes[0].stats.AsTrial(0));
+  const std::vector<std::size_t> slots = {0};
+  const std::string bytes = EncodeOutcomes(outcomes, slots, 1);
+  std::cout << "one 1000-step outcome: " << bytes.size() << " bytes\n";
+  // 250 distinct timings as (int, int64) pairs, plus the counters and the trial's row.
+  EXPECT_LT(bytes.size(), 4500u);
+  std::vector<CellProgress<CellAccumulator>> back(1);
+  DecodeOutcomes(bytes, slots, 1, back);
+  const CellLabels labels{"s", "n", "e", Guarantee::kGuaranteed, 1.0};
+  EXPECT_EQ(back[0].stats.Finish(labels).ns_median, outcomes[0].stats.Finish(labels).ns_median);
+  EXPECT_EQ(back[0].stats.Finish(labels).ns_p99, outcomes[0].stats.Finish(labels).ns_p99);
 }
 
 TEST(OutcomeArchive, BytesOfOtherSlotsAreRefused) {

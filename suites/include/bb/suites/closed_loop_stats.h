@@ -6,6 +6,7 @@
 #include <string>
 
 #include "bb/core/records.h"
+#include "bb/core/serialize_fields.h"
 #include "bb/suites/closed_loop.h"
 #include "bb/verify/summarize.h"
 
@@ -37,9 +38,9 @@ class ClosedLoopAccumulator {
   // Every member, for Boost.Serialization (see CellAccumulator::serialize).
   template <typename Archive>
   void serialize(Archive& archive, unsigned /*version*/) {
-    archive& episodes_& steps_& return_mean_& return_m2_& cost_sum_& violation_episodes_&
-        violation_steps_& shield_interventions_& shield_infeasible_& environment_ns_& estimator_ns_&
-            policy_ns_& containment_;
+    SerializeFields(archive, episodes_, steps_, return_mean_, return_m2_, cost_sum_,
+                    violation_episodes_, violation_steps_, shield_interventions_,
+                    shield_infeasible_, environment_ns_, estimator_ns_, policy_ns_, containment_);
   }
 
  private:

@@ -8,6 +8,7 @@
 
 #include "bb/core/belief.h"
 #include "bb/core/records.h"
+#include "bb/core/serialize_fields.h"
 #include "bb/core/trial_records.h"
 #include "bb/verify/timing_histogram.h"
 
@@ -84,10 +85,11 @@ class CellAccumulator {
   // added here too (the two-rank test compares every figure with a single process's).
   template <typename Archive>
   void serialize(Archive& archive, unsigned /*version*/) {
-    archive& trials_& steps_& misses_& not_contained_& truth_steps_& finite_steps_& inconsistent_&
-        degenerate_& solver_failed_& diverged_& unresolved_& max_distance_& trace_sum_& max_trace_&
-            squared_error_sum_& nanoseconds_& nanoseconds_sum_& first_.miss& first_
-                .inconsistent& first_.unresolved& first_.diverged;
+    SerializeFields(archive, trials_, steps_, misses_, not_contained_, truth_steps_, finite_steps_,
+                    inconsistent_, degenerate_, solver_failed_, diverged_, unresolved_,
+                    max_distance_, trace_sum_, max_trace_, squared_error_sum_, nanoseconds_,
+                    nanoseconds_sum_, first_.miss, first_.inconsistent, first_.unresolved,
+                    first_.diverged);
   }
 
  private:

@@ -5,6 +5,8 @@
 #include <utility>
 #include <vector>
 
+#include "bb/core/serialize_fields.h"
+
 namespace bb {
 
 // Log-spaced buckets over non-negative integer nanoseconds: every value below 1024 has its own
@@ -46,10 +48,23 @@ class TimingHistogram {
   static int BucketOf(std::int64_t nanoseconds);
   static double Representative(int bucket);
 
-  // Every member, for Boost.Serialization (see CellAccumulator::serialize).
+  // Every member, for Boost.Serialization (see CellAccumulator::serialize). The exact buckets
+  // travel as (bucket, count) pairs of the non-zero ones: a trial of fast steps fills a few
+  // hundred of the 1024, and the whole array would be most of what an MPI rank sends.
   template <typename Archive>
   void serialize(Archive& archive, unsigned /*version*/) {
-    archive& exact_& buckets_& count_;
+    bool has_exact = !exact_.empty();
+    std::vector<std::pair<int, std::int64_t>> exact;
+    if constexpr (Archive::is_saving::value) {
+      for (std::size_t b = 0; b < exact_.size(); ++b) {
+        if (exact_[b] != 0) exact.emplace_back(static_cast<int>(b), exact_[b]);
+      }
+    }
+    SerializeFields(archive, has_exact, exact, buckets_, count_);
+    if constexpr (Archive::is_loading::value) {
+      exact_.assign(has_exact ? static_cast<std::size_t>(kExactBelow) : 0, 0);
+      for (const auto& [bucket, count] : exact) exact_.at(static_cast<std::size_t>(bucket)) = count;
+    }
   }
 
  private:
