@@ -123,8 +123,9 @@ int main(int argc, char** argv) {
   std::string who = "beliefbench";
   try {
     group = bb::JoinLaunchedWorkGroup();
-    if (group != nullptr && !group->is_root())
+    if (group != nullptr && !group->is_root()) {
       who = fmt::format("beliefbench (rank {})", group->rank());
+    }
     return cli::Dispatch(std::vector<std::string>(argv + 1, argv + argc), group.get());
   } catch (const bb::Interrupted&) {
     // Everything staged was removed while the exception unwound.
