@@ -112,6 +112,8 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
   std::vector<EpisodeOutcome> block_outcomes(block_items * width);
   std::vector<WorkerCache> caches(static_cast<std::size_t>(run.threads));
   std::atomic<std::int64_t> done{static_cast<std::int64_t>(items - run_items.size())};
+  const suites_internal::BlockProgress progress{done, static_cast<std::int64_t>(items),
+                                                options.on_progress};
   const auto stop = [&] { return options.stop_requested && options.stop_requested(); };
 
   const auto cell_on = [&](WorkerCache& cache, std::size_t c) -> WorkerCell& {
@@ -213,21 +215,13 @@ SuiteRun RunClosedLoopSuite(const Suite& suite, const RunOptions& options) {
   for (std::size_t block_start = 0; block_start < run_items.size(); block_start += block_items) {
     const std::size_t count = std::min(block_items, run_items.size() - block_start);
     for (EpisodeOutcome& out : block_outcomes) out = EpisodeOutcome();
-    const std::int64_t done_before = done.load();
-    suites_internal::RunBlock(options.group, count, run.threads, width, block_outcomes,
-                              [&](std::size_t slot, int worker) {
-                                run_item(run_items[block_start + slot], slot, worker);
-                                const std::int64_t finished = done.fetch_add(1) + 1;
-                                if (options.on_progress) {
-                                  options.on_progress(finished, static_cast<std::int64_t>(items));
-                                }
-                              });
+    suites_internal::RunBlock(
+        options.group, count, run.threads, width, block_outcomes,
+        [&](std::size_t slot, int worker) {
+          run_item(run_items[block_start + slot], slot, worker);
+        },
+        progress);
     if (!merges) continue;
-    if (run.ranks > 1) {
-      // The other ranks' items of the block are done too.
-      done.store(done_before + static_cast<std::int64_t>(count));
-      if (options.on_progress) options.on_progress(done.load(), static_cast<std::int64_t>(items));
-    }
     // Merge in item order: (task, episode) ascending, so each cell sees its episodes in order.
     for (std::size_t slot = 0; slot < count; ++slot) {
       const std::size_t item = run_items[block_start + slot];
