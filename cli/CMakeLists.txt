@@ -13,6 +13,8 @@ add_executable(beliefbench
   list_command.cc
   main.cc
   param_option.cc
+  plugin_loader.cc
+  plugin_option.cc
   progress_option.cc
   report_command.cc
   resume_plan.cc
@@ -22,5 +24,6 @@ add_executable(beliefbench
   train_command.cc
   trajectory_csv.cc)
 target_link_libraries(beliefbench PRIVATE bb::suites bb::reports bb::envs bb::estimators bb::core
-                                          fmt::fmt yaml-cpp nlohmann_json::nlohmann_json)
+                                          fmt::fmt yaml-cpp nlohmann_json::nlohmann_json
+                                          ${CMAKE_DL_LIBS})
 target_compile_options(beliefbench PRIVATE ${BB_WARNINGS})

@@ -27,6 +27,7 @@
 #include "falsify_results.h"
 #include "input_files.h"
 #include "param_option.h"
+#include "plugin_option.h"
 #include "progress_option.h"
 #include "signals.h"
 
@@ -246,7 +247,8 @@ int FalsifyCommand(const std::vector<std::string>& args) {
                                             .scenario_params = scenario_params,
                                             .data = out_path,
                                             .estimator = estimator_name,
-                                            .estimator_params = estimator_params}));
+                                            .estimator_params = estimator_params,
+                                            .plugins = LoadedPluginPaths()}));
   }
   if (results) {
     std::cout << fmt::format(

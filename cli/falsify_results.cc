@@ -9,6 +9,7 @@
 #include "bb/reports/shell_quote.h"
 #include "bb/suites/data_file_text.h"
 #include "bb/suites/version.h"
+#include "plugin_option.h"
 
 namespace bb::cli {
 
@@ -40,7 +41,10 @@ void WriteFalsifyResults(ResultFolder& folder, const FalsifySearch& search,
     info.run.version = std::string(Version());
     info.run.host = CurrentHost();
     info.run.started_at = search.started_at;
-    std::vector<std::string> words = {"beliefbench", "falsify"};
+    std::vector<std::string> words = {"beliefbench"};
+    for (const std::string& plugin : LoadedPluginPaths())
+      words.insert(words.end(), {"--plugin", plugin});
+    words.emplace_back("falsify");
     words.insert(words.end(), search.command.begin(), search.command.end());
     info.suite_text = ShellCommand(words);
     info.git_commit = std::string(GitCommit());

@@ -13,12 +13,13 @@
 #include "bb/suites/version.h"
 #include "commands.h"
 #include "exit_codes.h"
+#include "plugin_option.h"
 #include "signals.h"
 
 namespace bb::cli {
 namespace {
 
-constexpr const char* kUsage = R"(usage: beliefbench <command> [options]
+constexpr const char* kUsage = R"(usage: beliefbench [--plugin LIB.so ...] <command> [options]
        beliefbench --help | --version
 
 Verifies belief-state estimators under unknown-but-bounded noise: does the set contain the truth,
@@ -49,6 +50,10 @@ commands:
             beliefbench report results/default [results/other] [--out DIR]
 
 `beliefbench <command> --help` describes a command's options.
+
+--plugin LIB.so (repeatable, before or after the command name) loads the estimators and policies
+of a plugin library before the command runs; every command then sees them like the built-ins
+(docs/plugins.md).
 
 exit status:
   0  success (inconsistent data in `estimate` is reported as a warning, not an error)
@@ -110,7 +115,9 @@ int main(int argc, char** argv) {
   namespace cli = bb::cli;
   cli::InstallStopHandlers();
   try {
-    return cli::Dispatch(std::vector<std::string>(argv + 1, argv + argc));
+    std::vector<std::string> args(argv + 1, argv + argc);
+    cli::LoadPlugins(cli::TakePluginOptions(args));
+    return cli::Dispatch(args);
   } catch (const bb::Interrupted&) {
     // Everything staged was removed while the exception unwound.
     std::cerr << "beliefbench: interrupted by " << cli::SignalName(cli::StopSignal())

@@ -30,6 +30,7 @@
 #include "commands.h"
 #include "exit_codes.h"
 #include "input_files.h"
+#include "plugin_option.h"
 #include "progress_option.h"
 #include "resume_plan.h"
 #include "signals.h"
@@ -109,7 +110,8 @@ std::string ReplayLine(const Suite& suite, const CellResult& cell, const MissLoc
                                              .scenario_params = scenario.params,
                                              .data = (out / file).string(),
                                              .estimator = estimator.type,
-                                             .estimator_params = estimator.params});
+                                             .estimator_params = estimator.params,
+                                             .plugins = LoadedPluginPaths()});
   // A cell can fail without a miss (a guaranteed estimator's inconsistent, unresolved or diverged
   // step): the line then names that step's kind.
   const std::string what =
@@ -126,7 +128,10 @@ std::string ClosedLoopMissLine(const Suite& suite, const ClosedLoopCellResult& c
   const TaskEntry& task = suite.tasks[static_cast<std::size_t>(cell.cell.task)];
   const EstimatorEntry& estimator = suite.estimators[static_cast<std::size_t>(cell.cell.estimator)];
   const PolicyEntry& policy = suite.policies[static_cast<std::size_t>(cell.cell.policy)];
-  std::vector<std::string> words = {"beliefbench", "simulate", "--task", task.type};
+  std::vector<std::string> words = {"beliefbench"};
+  for (const std::string& plugin : LoadedPluginPaths())
+    words.insert(words.end(), {"--plugin", plugin});
+  words.insert(words.end(), {"simulate", "--task", task.type});
   const auto add = [&](const char* option, const RawParams& params) {
     for (const auto& [name, value] : params) {
       words.insert(words.end(), {option, fmt::format("{}={}", name, value)});

@@ -25,7 +25,10 @@ function(bb_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(bb_${name} STATIC ${ARG_SOURCES})
   add_library(bb::${name} ALIAS bb_${name})
-  target_include_directories(bb_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  # The installed package (cmake/BbInstall.cmake) puts every exported library's headers under
+  # <prefix>/include.
+  target_include_directories(bb_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                               $<INSTALL_INTERFACE:include>)
   target_link_libraries(bb_${name} PUBLIC ${ARG_DEPS})
   target_compile_options(bb_${name} PRIVATE ${BB_WARNINGS})
 endfunction()

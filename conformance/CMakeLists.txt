@@ -15,4 +15,4 @@ bb_add_library(conformance
     src/options.cc
     src/runs.cc
     src/suite.cc
-  DEPS bb::estimators bb::envs bb::verify bb::alloc_counter GTest::gtest Boost::headers fmt::fmt)
+  DEPS bb::estimator_api bb::envs bb::verify bb::alloc_counter GTest::gtest Boost::headers fmt::fmt)

@@ -1,7 +1,10 @@
+# The interface, the registry and the plugin entry point (api/), which plugins link on their own.
+add_subdirectory(api)
+
+# The built-in families and the registry that holds them (builtin_registry.cc).
 bb_add_library(estimators
   SOURCES
-    src/estimator.cc
-    src/registry.cc
+    src/builtin_registry.cc
     src/gaussian/ekf.cc
     src/gaussian/gaussian_common.cc
     src/gaussian/kf.cc
@@ -21,7 +24,7 @@ bb_add_library(estimators
     src/set_membership/set_predictor.cc
     src/set_membership/sm_ellipsoid.cc
     src/set_membership/sm_sdp.cc
-  DEPS bb::core bb::yaml NLopt::nlopt yaml-cpp SDPA::sdpa)
+  DEPS bb::estimator_api bb::core bb::yaml NLopt::nlopt yaml-cpp SDPA::sdpa)
 
 # The performance gate's injected slowdown (scripts/perf-check shows it has teeth with it): a busy
 # wait of this many nanoseconds in every sm-ellipsoid step. 0, the default, compiles to nothing.

@@ -7,13 +7,15 @@
 # yaml and headers, so they are compiled here on their own.
 add_library(bb_fuzz_suite_schema STATIC ${PROJECT_SOURCE_DIR}/suites/src/suite_file.cc)
 target_include_directories(bb_fuzz_suite_schema PUBLIC ${PROJECT_SOURCE_DIR}/suites/include
-                                                       ${PROJECT_SOURCE_DIR}/estimators/include)
+                                                       ${PROJECT_SOURCE_DIR}/estimators/include
+                                                       ${PROJECT_SOURCE_DIR}/estimators/api/include)
 target_link_libraries(bb_fuzz_suite_schema PUBLIC bb::core bb::yaml)
 target_compile_options(bb_fuzz_suite_schema PRIVATE ${BB_WARNINGS})
 
 add_library(bb_fuzz_sbm_gain_file STATIC
             ${PROJECT_SOURCE_DIR}/estimators/src/set_membership/sbm_gain_file.cc)
-target_include_directories(bb_fuzz_sbm_gain_file PUBLIC ${PROJECT_SOURCE_DIR}/estimators/include)
+target_include_directories(bb_fuzz_sbm_gain_file PUBLIC ${PROJECT_SOURCE_DIR}/estimators/include
+                                                        ${PROJECT_SOURCE_DIR}/estimators/api/include)
 target_link_libraries(bb_fuzz_sbm_gain_file PUBLIC bb::core bb::yaml)
 target_compile_options(bb_fuzz_sbm_gain_file PRIVATE ${BB_WARNINGS})
 

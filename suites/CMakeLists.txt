@@ -25,8 +25,8 @@ bb_add_library(suites
     src/trial.cc
     src/validate.cc
     src/version.cc
-  DEPS bb::core bb::yaml bb::estimators bb::envs bb::verify bb::policies bb::reports yaml-cpp
-       Threads::Threads)
+  DEPS bb::core bb::yaml bb::estimators bb::envs bb::verify bb::verify_search bb::policies
+       bb::reports yaml-cpp Threads::Threads)
 target_compile_definitions(bb_suites PRIVATE BB_VERSION="${PROJECT_VERSION}")
 
 # The git commit, for policy files and results: a header regenerated at every build (rewritten

@@ -57,13 +57,15 @@ void RegisterBuiltinPolicies(PolicyRegistry& registry) {
   registry.Add(policies_internal::FilePolicyInfo());
 }
 
-const PolicyRegistry& BuiltinPolicyRegistry() {
-  static const PolicyRegistry registry = [] {
+PolicyRegistry& PluginHostPolicyRegistry() {
+  static PolicyRegistry registry = [] {
     PolicyRegistry r;
     RegisterBuiltinPolicies(r);
     return r;
   }();
   return registry;
 }
+
+const PolicyRegistry& BuiltinPolicyRegistry() { return PluginHostPolicyRegistry(); }
 
 }  // namespace bb

@@ -111,7 +111,9 @@ SuiteTrialClaim RunSuiteTrial(const Suite& suite, std::size_t scenario_index,
 }
 
 std::string ReplayCommand(const ReplaySpec& spec) {
-  std::vector<std::string> words = {"beliefbench", "estimate", "--scenario", spec.scenario};
+  std::vector<std::string> words = {"beliefbench"};
+  for (const std::string& plugin : spec.plugins) words.insert(words.end(), {"--plugin", plugin});
+  words.insert(words.end(), {"estimate", "--scenario", spec.scenario});
   for (const auto& [name, value] : spec.scenario_params) {
     words.insert(words.end(), {"--scenario-param", fmt::format("{}={}", name, value)});
   }

@@ -9,4 +9,4 @@ bb_add_test(verify_test
     step_record_test.cc
     summarize_test.cc
     timing_histogram_test.cc
-  DEPS bb::verify bb::envs)
+  DEPS bb::verify bb::verify_search bb::envs)

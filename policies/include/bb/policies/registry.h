@@ -44,7 +44,12 @@ class PolicyRegistry {
 // Registers random, greedy and oracle: a new built-in is one more line in registry.cc.
 void RegisterBuiltinPolicies(PolicyRegistry& registry);
 
-// A registry with the built-ins registered, for the executables.
+// The registry of the executables: the built-ins, and whatever the plugins loaded into this process
+// added (beliefbench --plugin, before the command runs).
 const PolicyRegistry& BuiltinPolicyRegistry();
+
+// The same object, writable, for the plugin loader. Add to it only before the command starts
+// (before any other thread reads it): the registry has no lock.
+PolicyRegistry& PluginHostPolicyRegistry();
 
 }  // namespace bb

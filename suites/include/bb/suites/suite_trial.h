@@ -88,9 +88,12 @@ struct ReplaySpec {
   std::string estimator;  // an estimator type
   RawParams estimator_params;
   std::string out = "out.csv";
+  // Plugin libraries the estimator comes from (beliefbench --plugin), repeated before the command.
+  std::vector<std::string> plugins = {};
 };
 
-// "beliefbench estimate --scenario S [--scenario-param k=v ...] --data D --estimator E
+// "beliefbench [--plugin P ...] estimate --scenario S [--scenario-param k=v ...] --data D
+// --estimator E
 // [--param k=v ...] --out F", every word quoted for the POSIX shell (ShellQuote) where needed.
 std::string ReplayCommand(const ReplaySpec& spec);
 

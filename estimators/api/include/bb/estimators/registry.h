@@ -1,7 +1,8 @@
 // Estimators by name: a factory, its declared parameters and the guarantee it carries.
 //
 // Filled by an explicit RegisterBuiltinEstimators() call (no static initialisers: a static library
-// drops objects nobody references). Plugins add themselves the same way; see docs/plugins.md.
+// drops objects nobody references). Plugins add themselves the same way, from their entry point;
+// see docs/plugins.md.
 #pragma once
 
 #include <functional>
@@ -53,11 +54,20 @@ class Registry {
   std::vector<EstimatorInfo> entries_;
 };
 
+// The three functions below are defined in bb::estimators, next to the built-in families, not in
+// bb::estimator_api: a plugin, which links only the API, reaches the built-ins through the host's
+// registry handed to its entry point (bb/estimators/plugin.h), never through these.
+
 // Registers every built-in estimator (set-membership, Gaussian and particle families) explicitly:
-// a new built-in is one more line in registry.cc.
+// a new built-in is one more line in builtin_registry.cc.
 void RegisterBuiltinEstimators(Registry& registry);
 
-// A registry with the built-ins registered, for the executables.
+// The registry of the executables: the built-ins, and whatever the plugins loaded into this process
+// added (beliefbench --plugin, before the command runs).
 const Registry& BuiltinRegistry();
+
+// The same object, writable, for the plugin loader. Add to it only before the command starts
+// (before any other thread reads it): the registry has no lock.
+Registry& PluginHostRegistry();
 
 }  // namespace bb

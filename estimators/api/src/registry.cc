@@ -7,13 +7,6 @@
 
 #include "bb/core/error.h"
 #include "bb/core/quote.h"
-#include "bb/estimators/gaussian/ekf.h"
-#include "bb/estimators/gaussian/kf.h"
-#include "bb/estimators/gaussian/ukf.h"
-#include "bb/estimators/particle/pf.h"
-#include "bb/estimators/set_membership/sbm.h"
-#include "bb/estimators/set_membership/sm_ellipsoid.h"
-#include "bb/estimators/set_membership/sm_sdp.h"
 
 namespace bb {
 
@@ -71,25 +64,6 @@ std::unique_ptr<Estimator> Registry::Create(std::string_view name, const SystemM
                                  fmt::join(NonlinearNames(), ", ")));
   }
   return info.factory(model, params);
-}
-
-void RegisterBuiltinEstimators(Registry& registry) {
-  RegisterSmEllipsoid(registry);
-  RegisterSmSdp(registry);
-  RegisterSbm(registry);
-  RegisterKalmanFilter(registry);
-  RegisterExtendedKalmanFilter(registry);
-  RegisterUnscentedKalmanFilter(registry);
-  RegisterParticleFilter(registry);
-}
-
-const Registry& BuiltinRegistry() {
-  static const Registry registry = [] {
-    Registry r;
-    RegisterBuiltinEstimators(r);
-    return r;
-  }();
-  return registry;
 }
 
 }  // namespace bb
