@@ -100,3 +100,5 @@ if(BB_BUILD_TESTS)
   add_subdirectory(conformance)
   add_subdirectory(tests)
 endif()
+
+include(cmake/BbInstall.cmake)

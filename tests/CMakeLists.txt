@@ -16,3 +16,4 @@ if(TARGET bb_bench)
   add_test(NAME bench_smoke
            COMMAND bb_bench "--benchmark_filter=/n:2$|^loop/|^trial-loop/" --benchmark_min_time=0.001)
 endif()
+add_subdirectory(install)

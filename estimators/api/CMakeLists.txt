@@ -7,9 +7,9 @@ bb_add_library(estimator_api
     src/registry.cc
   DEPS bb::core fmt::fmt)
 
-# bb/estimators/plugin_version.h: the version a plugin's descriptor carries.
+# bb/estimators/plugin_version.h: the version a plugin's descriptor carries (installed by
+# cmake/BbInstall.cmake from this folder).
 set(BB_ESTIMATOR_API_GENERATED ${CMAKE_BINARY_DIR}/generated/estimator_api)
 configure_file(plugin_version.h.in ${BB_ESTIMATOR_API_GENERATED}/bb/estimators/plugin_version.h
                @ONLY)
 target_include_directories(bb_estimator_api PUBLIC $<BUILD_INTERFACE:${BB_ESTIMATOR_API_GENERATED}>)
-set(BB_ESTIMATOR_API_GENERATED ${BB_ESTIMATOR_API_GENERATED} PARENT_SCOPE)

@@ -20,11 +20,29 @@ endfunction()
 # Every command on good and bad input; fit-gain end to end (writes a gain file that estimate and
 # run use); inconsistent data, the ground-truth check, falsify's starts and diverging scenarios;
 # outputs under faults (interrupts, concurrent runs, unwritable or protected paths, replays);
-# train and eval on tiny PPO runs; report on good and bad input, and its page in headless Chromium
+# train and eval on tiny PPO runs; --plugin with the test plugins of plugins/ (built below);
+# report on good and bad input, and its page in headless Chromium
 # (ReportBrowserTest.*, label `browser`: `ctest -L browser`; skipped where Chromium is missing).
 bb_add_cli_test(cli_test
   SOURCES cli_test.cc closed_loop_run_test.cc fit_gain_test.cc guarantees_cli_test.cc outputs_test.cc
-          falsify_results_test.cc policies_suite_test.cc report_browser_test.cc report_cli_test.cc
+          falsify_results_test.cc plugin_test.cc policies_suite_test.cc report_browser_test.cc
+          report_cli_test.cc
           results_store_run_test.cc resume_test.cc simulate_test.cc store_tables_test.cc
           train_eval_test.cc
   LABELLED "ReportBrowserTest.*" browser)
+
+# The tiny plugins the loader tests load (plugin_test.cc): one that reuses built-ins by name, one
+# that registers a taken name, one built "for another version", and a library without the entry
+# points. Shared libraries over the position-independent API libraries (cmake/BbInstall.cmake).
+set(bb_test_plugins alias duplicate other_version no_entry_point)
+foreach(plugin IN LISTS bb_test_plugins)
+  add_library(bb_test_${plugin}_plugin MODULE plugins/${plugin}_plugin.cc)
+  target_link_libraries(bb_test_${plugin}_plugin PRIVATE bb::estimator_api bb::policies)
+  target_compile_options(bb_test_${plugin}_plugin PRIVATE ${BB_WARNINGS} -Werror)
+  set_target_properties(bb_test_${plugin}_plugin PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/plugins)
+  add_dependencies(cli_test bb_test_${plugin}_plugin)
+  string(TOUPPER ${plugin} upper)
+  target_compile_definitions(cli_test PRIVATE
+    BB_TEST_${upper}_PLUGIN="$<TARGET_FILE:bb_test_${plugin}_plugin>")
+endforeach()
