@@ -42,8 +42,9 @@ void WriteFalsifyResults(ResultFolder& folder, const FalsifySearch& search,
     info.run.host = CurrentHost();
     info.run.started_at = search.started_at;
     std::vector<std::string> words = {"beliefbench"};
-    for (const std::string& plugin : LoadedPluginPaths())
+    for (const std::string& plugin : LoadedPluginPaths()) {
       words.insert(words.end(), {"--plugin", plugin});
+    }
     words.emplace_back("falsify");
     words.insert(words.end(), search.command.begin(), search.command.end());
     info.suite_text = ShellCommand(words);

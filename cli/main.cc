@@ -19,7 +19,8 @@
 namespace bb::cli {
 namespace {
 
-constexpr const char* kUsage = R"(usage: beliefbench [--plugin LIB.so ...] <command> [options]
+constexpr const char* kUsage = R"(usage: beliefbench <command> [options]
+       beliefbench --plugin LIB.so [--plugin LIB2.so ...] <command> [options]
        beliefbench --help | --version
 
 Verifies belief-state estimators under unknown-but-bounded noise: does the set contain the truth,

@@ -15,12 +15,12 @@
 namespace bb::cli {
 namespace {
 
-using AbiFunction = const bb_plugin_abi* (*)();
-using RegisterFunction = int (*)(const bb_plugin_host*);
+using AbiFunction = const BbPluginAbi* (*)();
+using RegisterFunction = int (*)(const BbPluginHost*);
 
 // This build's descriptor, expanded here so that it describes the host.
-const bb_plugin_abi& HostAbi() {
-  static const bb_plugin_abi abi = {BB_PLUGIN_BELIEFBENCH_VERSION, BB_PLUGIN_TOOLCHAIN};
+const BbPluginAbi& HostAbi() {
+  static const BbPluginAbi abi = {BB_PLUGIN_BELIEFBENCH_VERSION, BB_PLUGIN_TOOLCHAIN};
   return abi;
 }
 
@@ -66,8 +66,8 @@ void LoadPlugin(const std::string& path, Registry& estimators, PolicyRegistry& p
                                                                 : BB_PLUGIN_REGISTER_SYMBOL,
                                         BB_PLUGIN_ABI_SYMBOL, BB_PLUGIN_REGISTER_SYMBOL));
   }
-  const bb_plugin_abi* plugin_abi = abi_function();
-  const bb_plugin_abi& host_abi = HostAbi();
+  const BbPluginAbi* plugin_abi = abi_function();
+  const BbPluginAbi& host_abi = HostAbi();
   if (plugin_abi == nullptr || plugin_abi->beliefbench_version == nullptr ||
       plugin_abi->toolchain == nullptr) {
     dlclose(handle);
@@ -87,7 +87,7 @@ void LoadPlugin(const std::string& path, Registry& estimators, PolicyRegistry& p
   // Past this point the library stays loaded even on failure: whatever it registered before it
   // failed holds factories in it (the command stops anyway).
   std::array<char, 512> message{};
-  const bb_plugin_host host = {&host_abi, &estimators, &policies, message.data(), message.size()};
+  const BbPluginHost host = {&host_abi, &estimators, &policies, message.data(), message.size()};
   if (register_function(&host) != 0) {
     throw InputError(where, fmt::format("registration failed: {}",
                                         message[0] == '\0' ? std::string("no reason given")

@@ -129,8 +129,9 @@ std::string ClosedLoopMissLine(const Suite& suite, const ClosedLoopCellResult& c
   const EstimatorEntry& estimator = suite.estimators[static_cast<std::size_t>(cell.cell.estimator)];
   const PolicyEntry& policy = suite.policies[static_cast<std::size_t>(cell.cell.policy)];
   std::vector<std::string> words = {"beliefbench"};
-  for (const std::string& plugin : LoadedPluginPaths())
+  for (const std::string& plugin : LoadedPluginPaths()) {
     words.insert(words.end(), {"--plugin", plugin});
+  }
   words.insert(words.end(), {"simulate", "--task", task.type});
   const auto add = [&](const char* option, const RawParams& params) {
     for (const auto& [name, value] : params) {

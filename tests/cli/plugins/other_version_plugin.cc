@@ -4,12 +4,12 @@
 
 #include "bb/estimators/plugin.h"
 
-extern "C" __attribute__((visibility("default"))) const bb_plugin_abi* bb_plugin_abi_descriptor() {
-  static const bb_plugin_abi descriptor = {"0.0.1", BB_PLUGIN_TOOLCHAIN};
+extern "C" __attribute__((visibility("default"))) const BbPluginAbi* bb_plugin_abi_descriptor() {
+  static const BbPluginAbi descriptor = {"0.0.1", BB_PLUGIN_TOOLCHAIN};
   return &descriptor;
 }
 
 // Reaching it is a bug of the host's check: fail loudly.
-extern "C" __attribute__((visibility("default"))) int bb_plugin_register(const bb_plugin_host*) {
+extern "C" __attribute__((visibility("default"))) int bb_plugin_register(const BbPluginHost*) {
   std::abort();
 }

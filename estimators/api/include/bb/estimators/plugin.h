@@ -6,8 +6,8 @@
 //
 // which defines the two extern "C" functions the host looks up (dlsym):
 //
-//   const bb_plugin_abi* bb_plugin_abi_descriptor(void)   what the plugin was built against
-//   int bb_plugin_register(const bb_plugin_host* host)    adds the plugin's entries to the host's
+//   const BbPluginAbi* bb_plugin_abi_descriptor(void)   what the plugin was built against
+//   int bb_plugin_register(const BbPluginHost* host)    adds the plugin's entries to the host's
 //                                                         registries; 0 on success
 //
 // The host compares the descriptor with its own before it calls anything that touches a C++
@@ -37,15 +37,15 @@ extern "C" {
 // What a binary was built against. Plain C, and only ever extended at the end, so that a host can
 // read the descriptor of a plugin from any beliefbench version and name both versions when they
 // differ.
-struct bb_plugin_abi {
+struct BbPluginAbi {
   const char* beliefbench_version;  // "0.1.0": the project's VERSION in CMake
   const char* toolchain;            // BB_PLUGIN_TOOLCHAIN below
 };
 
 // What the host hands bb_plugin_register. On failure the entry point writes a one-line reason,
 // NUL-terminated, into error[0 .. error_size).
-struct bb_plugin_host {
-  const bb_plugin_abi* abi;  // the host's
+struct BbPluginHost {
+  const BbPluginAbi* abi;  // the host's
   bb::Registry* estimators;
   bb::PolicyRegistry* policies;
   char* error;
@@ -130,13 +130,13 @@ struct PluginContext {
 
 namespace plugin_detail {
 
-inline bool SameAbi(const bb_plugin_abi& a, const bb_plugin_abi& b) {
+inline bool SameAbi(const BbPluginAbi& a, const BbPluginAbi& b) {
   return std::strcmp(a.beliefbench_version, b.beliefbench_version) == 0 &&
          std::strcmp(a.toolchain, b.toolchain) == 0;
 }
 
 // Copies `text` into the host's error buffer, truncated, NUL-terminated.
-inline void WriteError(const bb_plugin_host& host, const char* text) {
+inline void WriteError(const BbPluginHost& host, const char* text) {
   if (host.error == nullptr || host.error_size == 0) return;
   std::size_t n = std::strlen(text);
   if (n >= host.error_size) n = host.error_size - 1;
@@ -146,7 +146,7 @@ inline void WriteError(const bb_plugin_host& host, const char* text) {
 
 // The body of bb_plugin_register: no exception may cross the C boundary.
 template <typename RegisterFunction>
-int Register(const bb_plugin_host* host, const bb_plugin_abi& built_against,
+int Register(const BbPluginHost* host, const BbPluginAbi& built_against,
              RegisterFunction&& register_function) noexcept {
   if (host == nullptr) return 1;
   if (host->abi == nullptr || !SameAbi(*host->abi, built_against)) {
@@ -178,13 +178,12 @@ int Register(const bb_plugin_host* host, const bb_plugin_abi& built_against,
 // Defines the plugin's two entry points around `register_function`, a function (or a lambda
 // without captures) taking bb::PluginContext&. Use it once per shared library, at namespace scope.
 #define BB_PLUGIN_ENTRY_POINT(register_function)                                                   \
-  extern "C" __attribute__((visibility("default"))) const bb_plugin_abi* bb_plugin_abi_descriptor( \
+  extern "C" __attribute__((visibility("default"))) const BbPluginAbi* bb_plugin_abi_descriptor(   \
       void) {                                                                                      \
-    static const bb_plugin_abi built_against = {BB_PLUGIN_BELIEFBENCH_VERSION,                     \
-                                                BB_PLUGIN_TOOLCHAIN};                              \
+    static const BbPluginAbi built_against = {BB_PLUGIN_BELIEFBENCH_VERSION, BB_PLUGIN_TOOLCHAIN}; \
     return &built_against;                                                                         \
   }                                                                                                \
   extern "C" __attribute__((visibility("default"))) int bb_plugin_register(                        \
-      const bb_plugin_host* host) {                                                                \
+      const BbPluginHost* host) {                                                                  \
     return ::bb::plugin_detail::Register(host, *bb_plugin_abi_descriptor(), register_function);    \
   }
