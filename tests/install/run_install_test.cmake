@@ -54,6 +54,19 @@ foreach(library sdpa dmumps mumps openblas blas lapack nlopt)
   endif()
 endforeach()
 
+# Nor does anything the example links or compiles with: SDPA is a static archive, which leaves no
+# NEEDED entry, so the build rules are read too.
+file(GLOB example_rules ${example_build}/build.ninja ${example_build}/CMakeFiles/rules.ninja)
+foreach(rules IN LISTS example_rules)
+  file(READ ${rules} text)
+  string(TOLOWER "${text}" text)
+  foreach(library sdpa mumps openblas nlopt)
+    if(text MATCHES "${library}")
+      message(FATAL_ERROR "the example's build (${rules}) names ${library}")
+    endif()
+  endforeach()
+endforeach()
+
 step("the example's conformance test" ${example_build}/interval_box_conformance_test)
 if(NOT step_output MATCHES "PASSED")
   message(FATAL_ERROR "the conformance test passed nothing:\n${step_output}")
