@@ -32,9 +32,10 @@ bb_add_cli_test(cli_test
   LABELLED "ReportBrowserTest.*" browser)
 
 # The tiny plugins the loader tests load (plugin_test.cc): one that reuses built-ins by name, one
-# that registers a taken name, one built "for another version", and a library without the entry
-# points. Shared libraries over the position-independent API libraries (cmake/BbInstall.cmake).
-set(bb_test_plugins alias duplicate other_version no_entry_point)
+# that registers a taken name, one built "for another version", one "by another toolchain", and a
+# library without the entry points. Shared libraries over the position-independent API libraries
+# (cmake/BbInstall.cmake).
+set(bb_test_plugins alias duplicate other_version other_toolchain no_entry_point)
 foreach(plugin IN LISTS bb_test_plugins)
   add_library(bb_test_${plugin}_plugin MODULE plugins/${plugin}_plugin.cc)
   target_link_libraries(bb_test_${plugin}_plugin PRIVATE bb::estimator_api bb::policies)

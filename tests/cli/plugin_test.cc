@@ -151,6 +151,17 @@ TEST_F(PluginTest, RefusesAPluginOfAnotherVersionNamingBoth) {
       << r.err;
 }
 
+// The same version from another compiler and standard library is refused too: the registry's
+// layout is only known to agree when the whole toolchain does.
+TEST_F(PluginTest, RefusesAPluginOfAnotherToolchain) {
+  const std::string path = BB_TEST_OTHER_TOOLCHAIN_PLUGIN;
+  ExpectBadInput({"--plugin", path, "list"},
+                 std::string("--plugin ") + path + ": built for beliefbench " + BB_VERSION +
+                     " (GCC 4.8.5, libstdc++ 20150623 cxx11-abi 0, C++ 201103L), but this is "
+                     "beliefbench " +
+                     BB_VERSION + " (");
+}
+
 TEST_F(PluginTest, RefusesALibraryWithoutTheEntryPoint) {
   const std::string path = BB_TEST_NO_ENTRY_POINT_PLUGIN;
   ExpectBadInput({"list", "--plugin", path},
