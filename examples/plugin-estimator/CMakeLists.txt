@@ -16,8 +16,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# Exactly the version the host runs: a plugin built against another one is refused at load time.
-find_package(beliefbench 0.1.0 EXACT REQUIRED CONFIG)
+# The installed beliefbench this plugin is for: the beliefbench executable of the same install is
+# the one that loads it (another version refuses it at load time). A project that pins a release
+# writes find_package(beliefbench X.Y.Z EXACT ...); the package's version file accepts only X.Y.Z.
+find_package(beliefbench REQUIRED CONFIG)
 
 # The estimator and its registration, as a static library of position-independent code, shared
 # by the plugin and by the test.

@@ -17,6 +17,7 @@ add_test(NAME install_plugin_example
                  -DCXX=${CMAKE_CXX_COMPILER}
                  -DLAUNCHER=${bb_launcher}
                  -DSANITIZE=${BB_SANITIZE}
+                 -DVERSION=${PROJECT_VERSION}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_install_test.cmake)
 # The install step reads every installed target, so the test needs the whole build; under a
 # sanitizer it says why it skips.

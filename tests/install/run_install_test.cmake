@@ -29,6 +29,11 @@ foreach(file bin/beliefbench include/bb/estimators/plugin.h include/bb/estimator
     message(FATAL_ERROR "the install lacks ${file}")
   endif()
 endforeach()
+# The version file answers for this version only.
+file(READ ${prefix}/lib/cmake/beliefbench/beliefbenchConfigVersion.cmake version_file)
+if(NOT version_file MATCHES "set\\(PACKAGE_VERSION \"${VERSION}\"\\)")
+  message(FATAL_ERROR "beliefbenchConfigVersion.cmake does not name version ${VERSION}")
+endif()
 # Nothing of the built-in families is installed.
 if(EXISTS ${prefix}/include/bb/estimators/set_membership)
   message(FATAL_ERROR "the install has the built-in families' headers")
