@@ -30,8 +30,8 @@ bb_add_library(suites
     src/trial.cc
     src/validate.cc
     src/version.cc
-  DEPS bb::core bb::yaml bb::estimators bb::envs bb::verify bb::policies bb::reports yaml-cpp
-       Threads::Threads Boost::serialization)
+  DEPS bb::core bb::yaml bb::estimators bb::envs bb::verify bb::verify_search bb::policies
+       bb::reports yaml-cpp Threads::Threads Boost::serialization)
 
 # Suite runs across MPI ranks (work_group.h): MPI's collectives when the build has MPI, else a
 # single process that refuses to be started as several.
