@@ -8,6 +8,7 @@ bb_add_library(core
     src/ellipsoidal_intersector.cc
     src/householder_ql.cc
     src/instruction_set.cc
+    src/interval_box.cc
     src/intersection_status.cc
     src/linalg.cc
     src/linear_model.cc
@@ -22,6 +23,7 @@ bb_add_library(core
     src/quote.cc
     src/random.cc
     src/smooth_map.cc
+    src/sparse_linear_model.cc
     src/step_clock.cc
     src/step_status.cc
     src/strip_intersector.cc

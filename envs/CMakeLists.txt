@@ -12,8 +12,10 @@ bb_add_library(envs
     src/scenario_pendulum.cc
     src/scenario_random_stable.cc
     src/scenario_scalar.cc
+    src/scenario_sparse_grid.cc
     src/scenario_van_der_pol.cc
     src/simulate.cc
+    src/sparse_grid.cc
     src/task.cc
     src/task_mountain_hike.cc
     src/task_registry.cc

@@ -19,6 +19,7 @@ bb_add_library(estimators
     src/set_membership/joint_ellipsoid_sdp.cc
     src/set_membership/sdp_problem.cc
     src/set_membership/set_predictor.cc
+    src/set_membership/sm_box.cc
     src/set_membership/sm_ellipsoid.cc
     src/set_membership/sm_sdp.cc
   DEPS bb::core bb::yaml NLopt::nlopt yaml-cpp SDPA::sdpa)

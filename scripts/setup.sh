@@ -19,6 +19,8 @@ BB_PACKAGES=(
   libeigen3-dev libboost-dev libfmt-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libnlopt-dev libnlopt-cxx-dev libsdpa-dev
   libsqlite3-dev
+  # the sparse track: CHOLMOD (kf-sparse's sparse Cholesky factorisations)
+  libsuitesparse-dev
   # `beliefbench report` inlines Chart.js into its page; its browser test opens the page in
   # headless Chromium.
   libjs-chart.js chromium

@@ -38,5 +38,6 @@ ScenarioDef RandomStableScenario();      // scenario_random_stable.cc
 ScenarioDef ScalarScenario();            // scenario_scalar.cc
 ScenarioDef PendulumScenario();          // scenario_pendulum.cc
 ScenarioDef VanDerPolScenario();         // scenario_van_der_pol.cc
+ScenarioDef SparseGridScenario();        // scenario_sparse_grid.cc
 
 }  // namespace bb::envs_internal

@@ -12,6 +12,7 @@
 #include "bb/estimators/gaussian/ukf.h"
 #include "bb/estimators/particle/pf.h"
 #include "bb/estimators/set_membership/sbm.h"
+#include "bb/estimators/set_membership/sm_box.h"
 #include "bb/estimators/set_membership/sm_ellipsoid.h"
 #include "bb/estimators/set_membership/sm_sdp.h"
 
@@ -77,6 +78,7 @@ void RegisterBuiltinEstimators(Registry& registry) {
   RegisterSmEllipsoid(registry);
   RegisterSmSdp(registry);
   RegisterSbm(registry);
+  RegisterSmBox(registry);
   RegisterKalmanFilter(registry);
   RegisterExtendedKalmanFilter(registry);
   RegisterUnscentedKalmanFilter(registry);
