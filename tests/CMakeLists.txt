@@ -8,6 +8,7 @@ add_subdirectory(reports)
 add_subdirectory(suites)
 add_subdirectory(cli)
 add_subdirectory(conformance)
+add_subdirectory(sparse)
 
 # The benchmark program must keep running (a smoke test on the smallest size, on the closed loop and
 # on the trial loop; it measures nothing and enforces no ratio: speed targets are read from full
