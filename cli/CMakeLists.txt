@@ -19,8 +19,9 @@ add_executable(beliefbench
   run_command.cc
   signals.cc
   simulate_command.cc
+  sparse_command.cc
   train_command.cc
   trajectory_csv.cc)
-target_link_libraries(beliefbench PRIVATE bb::suites bb::reports bb::envs bb::estimators bb::core
+target_link_libraries(beliefbench PRIVATE bb::suites bb::sparse bb::reports bb::envs bb::estimators bb::core
                                           fmt::fmt yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(beliefbench PRIVATE ${BB_WARNINGS})

@@ -16,5 +16,6 @@ int SimulateCommand(const std::vector<std::string>& args);
 int TrainCommand(const std::vector<std::string>& args);
 int EvalCommand(const std::vector<std::string>& args);
 int ReportCommand(const std::vector<std::string>& args);
+int SparseCommand(const std::vector<std::string>& args);
 
 }  // namespace bb::cli

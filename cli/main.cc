@@ -44,6 +44,9 @@ commands:
             --steps 1000000 --out policy.json
   eval      evaluate a trained (or scripted) policy on closed-loop episodes: beliefbench eval
             --policy policy.json --episodes 100 --seed 7
+  sparse    run the high-dimensional track (sparse-grid up to n = 10 000, sm-box and
+            kf-sparse): beliefbench sparse --side 100 --estimators sm-box,kf-sparse
+            --trials 3 --steps 50 --seed 1
   report    write report.html (charts, one self-contained page) and report.md from the results
             of runs; a second results folder is compared with the first:
             beliefbench report results/default [results/other] [--out DIR]
@@ -68,7 +71,7 @@ int Dispatch(const std::vector<std::string>& args) {
   if (args.empty()) {
     throw InputError(
         "",
-        "missing command (run, estimate, list, fit-gain, falsify, simulate, train, eval or report; "
+        "missing command (run, estimate, list, fit-gain, falsify, simulate, train, eval, report or sparse; "
         "see "
         "beliefbench --help)");
   }
@@ -92,14 +95,15 @@ int Dispatch(const std::vector<std::string>& args) {
   if (command == "train") return TrainCommand(rest);
   if (command == "eval") return EvalCommand(rest);
   if (command == "report") return ReportCommand(rest);
+  if (command == "sparse") return SparseCommand(rest);
   if (!command.empty() && command[0] == '-') {
     throw InputError(
         "", fmt::format("unknown option {} (valid: --help, --version, or a command: "
-                        "run, estimate, list, fit-gain, falsify, simulate, train, eval, report)",
+                        "run, estimate, list, fit-gain, falsify, simulate, train, eval, report, sparse)",
                         bb::QuoteExcerpt(command)));
   }
   throw InputError("", fmt::format("unknown command {} (valid: run, estimate, list, fit-gain, "
-                                   "falsify, simulate, train, eval, report)",
+                                   "falsify, simulate, train, eval, report, sparse)",
                                    bb::QuoteExcerpt(command)));
 }
 

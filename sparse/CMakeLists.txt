@@ -1,5 +1,7 @@
 # The sparse (high-dimensional) track: estimators over SparseLinearModel that never form an n x n
 # matrix (sm-box, kf-sparse on CHOLMOD), their registry, box noise and the trial loop.
+# OpenMP: only to keep CHOLMOD's own OpenMP regions on one thread (src/kf_sparse.cc says why).
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 bb_add_library(sparse
   SOURCES
     src/box_noise.cc
@@ -8,4 +10,4 @@ bb_add_library(sparse
     src/sparse_registry.cc
     src/sparse_sm_box.cc
     src/sparse_track.cc
-  DEPS bb::core CHOLMOD::cholmod fmt::fmt Boost::headers)
+  DEPS bb::core CHOLMOD::cholmod OpenMP::OpenMP_CXX fmt::fmt Boost::headers)

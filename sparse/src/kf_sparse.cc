@@ -1,6 +1,7 @@
 #include "bb/sparse/kf_sparse.h"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
@@ -57,6 +58,15 @@ ColSparse PatternOf(const ColSparse& m) {
   return p;
 }
 
+// Debian's CHOLMOD 3.0.14 runs parts of its supernodal factorisation in OpenMP regions with a
+// compiled-in num_threads(4). The window matrices here (at most ~10^5 rows) are too small for that
+// to pay, and on a 2-core machine shared with other work the extra threads mostly spin: a step at
+// n = 1024, window 8, took 63 ms with them and 37 ms without. With max-active-levels 0 every
+// OpenMP region runs on the thread that reaches it. It is process-wide, which is safe here:
+// nothing else in beliefbench uses OpenMP (OpenBLAS is the pthread build and is already held to
+// one thread by OPENBLAS_NUM_THREADS in scripts/setup.sh).
+void RunOpenMpRegionsSerially() { omp_set_max_active_levels(0); }
+
 }  // namespace
 
 KfSparse::KfSparse(const SparseLinearModel& model, const KfSparseOptions& options)
@@ -73,6 +83,7 @@ KfSparse::KfSparse(const SparseLinearModel& model, const KfSparseOptions& option
       b_(model.B),
       c_rows_(model.C) {
   if (window_ < 1) throw std::invalid_argument("KfSparse: window must be >= 1");
+  RunOpenMpRegionsSerially();
   if (probes_ < 1) throw std::invalid_argument("KfSparse: probes must be >= 1");
   RequirePositive(model.process_half_widths, "process noise half-widths");
   RequirePositive(model.observation_half_widths, "observation noise half-widths");
@@ -163,6 +174,7 @@ KfSparse::Window& KfSparse::WindowOf(int states) const {
     }
   }
   w->factor = std::make_unique<Factor>();
+  w->factor->setMode(Eigen::CholmodAuto);
   w->factor->analyzePattern(w->matrix);
   if (w->factor->info() != Eigen::Success) {
     throw std::runtime_error("kf-sparse: CHOLMOD's symbolic analysis failed");

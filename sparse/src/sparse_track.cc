@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include "bb/core/ellipsoid.h"
 
@@ -70,11 +71,17 @@ std::vector<SparseTrackResult> RunSparseTrack(const SparseLinearModel& model,
                                               const SparseRegistry& registry,
                                               const SparseTrackOptions& options) {
   model.Validate();
-  std::vector<SparseTrackResult> results;
+  // Every estimator is created before any runs, so that a bad parameter fails at once.
+  std::vector<std::unique_ptr<SparseEstimator>> created;
   for (const std::string& name : estimators) {
     const auto found = options.params.find(name);
-    const auto estimator =
-        registry.Create(name, model, found == options.params.end() ? RawParams{} : found->second);
+    created.push_back(
+        registry.Create(name, model, found == options.params.end() ? RawParams{} : found->second));
+  }
+  std::vector<SparseTrackResult> results;
+  for (std::size_t k = 0; k < estimators.size(); ++k) {
+    const std::string& name = estimators[k];
+    SparseEstimator* estimator = created[k].get();
     SparseTrackResult result;
     result.estimator = name;
     result.guarantee = estimator->guarantee();
@@ -113,6 +120,7 @@ std::vector<SparseTrackResult> RunSparseTrack(const SparseLinearModel& model,
           static_cast<double>(busy.count()) / static_cast<double>(result.steps);
     }
     results.push_back(std::move(result));
+    created[k].reset();  // its factorisations are not needed any more
   }
   return results;
 }

@@ -63,7 +63,7 @@ class KfSparse final : public SparseEstimator {
 
  private:
   using ColSparse = Eigen::SparseMatrix<double>;
-  using Factor = Eigen::CholmodSupernodalLLT<ColSparse, Eigen::Lower>;
+  using Factor = Eigen::CholmodDecomposition<ColSparse, Eigen::Lower>;
   // A window of k states: the lower triangle of the block tridiagonal pattern, where each
   // diagonal block's values sit (block_positions[b][e] is the storage index of entry e of
   // diag_pattern_ in block b), and CHOLMOD's symbolic analysis of it.
