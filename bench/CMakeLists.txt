@@ -10,8 +10,9 @@ add_executable(bb_bench
   reference_bench.cc
   set_ops_bench.cc
   sets_bench.cc
+  sparse_bench.cc
   trial_loop_bench.cc)
-target_link_libraries(bb_bench PRIVATE bb::suites bb::policies bb::estimators bb::envs bb::core benchmark::benchmark fmt::fmt)
+target_link_libraries(bb_bench PRIVATE bb::sparse bb::suites bb::policies bb::estimators bb::envs bb::core benchmark::benchmark fmt::fmt)
 target_compile_options(bb_bench PRIVATE ${BB_WARNINGS})
 # The trial-loop benchmarks read the default suite from the source tree.
 target_compile_definitions(bb_bench PRIVATE BB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
