@@ -6,8 +6,9 @@
 // and the dense estimators on the dense catalog form of the same grid (n x n matrices):
 //   sparse-dense/{sm-box,sm-ellipsoid,kf}/n:N   N = 100 and 1024
 // One iteration is one Update and one Predict on a precomputed trajectory (uniform noise), as in
-// the step/ benchmarks, after 8 untimed steps (kf-sparse's window full). The large sizes run few iterations (MinTime 0.01 s): a kf-sparse step at
-// n = 10 000 takes about a second. docs/benchmarks.md has the figures and the fitted growth.
+// the step/ benchmarks, after 8 untimed steps (kf-sparse's window full). The large sizes run few
+// iterations (MinTime 0.01 s): a kf-sparse step at n = 10 000 takes about a second.
+// docs/benchmarks.md has the figures and the fitted growth.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
@@ -103,8 +104,8 @@ int RegisterSparseBenchmarks() {
           [variant, n](benchmark::State& s) {
             SparseFixture f = MakeSparseFixture(SideOf(n), variant.estimator, variant.params);
             RunSparseSteps(s, f);
-            s.SetLabel(fmt::format("p={} nnz(A)={}", f.grid.model.obs_dim(),
-                                   f.grid.model.A.nonZeros()));
+            s.SetLabel(
+                fmt::format("p={} nnz(A)={}", f.grid.model.obs_dim(), f.grid.model.A.nonZeros()));
           });
       b->Unit(benchmark::kMicrosecond);
       // Few iterations for the slow steps (a kf-sparse step at n = 10 000 takes about a second).
@@ -115,8 +116,8 @@ int RegisterSparseBenchmarks() {
     for (int n : {100, 1024}) {
       auto* b = benchmark::RegisterBenchmark(
           fmt::format("sparse-dense/{}/n:{}", name, n).c_str(), [name, n](benchmark::State& s) {
-            bench::StepFixture f = bench::MakeFixture(
-                "sparse-grid", {{"side", std::to_string(SideOf(n))}}, name, {});
+            bench::StepFixture f =
+                bench::MakeFixture("sparse-grid", {{"side", std::to_string(SideOf(n))}}, name, {});
             bench::RunSteps(s, f);
           });
       b->Unit(benchmark::kMicrosecond);

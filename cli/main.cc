@@ -69,11 +69,9 @@ std::string OneLine(const std::string& text) { return bb::OneLineMessage(text); 
 
 int Dispatch(const std::vector<std::string>& args) {
   if (args.empty()) {
-    throw InputError(
-        "",
-        "missing command (run, estimate, list, fit-gain, falsify, simulate, train, eval, report or sparse; "
-        "see "
-        "beliefbench --help)");
+    throw InputError("",
+                     "missing command (run, estimate, list, fit-gain, falsify, simulate, train, "
+                     "eval, report or sparse; see beliefbench --help)");
   }
   const std::string& command = args[0];
   const std::vector<std::string> rest(args.begin() + 1, args.end());
@@ -98,9 +96,10 @@ int Dispatch(const std::vector<std::string>& args) {
   if (command == "sparse") return SparseCommand(rest);
   if (!command.empty() && command[0] == '-') {
     throw InputError(
-        "", fmt::format("unknown option {} (valid: --help, --version, or a command: "
-                        "run, estimate, list, fit-gain, falsify, simulate, train, eval, report, sparse)",
-                        bb::QuoteExcerpt(command)));
+        "", fmt::format(
+                "unknown option {} (valid: --help, --version, or a command: "
+                "run, estimate, list, fit-gain, falsify, simulate, train, eval, report, sparse)",
+                bb::QuoteExcerpt(command)));
   }
   throw InputError("", fmt::format("unknown command {} (valid: run, estimate, list, fit-gain, "
                                    "falsify, simulate, train, eval, report, sparse)",

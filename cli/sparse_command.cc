@@ -174,9 +174,9 @@ int SparseCommand(const std::vector<std::string>& args) {
                        fmt::format("{} has its own option: use --{}", key, key));
     }
   }
-  const int side = parsed.has("side") ? ParseIntOption("side", parsed.Required("side"), 2,
-                                                       kSparseGridMaxSide)
-                                      : kDefaultSide;
+  const int side = parsed.has("side")
+                       ? ParseIntOption("side", parsed.Required("side"), 2, kSparseGridMaxSide)
+                       : kDefaultSide;
   scenario_raw["side"] = std::to_string(side);
   if (parsed.has("measured")) {
     const double measured = ParseDouble(parsed.Required("measured"), "--measured");
@@ -195,9 +195,9 @@ int SparseCommand(const std::vector<std::string>& args) {
                       : kDefaultSteps;
   options.seed = parsed.has("seed") ? ParseSeedOption("seed", parsed.Required("seed")) : 1;
   if (parsed.has("noise")) options.noise = ParseBoxNoise(parsed.Required("noise"), "--noise");
-  const std::vector<std::string> estimators =
-      parsed.has("estimators") ? SplitNames(parsed.Required("estimators"))
-                               : std::vector<std::string>{"sm-box", "kf-sparse"};
+  const std::vector<std::string> estimators = parsed.has("estimators")
+                                                  ? SplitNames(parsed.Required("estimators"))
+                                                  : std::vector<std::string>{"sm-box", "kf-sparse"};
   const SparseRegistry& registry = BuiltinSparseRegistry();
   for (const std::string& name : estimators) {
     InputErrorAt("--estimators", [&] { return registry.Info(name).name; });
@@ -216,10 +216,11 @@ int SparseCommand(const std::vector<std::string>& args) {
       grid.model, [&](int t, Eigen::Ref<Vec> u) { grid.InputInto(t, u); }, estimators, registry,
       options);
 
-  std::cout << fmt::format("sparse: sparse-grid side {} (n = {}, p = {}), noise {}, {} trials x {} "
-                           "steps, seed {}\n",
-                           side, grid.model.state_dim(), grid.model.obs_dim(),
-                           ToString(options.noise), options.trials, options.steps, options.seed);
+  std::cout << fmt::format(
+      "sparse: sparse-grid side {} (n = {}, p = {}), noise {}, {} trials x {} "
+      "steps, seed {}\n",
+      side, grid.model.state_dim(), grid.model.obs_dim(), ToString(options.noise), options.trials,
+      options.steps, options.seed);
   std::vector<std::vector<std::string>> rows;
   for (const SparseTrackResult& r : results) {
     rows.push_back({r.estimator, std::to_string(r.state_dim), std::to_string(r.nnz_a),

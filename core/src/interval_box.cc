@@ -126,8 +126,7 @@ bool IntervalIntersectStrips(const SparseMat& c_rows, const VecRef& y, const Vec
     // one): rest = (sum_centre - s_j c_j) +- (sum_radius - |s_j| h_j), each difference wrong by
     // at most Slack(terms) (sum_magnitude + sum_radius) after the rounding of the sums and of the
     // subtraction.
-    const double slack =
-        Up(Slack(terms) * Up(sum_magnitude + sum_radius)) + (terms + 3) * kTiny;
+    const double slack = Up(Slack(terms) * Up(sum_magnitude + sum_radius)) + (terms + 3) * kTiny;
     for (SparseMat::InnerIterator it(c_rows, i); it; ++it) {
       const double s = it.value();
       if (s == 0) continue;

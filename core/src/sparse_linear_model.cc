@@ -9,8 +9,8 @@
 namespace bb {
 namespace {
 
-void CheckSparse(const std::string& where, const char* field, const SparseMat& m,
-                 Eigen::Index rows, Eigen::Index cols) {
+void CheckSparse(const std::string& where, const char* field, const SparseMat& m, Eigen::Index rows,
+                 Eigen::Index cols) {
   if (m.rows() != rows || m.cols() != cols) {
     throw InputError(fmt::format("{}: {}", where, field),
                      fmt::format("expected {} x {}, got {} x {}", rows, cols, m.rows(), m.cols()));

@@ -47,7 +47,7 @@ const std::vector<envs_internal::ScenarioDef>& Definitions() {
   static const std::vector<envs_internal::ScenarioDef> defs = {
       envs_internal::ConstantVelocityScenario(), envs_internal::RandomStableScenario(),
       envs_internal::ScalarScenario(),           envs_internal::PendulumScenario(),
-      envs_internal::VanDerPolScenario(),       envs_internal::SparseGridScenario(),
+      envs_internal::VanDerPolScenario(),        envs_internal::SparseGridScenario(),
   };
   return defs;
 }

@@ -70,12 +70,11 @@ void RunOpenMpRegionsSerially() { omp_set_max_active_levels(0); }
 }  // namespace
 
 KfSparse::KfSparse(const SparseLinearModel& model, const KfSparseOptions& options)
-    : SparseEstimator(model.state_dim(), model.input_dim(), model.obs_dim(),
-                      Guarantee::kConfidence, options.confidence),
+    : SparseEstimator(model.state_dim(), model.input_dim(), model.obs_dim(), Guarantee::kConfidence,
+                      options.confidence),
       n_(model.state_dim()),
       window_(options.window),
-      chi2_(boost::math::quantile(boost::math::chi_squared(model.state_dim()),
-                                  options.confidence)),
+      chi2_(boost::math::quantile(boost::math::chi_squared(model.state_dim()), options.confidence)),
       probes_(options.probes),
       exact_trace_max_(options.exact_trace_max),
       seed_(options.seed),

@@ -19,8 +19,7 @@ void SparseRegistry::Add(SparseEstimatorInfo info) {
         fmt::format("SparseRegistry::Add: '{}' is already registered", info.name));
   }
   if (!info.factory) {
-    throw std::invalid_argument(
-        fmt::format("SparseRegistry::Add: '{}' has no factory", info.name));
+    throw std::invalid_argument(fmt::format("SparseRegistry::Add: '{}' has no factory", info.name));
   }
   entries_.push_back(std::move(info));
 }

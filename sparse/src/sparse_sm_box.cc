@@ -8,8 +8,8 @@
 namespace bb {
 
 SparseSmBox::SparseSmBox(const SparseLinearModel& model)
-    : SparseEstimator(model.state_dim(), model.input_dim(), model.obs_dim(),
-                      Guarantee::kGuaranteed, 1.0),
+    : SparseEstimator(model.state_dim(), model.input_dim(), model.obs_dim(), Guarantee::kGuaranteed,
+                      1.0),
       a_(model.A),
       b_(model.B),
       c_rows_(model.C),

@@ -91,9 +91,9 @@ std::vector<SparseTrackResult> RunSparseTrack(const SparseLinearModel& model,
     double total_size = 0;
     std::chrono::nanoseconds busy{0};
     for (int trial = 0; trial < options.trials; ++trial) {
-      TruthStepper truth(model, input, options.noise,
-                         MakeRng(options.seed, {StableHash("sparse-track"),
-                                                static_cast<std::uint64_t>(trial)}));
+      TruthStepper truth(
+          model, input, options.noise,
+          MakeRng(options.seed, {StableHash("sparse-track"), static_cast<std::uint64_t>(trial)}));
       estimator->Reset(model.initial_box);
       for (int t = 0; t < options.steps; ++t) {
         truth.Observe(t);
@@ -116,8 +116,7 @@ std::vector<SparseTrackResult> RunSparseTrack(const SparseLinearModel& model,
     }
     if (result.steps > 0) {
       result.mean_size = total_size / static_cast<double>(result.steps);
-      result.ns_per_step =
-          static_cast<double>(busy.count()) / static_cast<double>(result.steps);
+      result.ns_per_step = static_cast<double>(busy.count()) / static_cast<double>(result.steps);
     }
     results.push_back(std::move(result));
     created[k].reset();  // its factorisations are not needed any more

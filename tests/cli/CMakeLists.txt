@@ -25,6 +25,7 @@ endfunction()
 bb_add_cli_test(cli_test
   SOURCES cli_test.cc closed_loop_run_test.cc fit_gain_test.cc guarantees_cli_test.cc outputs_test.cc
           falsify_results_test.cc policies_suite_test.cc report_browser_test.cc report_cli_test.cc
-          results_store_run_test.cc resume_test.cc simulate_test.cc store_tables_test.cc
+          results_store_run_test.cc resume_test.cc simulate_test.cc sparse_command_test.cc
+          store_tables_test.cc
           train_eval_test.cc
   LABELLED "ReportBrowserTest.*" browser)

@@ -116,10 +116,10 @@ TEST(IntervalBoxTest, RoundingNeverLosesTheExactEndpoints) {
     const double s = 0.7;
     ASSERT_TRUE(IntervalIntersectStrips(Sparse(Mat::Constant(1, 1, s)), Vec::Constant(1, y),
                                         Vec::Constant(1, r), c, h));
-    const long double lo = std::max(static_cast<long double>(centre) - radius,
-                                    (static_cast<long double>(y) - r) / s);
-    const long double hi = std::min(static_cast<long double>(centre) + radius,
-                                    (static_cast<long double>(y) + r) / s);
+    const long double lo =
+        std::max(static_cast<long double>(centre) - radius, (static_cast<long double>(y) - r) / s);
+    const long double hi =
+        std::min(static_cast<long double>(centre) + radius, (static_cast<long double>(y) + r) / s);
     EXPECT_LE(static_cast<long double>(c(0)) - h(0), lo) << k;
     EXPECT_GE(static_cast<long double>(c(0)) + h(0), hi) << k;
   }
@@ -131,9 +131,8 @@ TEST(IntervalBoxTest, NormalisedDistanceConventions) {
   EXPECT_DOUBLE_EQ(BoxNormalisedDistance(c, h, (Vec(2) << 0.5, 0.0).finished()), 0.5);
   EXPECT_EQ(BoxNormalisedDistance(c, h, (Vec(2) << 0.0, 1e-300).finished()),
             std::numeric_limits<double>::infinity());
-  EXPECT_TRUE(std::isnan(
-      BoxNormalisedDistance(c, h, (Vec(2) << std::numeric_limits<double>::quiet_NaN(), 0.0)
-                                      .finished())));
+  EXPECT_TRUE(std::isnan(BoxNormalisedDistance(
+      c, h, (Vec(2) << std::numeric_limits<double>::quiet_NaN(), 0.0).finished())));
 }
 
 }  // namespace

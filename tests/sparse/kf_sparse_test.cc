@@ -22,11 +22,10 @@ std::unique_ptr<Estimator> DenseKalman(const SparseGrid& grid, double confidence
   LinearModel dense = grid.model.ToDense();
   const int n = grid.model.state_dim();
   const Vec h0 = grid.model.initial_box.HalfWidths();
-  dense.initial_set =
-      Ellipsoid(grid.model.initial_box.Center(), Mat(((n + 2) / 3.0) * h0.cwiseAbs2().asDiagonal()));
-  return BuiltinRegistry().Create("kf", dense,
-                                  {{"confidence", fmt::format("{}", confidence)},
-                                   {"update", "standard"}});
+  dense.initial_set = Ellipsoid(grid.model.initial_box.Center(),
+                                Mat(((n + 2) / 3.0) * h0.cwiseAbs2().asDiagonal()));
+  return BuiltinRegistry().Create(
+      "kf", dense, {{"confidence", fmt::format("{}", confidence)}, {"update", "standard"}});
 }
 
 struct Stepper {
@@ -215,8 +214,7 @@ TEST(KfSparseTest, RejectsZeroHalfWidths) {
     KfSparse sparse(grid.model, KfSparseOptions{});
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("kf-sparse: process noise half-widths"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("kf-sparse: process noise half-widths"), std::string::npos)
         << e.what();
   }
 }

@@ -36,23 +36,20 @@ TEST_P(SmBoxSoundnessTest, MonteCarloZeroMisses) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    NoiseAndScale, SmBoxSoundnessTest,
-    ::testing::Values(SoundnessCase{BoxNoiseKind::kUniform, 1.0},
-                      SoundnessCase{BoxNoiseKind::kBoundary, 1.0},
-                      SoundnessCase{BoxNoiseKind::kVertex, 1.0},
-                      SoundnessCase{BoxNoiseKind::kVertex, 1e-12},
-                      SoundnessCase{BoxNoiseKind::kVertex, 1e12},
-                      SoundnessCase{BoxNoiseKind::kUniform, 1e-300},
-                      SoundnessCase{BoxNoiseKind::kBoundary, 1e150}));
+INSTANTIATE_TEST_SUITE_P(NoiseAndScale, SmBoxSoundnessTest,
+                         ::testing::Values(SoundnessCase{BoxNoiseKind::kUniform, 1.0},
+                                           SoundnessCase{BoxNoiseKind::kBoundary, 1.0},
+                                           SoundnessCase{BoxNoiseKind::kVertex, 1.0},
+                                           SoundnessCase{BoxNoiseKind::kVertex, 1e-12},
+                                           SoundnessCase{BoxNoiseKind::kVertex, 1e12},
+                                           SoundnessCase{BoxNoiseKind::kUniform, 1e-300},
+                                           SoundnessCase{BoxNoiseKind::kBoundary, 1e150}));
 
 TEST(SmBoxTest, ZeroWidthNoiseStaysSound) {
   // No process or observation noise: measured nodes are known exactly after an update, the rest
   // follow A; a box with zero-width bounds must still contain the truth at every step.
-  SparseGrid grid = MakeSparseGrid(RawParams{{"side", "8"},
-                                             {"process_scale", "0"},
-                                             {"obs_scale", "0"},
-                                             {"measured", "0.5"}});
+  SparseGrid grid = MakeSparseGrid(
+      RawParams{{"side", "8"}, {"process_scale", "0"}, {"obs_scale", "0"}, {"measured", "0.5"}});
   SparseSmBox box(grid.model);
   const auto count = CountMisses(box, grid, BoxNoiseKind::kVertex, 10, 30, 3);
   EXPECT_EQ(count.misses, 0) << "max distance " << count.max_distance;

@@ -15,7 +15,8 @@ namespace bb::testing {
 // sparse-grid with `side` (default bounds), then its bounds (process, observation, initial) and
 // its input multiplied by `scale`, which may lie outside the parameters' ranges.
 inline SparseGrid ScaledGrid(int side, double scale, const std::string& measured = "0.25") {
-  SparseGrid grid = MakeSparseGrid(RawParams{{"side", std::to_string(side)}, {"measured", measured}});
+  SparseGrid grid =
+      MakeSparseGrid(RawParams{{"side", std::to_string(side)}, {"measured", measured}});
   SparseLinearModel& m = grid.model;
   m.process_half_widths *= scale;
   m.observation_half_widths *= scale;
@@ -33,8 +34,8 @@ struct MissCount {
 
 // trials x steps of the grid under `noise`, the estimator checked after every update and every
 // prediction.
-inline MissCount CountMisses(SparseEstimator& estimator, const SparseGrid& grid,
-                             BoxNoiseKind noise, int trials, int steps, std::uint64_t seed) {
+inline MissCount CountMisses(SparseEstimator& estimator, const SparseGrid& grid, BoxNoiseKind noise,
+                             int trials, int steps, std::uint64_t seed) {
   const SparseLinearModel& model = grid.model;
   MissCount count;
   Vec x(model.state_dim());

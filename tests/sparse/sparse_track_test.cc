@@ -16,8 +16,8 @@ std::vector<SparseTrackResult> RunTrack(const SparseGrid& grid, BoxNoiseKind noi
   options.noise = noise;
   options.params["kf-sparse"] = {{"window", "4"}};
   return RunSparseTrack(
-      grid.model, [&](int t, Eigen::Ref<Vec> u) { grid.InputInto(t, u); },
-      {"sm-box", "kf-sparse"}, BuiltinSparseRegistry(), options);
+      grid.model, [&](int t, Eigen::Ref<Vec> u) { grid.InputInto(t, u); }, {"sm-box", "kf-sparse"},
+      BuiltinSparseRegistry(), options);
 }
 
 TEST(SparseTrackTest, DeterministicAndSound) {

@@ -41,9 +41,9 @@ namespace bb {
 struct KfSparseOptions {
   int window = 8;
   double confidence = 0.99;
-  int probes = 16;              // Hutchinson probes when n > exact_trace_max
-  int exact_trace_max = 256;    // exact tr(Sigma_t) up to this n
-  std::uint64_t seed = 1;       // the probes' stream
+  int probes = 16;            // Hutchinson probes when n > exact_trace_max
+  int exact_trace_max = 256;  // exact tr(Sigma_t) up to this n
+  std::uint64_t seed = 1;     // the probes' stream
 };
 
 class KfSparse final : public SparseEstimator {
@@ -97,13 +97,13 @@ class KfSparse final : public SparseEstimator {
   SparseMat a_;
   SparseMat b_;
   SparseMat c_rows_;
-  Vec q_inv_;      // diag Q^-1
-  Vec r_inv_;      // diag R^-1
+  Vec q_inv_;       // diag Q^-1
+  Vec r_inv_;       // diag R^-1
   double a_norm2_;  // ||A||_2^2 bound
   double q_max_;
-  ColSparse diag_pattern_;  // lower triangle of pattern(I + A^T Q^-1 A + C^T R^-1 C)
-  Vec ata_values_;          // A^T Q^-1 A on diag_pattern_'s storage (0 off its own pattern)
-  Vec ctc_values_;          // C^T R^-1 C on the same storage
+  ColSparse diag_pattern_;         // lower triangle of pattern(I + A^T Q^-1 A + C^T R^-1 C)
+  Vec ata_values_;                 // A^T Q^-1 A on diag_pattern_'s storage (0 off its own pattern)
+  Vec ctc_values_;                 // C^T R^-1 C on the same storage
   std::vector<int> diag_entries_;  // storage index of (i, i) in diag_pattern_
   ColSparse off_diagonal_;         // -Q^-1 A: block (k + 1, k) of the window
   mutable std::vector<std::unique_ptr<Window>> windows_;  // by number of states - 1
@@ -111,13 +111,14 @@ class KfSparse final : public SparseEstimator {
   // Window state: `states_` states, the oldest at ring slot first_.
   int states_ = 0;
   int first_ = 0;
-  Vec prior_mean_;       // of the oldest state
-  Vec prior_info_;       // diagonal information of the oldest state's prior
+  Vec prior_mean_;          // of the oldest state
+  Vec prior_info_;          // diagonal information of the oldest state's prior
   double prior_bound_ = 0;  // s_k for the oldest state's time
-  std::vector<Vec> y_;       // per ring slot
+  std::vector<Vec> y_;      // per ring slot
   std::vector<char> observed_;
-  std::vector<Vec> u_;       // u_ring: the input from that slot's state to the next
-  mutable std::vector<Vec> filtered_mean_;  // per ring slot: the mean when that state was the newest
+  std::vector<Vec> u_;  // u_ring: the input from that slot's state to the next
+  mutable std::vector<Vec>
+      filtered_mean_;  // per ring slot: the mean when that state was the newest
 
   // The solution of the current step (mutable: queries after a Predict solve on first use).
   mutable bool solved_ = false;

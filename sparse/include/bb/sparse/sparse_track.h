@@ -50,9 +50,10 @@ using SparseInput = std::function<void(int t, Eigen::Ref<Vec> u)>;
 // (v then w drawn with SampleBoxNoise). Each estimator: Reset(initial box), then at every t
 // Update(y_t), the checks, Predict(u_t). Estimators are created from `registry` with default
 // parameters overridden by `options.params[name]` where given. Deterministic except the timings.
-std::vector<SparseTrackResult> RunSparseTrack(
-    const SparseLinearModel& model, const SparseInput& input,
-    const std::vector<std::string>& estimators, const SparseRegistry& registry,
-    const SparseTrackOptions& options);
+std::vector<SparseTrackResult> RunSparseTrack(const SparseLinearModel& model,
+                                              const SparseInput& input,
+                                              const std::vector<std::string>& estimators,
+                                              const SparseRegistry& registry,
+                                              const SparseTrackOptions& options);
 
 }  // namespace bb
