@@ -222,6 +222,7 @@ int SparseCommand(const std::vector<std::string>& args) {
       side, grid.model.state_dim(), grid.model.obs_dim(), ToString(options.noise), options.trials,
       options.steps, options.seed);
   std::vector<std::vector<std::string>> rows;
+  rows.reserve(results.size());
   for (const SparseTrackResult& r : results) {
     rows.push_back({r.estimator, std::to_string(r.state_dim), std::to_string(r.nnz_a),
                     std::to_string(r.steps), std::to_string(r.misses), Number(r.max_distance),

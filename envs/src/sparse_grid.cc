@@ -41,7 +41,7 @@ std::vector<int> RandomSensors(int n, int p, std::uint64_t seed) {
 SparseMat HeatMatrix(int side, double alpha) {
   const int n = side * side;
   std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(static_cast<std::size_t>(5 * n));
+  entries.reserve(5 * static_cast<std::size_t>(n));
   for (int row = 0; row < side; ++row) {
     for (int col = 0; col < side; ++col) {
       const int i = row * side + col;
