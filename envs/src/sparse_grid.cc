@@ -1,13 +1,10 @@
 #include "bb/envs/sparse_grid.h"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <numeric>
 
-#include "bb/core/error.h"
 #include "bb/core/number_text.h"
 #include "bb/core/random.h"
 
@@ -67,12 +64,16 @@ void SparseGrid::InputInto(int t, Eigen::Ref<Vec> u) const {
                     : input_amplitude * std::sin(2 * std::numbers::pi * t / input_period));
 }
 
-const std::vector<ParamSpec>& SparseGridParams() {
-  static const std::vector<ParamSpec> specs = {
-      ParamSpec::Int("side", 4, 2, kSparseGridMaxSide,
-                     "grid side; n = side^2 states (the dense catalog form: side <= 32)"),
-      ParamSpec::Double("alpha", 0.2, 1e-6, 0.25,
-                        "diffusion number of A = I - alpha L (must be < 1/4 for stability)"),
+std::vector<ParamSpec> SparseGridParams(int max_side) {
+  const bool dense = max_side <= kDenseGridMaxSide;
+  return {
+      ParamSpec::Int("side", 4, 2, max_side,
+                     dense ? "grid side; n = side^2 states (larger grids, up to side 100: "
+                             "beliefbench sparse --side N)"
+                           : "grid side; n = side^2 states"),
+      // alpha < 1/4 strictly: at 1/4 the checkerboard mode has eigenvalue -1.
+      ParamSpec::Double("alpha", 0.2, 1e-6, std::nextafter(0.25, 0.0),
+                        "diffusion number of A = I - alpha L (below 1/4 for stability)"),
       ParamSpec::Double("measured", 0.25, 1e-6, 1,
                         "fraction of the nodes with a sensor (p = max(1, round(measured n)))"),
       ParamSpec::Choice("placement", "regular", {"regular", "random"},
@@ -87,19 +88,12 @@ const std::vector<ParamSpec>& SparseGridParams() {
                         "amplitude of the heater at the centre node (0: no input)"),
       ParamSpec::Double("input_period", 25, 1e-3, 1e9, "period of the heater input, in steps"),
   };
-  return specs;
 }
 
 SparseGrid MakeSparseGrid(const ParamValues& params, const std::string& where) {
   SparseGrid grid;
   grid.side = static_cast<int>(params.GetInt("side"));
   grid.alpha = params.GetDouble("alpha");
-  if (!(grid.alpha < 0.25)) {
-    throw InputError(where + ": alpha",
-                     fmt::format("{} is not below 1/4: A = I - alpha L is then not stable "
-                                 "(an eigenvalue at or below -1)",
-                                 grid.alpha));
-  }
   const int n = grid.side * grid.side;
   const double measured = params.GetDouble("measured");
   const int p = std::clamp(static_cast<int>(std::lround(measured * n)), 1, n);

@@ -14,11 +14,11 @@ namespace {
 class TruthStepper {
  public:
   TruthStepper(const SparseLinearModel& model, const SparseInput& input, BoxNoiseKind noise,
-               Rng rng)
+               const Rng& rng)
       : model_(model),
         input_(input),
         noise_(noise),
-        rng_(std::move(rng)),
+        rng_(rng),
         x_(model.state_dim()),
         next_(model.state_dim()),
         w_(model.state_dim()),

@@ -267,9 +267,10 @@ TEST_F(SimulateCommandTest, BadInputNamesTheOption) {
     return args;
   };
   ExpectBadInput(Args("safe-naw", "kf", "greedy", 2), "--task: unknown task 'safe-naw'");
-  ExpectBadInput(Args("safe-nav", "kff", "greedy", 2),
-                 "--estimator: unknown estimator 'kff' (valid: ekf, kf, pf, sbm, sm-ellipsoid, "
-                 "sm-sdp, ukf, none)");
+  ExpectBadInput(
+      Args("safe-nav", "kff", "greedy", 2),
+      "--estimator: unknown estimator 'kff' (valid: ekf, kf, pf, sbm, sm-box, sm-ellipsoid, "
+      "sm-sdp, ukf, none)");
   ExpectBadInput(Args("safe-nav", "kf", "gredy", 2), "--policy: unknown policy 'gredy'");
   ExpectBadInput(with({"--noise", "boundry"}), "--noise: unknown noise generator 'boundry'");
   ExpectBadInput(with({"--task-param", "horizn=5"}), "--task safe-nav: unknown parameter 'horizn'");

@@ -36,7 +36,7 @@ TEST(ScenariosTest, ListsTheBuiltinsWithDeclaredParameters) {
     for (const auto& spec : info.params) EXPECT_FALSE(spec.help.empty()) << spec.name;
   }
   EXPECT_EQ(names, (std::vector<std::string>{"constant-velocity", "random-stable", "scalar",
-                                             "pendulum", "van-der-pol"}));
+                                             "pendulum", "van-der-pol", "sparse-grid"}));
 }
 
 TEST(ScenariosTest, EveryScenarioBuildsAValidModelFromItsDefaults) {

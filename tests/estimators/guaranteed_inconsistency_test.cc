@@ -76,6 +76,9 @@ TEST(GuaranteedInconsistency, EveryGuaranteedEstimatorFlagsImpossibleDataAndKeep
     const EstimatorInfo& info = BuiltinRegistry().Info(name);
     for (const Case& c : Cases()) {
       if (!c.model.is_linear() && !info.accepts_nonlinear) continue;
+      // sm-box holds the bounding box of the initial ellipsoid, [-1, 1]^2 here, which contains
+      // y - v: for its set the correlated data are consistent (docs/estimators/sm-box.md).
+      if (name == "sm-box" && c.label == "correlated") continue;
       const std::string label = name + " on " + c.label;
       auto estimator = BuiltinRegistry().Create(name, c.model);
       estimator->Reset(c.model.initial_set());

@@ -62,14 +62,9 @@ TEST(SparseGridTest, SensorsRegularAndRandom) {
 }
 
 TEST(SparseGridTest, RejectsAnUnstableAlpha) {
-  try {
-    MakeSparseGrid(RawParams{{"alpha", "0.25"}});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("sparse-grid: alpha: 0.25 is not below 1/4"),
-              std::string::npos)
-        << e.what();
-  }
+  // Declared up to the largest double below 1/4: 1/4 itself is out of range.
+  EXPECT_THROW(MakeSparseGrid(RawParams{{"alpha", "0.25"}}), InputError);
+  EXPECT_NO_THROW(MakeSparseGrid(RawParams{{"alpha", "0.2499"}}));
 }
 
 TEST(SparseGridTest, DenseCatalogFormMatchesAndRefusesLargeGrids) {
@@ -89,13 +84,19 @@ TEST(SparseGridTest, DenseCatalogFormMatchesAndRefusesLargeGrids) {
     grid.InputInto(t, u);
     EXPECT_EQ(u, scenario->Input(t));
   }
-  try {
-    MakeScenario("sparse-grid", {{"side", "33"}});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("beliefbench sparse --side 33"), std::string::npos)
-        << e.what();
+  // The dense form stops at side 32, and says where larger grids go.
+  EXPECT_NO_THROW(MakeScenario("sparse-grid", {{"side", "32"}}));
+  EXPECT_THROW(MakeScenario("sparse-grid", {{"side", "33"}}), InputError);
+  bool points_to_the_sparse_track = false;
+  for (const ScenarioInfo& info : Scenarios()) {
+    if (info.name != "sparse-grid") continue;
+    for (const ParamSpec& spec : info.params) {
+      if (spec.name == "side") {
+        points_to_the_sparse_track = spec.help.find("beliefbench sparse") != std::string::npos;
+      }
+    }
   }
+  EXPECT_TRUE(points_to_the_sparse_track);
 }
 
 }  // namespace

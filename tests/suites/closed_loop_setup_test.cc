@@ -105,7 +105,7 @@ TEST(ClosedLoopSetupTest, BadCombinationsNameTheEntry) {
   // An unknown name is reported at the entry once, and the baseline is among the estimators.
   EXPECT_EQ(ErrorOf([&] { MakeClosedLoopParts(*task, Estimator("kff"), Policy("greedy")); }),
             "s.yaml: estimators[0]: unknown estimator 'kff' (valid: ekf, kf, pf, sbm, "
-            "sm-ellipsoid, sm-sdp, ukf, none)");
+            "sm-box, sm-ellipsoid, sm-sdp, ukf, none)");
   EXPECT_EQ(ErrorOf([&] { MakeClosedLoopParts(*task, Estimator("kf"), Policy("gredy")); }),
             "s.yaml: policies[0]: unknown policy 'gredy' (valid: file, greedy, oracle, random)");
   EstimatorEntry none = Estimator("none");

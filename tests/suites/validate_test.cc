@@ -54,7 +54,7 @@ TEST(ValidateSuite, UnknownNamesListTheValidOnes) {
   EXPECT_TRUE(StartsWith(e,
                          "suite.yaml: scenarios[0].type: unknown scenario 'constant-velocityy' "
                          "(valid: constant-velocity, random-stable, scalar, pendulum, "
-                         "van-der-pol)"))
+                         "van-der-pol, sparse-grid)"))
       << e;
   e = ErrorOf("type: truncated-gaussian", "type: gaussian");
   EXPECT_TRUE(StartsWith(e,

@@ -36,9 +36,10 @@ struct SparseGrid {
   void InputInto(int t, Eigen::Ref<Vec> u) const;
 };
 
-// The parameters of sparse-grid (side up to kSparseGridMaxSide).
-const std::vector<ParamSpec>& SparseGridParams();
-// Throws InputError(where, ...) for a bad parameter (alpha >= 1/4 included).
+// The parameters of sparse-grid, `side` up to max_side: kSparseGridMaxSide on the sparse track,
+// kDenseGridMaxSide in the dense catalog. `alpha` is declared up to the largest double below 1/4.
+std::vector<ParamSpec> SparseGridParams(int max_side = kSparseGridMaxSide);
+// Throws InputError(where, ...) for a bad parameter.
 SparseGrid MakeSparseGrid(const ParamValues& params, const std::string& where);
 SparseGrid MakeSparseGrid(const RawParams& raw, const std::string& where = "sparse-grid");
 
