@@ -31,7 +31,7 @@ TEST(SparseRegistryTest, CreateChecksParametersAndDuplicates) {
   EXPECT_THROW(registry.Create("kf-sparse", grid.model, {{"window", "0"}}), InputError);
   EXPECT_THROW(registry.Create("sm-box", grid.model, {{"window", "3"}}), InputError);
   SparseRegistry mine;
-  SparseEstimatorInfo info = registry.Info("sm-box");
+  const SparseEstimatorInfo& info = registry.Info("sm-box");
   mine.Add(info);
   EXPECT_THROW(mine.Add(info), std::invalid_argument);
 }
