@@ -11,8 +11,9 @@ add_executable(bb_bench
   reference_bench.cc
   set_ops_bench.cc
   sets_bench.cc
+  sparse_bench.cc
   trial_loop_bench.cc)
-target_link_libraries(bb_bench PRIVATE bb::suites bb::policies bb::estimators bb::envs bb::core benchmark::benchmark fmt::fmt)
+target_link_libraries(bb_bench PRIVATE bb::sparse bb::suites bb::policies bb::estimators bb::envs bb::core benchmark::benchmark fmt::fmt)
 target_compile_options(bb_bench PRIVATE ${BB_WARNINGS})
 # outcome_archive_bench.cc times the runner's MPI pieces (suites/src: block outcomes as bytes).
 target_include_directories(bb_bench PRIVATE ${PROJECT_SOURCE_DIR}/suites/src)

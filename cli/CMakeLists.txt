@@ -21,6 +21,7 @@ add_executable(beliefbench
   run_command.cc
   signals.cc
   simulate_command.cc
+  sparse_command.cc
   train_command.cc
   trajectory_csv.cc)
 if(BB_MPI)
@@ -30,7 +31,7 @@ if(BB_MPI)
   # first every rank would call itself rank 0 (mpi_work_group.cc checks the rank it is given).
   target_link_libraries(beliefbench PRIVATE MPI::MPI_CXX)
 endif()
-target_link_libraries(beliefbench PRIVATE bb::suites bb::reports bb::envs bb::estimators bb::core
+target_link_libraries(beliefbench PRIVATE bb::suites bb::sparse bb::reports bb::envs bb::estimators bb::core
                                           fmt::fmt yaml-cpp nlohmann_json::nlohmann_json
                                           ${CMAKE_DL_LIBS})
 target_compile_options(beliefbench PRIVATE ${BB_WARNINGS})

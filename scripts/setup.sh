@@ -22,6 +22,8 @@ BB_PACKAGES=(
   # Outcomes travel between MPI ranks as Boost.Serialization archives; `mpirun -np K beliefbench
   # run` and its two-rank test need Open MPI.
   libboost-serialization-dev libopenmpi-dev openmpi-bin
+  # the sparse track: CHOLMOD (kf-sparse's sparse Cholesky factorisations)
+  libsuitesparse-dev
   # `beliefbench report` inlines Chart.js into its page; its browser test opens the page in
   # headless Chromium.
   libjs-chart.js chromium

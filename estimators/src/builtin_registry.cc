@@ -4,6 +4,7 @@
 #include "bb/estimators/particle/pf.h"
 #include "bb/estimators/registry.h"
 #include "bb/estimators/set_membership/sbm.h"
+#include "bb/estimators/set_membership/sm_box.h"
 #include "bb/estimators/set_membership/sm_ellipsoid.h"
 #include "bb/estimators/set_membership/sm_sdp.h"
 
@@ -13,6 +14,7 @@ void RegisterBuiltinEstimators(Registry& registry) {
   RegisterSmEllipsoid(registry);
   RegisterSmSdp(registry);
   RegisterSbm(registry);
+  RegisterSmBox(registry);
   RegisterKalmanFilter(registry);
   RegisterExtendedKalmanFilter(registry);
   RegisterUnscentedKalmanFilter(registry);
