@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace bb {
 namespace {
@@ -157,6 +158,41 @@ double BoxNormalisedDistance(const VecRef& c, const VecRef& h, const VecRef& x) 
     worst = std::max(worst, h(i) > 0 ? offset / h(i) : kInf);
   }
   return worst;
+}
+
+IntervalBoxFilter::IntervalBoxFilter(SparseMat a, SparseMat b, SparseMat c_rows, Vec q, Vec r)
+    : a_(std::move(a)),
+      b_(std::move(b)),
+      c_rows_(std::move(c_rows)),
+      q_(std::move(q)),
+      r_(std::move(r)),
+      centre_(Vec::Zero(a_.rows())),
+      half_(Vec::Zero(a_.rows())),
+      next_centre_(a_.rows()),
+      next_half_(a_.rows()) {
+  a_.makeCompressed();
+  b_.makeCompressed();
+  c_rows_.makeCompressed();
+}
+
+void IntervalBoxFilter::Reset(const VecRef& centre, const VecRef& half) {
+  centre_ = centre;
+  half_ = half;
+}
+
+void IntervalBoxFilter::Predict(const VecRef& u) {
+  IntervalPredict(a_, b_, centre_, half_, u, q_, next_centre_, next_half_);
+  centre_.swap(next_centre_);
+  half_.swap(next_half_);
+}
+
+bool IntervalBoxFilter::Update(const VecRef& y) {
+  next_centre_ = centre_;
+  next_half_ = half_;
+  if (!IntervalIntersectStrips(c_rows_, y, r_, next_centre_, next_half_)) return false;
+  centre_.swap(next_centre_);
+  half_.swap(next_half_);
+  return true;
 }
 
 }  // namespace bb

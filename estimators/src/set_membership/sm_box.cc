@@ -20,18 +20,9 @@ class SmBox final : public Estimator {
  public:
   explicit SmBox(const LinearModel& model)
       : Estimator(model.state_dim(), model.input_dim(), model.obs_dim()),
-        a_(model.A.sparseView()),
-        b_(model.B.sparseView()),
-        c_rows_(model.C.sparseView()),
-        q_(model.process_noise.half_widths()),
-        r_(model.observation_noise.half_widths()),
-        centre_(model.state_dim()),
-        half_(model.state_dim()),
-        next_centre_(model.state_dim()),
-        next_half_(model.state_dim()) {
-    a_.makeCompressed();
-    b_.makeCompressed();
-    c_rows_.makeCompressed();
+        box_(model.A.sparseView(), model.B.sparseView(), model.C.sparseView(),
+             model.process_noise.half_widths(), model.observation_noise.half_widths()),
+        initial_half_(model.state_dim()) {
     belief_.set = Ellipsoid(model.state_dim());
     belief_.guarantee = Guarantee::kGuaranteed;
     belief_.level = 1.0;
@@ -40,29 +31,19 @@ class SmBox final : public Estimator {
 
  private:
   void DoReset(const Ellipsoid& initial_set) override {
-    centre_ = initial_set.center();
-    BoundingHalfWidthsUp(initial_set.shape(), half_);
+    BoundingHalfWidthsUp(initial_set.shape(), initial_half_);
+    box_.Reset(initial_set.center(), initial_half_);
     Publish();
   }
 
   StepStatus DoPredict(const VecRef& u) override {
-    IntervalPredict(a_, b_, centre_, half_, u, q_, next_centre_, next_half_);
-    centre_.swap(next_centre_);
-    half_.swap(next_half_);
+    box_.Predict(u);
     Publish();
     return StepStatus::kOk;
   }
 
   StepStatus DoUpdate(const VecRef& y) override {
-    next_centre_ = centre_;
-    next_half_ = half_;
-    if (!IntervalIntersectStrips(c_rows_, y, r_, next_centre_, next_half_)) {
-      // The data contradict the bounds: the predicted box is kept (it is sound whenever the
-      // bounds hold up to this step).
-      return StepStatus::kInconsistent;
-    }
-    centre_.swap(next_centre_);
-    half_.swap(next_half_);
+    if (!box_.Update(y)) return StepStatus::kInconsistent;  // the predicted box stays
     Publish();
     return StepStatus::kOk;
   }
@@ -71,22 +52,15 @@ class SmBox final : public Estimator {
   // rounded up (relative 2 (n + 1) u covers the n - 1 additions) so that rounding cannot shrink
   // it below the box.
   void Publish() {
-    const double inflate =
-        1 + 2.0 * static_cast<double>(half_.size() + 1) * std::numeric_limits<double>::epsilon();
-    const double sum = half_.sum() * inflate;
-    belief_.set.mutable_center() = centre_;
-    belief_.set.mutable_shape().diagonal() = sum * half_;
+    const double inflate = 1 + 2.0 * static_cast<double>(box_.half().size() + 1) *
+                                   std::numeric_limits<double>::epsilon();
+    const double sum = box_.half().sum() * inflate;
+    belief_.set.mutable_center() = box_.centre();
+    belief_.set.mutable_shape().diagonal() = sum * box_.half();
   }
 
-  SparseMat a_;
-  SparseMat b_;
-  SparseMat c_rows_;
-  Vec q_;
-  Vec r_;
-  Vec centre_;
-  Vec half_;
-  Vec next_centre_;
-  Vec next_half_;
+  IntervalBoxFilter box_;
+  Vec initial_half_;  // Reset's workspace
 };
 
 }  // namespace

@@ -37,4 +37,35 @@ void BoundingHalfWidthsUp(const MatRef& shape, Eigen::Ref<Vec> h);
 // in the box. NaN when anything is not finite.
 double BoxNormalisedDistance(const VecRef& c, const VecRef& h, const VecRef& x);
 
+// The state and steps of sm-box, whichever interface it is served through (the dense
+// Estimator's adapter, the sparse track's SparseEstimator): a box c +- h propagated by
+// IntervalPredict and narrowed by IntervalIntersectStrips, every workspace sized at
+// construction, so that a step allocates nothing.
+class IntervalBoxFilter {
+ public:
+  // q, r: the half-widths of the process and observation noise boxes.
+  IntervalBoxFilter(SparseMat a, SparseMat b, SparseMat c_rows, Vec q, Vec r);
+
+  // Starts from the box centre +- half (both n entries, half >= 0).
+  void Reset(const VecRef& centre, const VecRef& half);
+  void Predict(const VecRef& u);
+  // False when the data contradict the bounds; the predicted box is then kept (it is sound
+  // whenever the bounds held up to this step).
+  bool Update(const VecRef& y);
+
+  const Vec& centre() const { return centre_; }
+  const Vec& half() const { return half_; }
+
+ private:
+  SparseMat a_;
+  SparseMat b_;
+  SparseMat c_rows_;
+  Vec q_;
+  Vec r_;
+  Vec centre_;
+  Vec half_;
+  Vec next_centre_;
+  Vec next_half_;
+};
+
 }  // namespace bb

@@ -4,6 +4,7 @@
 // allocation after construction.
 #pragma once
 
+#include "bb/core/interval_box.h"
 #include "bb/core/sparse_linear_model.h"
 #include "bb/sparse/sparse_estimator.h"
 #include "bb/sparse/sparse_registry.h"
@@ -15,8 +16,8 @@ class SparseSmBox final : public SparseEstimator {
   explicit SparseSmBox(const SparseLinearModel& model);
 
   double Size() const override;
-  const Vec& Center() const override { return centre_; }
-  const Vec& HalfWidths() const { return half_; }
+  const Vec& Center() const override { return box_.centre(); }
+  const Vec& HalfWidths() const { return box_.half(); }
 
  private:
   void DoReset(const Box& initial_box) override;
@@ -26,15 +27,9 @@ class SparseSmBox final : public SparseEstimator {
   StepStatus DoUpdateMissing() override { return StepStatus::kOk; }
   double DoNormalisedDistance(const VecRef& x) const override;
 
-  SparseMat a_;
-  SparseMat b_;
-  SparseMat c_rows_;
-  Vec q_;
-  Vec r_;
-  Vec centre_;
-  Vec half_;
-  Vec next_centre_;
-  Vec next_half_;
+  IntervalBoxFilter box_;
+  Vec initial_centre_;  // Reset's workspaces
+  Vec initial_half_;
 };
 
 // Adds "sm-box".
