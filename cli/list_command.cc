@@ -16,6 +16,7 @@
 #include "bb/policies/ppo_config.h"
 #include "bb/policies/registry.h"
 #include "bb/policies/shield.h"
+#include "bb/sparse/sparse_registry.h"
 #include "commands.h"
 #include "exit_codes.h"
 
@@ -24,8 +25,9 @@ namespace {
 
 constexpr const char* kHelp = R"(usage: beliefbench list
 
-Lists the estimators, scenarios, noise generators, closed-loop tasks and policies (with the shield
-that wraps any of them) with their parameters: name, type, default, range and help. These are the
+Lists the estimators (then the sparse track's), scenarios, noise generators, closed-loop tasks
+and policies (with the shield that wraps any of them) with their parameters: name, type, default,
+range and help. These are the
 names and parameters a suite file and `estimate --param` accept. Last, the PPO parameters of
 `train --ppo-param`.
 
@@ -93,6 +95,17 @@ int ListCommand(const std::vector<std::string>& args) {
     std::cout << fmt::format("  {} ({}): {}\n", info->name, ToString(info->guarantee),
                              info->description);
     PrintParams(info->params, estimator_widths);
+  }
+  // The sparse track's estimators take a sparse model and run only under `beliefbench sparse`.
+  const SparseRegistry& sparse = BuiltinSparseRegistry();
+  std::vector<const SparseEstimatorInfo*> sparse_estimators;
+  for (const std::string& name : sparse.names()) sparse_estimators.push_back(&sparse.Info(name));
+  std::cout << "\nsparse-track estimators (beliefbench sparse, --estimator-param NAME:k=v):\n";
+  const ColumnWidths sparse_widths = Widths(sparse_estimators);
+  for (const SparseEstimatorInfo* info : sparse_estimators) {
+    std::cout << fmt::format("  {} ({}): {}\n", info->name, ToString(info->guarantee),
+                             info->description);
+    PrintParams(info->params, sparse_widths);
   }
   std::cout << "\nscenarios:\n";
   const ColumnWidths scenario_widths = Widths(Pointers(Scenarios()));

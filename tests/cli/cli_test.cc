@@ -117,7 +117,10 @@ TEST_F(CliTest, ListShowsEveryFamilyWithParameters) {
                            "greedy",
                            "oracle",
                            "shield",
-                           "max_brake_steps"}) {
+                           "max_brake_steps",
+                           "sparse-track estimators",
+                           "kf-sparse",
+                           "window"}) {
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
   }
 }
