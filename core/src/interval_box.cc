@@ -160,10 +160,11 @@ double BoxNormalisedDistance(const VecRef& c, const VecRef& h, const VecRef& x) 
   return worst;
 }
 
-IntervalBoxFilter::IntervalBoxFilter(SparseMat a, SparseMat b, SparseMat c_rows, Vec q, Vec r)
-    : a_(std::move(a)),
-      b_(std::move(b)),
-      c_rows_(std::move(c_rows)),
+IntervalBoxFilter::IntervalBoxFilter(const SparseMat& a, const SparseMat& b,
+                                     const SparseMat& c_rows, Vec q, Vec r)
+    : a_(a),
+      b_(b),
+      c_rows_(c_rows),
       q_(std::move(q)),
       r_(std::move(r)),
       centre_(Vec::Zero(a_.rows())),

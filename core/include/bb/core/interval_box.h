@@ -44,7 +44,7 @@ double BoxNormalisedDistance(const VecRef& c, const VecRef& h, const VecRef& x);
 class IntervalBoxFilter {
  public:
   // q, r: the half-widths of the process and observation noise boxes.
-  IntervalBoxFilter(SparseMat a, SparseMat b, SparseMat c_rows, Vec q, Vec r);
+  IntervalBoxFilter(const SparseMat& a, const SparseMat& b, const SparseMat& c_rows, Vec q, Vec r);
 
   // Starts from the box centre +- half (both n entries, half >= 0).
   void Reset(const VecRef& centre, const VecRef& half);
