@@ -78,6 +78,33 @@ if(NOT BB_FUZZ)
   endif()
 endif()
 find_package(CHOLMOD REQUIRED)
+if(NOT BB_FUZZ)
+  # The Python module `beliefbench` (python/, docs/python.md): on by default when pybind11, the
+  # Python headers and numpy are installed (Debian: pybind11-dev, python3-dev, python3-numpy).
+  # Not with the sanitizers: an instrumented extension needs the sanitizer runtime preloaded
+  # into the interpreter.
+  find_package(Python3 3.9 COMPONENTS Interpreter Development.Module NumPy)
+  find_package(pybind11 2.10 CONFIG QUIET)
+  if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND AND NOT BB_SANITIZE)
+    set(bb_python_default ON)
+  else()
+    set(bb_python_default OFF)
+  endif()
+  option(BB_PYTHON "Build the Python module (needs pybind11, the Python headers and numpy)"
+         ${bb_python_default})
+  if(BB_PYTHON AND NOT (Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND))
+    message(FATAL_ERROR "BB_PYTHON=ON but pybind11, the Python headers or numpy are missing: "
+                        "install pybind11-dev python3-dev python3-numpy or configure with "
+                        "-DBB_PYTHON=OFF")
+  endif()
+  if(BB_PYTHON)
+    # The module is a shared object that links the static libraries, so their code must be
+    # position-independent (no semantic interposition: nothing replaces these functions at load
+    # time, so the compiler inlines them as in position-dependent code).
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    add_compile_options(-fno-semantic-interposition)
+  endif()
+endif()
 
 include(cmake/BbArch.cmake)
 include(cmake/BbHelpers.cmake)
@@ -101,6 +128,9 @@ add_subdirectory(verify)
 add_subdirectory(reports)
 add_subdirectory(suites)
 add_subdirectory(cli)
+if(BB_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(BB_BUILD_BENCH)
   find_package(benchmark 1.7 REQUIRED)

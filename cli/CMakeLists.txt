@@ -13,7 +13,6 @@ add_executable(beliefbench
   list_command.cc
   main.cc
   param_option.cc
-  plugin_loader.cc
   plugin_option.cc
   progress_option.cc
   report_command.cc

@@ -1,11 +1,13 @@
 #include "plugin_option.h"
 
+#include <fmt/format.h>
+
 #include <filesystem>
 
 #include "bb/core/error.h"
 #include "bb/estimators/registry.h"
 #include "bb/policies/registry.h"
-#include "plugin_loader.h"
+#include "bb/suites/plugin_loader.h"
 
 namespace bb::cli {
 namespace {
@@ -46,7 +48,8 @@ std::vector<std::string> TakePluginOptions(std::vector<std::string>& args) {
 
 void LoadPlugins(const std::vector<std::string>& paths) {
   for (const std::string& path : paths) {
-    LoadPlugin(path, PluginHostRegistry(), PluginHostPolicyRegistry());
+    LoadPlugin(path, PluginHostRegistry(), PluginHostPolicyRegistry(),
+               fmt::format("--plugin {}", path));
     Loaded().push_back(std::filesystem::absolute(path).string());
   }
 }

@@ -21,6 +21,7 @@ bb_add_library(suites
     src/memory_estimate.cc
     src/outcome_archive.cc
     src/parallel_for.cc
+    src/plugin_loader.cc
     src/ppo_trainer.cc
     src/read_suite_file.cc
     src/runner.cc
@@ -31,7 +32,7 @@ bb_add_library(suites
     src/validate.cc
     src/version.cc
   DEPS bb::core bb::yaml bb::estimators bb::envs bb::verify bb::verify_search bb::policies
-       bb::reports yaml-cpp Threads::Threads Boost::serialization)
+       bb::reports yaml-cpp Threads::Threads Boost::serialization ${CMAKE_DL_LIBS})
 
 # Suite runs across MPI ranks (work_group.h): MPI's collectives when the build has MPI, else a
 # single process that refuses to be started as several.

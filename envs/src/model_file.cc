@@ -168,7 +168,10 @@ LinearModel ReadModelFile(const std::string& path) {
 }
 
 LinearModel ParseModelFile(const std::string& text, const std::string& where) {
-  const YAML::Node root = yaml::Load(text, where);
+  return ModelFromNode(yaml::Load(text, where), where);
+}
+
+LinearModel ModelFromNode(const YAML::Node& root, const std::string& where) {
   const YamlReader reader(where);
   if (root.IsNull()) {
     reader.Fail(root, "",

@@ -211,7 +211,10 @@ void CheckSuiteKind(const YamlFields& fields, const YAML::Node& root) {
 }  // namespace
 
 Suite ParseSuite(const std::string& yaml_text, const std::string& file) {
-  const YAML::Node root = yaml::Load(yaml_text, file);
+  return SuiteFromNode(yaml::Load(yaml_text, file), file);
+}
+
+Suite SuiteFromNode(const YAML::Node& root, const std::string& file) {
   const YamlFields fields(file);
   fields.Keys(root, "", kTopKeys, {"name", "seed", "trials", "estimators"});
   CheckSuiteKind(fields, root);

@@ -8,6 +8,10 @@
 #include "bb/core/system_model.h"
 #include "bb/core/trajectory.h"
 
+namespace YAML {
+class Node;
+}
+
 namespace bb {
 
 // Keys: A (n x n), optional B (n x m), C (p x n), process_noise and observation_noise each
@@ -17,6 +21,9 @@ namespace bb {
 LinearModel ReadModelFile(const std::string& path);
 // The same for a model file's text; `where` names it in messages (ReadModelFile passes the path).
 LinearModel ParseModelFile(const std::string& text, const std::string& where);
+// The same for a document already in memory (the Python module builds one from numpy arrays):
+// the same checks and messages, without a line and column where the node has none.
+LinearModel ModelFromNode(const YAML::Node& root, const std::string& where);
 
 // Header t,u0..u{m-1},y0..y{p-1}[,x0..x{n-1}] in this order (a UTF-8 byte-order mark before it is
 // ignored). Row t: y_t (all y cells empty = no observation), u_t; the t column strictly

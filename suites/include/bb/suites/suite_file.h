@@ -55,6 +55,10 @@
 #include "bb/estimators/registry.h"
 #include "bb/suites/suite.h"
 
+namespace YAML {
+class Node;
+}
+
 namespace bb {
 
 inline constexpr int kMaxTrials = 10'000'000;
@@ -64,6 +68,9 @@ inline constexpr int kMaxThreads = 1024;
 // The schema check only: YAML text -> Suite. `file` names the file in messages. Scenario, noise
 // and estimator names and their parameters are not looked up here (see ValidateSuite).
 Suite ParseSuite(const std::string& yaml_text, const std::string& file);
+// The same for a document already in memory (the Python module builds one from a dict): the same
+// checks and messages, without a line and column where the node has none.
+Suite SuiteFromNode(const YAML::Node& root, const std::string& file);
 
 // Reads the file (InputError if it is missing or unreadable), ParseSuite()s it and ValidateSuite()s
 // it against the registries, so a suite that comes back can run.

@@ -8,14 +8,14 @@
 #include <string>
 
 namespace bb {
+
 class Registry;
 class PolicyRegistry;
-}  // namespace bb
-
-namespace bb::cli {
 
 // The library stays loaded for the rest of the process (never dlclose'd): the registries hold
-// factories whose code lives in it.
-void LoadPlugin(const std::string& path, Registry& estimators, PolicyRegistry& policies);
+// factories whose code lives in it. `where` starts every message ("--plugin lib.so" on the
+// command line).
+void LoadPlugin(const std::string& path, Registry& estimators, PolicyRegistry& policies,
+                const std::string& where);
 
-}  // namespace bb::cli
+}  // namespace bb

@@ -1,4 +1,4 @@
-#include "plugin_loader.h"
+#include "bb/suites/plugin_loader.h"
 
 #include <dlfcn.h>
 #include <fmt/format.h>
@@ -12,7 +12,7 @@
 #include "bb/core/quote.h"
 #include "bb/estimators/plugin.h"
 
-namespace bb::cli {
+namespace bb {
 namespace {
 
 using AbiFunction = const BbPluginAbi* (*)();
@@ -41,8 +41,8 @@ std::string DlError() {
 
 }  // namespace
 
-void LoadPlugin(const std::string& path, Registry& estimators, PolicyRegistry& policies) {
-  const std::string where = fmt::format("--plugin {}", path);
+void LoadPlugin(const std::string& path, Registry& estimators, PolicyRegistry& policies,
+                const std::string& where) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) {
     throw InputError(where,
@@ -95,4 +95,4 @@ void LoadPlugin(const std::string& path, Registry& estimators, PolicyRegistry& p
   }
 }
 
-}  // namespace bb::cli
+}  // namespace bb

@@ -1,0 +1,83 @@
+"""beliefbench from Python: estimators, verification tools and closed-loop tasks.
+
+The estimators and the runs are beliefbench's C++ code (the extension ``beliefbench._core``);
+numpy arrays go in and come out. See docs/python.md for the guide and the API reference.
+"""
+
+import numpy as np
+
+from ._core import (
+    Belief,
+    Estimator,
+    InconsistentDataWarning,
+    Model,
+    estimate,
+    estimators,
+    load_plugin,
+    make_estimator,
+)
+
+__all__ = [
+    "Belief",
+    "Estimator",
+    "InconsistentDataWarning",
+    "Model",
+    "box",
+    "ellipsoid",
+    "estimate",
+    "estimators",
+    "load_plugin",
+    "make_estimator",
+    "run_suite",
+]
+
+
+def box(half_widths):
+    """The noise bound |w_i| <= half_widths[i], for Model(process_noise=..., ...)."""
+    return {"box": half_widths}
+
+
+def ellipsoid(shape):
+    """The noise bound w^T shape^-1 w <= 1, for Model(process_noise=..., ...)."""
+    return {"ellipsoid": shape}
+
+
+def _records(columns):
+    """Columns (equal-length lists and arrays) as one numpy structured array, in column order."""
+    names = list(columns)
+    arrays = [np.asarray(columns[name]) for name in names]
+    length = len(arrays[0]) if arrays else 0
+    dtype = []
+    for name, array in zip(names, arrays):
+        if array.dtype.kind in "US" or (array.dtype == object):
+            width = max((len(str(v)) for v in array), default=1)
+            dtype.append((name, f"U{max(width, 1)}"))
+        else:
+            dtype.append((name, array.dtype))
+    out = np.empty(length, dtype=dtype)
+    for name, array in zip(names, arrays):
+        out[name] = array
+    return out
+
+
+def run_suite(suite, threads=None):
+    """Runs a suite (a suite file's path, or a dict with the suite file's keys) as
+    ``beliefbench run`` does, and returns a dict:
+
+    - ``results``: the results.json document (suite, run, host, cells or closed_loop_cells);
+    - ``trials``: one record per (cell, trial) as a numpy structured array (cell, the row's
+      labels, trial, steps, misses, ..., ns_mean; the closed loop adds total_return, cost,
+      violation_steps, shield_interventions);
+    - ``steps``: one record per recorded step (the suite's ``record_steps``), same labels.
+
+    The GIL is released while it runs; Ctrl-C stops it with KeyboardInterrupt.
+    """
+    raw = _core_run_suite(suite, threads)
+    return {
+        "results": raw["results"],
+        "trials": _records(raw["trials"]),
+        "steps": _records(raw["steps"]),
+    }
+
+
+from ._core import _run_suite as _core_run_suite  # noqa: E402
