@@ -27,6 +27,8 @@ BB_PACKAGES=(
   # `beliefbench report` inlines Chart.js into its page; its browser test opens the page in
   # headless Chromium.
   libjs-chart.js chromium
+  # The Python module (docs/python.md) and its pytest suite.
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
 # scripts/test --fuzz: clang and its runtime libraries, libFuzzer's among them (Debian 12 installs
@@ -55,7 +57,7 @@ bb_install_packages() {
 }
 
 bb_build() {
-  local jobs launcher=() arch=()
+  local jobs launcher=() arch=() python=()
   jobs=$(nproc 2>/dev/null || echo 2)
   # ccache, where installed, only shortens rebuilds; paths relative to the checkout let two
   # clones share its entries.
@@ -64,8 +66,14 @@ bb_build() {
     launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   fi
   if [[ -n $BB_ARCH ]]; then arch=(-DBB_ARCH="$BB_ARCH"); fi
+  # The Python module is built for Debian's interpreter, whose numpy and pytest the packages above
+  # install; a python3 earlier on PATH (a virtualenv, pyenv) may lack them. Set Python3_EXECUTABLE
+  # in BB_CMAKE_ARGS to build for another one.
+  if [[ -x /usr/bin/python3 && $BB_CMAKE_ARGS != *Python3_EXECUTABLE* ]]; then
+    python=(-DPython3_EXECUTABLE=/usr/bin/python3)
+  fi
   # shellcheck disable=SC2086
-  cmake -S "$BB_ROOT" -B "$BB_BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BB_BUILD_TYPE" "${launcher[@]}" "${arch[@]}" $BB_CMAKE_ARGS \
+  cmake -S "$BB_ROOT" -B "$BB_BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BB_BUILD_TYPE" "${launcher[@]}" "${arch[@]}" "${python[@]}" $BB_CMAKE_ARGS \
     > "$BB_BUILD_DIR.configure.log" 2>&1 || { cat "$BB_BUILD_DIR.configure.log"; return 1; }
   cmake --build "$BB_BUILD_DIR" -j "$jobs"
 }

@@ -36,16 +36,6 @@ std::string ListSteps(const std::vector<int>& steps) {
 
 py::dict Estimate(const PyModel& model, const py::object& data, const py::object& estimator,
                   const py::kwargs& params) {
-  Trajectory trajectory;
-  if (py::isinstance<py::str>(data) || py::hasattr(data, "__fspath__")) {
-    const std::string path = py::str(py::module_::import("os").attr("fspath")(data));
-    trajectory = ReadDataFile(path, *model.model);
-  } else if (py::isinstance<py::dict>(data)) {
-    trajectory = TrajectoryFromArrays(py::reinterpret_borrow<py::dict>(data), *model.model);
-  } else {
-    throw InputError("data", "expected a data file's path or a dict of arrays (y, u, x, t)");
-  }
-
   PyEstimator made;
   Estimator* runner = nullptr;
   if (py::isinstance<py::str>(estimator)) {
@@ -61,6 +51,16 @@ py::dict Estimate(const PyModel& model, const py::object& data, const py::object
       throw InputError("estimate", "the Estimator was made for another Model");
     }
     runner = given.estimator.get();
+  }
+
+  Trajectory trajectory;
+  if (py::isinstance<py::str>(data) || py::hasattr(data, "__fspath__")) {
+    const std::string path = py::str(py::module_::import("os").attr("fspath")(data));
+    trajectory = ReadDataFile(path, *model.model);
+  } else if (py::isinstance<py::dict>(data)) {
+    trajectory = TrajectoryFromArrays(py::reinterpret_borrow<py::dict>(data), *model.model);
+  } else {
+    throw InputError("data", "expected a data file's path or a dict of arrays (y, u, x, t)");
   }
 
   const int steps = trajectory.steps();
@@ -86,7 +86,7 @@ py::dict Estimate(const PyModel& model, const py::object& data, const py::object
     const py::gil_scoped_release unlocked;
     ForEachStep(*runner, trajectory, model.model->initial_set(),
                 [&](const StepRecord& record, const Estimator& est) {
-                  if (InterruptGuard::Requested()) throw Interrupted();
+                  if (interrupt.Requested()) throw Interrupted();
                   const Ellipsoid& set = est.belief().set;
                   const int t = record.t;
                   for (int i = 0; i < n; ++i) {

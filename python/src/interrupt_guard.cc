@@ -21,8 +21,8 @@ bool OnMainThread() {
 }  // namespace
 
 InterruptGuard::InterruptGuard() {
-  g_interrupted.store(false);
   if (!OnMainThread()) return;
+  g_interrupted.store(false);
   struct sigaction action {};
   action.sa_handler = OnInterrupt;
   sigemptyset(&action.sa_mask);
@@ -34,6 +34,6 @@ InterruptGuard::~InterruptGuard() {
   if (installed_) sigaction(SIGINT, &previous_, nullptr);
 }
 
-bool InterruptGuard::Requested() { return g_interrupted.load(); }
+bool InterruptGuard::Requested() const { return installed_ && g_interrupted.load(); }
 
 }  // namespace bb::python

@@ -17,8 +17,9 @@ class InterruptGuard {
   InterruptGuard(const InterruptGuard&) = delete;
   InterruptGuard& operator=(const InterruptGuard&) = delete;
 
-  // Whether SIGINT arrived since the guard was made. Async-signal-safe, any thread.
-  static bool Requested();
+  // Whether SIGINT arrived since the guard was made (always false off the main thread). Reads an
+  // atomic: any thread may poll it.
+  bool Requested() const;
 
  private:
   bool installed_ = false;

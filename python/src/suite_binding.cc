@@ -116,10 +116,10 @@ py::dict RunSuiteBinding(const py::object& suite_argument, std::optional<int> th
     }
     options.threads = *threads;
   }
-  options.stop_requested = [] { return InterruptGuard::Requested(); };
   SuiteRun run;
   {
     const InterruptGuard interrupt;
+    options.stop_requested = [&interrupt] { return interrupt.Requested(); };
     const py::gil_scoped_release unlocked;
     run = suite.tasks.empty() ? RunSuite(suite, options) : RunClosedLoopSuite(suite, options);
   }

@@ -34,10 +34,9 @@ Mat Columns(const py::dict& data, const char* key, Eigen::Index dim, const char*
   if (array.ndim() == 1 && dim == 1) array = array.reshape({array.shape(0), py::ssize_t{1}});
   if (array.ndim() != 2 || array.shape(1) != dim) {
     throw InputError(
-        name, fmt::format("expected {} rows of {} entries (the {} dimension){}, got "
-                          "{}",
+        name, fmt::format("expected a {} x {} array (the {} dimension is {}){}, got {}",
                           *steps >= 0 ? std::to_string(*steps) : std::string("T"), dim, dim_name,
-                          dim == 1 ? " or a 1-D array" : "", DescribeValue(array)));
+                          dim, dim == 1 ? " or a 1-D array" : "", DescribeValue(array)));
   }
   const Eigen::Index rows = array.shape(0);
   if (*steps >= 0 && rows != *steps) {

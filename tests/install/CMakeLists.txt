@@ -1,7 +1,8 @@
 # The installed package end to end (label `install`): install this build into a temporary prefix,
 # build examples/plugin-estimator against it in a folder of its own, run the example's conformance
 # test, then the installed beliefbench with the example plugin (list, and a small suite through its
-# estimator). run_install_test.cmake does the steps; `ctest -L install` runs it alone.
+# estimator), and with the Python module the installed package imported from the prefix, loading
+# the same plugin. run_install_test.cmake does the steps; `ctest -L install` runs it alone.
 set(bb_install_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(bb_launcher "")
 if(CMAKE_CXX_COMPILER_LAUNCHER)
@@ -18,6 +19,8 @@ add_test(NAME install_plugin_example
                  -DLAUNCHER=${bb_launcher}
                  -DSANITIZE=${BB_SANITIZE}
                  -DVERSION=${PROJECT_VERSION}
+                 -DPYTHON=$<$<BOOL:${BB_PYTHON}>:${Python3_EXECUTABLE}>
+                 -DPYTHON_DIR=${BB_PYTHON_INSTALL_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_install_test.cmake)
 # The install step reads every installed target, so the test needs the whole build; under a
 # sanitizer it says why it skips.

@@ -115,4 +115,26 @@ foreach(i RANGE ${last})
     message(FATAL_ERROR "cell ${i}: estimator ${estimator}, held ${held}, misses ${misses}")
   endif()
 endforeach()
+
+if(PYTHON)
+  # The installed Python package, from the prefix alone: it imports, sees the plugin's estimator
+  # once loaded, and runs it.
+  file(WRITE ${WORK}/run/plugin_check.py [=[
+import sys
+import numpy as np
+import beliefbench as bb
+bb.load_plugin(sys.argv[1])
+assert "interval-box" in [e["name"] for e in bb.estimators()], bb.estimators()
+model = bb.Model.from_scenario("constant-velocity")
+est = bb.make_estimator("interval-box", model)
+est.update(np.zeros(model.obs_dim))
+est.predict(np.zeros(model.input_dim))
+print("python: interval-box", est.status, bb.__file__)
+]=])
+  set(ENV{PYTHONPATH} ${prefix}/${PYTHON_DIR})
+  step("the installed Python module" ${PYTHON} ${WORK}/run/plugin_check.py ${plugin})
+  if(NOT step_output MATCHES "python: interval-box ok ${prefix}/")
+    message(FATAL_ERROR "the installed module did not run the plugin from the prefix:\n${step_output}")
+  endif()
+endif()
 message(STATUS "the example plugin: built against the install, conformant, loaded, and it held")
