@@ -15,17 +15,19 @@ namespace bb::python {
 namespace py = pybind11;
 
 void BindErrors(py::module_& /*module*/) {
-  py::register_exception_translator([](std::exception_ptr error) {
-    try {
-      if (error) std::rethrow_exception(error);
-    } catch (const Interrupted&) {
-      PyErr_SetNone(PyExc_KeyboardInterrupt);
-    } catch (const InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const std::invalid_argument& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    }
-  });
+  // By value: pybind11 takes a plain function pointer of exactly this signature.
+  py::register_exception_translator(
+      [](std::exception_ptr error) {  // NOLINT(performance-unnecessary-value-param)
+        try {
+          if (error) std::rethrow_exception(error);
+        } catch (const Interrupted&) {
+          PyErr_SetNone(PyExc_KeyboardInterrupt);
+        } catch (const InputError& e) {
+          PyErr_SetString(PyExc_ValueError, e.what());
+        } catch (const std::invalid_argument& e) {
+          PyErr_SetString(PyExc_ValueError, e.what());
+        }
+      });
 }
 
 }  // namespace bb::python

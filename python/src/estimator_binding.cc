@@ -181,8 +181,10 @@ after predict the set for x_{t+1}. A new estimator starts from the model's initi
             }
             const int n = self.estimator->state_dim();
             const DoubleArray c = DoubleArray::ensure(center);
-            if (!c)
-              throw InputError("reset: center", "expected a vector, got " + DescribeValue(center));
+            if (!c) {
+              throw InputError("reset: center",
+                               fmt::format("expected a vector, got {}", DescribeValue(center)));
+            }
             const Vec c_vec = VectorView(c, "reset: center", n);
             Mat p = MatrixFrom(shape, "reset: shape", n, n);
             const Ellipsoid set =
@@ -216,8 +218,10 @@ after predict the set for x_{t+1}. A new estimator starts from the model's initi
               status = self.estimator->UpdateMissing();
             } else {
               const DoubleArray array = DoubleArray::ensure(y);
-              if (!array)
-                throw InputError("update: y", "expected a vector, got " + DescribeValue(y));
+              if (!array) {
+                throw InputError("update: y",
+                                 fmt::format("expected a vector, got {}", DescribeValue(y)));
+              }
               status = Update(self, array);
             }
             return StatusText(Worst(status, Predict(self, u)));
@@ -291,7 +295,9 @@ after predict the set for x_{t+1}. A new estimator starts from the model's initi
                              [](const PyEstimator& self) { return self.estimator->obs_dim(); })
       .def("__repr__", [](const PyEstimator& self) {
         std::vector<std::string> params;
-        for (const auto& [key, value] : self.params) params.push_back(key + "=" + value);
+        for (const auto& [key, value] : self.params) {
+          params.push_back(fmt::format("{}={}", key, value));
+        }
         return fmt::format("<beliefbench.Estimator {}{}{}>", self.info->name,
                            params.empty() ? "" : " ", fmt::join(params, " "));
       });

@@ -63,7 +63,8 @@ YAML::Node ToYamlNode(const py::handle& value, const std::string& where, const s
                                      key.empty() ? "the top level" : key, DescribeValue(name)));
       }
       const std::string name_text = name.cast<std::string>();
-      map[name_text] = ToYamlNode(item, where, key.empty() ? name_text : key + "." + name_text);
+      map[name_text] =
+          ToYamlNode(item, where, key.empty() ? name_text : fmt::format("{}.{}", key, name_text));
     }
     return map;
   }
