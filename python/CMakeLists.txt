@@ -8,11 +8,15 @@ pybind11_add_module(bb_python_core MODULE
   src/estimate_binding.cc
   src/estimator_binding.cc
   src/errors.cc
+  src/falsify_binding.cc
   src/interrupt_guard.cc
   src/model_binding.cc
   src/module.cc
+  src/param_dict.cc
+  src/python_args.cc
   src/python_yaml.cc
   src/suite_binding.cc
+  src/task_binding.cc
   src/trajectory_arrays.cc)
 set_target_properties(bb_python_core PROPERTIES OUTPUT_NAME _core
                                                 LIBRARY_OUTPUT_DIRECTORY ${bb_python_package_dir})
@@ -22,7 +26,7 @@ target_link_libraries(bb_python_core PRIVATE bb::suites bb::reports bb::envs bb:
 target_compile_options(bb_python_core PRIVATE ${BB_WARNINGS} -Werror)
 
 # The pure-Python part, copied next to the extension (configure_file re-copies it when it changes).
-set(bb_python_sources __init__.py)
+set(bb_python_sources __init__.py belief_wrapper.py)
 foreach(file IN LISTS bb_python_sources)
   configure_file(beliefbench/${file} ${bb_python_package_dir}/${file} COPYONLY)
 endforeach()

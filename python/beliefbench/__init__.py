@@ -8,27 +8,39 @@ import numpy as np
 
 from ._core import (
     Belief,
+    BeliefEnv,
     Estimator,
     InconsistentDataWarning,
     Model,
+    Task,
     estimate,
     estimators,
+    falsify,
     load_plugin,
     make_estimator,
+    make_task,
+    tasks,
 )
+from .belief_wrapper import BeliefWrapper
 
 __all__ = [
     "Belief",
+    "BeliefEnv",
+    "BeliefWrapper",
     "Estimator",
     "InconsistentDataWarning",
     "Model",
+    "Task",
     "box",
     "ellipsoid",
     "estimate",
     "estimators",
+    "falsify",
     "load_plugin",
     "make_estimator",
+    "make_task",
     "run_suite",
+    "tasks",
 ]
 
 

@@ -11,5 +11,7 @@ void BindModel(pybind11::module_& module);
 void BindEstimators(pybind11::module_& module);
 void BindEstimate(pybind11::module_& module);
 void BindSuite(pybind11::module_& module);
+void BindTasks(pybind11::module_& module);
+void BindFalsify(pybind11::module_& module);
 
 }  // namespace bb::python

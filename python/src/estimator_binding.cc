@@ -15,40 +15,13 @@
 #include "bb/policies/registry.h"
 #include "bb/suites/plugin_loader.h"
 #include "bindings.h"
+#include "param_dict.h"
 
 namespace bb::python {
 
 namespace py = pybind11;
 
 namespace {
-
-std::string_view TypeName(ParamType type) {
-  switch (type) {
-    case ParamType::kDouble:
-      return "double";
-    case ParamType::kInt:
-      return "int";
-    case ParamType::kBool:
-      return "bool";
-    case ParamType::kChoice:
-      break;
-  }
-  return "choice";
-}
-
-py::dict ParamDict(const ParamSpec& spec) {
-  py::dict out;
-  out["name"] = spec.name;
-  out["type"] = std::string(TypeName(spec.type));
-  out["default"] = spec.default_value;
-  if (spec.type == ParamType::kDouble || spec.type == ParamType::kInt) {
-    out["min"] = spec.min;
-    out["max"] = spec.max;
-  }
-  if (spec.type == ParamType::kChoice) out["choices"] = spec.choices;
-  out["help"] = spec.help;
-  return out;
-}
 
 py::list EstimatorList() {
   py::list out;
@@ -61,9 +34,7 @@ py::list EstimatorList() {
     entry["guarantee"] = std::string(ToString(info.guarantee));
     entry["belief_form"] = std::string(ToString(info.belief_form));
     entry["accepts_nonlinear"] = info.accepts_nonlinear;
-    py::list params;
-    for (const ParamSpec& spec : info.params) params.append(ParamDict(spec));
-    entry["params"] = params;
+    entry["params"] = ParamList(info.params);
     out.append(entry);
   }
   return out;

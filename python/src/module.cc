@@ -12,4 +12,6 @@ PYBIND11_MODULE(_core, module) {
   bb::python::BindEstimators(module);
   bb::python::BindEstimate(module);
   bb::python::BindSuite(module);
+  bb::python::BindTasks(module);
+  bb::python::BindFalsify(module);
 }
