@@ -128,9 +128,6 @@ add_subdirectory(verify)
 add_subdirectory(reports)
 add_subdirectory(suites)
 add_subdirectory(cli)
-if(BB_PYTHON)
-  add_subdirectory(python)
-endif()
 
 if(BB_BUILD_BENCH)
   find_package(benchmark 1.7 REQUIRED)
@@ -143,6 +140,11 @@ if(BB_BUILD_TESTS)
   include(GoogleTest)
   add_subdirectory(conformance)
   add_subdirectory(tests)
+endif()
+# After enable_testing(): python/ registers its pytest suite as a ctest test, which CMake ignores
+# in a directory added before testing is enabled.
+if(BB_PYTHON)
+  add_subdirectory(python)
 endif()
 
 include(cmake/BbInstall.cmake)
