@@ -142,7 +142,8 @@ if(BB_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# After enable_testing(): the module's directory registers its pytest suite with ctest.
+# After enable_testing(): python/ registers its pytest suite as a ctest test, which CMake ignores
+# in a directory added before testing is enabled.
 if(BB_PYTHON)
   add_subdirectory(python)
 endif()
