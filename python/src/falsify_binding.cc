@@ -64,8 +64,8 @@ py::dict FalsifyCall(const std::string& scenario_name, const std::string& estima
   FalsificationResult result;
   {
     const InterruptGuard interrupt;
-    options.on_evaluation = [](const VecRef& /*z*/, double /*value*/) {
-      if (InterruptGuard::Requested()) throw Interrupted();
+    options.on_evaluation = [&interrupt](const VecRef& /*z*/, double /*value*/) {
+      if (interrupt.Requested()) throw Interrupted();
     };
     const py::gil_scoped_release unlocked;
     result = Falsify(*scenario, BuiltinRegistry(), estimator, estimator_params, options);
