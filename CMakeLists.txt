@@ -98,6 +98,12 @@ if(NOT BB_FUZZ)
                         "-DBB_PYTHON=OFF")
   endif()
   if(BB_PYTHON)
+    # Where `cmake --install` puts the package: beside the interpreter's other site packages of the
+    # prefix (Debian: dist-packages of /usr/local for the default prefix). Here, not in python/,
+    # because the install test (tests/install) reads it and is configured first.
+    set(BB_PYTHON_INSTALL_DIR
+        "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+        CACHE STRING "Where `cmake --install` puts the beliefbench Python package (relative to the prefix)")
     # The module is a shared object that links the static libraries, so their code must be
     # position-independent (no semantic interposition: nothing replaces these functions at load
     # time, so the compiler inlines them as in position-dependent code).

@@ -31,11 +31,7 @@ foreach(file IN LISTS bb_python_sources)
   configure_file(beliefbench/${file} ${bb_python_package_dir}/${file} COPYONLY)
 endforeach()
 
-# Installed beside the interpreter's other site packages of the prefix (Debian: dist-packages of
-# /usr/local for the default prefix), overridable with -DBB_PYTHON_INSTALL_DIR=...
-set(BB_PYTHON_INSTALL_DIR
-    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
-    CACHE STRING "Where `cmake --install` puts the beliefbench Python package (relative to the prefix)")
+# BB_PYTHON_INSTALL_DIR: set in the top-level CMakeLists.txt (the install test reads it too).
 install(TARGETS bb_python_core LIBRARY DESTINATION ${BB_PYTHON_INSTALL_DIR}/beliefbench)
 list(TRANSFORM bb_python_sources PREPEND ${bb_python_package_dir}/)
 install(FILES ${bb_python_sources} DESTINATION ${BB_PYTHON_INSTALL_DIR}/beliefbench)
