@@ -3,40 +3,23 @@
 #include <pybind11/stl.h>
 
 #include <string>
-#include <string_view>
 
 namespace bb::python {
 
 namespace py = pybind11;
 
-namespace {
-
-std::string_view TypeName(ParamType type) {
-  switch (type) {
-    case ParamType::kDouble:
-      return "double";
-    case ParamType::kInt:
-      return "int";
-    case ParamType::kBool:
-      return "bool";
-    case ParamType::kChoice:
-      break;
-  }
-  return "choice";
-}
-
-}  // namespace
-
 py::dict ParamDict(const ParamSpec& spec) {
   py::dict out;
   out["name"] = spec.name;
-  out["type"] = std::string(TypeName(spec.type));
+  // The type's name as `beliefbench list` prints it (double, int, bool, choice): the second of
+  // the listing's columns, so both say the same.
+  out["type"] = spec.DescribeColumns()[1];
   out["default"] = spec.default_value;
   if (spec.type == ParamType::kDouble || spec.type == ParamType::kInt) {
     out["min"] = spec.min;
     out["max"] = spec.max;
   }
-  if (spec.type == ParamType::kChoice) out["choices"] = spec.choices;
+  if (spec.type == ParamType::kChoice && !spec.choices.empty()) out["choices"] = spec.choices;
   out["help"] = spec.help;
   return out;
 }

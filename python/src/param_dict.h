@@ -1,5 +1,6 @@
 // A parameter's description as a Python dict, the one shape of the catalog listings
-// (estimators(), tasks()): name, type, default, min and max (numbers) or choices, help.
+// (estimators(), tasks()): name, type (double, int, bool, choice, text), default, min and max
+// (numbers) or choices, help.
 #pragma once
 
 #include <pybind11/pybind11.h>

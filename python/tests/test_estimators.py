@@ -42,6 +42,10 @@ def test_listing_has_the_builtins_with_their_parameters():
     assert next(e for e in bb.estimators() if e["name"] == "sm-ellipsoid")["guarantee"] == (
         "guaranteed"
     )
+    sbm = {p["name"]: p for p in next(e for e in bb.estimators() if e["name"] == "sbm")["params"]}
+    assert sbm["gain"]["type"] == "choice" and sbm["gain"]["choices"] == ["optimal", "fixed", "learned"]
+    # Free text (a file path) is "text", as `beliefbench list` prints it, with no choices.
+    assert sbm["gain_file"]["type"] == "text" and "choices" not in sbm["gain_file"]
 
 
 @pytest.mark.parametrize("name", NAMES)
