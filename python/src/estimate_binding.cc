@@ -15,6 +15,7 @@
 #include "bindings.h"
 #include "estimator_binding.h"
 #include "interrupt_guard.h"
+#include "python_args.h"
 #include "trajectory_arrays.h"
 
 namespace bb::python {
@@ -55,8 +56,7 @@ py::dict Estimate(const PyModel& model, const py::object& data, const py::object
 
   Trajectory trajectory;
   if (py::isinstance<py::str>(data) || py::hasattr(data, "__fspath__")) {
-    const std::string path = py::str(py::module_::import("os").attr("fspath")(data));
-    trajectory = ReadDataFile(path, *model.model);
+    trajectory = ReadDataFile(PathText(data, "data"), *model.model);
   } else if (py::isinstance<py::dict>(data)) {
     trajectory = TrajectoryFromArrays(py::reinterpret_borrow<py::dict>(data), *model.model);
   } else {

@@ -16,6 +16,7 @@
 #include "bb/suites/plugin_loader.h"
 #include "bindings.h"
 #include "param_dict.h"
+#include "python_args.h"
 
 namespace bb::python {
 
@@ -112,7 +113,8 @@ void BindEstimators(py::module_& module) {
              "default, min, max or choices, help).");
   module.def(
       "load_plugin",
-      [](const std::string& path) {
+      [](const py::object& path_argument) {
+        const std::string path = PathText(path_argument, "load_plugin: path");
         LoadPlugin(path, PluginHostRegistry(), PluginHostPolicyRegistry(),
                    fmt::format("load_plugin {}", path));
       },

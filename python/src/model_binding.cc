@@ -9,6 +9,7 @@
 #include "bb/envs/model_file.h"
 #include "bb/envs/scenario.h"
 #include "bindings.h"
+#include "python_args.h"
 #include "python_yaml.h"
 
 namespace bb::python {
@@ -71,7 +72,8 @@ input raises ValueError with the message the model file reader gives.)")
            py::arg("observation_noise") = py::none(), py::arg("initial_set") = py::none())
       .def_static(
           "from_file",
-          [](const std::string& path) {
+          [](const py::object& path_argument) {
+            const std::string path = PathText(path_argument, "Model.from_file: path");
             return PyModel{std::make_shared<const SystemModel>(ReadModelFile(path)), path};
           },
           py::arg("path"), "A model file (YAML, docs/file-formats.md).")

@@ -34,6 +34,14 @@ std::uint64_t SeedNumber(const py::handle& value, const std::string& where) {
       WholeNumber(value, 0, static_cast<std::int64_t>(kMaxSeed), where));
 }
 
+std::string PathText(const py::handle& value, const std::string& where) {
+  if (!py::isinstance<py::str>(value) && !py::hasattr(value, "__fspath__")) {
+    throw InputError(
+        where, fmt::format("expected a path (str or os.PathLike), got {}", DescribeValue(value)));
+  }
+  return py::str(py::module_::import("os").attr("fspath")(value));
+}
+
 RawParams ParamsFromDict(const py::handle& value, const std::string& argument,
                          const std::string& where) {
   if (value.is_none()) return {};

@@ -17,6 +17,7 @@
 #include "bb/suites/validate.h"
 #include "bindings.h"
 #include "interrupt_guard.h"
+#include "python_args.h"
 #include "python_yaml.h"
 
 namespace bb::python {
@@ -102,7 +103,7 @@ Suite LoadSuite(const py::object& suite) {
     return parsed;
   }
   if (py::isinstance<py::str>(suite) || py::hasattr(suite, "__fspath__")) {
-    return ReadSuiteFile(py::str(py::module_::import("os").attr("fspath")(suite)));
+    return ReadSuiteFile(PathText(suite, kSuiteWhere));
   }
   throw InputError(kSuiteWhere, "expected a suite file's path or a dict (the suite file's keys)");
 }

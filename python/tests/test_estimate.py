@@ -71,3 +71,7 @@ def test_data_file_errors_name_the_file_and_row(model, tmp_path):
     path.write_text("t,u0,y0\n0,0,1\n1,zero,1\n")
     with pytest.raises(ValueError, match=r"d\.csv:3"):
         bb.estimate(model, str(path), "kf")
+    with pytest.raises(ValueError, match=r"d\.csv:3"):
+        bb.estimate(model, path, "kf")  # an os.PathLike as well as a str
+    with pytest.raises(ValueError, match=r"^data: expected a data file's path or a dict"):
+        bb.estimate(model, 3, "kf")

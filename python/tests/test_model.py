@@ -92,3 +92,9 @@ def test_missing_bound_and_foreign_values():
         bb.Model(**{**GOOD, "A": object()})
     with pytest.raises(ValueError, match=r"no such file"):
         bb.Model.from_file("/nonexistent/model.yaml")
+    with pytest.raises(ValueError, match=r"^Model\.from_file: path: expected a path"):
+        bb.Model.from_file(3)
+
+
+def test_from_file_takes_a_pathlike(model_file, model):
+    assert np.array_equal(bb.Model.from_file(model_file).A, model.A)
