@@ -10,7 +10,6 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -77,15 +76,6 @@ class OutputsTest : public bb::testing::CliFixture {
   }
 
   Result Run(const std::vector<std::string>& args) const { return Wait(Start(args, "run"), "run"); }
-
-  // Runs a shell command line in dir_ (a printed replay), with `beliefbench` the built executable.
-  int Shell(const std::string& line) const {
-    const std::string command = "cd '" + dir_.string() + "' && beliefbench() { '" +
-                                std::string(BB_CLI_PATH) + "' \"$@\"; } && " + line +
-                                " >/dev/null 2>&1";
-    const int raw = std::system(command.c_str());
-    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  }
 
   // Waits (up to 20 s) until dir_ holds an entry whose name starts with `prefix`: a command's
   // staging folder or temporary file, which it creates after its signal handlers are installed,

@@ -2,9 +2,7 @@
 // commands that take an estimator or a policy, falsify's replay command carrying the option, and
 // every way a plugin is refused (one line naming the file, exit 2, nothing written).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -27,15 +25,6 @@ const std::string kAlias = BB_TEST_ALIAS_PLUGIN;
 class PluginTest : public bb::testing::CliFixture {
  protected:
   PluginTest() : CliFixture("bb-plugin") {}
-
-  // `line` run by /bin/sh in dir_, with `beliefbench` the built executable.
-  int Shell(const std::string& line) const {
-    const std::string command = "cd '" + dir_.string() + "' && beliefbench() { '" +
-                                std::string(BB_CLI_PATH) + "' \"$@\"; } && " + line +
-                                " >/dev/null 2>&1";
-    const int raw = std::system(command.c_str());
-    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  }
 };
 
 TEST_F(PluginTest, ListShowsThePluginsEstimatorAndPolicy) {

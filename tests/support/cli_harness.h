@@ -66,6 +66,17 @@ class CliFolders {
     return r;
   }
 
+  // Runs the shell command line `line` in dir() (a replay command a run printed), with
+  // `beliefbench` a shell function for the built executable; output discarded. The exit status,
+  // -1 when the shell did not exit normally.
+  int Shell(const std::string& line) const {
+    const std::string command = "cd " + ShellQuote(dir().string()) + " && beliefbench() { " +
+                                ShellQuote(BB_CLI_PATH) + " \"$@\"; } && " + line +
+                                " >/dev/null 2>&1";
+    const int raw = std::system(command.c_str());
+    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  }
+
   // Everything below dir(), relative, sorted.
   std::vector<std::string> Entries() const { return work_.EntriesBelow(); }
 
@@ -146,6 +157,7 @@ class CliFixture : public ::testing::Test {
                      const std::vector<std::string>& args) const {
     return folders_.RunUnder(launcher, args);
   }
+  int Shell(const std::string& line) const { return folders_.Shell(line); }
   std::vector<std::string> Entries() const { return folders_.Entries(); }
   void ExpectBadInput(const std::vector<std::string>& args, const std::string& names) const {
     folders_.ExpectBadInput(args, names);
