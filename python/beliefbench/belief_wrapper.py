@@ -5,7 +5,8 @@ alongside it and hands the policy the belief's feature vector instead of the obs
 order of beliefbench's C++ closed loop (suites/include/bb/suites/belief_env.h), so a policy sees
 here what it would see in the suites and the trainer:
 
-    reset:    env.reset(), estimator.reset(), update(y_0)         -> features of x_0's belief
+    reset:    env.reset(), [estimator.set_seed(env.estimator_seed)], estimator.reset(),
+              update(y_0)                                          -> features of x_0's belief
     step(a):  env.step(a), predict(u_t), update(y_{t+1})           -> features of x_{t+1}'s belief
 
 A missing observation (None, or all NaN) is update_missing() instead of update().
@@ -77,8 +78,14 @@ class BeliefWrapper:
 
     def reset(self, *, seed=None, options=None):
         """env.reset(seed=seed, options=options), then the estimator from its model's initial set
-        conditioned on y_0. Returns (features, info)."""
+        conditioned on y_0 (seeded first with env.estimator_seed when the environment has one).
+        Returns (features, info)."""
         observation, info = self.env.reset(seed=seed, options=options)
+        # An environment that names the estimator's seed for its episode (a beliefbench Task:
+        # the C++ closed loop's) gets it, so a sampling estimator draws what it draws there.
+        estimator_seed = getattr(self.env, "estimator_seed", None)
+        if estimator_seed is not None:
+            self.estimator.set_seed(estimator_seed)
         self.estimator.reset()
         return self._observe(observation, info)
 

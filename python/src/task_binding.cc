@@ -19,6 +19,7 @@
 #include "bb/estimators/registry.h"
 #include "bb/policies/features.h"
 #include "bb/suites/belief_env.h"
+#include "bb/suites/closed_loop.h"
 #include "bb/suites/closed_loop_setup.h"
 #include "bindings.h"
 #include "model_binding.h"
@@ -42,6 +43,7 @@ struct PyTask {
   RawParams params, noise_params;  // as given, for repr
   std::uint64_t seed = 0;          // the stream of the current episode
   std::int64_t next_episode = 0;   // what reset() without a seed starts
+  int current_episode = 0;         // the episode reset last started
   bool started = false;            // reset was called
 };
 
@@ -129,6 +131,7 @@ py::tuple Reset(PyTask& self, const py::object& seed, const py::object& options)
     episode = self.next_episode;
   }
   self.episode->Reset(self.seed, static_cast<int>(*episode));
+  self.current_episode = static_cast<int>(*episode);
   self.next_episode = *episode + 1;
   self.started = true;
   return py::make_tuple(CopyToArray(self.episode->RawObservation()), StepInfo(*self.episode, 0.0));
@@ -266,6 +269,14 @@ and the actions: the noise is drawn in full at reset.)")
       .def_property_readonly(
           "t", [](const PyTask& self) { return self.started ? self.episode->t() : 0; },
           "Steps taken in the current episode")
+      .def_property_readonly(
+          "estimator_seed",
+          [](const PyTask& self) -> py::object {
+            if (!self.started) return py::none();
+            return py::int_(ClosedLoopEstimatorSeed(*self.task, self.seed, self.current_episode));
+          },
+          "The seed the C++ closed loop gives a sampling estimator (pf) for the current "
+          "episode (None before reset); BeliefWrapper passes it to set_seed")
       .def("__repr__", [](const PyTask& self) {
         return fmt::format("<beliefbench.Task {}{} noise={}{}>", self.task->name(),
                            ParamsText(self.params), self.noise, ParamsText(self.noise_params));

@@ -176,6 +176,8 @@ def test_noise_generator_changes_the_episode():
         ("mountain-hike", "kf", {"confidence": 0.99}),
         ("safe-nav", "sm-ellipsoid", {}),
         ("safe-nav", "kf", {}),
+        # A sampling estimator: the wrapper seeds it with the task's estimator_seed.
+        ("mountain-hike", "pf", {"particles": 200}),
     ],
 )
 def test_the_wrapper_sees_what_the_cpp_closed_loop_sees(task_name, estimator, params):
@@ -184,7 +186,7 @@ def test_the_wrapper_sees_what_the_cpp_closed_loop_sees(task_name, estimator, pa
     cpp = bb.BeliefEnv(task, estimator, **params)
     wrapper = bb.BeliefWrapper(task, bb.make_estimator(estimator, task.model, **params))
     assert wrapper.feature_dim == cpp.feature_dim == 2 * task.state_dim
-    assert cpp.feature_kind == ("set" if estimator == "sm-ellipsoid" else "gaussian")
+    assert cpp.feature_kind == {"sm-ellipsoid": "set", "kf": "gaussian", "pf": "particle"}[estimator]
 
     seed, episode = 11, 2
     features, info = wrapper.reset(seed=seed, options={"episode": episode})
