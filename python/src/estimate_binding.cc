@@ -5,6 +5,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -83,7 +84,11 @@ py::dict Estimate(const PyModel& model, const py::object& data, const py::object
     bool* un = unresolved.mutable_data();
     double* ns = nanoseconds.mutable_data();
     const InterruptGuard interrupt;
-    const py::gil_scoped_release unlocked;
+    // An estimator made here is this call's alone, so other Python threads may run meanwhile;
+    // a caller's Estimator object stays under the GIL, which keeps another thread from stepping
+    // it during the run.
+    std::optional<py::gil_scoped_release> unlocked;
+    if (made.estimator) unlocked.emplace();
     ForEachStep(*runner, trajectory, model.model->initial_set(),
                 [&](const StepRecord& record, const Estimator& est) {
                   if (interrupt.Requested()) throw Interrupted();
