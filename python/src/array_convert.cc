@@ -45,6 +45,15 @@ std::string DescribeValue(const py::handle& value) {
   return py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>();
 }
 
+DoubleArray ArrayOf(const py::handle& value, const std::string& name, const std::string& expected) {
+  // ensure() returns a null array (the Python error cleared) when numpy cannot convert.
+  DoubleArray array = DoubleArray::ensure(value);
+  if (!array) {
+    throw InputError(name, fmt::format("expected {}, got {}", expected, DescribeValue(value)));
+  }
+  return array;
+}
+
 VecMap VectorView(const DoubleArray& array, const std::string& name, Eigen::Index size) {
   if (array.ndim() > 1) {
     throw InputError(
@@ -66,15 +75,7 @@ VecMap VectorView(const DoubleArray& array, const std::string& name, Eigen::Inde
 
 Mat MatrixFrom(const py::handle& value, const std::string& name, Eigen::Index rows,
                Eigen::Index cols) {
-  DoubleArray array;
-  try {
-    array = DoubleArray::ensure(value);
-  } catch (const py::error_already_set&) {
-  }
-  if (!array) {
-    throw InputError(name,
-                     fmt::format("expected a matrix of numbers, got {}", DescribeValue(value)));
-  }
+  const DoubleArray array = ArrayOf(value, name, "a matrix of numbers");
   if (array.ndim() != 2) {
     throw InputError(
         name, fmt::format("expected a matrix (a 2-D array), got shape {}", ShapeText(array)));

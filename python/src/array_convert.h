@@ -16,6 +16,11 @@ namespace bb::python {
 using DoubleArray = pybind11::array_t<double, pybind11::array::forcecast>;
 using VecMap = Eigen::Map<const Vec, 0, Eigen::InnerStride<>>;
 
+// `value` as a float64 array (a view when it already is one; numpy converts lists, tuples and
+// other numbers). ValueError "<name>: expected <expected>, got <what value is>" when numpy cannot.
+DoubleArray ArrayOf(const pybind11::handle& value, const std::string& name,
+                    const std::string& expected);
+
 // A vector of `size` entries (any size when size < 0) from a 1-D array (or a scalar when size is
 // 1), every entry finite. The map aliases `array`, which the caller keeps alive.
 VecMap VectorView(const DoubleArray& array, const std::string& name, Eigen::Index size);

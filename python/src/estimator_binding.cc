@@ -41,16 +41,14 @@ py::list EstimatorList() {
   return out;
 }
 
-// An observation that is None or all NaN is a missing one (the data-array convention).
-bool IsMissing(const py::object& y) {
-  if (y.is_none()) return true;
-  const DoubleArray array = DoubleArray::ensure(y);
-  if (!array || array.size() == 0) return false;
-  const double* data = array.data();
-  for (py::ssize_t i = 0; i < array.size(); ++i) {
+// A missing observation in the data-array convention: a 1-D array whose entries are all NaN.
+bool AllNan(const DoubleArray& y) {
+  if (y.ndim() > 1 || y.size() == 0) return false;
+  const double* data = y.data();
+  for (py::ssize_t i = 0; i < y.size(); ++i) {
     if (!std::isnan(data[i])) return false;
   }
-  return array.ndim() <= 1;
+  return true;
 }
 
 StepStatus Update(PyEstimator& self, const DoubleArray& y) {
@@ -67,8 +65,7 @@ StepStatus Predict(PyEstimator& self, const py::object& u) {
     }
     return estimator.Predict(Vec());
   }
-  const DoubleArray array = DoubleArray::ensure(u);
-  if (!array) throw InputError("predict: u", "expected a vector, got " + DescribeValue(u));
+  const DoubleArray array = ArrayOf(u, "predict: u", "a vector");
   return estimator.Predict(VectorView(array, "predict: u", estimator.input_dim()));
 }
 
@@ -153,11 +150,7 @@ after predict the set for x_{t+1}. A new estimator starts from the model's initi
               return;
             }
             const int n = self.estimator->state_dim();
-            const DoubleArray c = DoubleArray::ensure(center);
-            if (!c) {
-              throw InputError("reset: center",
-                               fmt::format("expected a vector, got {}", DescribeValue(center)));
-            }
+            const DoubleArray c = ArrayOf(center, "reset: center", "a vector");
             const Vec c_vec = VectorView(c, "reset: center", n);
             Mat p = MatrixFrom(shape, "reset: shape", n, n);
             const Ellipsoid set =
@@ -187,15 +180,12 @@ after predict the set for x_{t+1}. A new estimator starts from the model's initi
           "step",
           [](PyEstimator& self, const py::object& y, const py::object& u) {
             StepStatus status = StepStatus::kOk;
-            if (IsMissing(y)) {
+            if (y.is_none()) {
               status = self.estimator->UpdateMissing();
             } else {
-              const DoubleArray array = DoubleArray::ensure(y);
-              if (!array) {
-                throw InputError("update: y",
-                                 fmt::format("expected a vector, got {}", DescribeValue(y)));
-              }
-              status = Update(self, array);
+              // Converted once: the missing-row test and the update read the same array.
+              const DoubleArray array = ArrayOf(y, "update: y", "a vector");
+              status = AllNan(array) ? self.estimator->UpdateMissing() : Update(self, array);
             }
             return StatusText(Worst(status, Predict(self, u)));
           },

@@ -80,14 +80,7 @@ PyTask MakePyTask(const std::string& name, const std::string& noise, const py::o
 // The action as a vector of the action space's dimension, every entry finite. The map aliases
 // `array`, which the caller keeps.
 VecMap ActionView(const py::object& action, DoubleArray& array, int dim) {
-  try {
-    array = DoubleArray::ensure(action);
-  } catch (const py::error_already_set&) {
-  }
-  if (!array) {
-    throw InputError("step: action", fmt::format("expected a vector of {} numbers, got {}", dim,
-                                                 DescribeValue(action)));
-  }
+  array = ArrayOf(action, "step: action", fmt::format("a vector of {} numbers", dim));
   return VectorView(array, "step: action", dim);
 }
 

@@ -18,19 +18,12 @@ namespace {
 constexpr const char* kWhere = "data";
 
 // `key` as a T x dim matrix (a 1-D array when dim is 1), transposed into dim x T columns.
-// NaN is allowed only where `allow_nan_rows` and then only as whole rows.
+// With `present` (the observations), a whole row of NaN is a missing row: present[t] = 0 and its
+// column zero. Any other NaN, and every NaN without `present`, is an error.
 Mat Columns(const py::dict& data, const char* key, Eigen::Index dim, const char* dim_name,
-            Eigen::Index* steps, bool allow_nan_rows, std::vector<std::uint8_t>* present) {
+            Eigen::Index* steps, std::vector<std::uint8_t>* present) {
   const std::string name = fmt::format("{}: {}", kWhere, key);
-  DoubleArray array;
-  try {
-    array = DoubleArray::ensure(data[key]);
-  } catch (const py::error_already_set&) {
-  }
-  if (!array) {
-    throw InputError(name, fmt::format("expected an array of numbers, got {}",
-                                       DescribeValue(py::object(data[key]))));
-  }
+  DoubleArray array = ArrayOf(data[key], name, "an array of numbers");
   if (array.ndim() == 1 && dim == 1) array = array.reshape({array.shape(0), py::ssize_t{1}});
   if (array.ndim() != 2 || array.shape(1) != dim) {
     throw InputError(
@@ -52,7 +45,7 @@ Mat Columns(const py::dict& data, const char* key, Eigen::Index dim, const char*
     int nan_count = 0;
     for (py::ssize_t i = 0; i < dim; ++i) {
       const double value = view(t, i);
-      if (std::isnan(value) && allow_nan_rows) {
+      if (std::isnan(value) && present != nullptr) {
         ++nan_count;
       } else if (!std::isfinite(value)) {
         throw InputError(fmt::format("{}[{}][{}]", name, t, i),
@@ -86,10 +79,10 @@ Trajectory TrajectoryFromArrays(const py::dict& data, const SystemModel& model) 
   if (!data.contains("y")) throw InputError(kWhere, "missing key 'y' (the observations)");
   Trajectory trajectory;
   Eigen::Index steps = -1;
-  trajectory.observations = Columns(data, "y", model.obs_dim(), "observation", &steps,
-                                    /*allow_nan_rows=*/true, &trajectory.observed);
+  trajectory.observations =
+      Columns(data, "y", model.obs_dim(), "observation", &steps, &trajectory.observed);
   if (data.contains("u")) {
-    trajectory.inputs = Columns(data, "u", model.input_dim(), "input", &steps, false, nullptr);
+    trajectory.inputs = Columns(data, "u", model.input_dim(), "input", &steps, nullptr);
   } else if (model.input_dim() > 0) {
     throw InputError(kWhere,
                      fmt::format("missing key 'u' (the model has {} inputs)", model.input_dim()));
@@ -97,11 +90,11 @@ Trajectory TrajectoryFromArrays(const py::dict& data, const SystemModel& model) 
     trajectory.inputs = Mat(0, steps);
   }
   if (data.contains("x")) {
-    trajectory.states = Columns(data, "x", model.state_dim(), "state", &steps, false, nullptr);
+    trajectory.states = Columns(data, "x", model.state_dim(), "state", &steps, nullptr);
   }
   trajectory.times.resize(static_cast<std::size_t>(steps));
   if (data.contains("t")) {
-    const Mat t = Columns(data, "t", 1, "time", &steps, false, nullptr);
+    const Mat t = Columns(data, "t", 1, "time", &steps, nullptr);
     for (Eigen::Index i = 0; i < steps; ++i) {
       if (i > 0 && !(t(0, i) > t(0, i - 1))) {
         throw InputError(
