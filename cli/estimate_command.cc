@@ -13,6 +13,7 @@
 #include "bb/estimators/registry.h"
 #include "bb/reports/atomic_file.h"
 #include "bb/reports/csv.h"
+#include "bb/reports/listing.h"
 #include "bb/reports/number_format.h"
 #include "bb/reports/output_path.h"
 #include "bb/suites/interrupted.h"
@@ -58,9 +59,6 @@ Observations that contradict the bounds are not an error: those rows get status 
 a warning names them, and the exit status is 0. Bad input: one error line, exit status 2, no
 output file.
 )";
-
-// Warnings list at most this many steps, then "and K more".
-constexpr std::size_t kMaxListed = 10;
 
 std::vector<std::string> Header(int n, bool truth) {
   std::vector<std::string> h = {"t", "status"};
@@ -204,43 +202,28 @@ int EstimateCommand(const std::vector<std::string>& args) {
   std::cout << summary << '\n';
 
   if (!inconsistent.empty()) {
-    std::vector<std::string> listed;
-    for (std::size_t i = 0; i < inconsistent.size() && i < kMaxListed; ++i) {
-      const int t = inconsistent[i];
-      listed.push_back(fmt::format("{}:{} (t = {})", data_path,
-                                   data_lines[static_cast<std::size_t>(t)],
-                                   FormatNumber(data.times[static_cast<std::size_t>(t)])));
-    }
-    std::string more;
-    if (inconsistent.size() > kMaxListed) {
-      more = fmt::format(" and {} more", inconsistent.size() - kMaxListed);
-    }
+    const std::string listed = ListFirst(inconsistent.size(), [&](std::size_t i) {
+      const auto t = static_cast<std::size_t>(inconsistent[i]);
+      return fmt::format("{}:{} (t = {})", data_path, data_lines[t], FormatNumber(data.times[t]));
+    });
     std::cerr << fmt::format(
         "beliefbench: warning: {}: {} inconsistent step{} (observations contradict the declared "
-        "bounds; see the estimator's docs for how it recovers): {}{}\n",
-        data_path, inconsistent.size(), inconsistent.size() == 1 ? "" : "s",
-        fmt::join(listed, ", "), more);
+        "bounds; see the estimator's docs for how it recovers): {}\n",
+        data_path, inconsistent.size(), inconsistent.size() == 1 ? "" : "s", listed);
   }
   if (truth) {
     const std::vector<NoiseViolation> violations = CheckNoiseAgainstBounds(model, data);
     if (!violations.empty()) {
-      std::vector<std::string> listed;
-      for (std::size_t i = 0; i < violations.size() && i < kMaxListed; ++i) {
+      const std::string listed = ListFirst(violations.size(), [&](std::size_t i) {
         const NoiseViolation& v = violations[i];
         const auto t = static_cast<std::size_t>(v.t);
-        listed.push_back(fmt::format("{} at {}:{} (t = {}, gauge {:.6g})", ToString(v.term),
-                                     data_path, data_lines[t], FormatNumber(data.times[t]),
-                                     v.gauge));
-      }
-      std::string more;
-      if (violations.size() > kMaxListed) {
-        more = fmt::format(" and {} more", violations.size() - kMaxListed);
-      }
+        return fmt::format("{} at {}:{} (t = {}, gauge {:.6g})", ToString(v.term), data_path,
+                           data_lines[t], FormatNumber(data.times[t]), v.gauge);
+      });
       std::cerr << fmt::format(
           "beliefbench: warning: {}: the ground truth violates the declared bounds {} time{} "
-          "(no estimator is promised to contain it after that): {}{}\n",
-          data_path, violations.size(), violations.size() == 1 ? "" : "s", fmt::join(listed, ", "),
-          more);
+          "(no estimator is promised to contain it after that): {}\n",
+          data_path, violations.size(), violations.size() == 1 ? "" : "s", listed);
     }
   }
   return kExitOk;

@@ -12,6 +12,7 @@ bb_add_library(reports
     src/host_info.cc
     src/json_report.cc
     src/learning_curves.cc
+    src/listing.cc
     src/number_format.cc
     src/output_path.cc
     src/progress.cc

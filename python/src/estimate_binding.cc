@@ -11,8 +11,10 @@
 
 #include "bb/core/error.h"
 #include "bb/envs/model_file.h"
+#include "bb/reports/listing.h"
 #include "bb/suites/interrupted.h"
 #include "bb/suites/trial.h"
+#include "bb/verify/noise_check.h"
 #include "bindings.h"
 #include "estimator_binding.h"
 #include "interrupt_guard.h"
@@ -25,15 +27,12 @@ namespace py = pybind11;
 
 namespace {
 
-// Warnings name at most this many steps, then "and K more" (as the command line's).
-constexpr std::size_t kMaxListed = 10;
-
-std::string ListSteps(const std::vector<int>& steps) {
-  std::vector<int> shown(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(
-                                                            std::min(steps.size(), kMaxListed)));
-  std::string text = fmt::format("{}", fmt::join(shown, ", "));
-  if (steps.size() > kMaxListed) text += fmt::format(" and {} more", steps.size() - kMaxListed);
-  return text;
+// A finding about the data, not an error: warned, and the run goes on (as the command line
+// warns and goes on).
+void WarnInconsistent(const std::string& message) {
+  const py::object category =
+      py::module_::import("beliefbench._core").attr("InconsistentDataWarning");
+  if (PyErr_WarnEx(category.ptr(), message.c_str(), 1) != 0) throw py::error_already_set();
 }
 
 py::dict Estimate(const PyModel& model, const py::object& data, const py::object& estimator,
@@ -123,20 +122,38 @@ py::dict Estimate(const PyModel& model, const py::object& data, const py::object
   out["shape"] = shape;
   out["trace"] = trace;
   out["ns"] = nanoseconds;
+  if (!inconsistent.empty()) {
+    WarnInconsistent(fmt::format(
+        "{} of {} steps inconsistent with the declared noise bounds (status 'inconsistent'): t "
+        "= {}",
+        inconsistent.size(), steps, ListFirst(inconsistent.size(), [&](std::size_t i) {
+          return std::to_string(inconsistent[i]);
+        })));
+  }
   if (truth) {
     out["contained"] = contained;
     out["unresolved"] = unresolved;
     out["distance"] = distance;
-  }
-  if (!inconsistent.empty()) {
-    // A finding, not an error (the command line warns and goes on the same way).
-    const std::string message = fmt::format(
-        "{} of {} steps inconsistent with the declared noise bounds (status 'inconsistent'): t "
-        "= {}",
-        inconsistent.size(), steps, ListSteps(inconsistent));
-    const py::object category =
-        py::module_::import("beliefbench._core").attr("InconsistentDataWarning");
-    if (PyErr_WarnEx(category.ptr(), message.c_str(), 1) != 0) throw py::error_already_set();
+    // A guaranteed set is only promised to contain a truth that respects the bounds: the steps
+    // where it does not are reported, as the command line reports them.
+    const std::vector<NoiseViolation> violations =
+        CheckNoiseAgainstBounds(*model.model, trajectory);
+    py::list rows;
+    for (const NoiseViolation& v : violations) {
+      rows.append(py::dict(py::arg("term") = std::string(ToString(v.term)), py::arg("t") = v.t,
+                           py::arg("gauge") = v.gauge));
+    }
+    out["bound_violations"] = rows;
+    if (!violations.empty()) {
+      WarnInconsistent(fmt::format(
+          "the ground truth violates the declared bounds {} time{} (no estimator is promised to "
+          "contain it after that): {}",
+          violations.size(), violations.size() == 1 ? "" : "s",
+          ListFirst(violations.size(), [&](std::size_t i) {
+            return fmt::format("{} at t = {} (gauge {:.6g})", ToString(violations[i].term),
+                               violations[i].t, violations[i].gauge);
+          })));
+    }
   }
   return out;
 }
@@ -147,8 +164,9 @@ void BindEstimate(py::module_& module) {
   module.attr("InconsistentDataWarning") =
       py::reinterpret_steal<py::object>(PyErr_NewExceptionWithDoc(
           "beliefbench.InconsistentDataWarning",
-          "Observations that contradict the declared noise bounds: the steps are flagged "
-          "'inconsistent' and the run goes on.",
+          "Data that contradict the declared noise bounds: observations no state explains "
+          "(the steps are flagged 'inconsistent') or a ground truth outside the bounds "
+          "(listed in bound_violations); the run goes on.",
           PyExc_UserWarning, nullptr));
   module.def("estimate", &Estimate, py::arg("model"), py::arg("data"), py::arg("estimator"),
              R"(Runs an estimator over a trajectory, as `beliefbench estimate` does.
@@ -157,8 +175,10 @@ data: a data file's path (docs/file-formats.md) or a dict of arrays: y (T x p; a
 missing observation), u (T x m; optional without inputs), x (T x n; optional truth), t (optional).
 estimator: a name (with its parameters as keywords) or an Estimator made for this model.
 Returns a dict: t, status (T strings), center (T x n), shape (T x n x n), trace, ns (the step's
-wall time), and with truth contained, unresolved (bool arrays) and distance. Row t holds the set
-for x_t given y_0..y_t. Inconsistent steps raise an InconsistentDataWarning, not an error.)");
+wall time), and with truth contained, unresolved (bool arrays), distance and bound_violations
+(each {term: "initial state", "process noise" or "observation noise", t, gauge}: where the
+truth leaves the declared bounds). Row t holds the set for x_t given y_0..y_t. Inconsistent
+steps and bound violations raise an InconsistentDataWarning, not an error.)");
 }
 
 }  // namespace bb::python

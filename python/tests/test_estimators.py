@@ -174,6 +174,27 @@ def test_inconsistent_observation_is_flagged_and_warned(model, data):
     assert (result["status"][:3] != "inconsistent").all()
 
 
+def test_a_truth_outside_the_bounds_is_reported_as_the_command_line_reports_it(
+    executable, model, model_file, data, tmp_path
+):
+    from conftest import write_data_csv
+
+    bad = {key: np.array(value) for key, value in data.items()}
+    bad["x"][10, 1] += 0.5  # the velocity of x_10 alone: w_9 and w_10 far outside their box
+    path = tmp_path / "bad.csv"
+    write_data_csv(path, bad)
+    done = run_cli(executable, "estimate", "--model", str(model_file), "--data", str(path),
+                   "--estimator", "sm-ellipsoid", "--out", str(tmp_path / "o.csv"), "--quiet")
+    assert "the ground truth violates the declared bounds 2 times " in done.stderr
+    with pytest.warns(bb.InconsistentDataWarning,
+                      match=r"violates the declared bounds 2 times .*process noise at t = 9"):
+        result = bb.estimate(model, bad, "sm-ellipsoid")
+    assert [(v["term"], v["t"]) for v in result["bound_violations"]] == [
+        ("process noise", 9), ("process noise", 10)]
+    assert all(v["gauge"] > 20 for v in result["bound_violations"])
+    assert bb.estimate(model, data, "sm-ellipsoid")["bound_violations"] == []
+
+
 def test_bad_calls_raise_value_errors_naming_the_argument(model):
     est = bb.make_estimator("kf", model)
     with pytest.raises(ValueError, match=r"^update: y: expected 1 entries, got 2$"):

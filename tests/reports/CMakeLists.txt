@@ -5,6 +5,7 @@ bb_add_test(reports_test
     csv_report_test.cc
     csv_test.cc
     json_report_test.cc
+    listing_test.cc
     number_format_test.cc
     output_path_test.cc
     progress_test.cc
