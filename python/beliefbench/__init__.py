@@ -21,6 +21,7 @@ from ._core import (
     make_task,
     tasks,
 )
+from ._core import _run_suite as _core_run_suite
 from .belief_wrapper import BeliefWrapper
 
 __all__ = [
@@ -55,19 +56,15 @@ def ellipsoid(shape):
 
 
 def _records(columns):
-    """Columns (equal-length lists and arrays) as one numpy structured array, in column order."""
-    names = list(columns)
-    arrays = [np.asarray(columns[name]) for name in names]
-    length = len(arrays[0]) if arrays else 0
-    dtype = []
-    for name, array in zip(names, arrays):
-        if array.dtype.kind in "US" or (array.dtype == object):
-            width = max((len(str(v)) for v in array), default=1)
-            dtype.append((name, f"U{max(width, 1)}"))
-        else:
-            dtype.append((name, array.dtype))
-    out = np.empty(length, dtype=dtype)
-    for name, array in zip(names, arrays):
+    """Columns as one numpy structured array, in column order: the labels come as lists of str
+    (as str fields, also when there are no rows), the figures as arrays."""
+    arrays = {
+        name: np.asarray(values, dtype=str) if isinstance(values, list) else np.asarray(values)
+        for name, values in columns.items()
+    }
+    length = len(next(iter(arrays.values()))) if arrays else 0
+    out = np.empty(length, dtype=[(name, array.dtype) for name, array in arrays.items()])
+    for name, array in arrays.items():
         out[name] = array
     return out
 
@@ -90,6 +87,3 @@ def run_suite(suite, threads=None):
         "trials": _records(raw["trials"]),
         "steps": _records(raw["steps"]),
     }
-
-
-from ._core import _run_suite as _core_run_suite  # noqa: E402

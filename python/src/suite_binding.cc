@@ -29,71 +29,84 @@ namespace {
 // Where messages about a suite given as a dict point.
 constexpr const char* kSuiteWhere = "suite";
 
-// One column per field; `labels` are the cell's row labels (scenario, noise, estimator or task,
-// estimator, policy).
-struct Columns {
-  std::vector<int> cell;
-  std::vector<std::vector<std::string>> labels;
-  std::map<std::string, std::vector<double>> numbers;
-  std::map<std::string, std::vector<std::int64_t>> counts;
-
-  py::dict ToPython(const std::vector<std::string>& label_names) const {
-    py::dict out;
-    out["cell"] = py::array_t<int>(static_cast<py::ssize_t>(cell.size()), cell.data());
-    for (std::size_t k = 0; k < label_names.size(); ++k) {
-      py::list column;
-      for (const std::vector<std::string>& row : labels) column.append(row[k]);
-      out[py::str(label_names[k])] = column;
-    }
-    for (const auto& [name, values] : counts) {
-      out[py::str(name)] =
-          py::array_t<std::int64_t>(static_cast<py::ssize_t>(values.size()), values.data());
-    }
-    for (const auto& [name, values] : numbers) {
-      out[py::str(name)] =
-          py::array_t<double>(static_cast<py::ssize_t>(values.size()), values.data());
-    }
-    return out;
-  }
+// A field of the record arrays: one figure of a trial's or a step's row.
+template <typename Row>
+struct Field {
+  const char* name;
+  bool integer;           // an int64 column (whole figures, all below 2^53), else float64
+  bool closed_loop_only;  // the return and safety figures
+  double (*value)(const Row& row);
 };
 
-void AddTrialRows(const CellRecords& records, int cell, const std::vector<std::string>& labels,
-                  bool closed_loop, Columns& trials, Columns& steps) {
-  for (const TrialFigures& row : records.trials) {
-    trials.cell.push_back(cell);
-    trials.labels.push_back(labels);
-    trials.counts["trial"].push_back(row.trial);
-    trials.counts["steps"].push_back(row.steps);
-    trials.counts["misses"].push_back(row.misses);
-    trials.counts["inconsistent_steps"].push_back(row.inconsistent_steps);
-    trials.counts["unresolved_steps"].push_back(row.unresolved_steps);
-    trials.counts["diverged_steps"].push_back(row.diverged_steps);
-    trials.numbers["max_distance"].push_back(row.max_distance);
-    trials.numbers["mean_trace"].push_back(row.mean_trace);
-    trials.numbers["rmse"].push_back(row.rmse);
-    trials.numbers["ns_mean"].push_back(row.ns_mean);
-    if (closed_loop) {
-      trials.numbers["total_return"].push_back(row.total_return);
-      trials.numbers["cost"].push_back(row.cost);
-      trials.counts["violation_steps"].push_back(row.violation_steps);
-      trials.counts["shield_interventions"].push_back(row.shield_interventions);
+// In the rows' declaration order (core/include/bb/core/trial_records.h).
+const Field<TrialFigures> kTrialFields[] = {
+    {"trial", true, false, [](const TrialFigures& r) { return static_cast<double>(r.trial); }},
+    {"steps", true, false, [](const TrialFigures& r) { return static_cast<double>(r.steps); }},
+    {"misses", true, false, [](const TrialFigures& r) { return static_cast<double>(r.misses); }},
+    {"inconsistent_steps", true, false,
+     [](const TrialFigures& r) { return static_cast<double>(r.inconsistent_steps); }},
+    {"unresolved_steps", true, false,
+     [](const TrialFigures& r) { return static_cast<double>(r.unresolved_steps); }},
+    {"diverged_steps", true, false,
+     [](const TrialFigures& r) { return static_cast<double>(r.diverged_steps); }},
+    {"max_distance", false, false, [](const TrialFigures& r) { return r.max_distance; }},
+    {"mean_trace", false, false, [](const TrialFigures& r) { return r.mean_trace; }},
+    {"rmse", false, false, [](const TrialFigures& r) { return r.rmse; }},
+    {"ns_mean", false, false, [](const TrialFigures& r) { return r.ns_mean; }},
+    {"total_return", false, true, [](const TrialFigures& r) { return r.total_return; }},
+    {"cost", false, true, [](const TrialFigures& r) { return r.cost; }},
+    {"violation_steps", true, true,
+     [](const TrialFigures& r) { return static_cast<double>(r.violation_steps); }},
+    {"shield_interventions", true, true,
+     [](const TrialFigures& r) { return static_cast<double>(r.shield_interventions); }},
+};
+
+const Field<StepFigures> kStepFields[] = {
+    {"trial", true, false, [](const StepFigures& r) { return static_cast<double>(r.trial); }},
+    {"t", true, false, [](const StepFigures& r) { return static_cast<double>(r.t); }},
+    {"trace", false, false, [](const StepFigures& r) { return r.trace; }},
+    {"distance", false, false, [](const StepFigures& r) { return r.distance; }},
+    {"contained", true, false,
+     [](const StepFigures& r) { return static_cast<double>(r.contained); }},
+    {"error_norm", false, false, [](const StepFigures& r) { return r.error_norm; }},
+    {"ns", false, false, [](const StepFigures& r) { return r.ns; }},
+    {"reward", false, true, [](const StepFigures& r) { return r.reward; }},
+    {"cost", false, true, [](const StepFigures& r) { return r.cost; }},
+};
+
+// The columns of one record array: the cell's index and labels (label_names, one list of str
+// each), then every field, present also when there are no rows.
+template <typename Row, std::size_t kFields>
+py::dict RecordColumns(const std::vector<std::pair<int, const Row*>>& rows,
+                       const std::vector<std::vector<std::string>>& cell_labels,
+                       const std::vector<std::string>& label_names,
+                       const Field<Row> (&fields)[kFields], bool closed_loop) {
+  const auto count = static_cast<py::ssize_t>(rows.size());
+  py::dict out;
+  py::array_t<int> cell(count);
+  for (py::ssize_t i = 0; i < count; ++i) cell.mutable_data()[i] = rows[i].first;
+  out["cell"] = cell;
+  for (std::size_t k = 0; k < label_names.size(); ++k) {
+    py::list column;
+    for (const auto& row : rows) column.append(cell_labels[row.first][k]);
+    out[py::str(label_names[k])] = column;
+  }
+  for (const Field<Row>& field : fields) {
+    if (field.closed_loop_only && !closed_loop) continue;
+    if (field.integer) {
+      py::array_t<std::int64_t> column(count);
+      for (py::ssize_t i = 0; i < count; ++i) {
+        column.mutable_data()[i] = static_cast<std::int64_t>(field.value(*rows[i].second));
+      }
+      out[field.name] = column;
+    } else {
+      py::array_t<double> column(count);
+      for (py::ssize_t i = 0; i < count; ++i)
+        column.mutable_data()[i] = field.value(*rows[i].second);
+      out[field.name] = column;
     }
   }
-  for (const StepFigures& row : records.steps) {
-    steps.cell.push_back(cell);
-    steps.labels.push_back(labels);
-    steps.counts["trial"].push_back(row.trial);
-    steps.counts["t"].push_back(row.t);
-    steps.counts["contained"].push_back(row.contained);
-    steps.numbers["trace"].push_back(row.trace);
-    steps.numbers["distance"].push_back(row.distance);
-    steps.numbers["error_norm"].push_back(row.error_norm);
-    steps.numbers["ns"].push_back(row.ns);
-    if (closed_loop) {
-      steps.numbers["reward"].push_back(row.reward);
-      steps.numbers["cost"].push_back(row.cost);
-    }
-  }
+  return out;
 }
 
 Suite LoadSuite(const py::object& suite) {
@@ -126,32 +139,40 @@ py::dict RunSuiteBinding(const py::object& suite_argument, std::optional<int> th
   }
   const Report report = MakeSuiteReport(suite, run);
 
-  Columns trials, steps;
   const bool closed_loop = !suite.tasks.empty();
+  // Every cell's records and labels, in table order.
+  std::vector<const CellRecords*> records;
+  std::vector<std::vector<std::string>> cell_labels;
   std::vector<std::string> label_names;
   if (closed_loop) {
     label_names = {"task", "estimator", "policy"};
-    for (std::size_t i = 0; i < run.closed_loop_cells.size(); ++i) {
-      const ClosedLoopCellResult& cell = run.closed_loop_cells[i];
-      const std::vector<std::string> labels = {suite.tasks[cell.cell.task].name,
-                                               suite.estimators[cell.cell.estimator].name,
-                                               suite.policies[cell.cell.policy].name};
-      AddTrialRows(cell.records, static_cast<int>(i), labels, true, trials, steps);
+    for (const ClosedLoopCellResult& cell : run.closed_loop_cells) {
+      records.push_back(&cell.records);
+      cell_labels.push_back({suite.tasks[cell.cell.task].name,
+                             suite.estimators[cell.cell.estimator].name,
+                             suite.policies[cell.cell.policy].name});
     }
   } else {
     label_names = {"scenario", "noise", "estimator"};
-    for (std::size_t i = 0; i < run.cells.size(); ++i) {
-      const CellResult& cell = run.cells[i];
+    for (const CellResult& cell : run.cells) {
       const ScenarioEntry& scenario = suite.scenarios[cell.cell.scenario];
-      const std::vector<std::string> labels = {scenario.name, scenario.noise,
-                                               suite.estimators[cell.cell.estimator].name};
-      AddTrialRows(cell.records, static_cast<int>(i), labels, false, trials, steps);
+      records.push_back(&cell.records);
+      cell_labels.push_back(
+          {scenario.name, scenario.noise, suite.estimators[cell.cell.estimator].name});
     }
+  }
+  std::vector<std::pair<int, const TrialFigures*>> trial_rows;
+  std::vector<std::pair<int, const StepFigures*>> step_rows;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    for (const TrialFigures& row : records[i]->trials)
+      trial_rows.emplace_back(static_cast<int>(i), &row);
+    for (const StepFigures& row : records[i]->steps)
+      step_rows.emplace_back(static_cast<int>(i), &row);
   }
   py::dict out;
   out["results"] = py::module_::import("json").attr("loads")(FormatResultsJson(report));
-  out["trials"] = trials.ToPython(label_names);
-  out["steps"] = steps.ToPython(label_names);
+  out["trials"] = RecordColumns(trial_rows, cell_labels, label_names, kTrialFields, closed_loop);
+  out["steps"] = RecordColumns(step_rows, cell_labels, label_names, kStepFields, closed_loop);
   return out;
 }
 

@@ -84,6 +84,15 @@ def test_records_are_structured_arrays():
     assert (sm["contained"] == 1).all()
 
 
+def test_record_arrays_keep_their_fields_without_rows():
+    result = bb.run_suite({**SUITE, "record_steps": False})
+    steps = result["steps"]
+    assert len(steps) == 0
+    assert steps.dtype.names == ("cell", "scenario", "noise", "estimator", "trial", "t", "trace",
+                                 "distance", "contained", "error_norm", "ns")
+    assert steps["estimator"].dtype.kind == "U" and steps["trial"].dtype == np.int64
+
+
 def test_closed_loop_records_carry_returns():
     result = bb.run_suite(CLOSED_LOOP)
     trials = result["trials"]
