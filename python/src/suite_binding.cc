@@ -101,8 +101,9 @@ py::dict RecordColumns(const std::vector<std::pair<int, const Row*>>& rows,
       out[field.name] = column;
     } else {
       py::array_t<double> column(count);
-      for (py::ssize_t i = 0; i < count; ++i)
+      for (py::ssize_t i = 0; i < count; ++i) {
         column.mutable_data()[i] = field.value(*rows[i].second);
+      }
       out[field.name] = column;
     }
   }
@@ -164,10 +165,9 @@ py::dict RunSuiteBinding(const py::object& suite_argument, std::optional<int> th
   std::vector<std::pair<int, const TrialFigures*>> trial_rows;
   std::vector<std::pair<int, const StepFigures*>> step_rows;
   for (std::size_t i = 0; i < records.size(); ++i) {
-    for (const TrialFigures& row : records[i]->trials)
-      trial_rows.emplace_back(static_cast<int>(i), &row);
-    for (const StepFigures& row : records[i]->steps)
-      step_rows.emplace_back(static_cast<int>(i), &row);
+    const int cell = static_cast<int>(i);
+    for (const TrialFigures& row : records[i]->trials) trial_rows.emplace_back(cell, &row);
+    for (const StepFigures& row : records[i]->steps) step_rows.emplace_back(cell, &row);
   }
   py::dict out;
   out["results"] = py::module_::import("json").attr("loads")(FormatResultsJson(report));
