@@ -160,10 +160,7 @@ after predict the set for x_{t+1}. A new estimator starts from the model's initi
           py::arg("center") = py::none(), py::arg("shape") = py::none(),
           "Starts again from E(center, shape), or from the model's initial set.")
       .def(
-          "set_seed",
-          [](PyEstimator& self, const py::object& seed) {
-            self.estimator->SetSeed(SeedNumber(seed, "set_seed: seed"));
-          },
+          "set_seed", [](PyEstimator& self, std::uint64_t seed) { self.estimator->SetSeed(seed); },
           py::arg("seed"), "Seeds a sampling estimator's own stream (pf); call before reset.")
       .def(
           "update",

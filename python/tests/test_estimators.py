@@ -160,12 +160,6 @@ def test_pf_seed_makes_runs_reproducible(model, data):
 
     assert np.array_equal(run(3), run(3))
     assert not np.array_equal(run(3), run(4))
-    est = bb.make_estimator("pf", model)
-    # The project's one seed range and message, as for --seed.
-    with pytest.raises(ValueError, match=r"^set_seed: seed: '-1' is outside \[0, 9007199254740991\]$"):
-        est.set_seed(-1)
-    with pytest.raises(ValueError, match=r"^set_seed: seed: '1\.5' is not a whole number"):
-        est.set_seed(1.5)
 
 
 def test_inconsistent_observation_is_flagged_and_warned(model, data):
